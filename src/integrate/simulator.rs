@@ -1,0 +1,435 @@
+//! The [`Simulator`]: the model, its state and an integrator, advanced from t to t + H in
+//! internal steps of at most `dt`, landing exactly on t + H (the FMU's co-simulation step
+//! calls it with arbitrary H). It also integrates the energy account with the same method.
+
+use super::rk::ExplicitRk;
+use super::tableau::{Tableau, DOPRI5, RK4, RK_GILL};
+use crate::model::film::{closure_norm, closure_residual, film_kinematics, Kinematics};
+use crate::model::{
+    derivatives, Integrator, Model, ModelError, ParamError, Params, State, Workspace,
+};
+use std::fmt;
+
+/// Largest closure residual a step may leave before the simulation is declared failed [m].
+pub const CLOSURE_LIMIT: f64 = 1e-5;
+/// Smallest step the adaptive integrator may take before it gives up [s].
+pub const MIN_STEP: f64 = 1e-10;
+/// Number of integrated energy terms appended to the state (see [`Energy`]).
+const N_ENERGY: usize = 6;
+
+/// Energy integrated over the run [J], term by term as in [`crate::model::Powers`].
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Energy {
+    /// Actuator work.
+    pub actuator: f64,
+    /// Dissipated by joint damping.
+    pub joint_damping: f64,
+    /// Dissipated by contact damping.
+    pub contact_damping: f64,
+    /// Dissipated by drag.
+    pub drag: f64,
+    /// Integral of 1/2 dI_F/dt omega^2 (unbalanced by the chapter's fin equation).
+    pub inertia_change: f64,
+    /// Work of the Baumgarte closure correction.
+    pub closure: f64,
+}
+
+/// Counters of the integration.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Stats {
+    /// Accepted steps.
+    pub steps: u64,
+    /// Rejected steps (adaptive only).
+    pub rejected: u64,
+    /// Derivative evaluations (including output evaluations).
+    pub evaluations: u64,
+}
+
+/// Why the simulation cannot go on.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SimError {
+    /// The model's evaluation failed at time `t`.
+    Model {
+        /// Time of the failing step's start [s].
+        t: f64,
+        /// The cause.
+        cause: ModelError,
+    },
+    /// The loop closure drifted beyond [`CLOSURE_LIMIT`].
+    ClosureDrift {
+        /// Time [s].
+        t: f64,
+        /// Residual [m].
+        residual: f64,
+    },
+    /// The adaptive integrator's step fell under [`MIN_STEP`].
+    StepTooSmall {
+        /// Time [s].
+        t: f64,
+        /// Step proposed [s].
+        h: f64,
+    },
+    /// A communication step that is not finite and positive.
+    BadStep {
+        /// The step asked for [s].
+        h: f64,
+    },
+}
+
+impl fmt::Display for SimError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            SimError::Model { t, cause } => write!(f, "at t = {t} s: {cause}"),
+            SimError::ClosureDrift { t, residual } => write!(
+                f,
+                "at t = {t} s: film loop closure residual {residual:e} m exceeds {CLOSURE_LIMIT:e} m"
+            ),
+            SimError::StepTooSmall { t, h } => write!(
+                f,
+                "at t = {t} s: adaptive step {h:e} s fell under the minimum {MIN_STEP:e} s"
+            ),
+            SimError::BadStep { h } => write!(f, "step size {h} s must be finite and positive"),
+        }
+    }
+}
+
+impl std::error::Error for SimError {}
+
+/// Everything needed to restore a simulator exactly (bit for bit): see
+/// [`Simulator::snapshot`] and [`Simulator::restore`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Snapshot {
+    /// Parameters in force.
+    pub params: Params,
+    /// Time [s].
+    pub t: f64,
+    /// Input torque held [N m].
+    pub input: f64,
+    /// Next adaptive step [s].
+    pub h_next: f64,
+    /// State and energy accumulators.
+    pub y: Vec<f64>,
+    /// Warm start of the rate solve (film rates) [rad/s].
+    pub warm: Vec<f64>,
+    /// Counters.
+    pub stats: Stats,
+    /// Largest closure residual seen at a step end [m].
+    pub closure_max: f64,
+}
+
+fn tableau(i: Integrator) -> &'static Tableau {
+    match i {
+        Integrator::RkGill => &RK_GILL,
+        Integrator::Rk4 => &RK4,
+        Integrator::Dopri5 => &DOPRI5,
+    }
+}
+
+/// The model, its state, an integrator and the energy account.
+#[derive(Debug, Clone)]
+pub struct Simulator {
+    model: Model,
+    ws: Workspace,
+    y: Vec<f64>,
+    t: f64,
+    input: f64,
+    rk: ExplicitRk,
+    y_new: Vec<f64>,
+    err: Vec<f64>,
+    h_next: f64,
+    stats: Stats,
+    kin: Kinematics,
+    closure_max: f64,
+}
+
+impl Simulator {
+    /// A simulator at t = 0 in the initial state (film projected onto the closure manifold).
+    pub fn new(params: Params, refine: usize) -> Result<Self, ParamError> {
+        let model = Model::new(params, refine)?;
+        let ws = Workspace::new(&model);
+        let mut y = State::initial(&model).y;
+        y.extend([0.0; N_ENERGY]);
+        let n = y.len();
+        let mut sim = Simulator {
+            rk: ExplicitRk::new(tableau(model.params.integrator), n),
+            kin: Kinematics::new(&model.film),
+            model,
+            ws,
+            y,
+            t: 0.0,
+            input: 0.0,
+            y_new: vec![0.0; n],
+            err: vec![0.0; n],
+            h_next: 0.0,
+            stats: Stats::default(),
+            closure_max: 0.0,
+        };
+        sim.h_next = sim.model.params.dt;
+        sim.closure_max = sim.closure_now();
+        Ok(sim)
+    }
+
+    /// The model (parameters and film layout).
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+
+    /// Replaces the parameters (validated) from the next step on; the state is kept.
+    pub fn set_params(&mut self, params: Params) -> Result<(), ParamError> {
+        let integrator_changed = params.integrator != self.model.params.integrator;
+        self.model.set_params(params)?;
+        if integrator_changed {
+            self.rk = ExplicitRk::new(tableau(self.model.params.integrator), self.y.len());
+        }
+        self.h_next = self.h_next.min(self.model.params.dt);
+        Ok(())
+    }
+
+    /// Current time [s].
+    pub fn time(&self) -> f64 {
+        self.t
+    }
+
+    /// Sets the time (for importers that start at t0 != 0) [s].
+    pub fn set_time(&mut self, t: f64) {
+        self.t = t;
+    }
+
+    /// Input torque tau_A held over the next steps [N m] (clamped to +-tau_max in the plant).
+    pub fn set_input(&mut self, tau_a: f64) {
+        self.input = tau_a;
+    }
+
+    /// The input torque held [N m].
+    pub fn input(&self) -> f64 {
+        self.input
+    }
+
+    /// The state `[theta, omega, film angles]`.
+    pub fn state(&self) -> &[f64] {
+        &self.y[..self.model.state_len()]
+    }
+
+    /// Overwrites the state (same length as [`Simulator::state`]).
+    pub fn set_state(&mut self, state: &[f64]) {
+        let ns = self.model.state_len();
+        self.y[..ns].copy_from_slice(state);
+    }
+
+    /// Energy integrated since the start [J].
+    pub fn energy(&self) -> Energy {
+        let e = &self.y[self.model.state_len()..];
+        Energy {
+            actuator: e[0],
+            joint_damping: e[1],
+            contact_damping: e[2],
+            drag: e[3],
+            inertia_change: e[4],
+            closure: e[5],
+        }
+    }
+
+    /// Counters.
+    pub fn stats(&self) -> Stats {
+        self.stats
+    }
+
+    /// Largest closure residual seen at a step end so far [m].
+    pub fn closure_max(&self) -> f64 {
+        self.closure_max
+    }
+
+    /// Evaluates the model at the current state and input; the workspace then holds every
+    /// output (positions, forces, I_F, powers). `dy` receives the state derivative.
+    pub fn evaluate_into(&mut self, dy: &mut [f64]) -> Result<&Workspace, SimError> {
+        let ns = self.model.state_len();
+        self.stats.evaluations += 1;
+        derivatives(&self.model, &self.y[..ns], self.input, &mut self.ws, dy)
+            .map_err(|cause| SimError::Model { t: self.t, cause })?;
+        Ok(&self.ws)
+    }
+
+    /// Evaluates the model at the current state (see [`Simulator::evaluate_into`]).
+    pub fn evaluate(&mut self) -> Result<&Workspace, SimError> {
+        let ns = self.model.state_len();
+        let mut dy = std::mem::take(&mut self.y_new);
+        let r = self.evaluate_into(&mut dy[..ns]).map(|_| ());
+        self.y_new = dy;
+        r.map(|_| &self.ws)
+    }
+
+    /// The workspace of the last evaluation.
+    pub fn workspace(&self) -> &Workspace {
+        &self.ws
+    }
+
+    fn closure_now(&mut self) -> f64 {
+        let ns = self.model.state_len();
+        let f = &self.model.film;
+        film_kinematics(f, &self.y[2..ns], &mut self.kin);
+        closure_norm(f, &closure_residual(f, &self.kin))
+    }
+
+    /// One internal step attempt of size h from the current state into `y_new`/`err`.
+    fn attempt(&mut self, h: f64) -> Result<(), SimError> {
+        let ns = self.model.state_len();
+        let Simulator {
+            model,
+            ws,
+            rk,
+            y,
+            y_new,
+            err,
+            input,
+            stats,
+            t,
+            ..
+        } = self;
+        let input = *input;
+        let mut f = |_t: f64, yy: &[f64], dy: &mut [f64]| -> Result<(), ModelError> {
+            stats.evaluations += 1;
+            derivatives(model, &yy[..ns], input, ws, &mut dy[..ns])?;
+            let p = &ws.powers;
+            dy[ns..].copy_from_slice(&[
+                p.actuator,
+                p.joint_damping,
+                p.contact_damping,
+                p.drag,
+                p.inertia_change,
+                p.closure,
+            ]);
+            Ok(())
+        };
+        rk.step(&mut f, *t, y, h, y_new, err)
+            .map_err(|cause| SimError::Model { t: *t, cause })
+    }
+
+    /// Accepts `y_new` as the state at `t_new`, checking it.
+    fn accept(&mut self, t_new: f64) -> Result<(), SimError> {
+        std::mem::swap(&mut self.y, &mut self.y_new);
+        self.t = t_new;
+        self.stats.steps += 1;
+        if let Some(index) = self.y.iter().position(|v| !v.is_finite()) {
+            return Err(SimError::Model {
+                t: t_new,
+                cause: ModelError::NonFiniteState { index },
+            });
+        }
+        let residual = self.closure_now();
+        self.closure_max = self.closure_max.max(residual);
+        if residual > CLOSURE_LIMIT {
+            return Err(SimError::ClosureDrift { t: t_new, residual });
+        }
+        Ok(())
+    }
+
+    /// Advances from t to t + `h_comm` exactly, in internal steps of at most `dt`.
+    ///
+    /// On failure the state is that of the last good internal step.
+    pub fn advance(&mut self, h_comm: f64) -> Result<(), SimError> {
+        if !(h_comm.is_finite() && h_comm > 0.0) {
+            return Err(SimError::BadStep { h: h_comm });
+        }
+        let t0 = self.t;
+        let t_end = t0 + h_comm;
+        let dt = self.model.params.dt;
+        if self.model.params.integrator != Integrator::Dopri5 {
+            // Uniform steps: the fewest of at most dt (a step within rounding of dt counts).
+            let n = (h_comm / dt * (1.0 - 1e-12)).ceil().max(1.0);
+            let h = h_comm / n;
+            let n = n as u64;
+            for i in 0..n {
+                self.attempt(h)?;
+                let t_new = if i + 1 == n {
+                    t_end
+                } else {
+                    t0 + (i + 1) as f64 * h
+                };
+                self.accept(t_new)?;
+            }
+            return Ok(());
+        }
+        let ns = self.model.state_len();
+        let (rtol, atol) = (self.model.params.rtol, self.model.params.atol);
+        let order = DOPRI5.order as f64;
+        while self.t < t_end {
+            let remaining = t_end - self.t;
+            let mut h = self.h_next.min(dt);
+            let last = h >= remaining * (1.0 - 1e-12);
+            if last {
+                h = remaining;
+            }
+            if h < MIN_STEP && !last {
+                return Err(SimError::StepTooSmall { t: self.t, h });
+            }
+            self.attempt(h)?;
+            let mut sum = 0.0;
+            for i in 0..ns {
+                let sc = atol + rtol * self.y[i].abs().max(self.y_new[i].abs());
+                let r = self.err[i] / sc;
+                sum += r * r;
+            }
+            let e = (sum / ns as f64).sqrt();
+            let factor = if e > 0.0 {
+                0.9 * e.powf(-1.0 / order)
+            } else {
+                5.0
+            };
+            if e <= 1.0 && e.is_finite() {
+                let t_new = if last { t_end } else { self.t + h };
+                self.accept(t_new)?;
+                // Keep the controller's proposal, not the clipped last step.
+                let proposal = h * factor.clamp(0.2, 5.0);
+                self.h_next = if last {
+                    self.h_next.max(proposal)
+                } else {
+                    proposal
+                };
+            } else {
+                self.stats.rejected += 1;
+                self.h_next = h * factor.clamp(0.1, 0.9);
+                if self.h_next < MIN_STEP {
+                    return Err(SimError::StepTooSmall {
+                        t: self.t,
+                        h: self.h_next,
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Everything needed to restore this simulator exactly.
+    pub fn snapshot(&self) -> Snapshot {
+        Snapshot {
+            params: self.model.params.clone(),
+            t: self.t,
+            input: self.input,
+            h_next: self.h_next,
+            y: self.y.clone(),
+            warm: self.ws.film_rates().to_vec(),
+            stats: self.stats,
+            closure_max: self.closure_max,
+        }
+    }
+
+    /// Restores a snapshot taken from a simulator of the same refinement.
+    pub fn restore(&mut self, s: &Snapshot) -> Result<(), ParamError> {
+        if s.y.len() != self.y.len() || s.warm.len() != self.ws.film_rates().len() {
+            return Err(ParamError {
+                field: "snapshot".into(),
+                value: format!("{} states", s.y.len()),
+                reason: format!("this simulator has {} states", self.y.len()),
+            });
+        }
+        self.set_params(s.params.clone())?;
+        self.t = s.t;
+        self.input = s.input;
+        self.h_next = s.h_next;
+        self.y.copy_from_slice(&s.y);
+        self.ws.solver.u.as_mut_slice().copy_from_slice(&s.warm);
+        self.stats = s.stats;
+        self.closure_max = s.closure_max;
+        Ok(())
+    }
+}

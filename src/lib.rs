@@ -1,0 +1,15 @@
+//! The laminated fin robot: a rigid fin on a motor joint inside a closed loop of massless film
+//! links with passive elastic joints, pushed through penalty contacts, with one-sided drag on
+//! the film and the enclosed fluid's inertia on the fin (see `MODEL.md` of the project).
+//!
+//! - [`model`]: the physics (parameters, state, the stages, derivatives).
+//! - [`integrate`]: RK-Gill, RK4 and Dormand-Prince, and the [`integrate::Simulator`].
+//! - [`servo`]: the chapter's PD servo, outside the plant.
+//! - [`experiment`]: the chapter's experiment (servo + plant) and its summary figures.
+#![deny(unsafe_code)]
+#![warn(missing_docs)]
+
+pub mod experiment;
+pub mod integrate;
+pub mod model;
+pub mod servo;

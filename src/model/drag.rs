@@ -1,0 +1,58 @@
+//! Hydrodynamic drag on the film links only (Eqs. 12-14): one-sided, outward motion only.
+//!
+//! Each physical link (right links 1..n+1, left links 1..n-1; left link n is right link n+1)
+//! takes `f = -c v_perp |v_perp| n_out` at its midpoint when `v_perp = v . n_out > 0`, and no
+//! force when it moves inward (the enclosed fluid moves with it), `c = 1/2 C_d rho_w d l`.
+
+use super::film::{FilmLayout, Kinematics};
+use super::vec2::{add, scale, unit, V2};
+
+/// One physical link as drag sees it.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct DragLink {
+    /// Midpoint [m].
+    pub mid: V2,
+    /// Outward unit normal of the loop at this link.
+    pub n_out: V2,
+    /// First joint (film indexing) whose rate moves this link.
+    pub first_joint: usize,
+    /// Last joint (film indexing) whose rate moves this link (inclusive).
+    pub last_joint: usize,
+}
+
+/// Midpoints, outward normals and joint ranges of the 2n physical links, into `out`.
+///
+/// The loop runs counter-clockwise (up the right chain, down the left), so the outward
+/// normal is the traversal tangent turned clockwise.
+pub fn drag_links(f: &FilmLayout, kin: &Kinematics, out: &mut [DragLink]) {
+    let n = f.n;
+    let half = 0.5 * f.l;
+    for k in 0..=n {
+        let t = unit(kin.phi_right[k]);
+        out[k] = DragLink {
+            mid: add(kin.right[k], scale(half, t)),
+            n_out: [t[1], -t[0]],
+            first_joint: 0,
+            last_joint: k,
+        };
+    }
+    for k in 0..n - 1 {
+        // Traversed downward: the traversal tangent is -t, turned clockwise is (-t_y, t_x).
+        let t = unit(kin.phi_left[k]);
+        out[n + 1 + k] = DragLink {
+            mid: add(kin.left[k], scale(half, t)),
+            n_out: [-t[1], t[0]],
+            first_joint: n + 1,
+            last_joint: n + 1 + k,
+        };
+    }
+}
+
+/// Drag force magnitude along -n_out for an outward normal speed `v_perp` [N].
+pub fn drag_force(c: f64, v_perp: f64) -> f64 {
+    if v_perp > 0.0 {
+        c * v_perp * v_perp
+    } else {
+        0.0
+    }
+}

@@ -1,0 +1,400 @@
+//! `derivatives(model, y, tau, ws, dy)`: the stages in order, and the energy account.
+//!
+//! 1. film kinematics and closure (film.rs)   2. contact geometry (contact.rs)
+//! 3. drag links (drag.rs)                    4. the consistent rate solve (rates.rs)
+//! 5. joint velocities and per-stage results  6. fluid inertia (fluid.rs)
+//! 7. the fin equation (fin.rs)               8. power flows
+//!
+//! Each stage's results stay in the [`Workspace`] so that they can be read as outputs.
+
+use super::contact::{contact_geometries, fin_rate_factor, ContactGeom};
+use super::drag::{drag_force, drag_links, DragLink};
+use super::film::{
+    closure_jacobian, closure_norm, closure_residual, film_kinematics, FilmLayout, Kinematics,
+};
+use super::fin::{applied_torque, fin_acceleration};
+use super::fluid::fluid_inertia;
+use super::params::Params;
+use super::rates::{RateError, RateSolver, RowKind};
+use super::state::State;
+use super::vec2::{cross, rot90, scale, sub, V2};
+use std::fmt;
+
+/// Parameters and the film layout derived from them: everything fixed during an evaluation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Model {
+    /// The constants.
+    pub params: Params,
+    /// The film's discretisation and per-joint constants.
+    pub film: FilmLayout,
+}
+
+impl Model {
+    /// Builds the model for refinement `refine` after validating the parameters.
+    pub fn new(params: Params, refine: usize) -> Result<Self, super::params::ParamError> {
+        params.validate()?;
+        let film = FilmLayout::new(&params, refine);
+        Ok(Model { params, film })
+    }
+
+    /// Replaces the parameters, keeping the refinement (call after changing a tunable one).
+    pub fn set_params(&mut self, params: Params) -> Result<(), super::params::ParamError> {
+        params.validate()?;
+        self.film = FilmLayout::new(&params, self.film.refine);
+        self.params = params;
+        Ok(())
+    }
+
+    /// Length of the state vector: theta, omega and the 2n+1 film joint angles.
+    pub fn state_len(&self) -> usize {
+        2 + self.film.joints()
+    }
+}
+
+/// Power flows at one instant [W]. With `stored_rate` the rate of change of fin kinetic +
+/// film elastic + contact elastic energy, they balance exactly (up to the rate solve's
+/// tolerance): `actuator + inertia_change + closure = stored_rate + joint_damping +
+/// contact_damping + drag`.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Powers {
+    /// Actuator power tau_applied * omega.
+    pub actuator: f64,
+    /// Dissipated by joint damping, b |u|^2 (>= 0).
+    pub joint_damping: f64,
+    /// Dissipated by contact damping, sum (F - K_p D) dD/dt over touching joints (>= 0): the
+    /// damper's B_p (dD/dt)^2, or the spring energy lost where the force law clips at zero.
+    pub contact_damping: f64,
+    /// Dissipated by drag, sum c max(0, v_perp)^3 (>= 0).
+    pub drag: f64,
+    /// 1/2 dI_F/dt omega^2: the kinetic energy change the chapter's fin equation leaves
+    /// unbalanced by neglecting dI_F/dt (the fin equation is the chapter's; this term is
+    /// carried so that the account closes).
+    pub inertia_change: f64,
+    /// Work rate of the Baumgarte closure correction, lambda . (-beta g) (vanishes with g).
+    pub closure: f64,
+    /// d/dt of stored energy (fin kinetic + film elastic + contact elastic).
+    pub stored_rate: f64,
+}
+
+/// Results of the fin stage.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct FinResult {
+    /// Actuator torque applied (input clamped to +-tau_max) [N m].
+    pub tau_applied: f64,
+    /// Contact torque on the fin about the pivot [N m].
+    pub tau_p: f64,
+    /// Total contact force on the fin [N].
+    pub contact_force: V2,
+    /// Fluid inertia I_F [kg m^2].
+    pub inertia_fluid: f64,
+    /// dI_F/dt [kg m^2/s].
+    pub inertia_fluid_rate: f64,
+    /// Angular acceleration [rad/s^2].
+    pub alpha: f64,
+}
+
+/// Scratch and per-stage results; reusable, sized once for a layout.
+#[derive(Debug, Clone)]
+pub struct Workspace {
+    /// Stage 1: joint positions and link angles.
+    pub kin: Kinematics,
+    /// Stage 1: closure residual g.
+    pub closure: [f64; 3],
+    /// Stage 1: |g| as a length [m].
+    pub closure_norm: f64,
+    /// Stage 2: contact geometry of every joint.
+    pub contacts: Vec<ContactGeom>,
+    /// Stage 3: the physical links.
+    pub links: Vec<DragLink>,
+    /// Stage 4: the rate solver (holds the warm start).
+    pub solver: RateSolver,
+    /// Stage 5: velocity of every joint [m/s].
+    pub vel: Vec<V2>,
+    /// Stage 5: normal contact force at every joint [N].
+    pub contact_force: Vec<f64>,
+    /// Stage 5: penetration rate at every joint (0 where D <= 0) [m/s].
+    pub depth_rate: Vec<f64>,
+    /// Stage 5: outward normal speed of every link [m/s].
+    pub link_speed: Vec<f64>,
+    /// Stage 5: drag force magnitude on every link [N].
+    pub drag_force: Vec<f64>,
+    /// Stage 6-7: fin results.
+    pub fin: FinResult,
+    /// Stage 8: power flows.
+    pub powers: Powers,
+}
+
+impl Workspace {
+    /// Sized for a model.
+    pub fn new(model: &Model) -> Self {
+        let f = &model.film;
+        let nj = f.joints();
+        Workspace {
+            kin: Kinematics::new(f),
+            closure: [0.0; 3],
+            closure_norm: 0.0,
+            contacts: vec![ContactGeom::default(); nj],
+            links: vec![DragLink::default(); f.links()],
+            solver: RateSolver::new(nj, f.links() + nj),
+            vel: vec![[0.0; 2]; nj],
+            contact_force: vec![0.0; nj],
+            depth_rate: vec![0.0; nj],
+            link_speed: vec![0.0; f.links()],
+            drag_force: vec![0.0; f.links()],
+            fin: FinResult::default(),
+            powers: Powers::default(),
+        }
+    }
+
+    /// The film joint rates of the last evaluation [rad/s].
+    pub fn film_rates(&self) -> &[f64] {
+        self.solver.u.as_slice()
+    }
+}
+
+/// Why an evaluation failed.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ModelError {
+    /// The state has a non-finite entry.
+    NonFiniteState {
+        /// Index into the state vector (0 theta, 1 omega, 2.. film joints).
+        index: usize,
+    },
+    /// The input torque is not finite.
+    NonFiniteInput,
+    /// The film rate solve failed.
+    Rates(RateError),
+    /// A film joint is bent to +-180 degrees from rest (its spring torque is infinite).
+    Folded {
+        /// Film joint index.
+        joint: usize,
+    },
+}
+
+impl fmt::Display for ModelError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ModelError::NonFiniteState { index } => write!(f, "state entry {index} is not finite"),
+            ModelError::NonFiniteInput => write!(f, "input torque tau_A is not finite"),
+            ModelError::Rates(e) => write!(f, "{e}"),
+            ModelError::Folded { joint } => {
+                write!(f, "film joint {joint} is folded to 180 degrees from rest")
+            }
+        }
+    }
+}
+
+impl std::error::Error for ModelError {}
+
+/// One row of the rate problem: the normal speed `n . v(p)` of a point `p` carried by the
+/// chain joints `first..=last` (positions `pts[0..]`, film index `first + k`), into `row`.
+fn chain_row(row: &mut [f64], p: V2, normal: V2, pts: &[V2], first: usize, last: usize, sign: f64) {
+    for j in first..=last {
+        row[j] = sign * cross(sub(p, pts[j - first]), normal);
+    }
+}
+
+/// Velocities of the points of one chain from its joint rates, by prefix sums:
+/// `v_k = z x (U_k p_k - W_k)`, `U_k = sum_{j<k} u_j`, `W_k = sum_{j<k} u_j p_j`.
+fn chain_velocities(pts: &[V2], u: &[f64], out: &mut [V2]) {
+    let (mut su, mut sw) = (0.0, [0.0, 0.0]);
+    for (k, v) in out.iter_mut().enumerate() {
+        *v = rot90(sub(scale(su, pts[k]), sw));
+        su += u[k];
+        sw = [sw[0] + u[k] * pts[k][0], sw[1] + u[k] * pts[k][1]];
+    }
+}
+
+/// Evaluates the state derivative `dy` at state `y` with input torque `tau_in`.
+///
+/// Stage results are left in `ws`; the previous film rates in `ws` are the warm start.
+pub fn derivatives(
+    model: &Model,
+    y: &[f64],
+    tau_in: f64,
+    ws: &mut Workspace,
+    dy: &mut [f64],
+) -> Result<(), ModelError> {
+    let p = &model.params;
+    let f = &model.film;
+    let n = f.n;
+    let nj = f.joints();
+    if let Some(index) = y.iter().position(|v| !v.is_finite()) {
+        return Err(ModelError::NonFiniteState { index });
+    }
+    if !tau_in.is_finite() {
+        return Err(ModelError::NonFiniteInput);
+    }
+    let st = State::view(y);
+    let (theta, omega, q) = (st.theta(), st.omega(), st.film());
+
+    // 1. Kinematics and closure.
+    film_kinematics(f, q, &mut ws.kin);
+    ws.closure = closure_residual(f, &ws.kin);
+    ws.closure_norm = closure_norm(f, &ws.closure);
+    let solver = &mut ws.solver;
+    closure_jacobian(f, &ws.kin, &mut solver.g);
+    let beta = p.closure_gain;
+    solver.rhs = [
+        -beta * ws.closure[0],
+        -beta * ws.closure[1],
+        -beta * ws.closure[2],
+    ];
+
+    // 2-3. Contact geometry and drag links.
+    contact_geometries(
+        f,
+        &ws.kin,
+        theta,
+        p.fin_length,
+        p.fin_half_thickness,
+        &mut ws.contacts,
+    );
+    drag_links(f, &ws.kin, &mut ws.links);
+
+    // 4. The rate problem: elastic torques, drag rows, contact rows.
+    solver.b = f.b;
+    solver.drag_c = f.drag_c;
+    solver.bp = f.bp;
+    for j in 0..nj {
+        let d = q[j] - f.rest[j];
+        if d.abs() >= std::f64::consts::PI {
+            return Err(ModelError::Folded { joint: j });
+        }
+        solver.kappa[j] = f.k * (0.5 * d).tan();
+    }
+    solver.clear_rows();
+    for link in ws.links.iter() {
+        let (pts, first) = if link.first_joint == 0 {
+            (&ws.kin.right[..], 0)
+        } else {
+            (&ws.kin.left[..], n + 1)
+        };
+        let row = solver.push_row(
+            RowKind::Drag,
+            link.first_joint,
+            link.last_joint + 1,
+            0.0,
+            0.0,
+        );
+        chain_row(row, link.mid, link.n_out, pts, first, link.last_joint, 1.0);
+    }
+    for (j, c) in ws.contacts.iter().enumerate() {
+        if c.depth <= 0.0 {
+            continue;
+        }
+        // dD/dt = -n . v_joint + omega cross(c, n); the joint moves with the joints before it.
+        let (pts, first) = if f.is_right(j) {
+            (&ws.kin.right[..], 0)
+        } else {
+            (&ws.kin.left[..], n + 1)
+        };
+        let offset = omega * fin_rate_factor(c);
+        let row = solver.push_row(
+            RowKind::Contact,
+            first,
+            j.max(first),
+            offset,
+            f.kp * c.depth,
+        );
+        if j > first {
+            chain_row(row, pts[j - first], c.normal, pts, first, j - 1, -1.0);
+        }
+    }
+    solver.solve().map_err(ModelError::Rates)?;
+    let u = solver.u.as_slice();
+
+    // 5. Joint velocities and per-stage results.
+    chain_velocities(&ws.kin.right[..=n], &u[..=n], &mut ws.vel[..=n]);
+    chain_velocities(&ws.kin.left[..n], &u[n + 1..], &mut ws.vel[n + 1..]);
+    let n_links = ws.links.len();
+    for k in 0..n_links {
+        ws.link_speed[k] = solver.value[k];
+        ws.drag_force[k] = drag_force(f.drag_c, solver.value[k]);
+    }
+    ws.contact_force.fill(0.0);
+    ws.depth_rate.fill(0.0);
+    let mut r = n_links;
+    let mut tau_p = 0.0;
+    let mut f_fin = [0.0, 0.0];
+    let mut contact_diss = 0.0;
+    let mut contact_stored_rate = 0.0;
+    for (j, c) in ws.contacts.iter().enumerate() {
+        if c.depth <= 0.0 {
+            continue;
+        }
+        let (force, rate) = (solver.force[r], solver.value[r]);
+        r += 1;
+        ws.contact_force[j] = force;
+        ws.depth_rate[j] = rate;
+        // The fin takes the reaction -F n at the joint's position (same line of action).
+        let on_fin = scale(-force, c.normal);
+        f_fin = [f_fin[0] + on_fin[0], f_fin[1] + on_fin[1]];
+        tau_p += cross(ws.kin.joint(f, j), on_fin);
+        contact_diss += (force - f.kp * c.depth) * rate;
+        contact_stored_rate += f.kp * c.depth * rate;
+    }
+
+    // 6. Fluid inertia.
+    let (i_f, i_f_rate) = fluid_inertia(f, &ws.kin, &ws.vel, p.fluid_density, p.depth);
+
+    // 7. The fin.
+    let tau_applied = applied_torque(tau_in, p.tau_max);
+    let alpha = fin_acceleration(p.inertia_fin, i_f, tau_applied, tau_p);
+    ws.fin = FinResult {
+        tau_applied,
+        tau_p,
+        contact_force: f_fin,
+        inertia_fluid: i_f,
+        inertia_fluid_rate: i_f_rate,
+        alpha,
+    };
+
+    // 8. Power flows.
+    let elastic_rate: f64 = solver.kappa.iter().zip(u).map(|(k, v)| k * v).sum();
+    let mu = solver.mu;
+    ws.powers = Powers {
+        actuator: tau_applied * omega,
+        joint_damping: f.b * u.iter().map(|v| v * v).sum::<f64>(),
+        contact_damping: contact_diss,
+        drag: ws
+            .drag_force
+            .iter()
+            .zip(&ws.link_speed)
+            .map(|(d, v)| d * v)
+            .sum(),
+        inertia_change: 0.5 * i_f_rate * omega * omega,
+        // Physical reaction lambda = -mu; its power is lambda . G u = -mu . rhs.
+        closure: -(mu[0] * solver.rhs[0] + mu[1] * solver.rhs[1] + mu[2] * solver.rhs[2]),
+        stored_rate: (p.inertia_fin + i_f) * omega * alpha
+            + 0.5 * i_f_rate * omega * omega
+            + elastic_rate
+            + contact_stored_rate,
+    };
+
+    dy[0] = omega;
+    dy[1] = alpha;
+    dy[2..].copy_from_slice(u);
+    Ok(())
+}
+
+/// Stored energy at the state of the last evaluation [J]: fin kinetic (with I_F),
+/// film elastic `sum -2 k ln cos(Dtheta/2)` and contact elastic `sum 1/2 K_p D^2`.
+pub fn stored_energy(model: &Model, y: &[f64], ws: &Workspace) -> f64 {
+    let f = &model.film;
+    let st = State::view(y);
+    let kinetic = 0.5 * (model.params.inertia_fin + ws.fin.inertia_fluid) * st.omega().powi(2);
+    let elastic: f64 = st
+        .film()
+        .iter()
+        .zip(&f.rest)
+        .map(|(q, r)| -2.0 * f.k * (0.5 * (q - r)).cos().ln())
+        .sum();
+    let contact: f64 = ws
+        .contacts
+        .iter()
+        .filter(|c| c.depth > 0.0)
+        .map(|c| 0.5 * f.kp * c.depth * c.depth)
+        .sum();
+    kinetic + elastic + contact
+}

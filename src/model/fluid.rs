@@ -1,0 +1,82 @@
+//! Inertia of the enclosed fluid carried by the fin only (Eq. 4).
+//!
+//! Slice k (k = 1..n) is the quadrilateral (Rk, Rk+1, Lk+1, Lk) of joint positions; slice n is
+//! the triangle (Rn, Rn+1, Ln) at the apex. `I_F = sum rho d A_k |c_k|^2` about the pivot.
+//! The signed area is used, so a slice the fin folds over counts with its net area.
+
+use super::film::{FilmLayout, Kinematics};
+use super::vec2::{add, cross, dot, V2};
+
+/// `A |c|^2` of a polygon and its rate of change, given vertex velocities.
+fn area_moment(p: &[V2], v: &[V2]) -> (f64, f64) {
+    let m = p.len();
+    let (mut a, mut ad) = (0.0, 0.0);
+    let (mut s, mut sd) = ([0.0; 2], [0.0; 2]);
+    for i in 0..m {
+        let j = (i + 1) % m;
+        let w = cross(p[i], p[j]);
+        let wd = cross(v[i], p[j]) + cross(p[i], v[j]);
+        a += 0.5 * w;
+        ad += 0.5 * wd;
+        let ps = add(p[i], p[j]);
+        let vs = add(v[i], v[j]);
+        for c in 0..2 {
+            s[c] += ps[c] * w;
+            sd[c] += vs[c] * w + ps[c] * wd;
+        }
+    }
+    if a.abs() < 1e-30 {
+        return (0.0, 0.0);
+    }
+    // A |c|^2 = |S|^2 / (36 A), c = S / (6 A)
+    let s2 = dot(s, s);
+    (
+        s2 / (36.0 * a),
+        (2.0 * dot(s, sd) * a - s2 * ad) / (36.0 * a * a),
+    )
+}
+
+/// Fluid inertia `I_F` [kg m^2] and its rate `dI_F/dt` [kg m^2/s] from joint positions and
+/// velocities (film indexing, `vel[j]` the velocity of joint j).
+pub fn fluid_inertia(
+    f: &FilmLayout,
+    kin: &Kinematics,
+    vel: &[V2],
+    density: f64,
+    depth: f64,
+) -> (f64, f64) {
+    let n = f.n;
+    let vr = |k: usize| vel[k];
+    let vl = |k: usize| vel[n + 1 + k];
+    let (mut i, mut id) = (0.0, 0.0);
+    for k in 0..n - 1 {
+        let p = [kin.right[k], kin.right[k + 1], kin.left[k + 1], kin.left[k]];
+        let v = [vr(k), vr(k + 1), vl(k + 1), vl(k)];
+        let (m, md) = area_moment(&p, &v);
+        i += m;
+        id += md;
+    }
+    let p = [kin.right[n - 1], kin.right[n], kin.left[n - 1]];
+    let v = [vr(n - 1), vr(n), vl(n - 1)];
+    let (m, md) = area_moment(&p, &v);
+    i += m;
+    id += md;
+    (density * depth * i, density * depth * id)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn unit_square_moment_and_rate() {
+        // Square [1,2]x[0,1]: A = 1, c = (1.5, 0.5), A|c|^2 = 2.5.
+        let p = [[1.0, 0.0], [2.0, 0.0], [2.0, 1.0], [1.0, 1.0]];
+        let v = [[1.0, 0.0]; 4]; // translating in +x at unit speed: d/dt = 2 c_x = 3
+        let (m, md) = area_moment(&p, &v);
+        assert!(
+            (m - 2.5).abs() < 1e-12 && (md - 3.0).abs() < 1e-12,
+            "{m} {md}"
+        );
+    }
+}

@@ -1,0 +1,16 @@
+//! The physics, in safe Rust, with no FMI in sight: one physical stage per file.
+
+pub mod contact;
+pub mod drag;
+pub mod dynamics;
+pub mod film;
+pub mod fin;
+pub mod fluid;
+pub mod params;
+pub mod rates;
+pub mod state;
+pub mod vec2;
+
+pub use dynamics::{derivatives, stored_energy, Model, ModelError, Powers, Workspace};
+pub use params::{Integrator, ParamError, Params, GF_CM2, REAL_PARAMS};
+pub use state::State;

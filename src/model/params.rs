@@ -1,0 +1,332 @@
+//! `Params`: every constant of the model, with its SI unit, its default and its check.
+//!
+//! The fields are declared once, in the `params!` table below. The table generates the struct
+//! (serde, with unknown fields refused), its `Default` (the chapter's Table 1 with the errata of
+//! MODEL.md applied), and [`REAL_PARAMS`], the metadata that validation, the CLI and the FMU's
+//! variable table read. Nothing else lists the fields.
+
+use serde::{Deserialize, Serialize};
+use std::fmt;
+use std::path::Path;
+
+/// 1 gf cm^2 in N m^2 (the chapter states flexural rigidity in gram-force square centimetres).
+pub const GF_CM2: f64 = 9.80665e-7;
+
+/// Which integrator advances the state.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum Integrator {
+    /// Runge-Kutta-Gill, fixed step (the chapter's method).
+    #[default]
+    RkGill,
+    /// Classical fourth-order Runge-Kutta, fixed step.
+    Rk4,
+    /// Dormand-Prince 5(4) with error control (`rtol`, `atol`), steps of at most `dt`.
+    Dopri5,
+}
+
+impl Integrator {
+    /// All integrators, in the order of their FMI enumeration values (1, 2, 3).
+    pub const ALL: [Integrator; 3] = [Integrator::RkGill, Integrator::Rk4, Integrator::Dopri5];
+
+    /// The name used on the command line and in JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            Integrator::RkGill => "rk-gill",
+            Integrator::Rk4 => "rk4",
+            Integrator::Dopri5 => "dopri5",
+        }
+    }
+
+    /// Parses a name as given by [`Integrator::name`].
+    pub fn from_name(s: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|i| i.name() == s)
+    }
+}
+
+/// What values a field accepts (besides being finite, which every field must be).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Check {
+    /// Strictly positive.
+    Positive,
+    /// Zero or positive.
+    NonNegative,
+    /// Any finite value.
+    Finite,
+}
+
+/// Whether a field may change during a run (FMI `tunable`) or only shapes the initial state
+/// and the film's layout (FMI `fixed`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Tuning {
+    /// Takes effect from the next evaluation; safe to change between steps.
+    Tunable,
+    /// Read once when the simulation is set up.
+    Fixed,
+}
+
+/// Metadata of one real-valued field of [`Params`].
+#[derive(Debug, Clone, Copy)]
+pub struct ParamInfo {
+    /// Field name (also the JSON key and the FMI variable name).
+    pub name: &'static str,
+    /// SI unit, in FMI notation (`"N.m2"`, `"kg/m3"`, `""` for dimensionless).
+    pub unit: &'static str,
+    /// One-line meaning.
+    pub description: &'static str,
+    /// Default value.
+    pub default: f64,
+    /// Accepted range.
+    pub check: Check,
+    /// Tunable or fixed.
+    pub tuning: Tuning,
+    /// Reads the field.
+    pub get: fn(&Params) -> f64,
+    /// Writes the field (no validation: call [`Params::validate`]).
+    pub set: fn(&mut Params, f64),
+}
+
+macro_rules! params {
+    ($( #[doc = $doc:literal] $field:ident [$unit:literal] = $default:expr, $check:ident, $tuning:ident; )*) => {
+        /// Every constant of the model; fixed during a run unless marked tunable.
+        ///
+        /// Defaults are the chapter's Table 1 and Section 4, with MODEL.md's errata applied
+        /// (base joints at `a = 0.01 m`). Per-joint constants are given for the chapter's
+        /// 5 mm links; a refined film rescales them (see [`crate::model::film::FilmLayout`]).
+        #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+        #[serde(deny_unknown_fields, default)]
+        pub struct Params {
+            $( #[doc = $doc] pub $field: f64, )*
+            /// Integrator: `rk-gill` (default), `rk4` or `dopri5`.
+            pub integrator: Integrator,
+        }
+
+        impl Default for Params {
+            fn default() -> Self {
+                Params { $( $field: $default, )* integrator: Integrator::RkGill }
+            }
+        }
+
+        /// The real-valued fields of [`Params`], in declaration order.
+        pub const REAL_PARAMS: &[ParamInfo] = &[ $(
+            ParamInfo {
+                name: stringify!($field),
+                unit: $unit,
+                description: $doc,
+                default: $default,
+                check: Check::$check,
+                tuning: Tuning::$tuning,
+                get: |p| p.$field,
+                set: |p, v| p.$field = v,
+            },
+        )* ];
+    };
+}
+
+params! {
+    /// Moment of inertia of the rigid fin about its pivot, I_R [kg m^2].
+    inertia_fin ["kg.m2"] = 4.033e-4, Positive, Tunable;
+    /// Length of the fin plate from the pivot to the start of its round tip cap, L_fin [m].
+    fin_length ["m"] = 0.08, Positive, Tunable;
+    /// Half-thickness of the fin plate, h (also the tip cap's radius) [m].
+    fin_half_thickness ["m"] = 0.001, Positive, Tunable;
+    /// Half the distance between the film's fixed base joints, a: R1 at (+a, 0), L1 at (-a, 0) [m].
+    base_half_width ["m"] = 0.01, Positive, Fixed;
+    /// Length of one film link of the chapter's film (refinement m divides it), l [m].
+    link_length ["m"] = 0.005, Positive, Fixed;
+    /// Depth of fin and film out of the plane, d [m].
+    depth ["m"] = 0.1, Positive, Tunable;
+    /// Flexural rigidity of the film, EI; joint stiffness k = 2 EI / l (3.14 gf cm^2) [N m^2].
+    ei ["N.m2"] = 3.14 * GF_CM2, Positive, Tunable;
+    /// Damping of one film joint of the chapter's 5 mm link, b [N m s/rad].
+    joint_damping ["N.m.s/rad"] = 0.004, Positive, Tunable;
+    /// Penalty stiffness of one fin-joint contact of the chapter's film, K_p [N/m].
+    contact_stiffness ["N/m"] = 300.0, Positive, Tunable;
+    /// Penalty damping of one fin-joint contact of the chapter's film, B_p [N s/m].
+    contact_damping ["N.s/m"] = 0.1, Positive, Tunable;
+    /// Density of the enclosed insulating fluid (Fluorinert FC-3283), rho [kg/m^3].
+    fluid_density ["kg/m3"] = 1830.0, NonNegative, Tunable;
+    /// Density of the surrounding water, rho_w [kg/m^3].
+    water_density ["kg/m3"] = 1000.0, NonNegative, Tunable;
+    /// Drag coefficient of a film link moving outward, C_d [1].
+    drag_coefficient [""] = 1.3, NonNegative, Tunable;
+    /// Actuator torque limit: the applied torque is the input clamped to +-tau_max [N m].
+    tau_max ["N.m"] = 0.0588, Positive, Tunable;
+    /// Rest angle of joint R1 (Eq. 18), also its initial angle [rad].
+    rest_r1 ["rad"] = 92.86241_f64.to_radians(), Finite, Fixed;
+    /// Rest angle of joint R17, the right bend at the fin's tip height (Eq. 18) [rad].
+    rest_r17 ["rad"] = 14.59520_f64.to_radians(), Finite, Fixed;
+    /// Rest angle of joint R21, the apex (Eq. 18) [rad].
+    rest_r21 ["rad"] = 145.08480_f64.to_radians(), Finite, Fixed;
+    /// Rest angle of joint L1 (Eq. 18) [rad].
+    rest_l1 ["rad"] = 87.13760_f64.to_radians(), Finite, Fixed;
+    /// Rest angle of joint L17, the left bend at the fin's tip height (Eq. 18) [rad].
+    rest_l17 ["rad"] = -14.59520_f64.to_radians(), Finite, Fixed;
+    /// Initial fin angle, counter-clockwise from +x (pi/2: along +y, at rest) [rad].
+    theta_start ["rad"] = std::f64::consts::FRAC_PI_2, Finite, Fixed;
+    /// Initial fin angular rate [rad/s].
+    omega_start ["rad/s"] = 0.0, Finite, Fixed;
+    /// Baumgarte gain holding the loop closure: the residual decays as exp(-beta t) [1/s].
+    closure_gain ["1/s"] = 20.0, NonNegative, Tunable;
+    /// Largest internal integration step (the fixed step of RK-Gill and RK4) [s].
+    dt ["s"] = 1e-3, Positive, Tunable;
+    /// Relative tolerance of the adaptive integrator [1].
+    rtol [""] = 1e-6, Positive, Tunable;
+    /// Absolute tolerance of the adaptive integrator (on angles and rates) [1].
+    atol [""] = 1e-9, Positive, Tunable;
+}
+
+/// A field that was refused, with the value and the reason.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ParamError {
+    /// The field's name.
+    pub field: String,
+    /// The refused value, as written.
+    pub value: String,
+    /// Why it was refused.
+    pub reason: String,
+}
+
+impl fmt::Display for ParamError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "parameter `{}` = {}: {}",
+            self.field, self.value, self.reason
+        )
+    }
+}
+
+impl std::error::Error for ParamError {}
+
+impl ParamInfo {
+    /// Checks one value against this field's range; the error names the field and the value.
+    pub fn check_value(&self, v: f64) -> Result<(), ParamError> {
+        let reason = if !v.is_finite() {
+            Some("must be finite")
+        } else {
+            match self.check {
+                Check::Positive if v <= 0.0 => Some("must be positive"),
+                Check::NonNegative if v < 0.0 => Some("must not be negative"),
+                _ => None,
+            }
+        };
+        match reason {
+            Some(r) => Err(ParamError {
+                field: self.name.to_string(),
+                value: format!("{v}"),
+                reason: r.to_string(),
+            }),
+            None => Ok(()),
+        }
+    }
+}
+
+/// Looks up a real field by name.
+pub fn param_info(name: &str) -> Option<&'static ParamInfo> {
+    REAL_PARAMS.iter().find(|p| p.name == name)
+}
+
+impl Params {
+    /// The chapter's parameters with flexural rigidity `ei_gfcm2` given in gf cm^2.
+    pub fn with_ei_gfcm2(ei_gfcm2: f64) -> Self {
+        Params {
+            ei: ei_gfcm2 * GF_CM2,
+            ..Params::default()
+        }
+    }
+
+    /// Checks every field; the first refused one is reported by name and value.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        for info in REAL_PARAMS {
+            info.check_value((info.get)(self))?;
+        }
+        // Geometry the rest shape needs: the fin must fit between the base joints.
+        if self.fin_half_thickness >= self.base_half_width {
+            return Err(ParamError {
+                field: "fin_half_thickness".into(),
+                value: format!("{}", self.fin_half_thickness),
+                reason: format!(
+                    "must be smaller than base_half_width ({}): the fin would start inside the film",
+                    self.base_half_width
+                ),
+            });
+        }
+        Ok(())
+    }
+
+    /// Parses and validates JSON; unknown fields and bad values are refused by name.
+    pub fn from_json(text: &str) -> Result<Self, ParamsFileError> {
+        let p: Params = serde_json::from_str(text).map_err(ParamsFileError::Json)?;
+        p.validate().map_err(ParamsFileError::Invalid)?;
+        Ok(p)
+    }
+
+    /// Pretty JSON of every field.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).expect("Params always serialise")
+    }
+
+    /// Loads and validates a JSON file.
+    pub fn load(path: &Path) -> Result<Self, ParamsFileError> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| ParamsFileError::Io(format!("{}: {e}", path.display())))?;
+        Self::from_json(&text)
+    }
+
+    /// Writes the parameters as JSON.
+    pub fn save(&self, path: &Path) -> Result<(), ParamsFileError> {
+        std::fs::write(path, self.to_json() + "\n")
+            .map_err(|e| ParamsFileError::Io(format!("{}: {e}", path.display())))
+    }
+}
+
+/// Why a parameter file could not be used.
+#[derive(Debug)]
+pub enum ParamsFileError {
+    /// The file could not be read or written.
+    Io(String),
+    /// Not valid JSON, a field of the wrong type, or an unknown field (serde names it).
+    Json(serde_json::Error),
+    /// A value out of range.
+    Invalid(ParamError),
+}
+
+impl fmt::Display for ParamsFileError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ParamsFileError::Io(e) => write!(f, "cannot access parameter file {e}"),
+            ParamsFileError::Json(e) => write!(f, "bad parameter file: {e}"),
+            ParamsFileError::Invalid(e) => write!(f, "bad parameter file: {e}"),
+        }
+    }
+}
+
+impl std::error::Error for ParamsFileError {}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_stiffness_matches_chapter() {
+        let k = 2.0 * Params::default().ei / Params::default().link_length;
+        assert!((k - 0.001231).abs() < 1e-6, "k = {k}");
+        let k314 = 2.0 * Params::with_ei_gfcm2(314.0).ei / 0.005;
+        assert!((k314 - 0.1231).abs() < 1e-4, "k = {k314}");
+    }
+
+    #[test]
+    fn table_covers_every_field() {
+        // The JSON of the defaults has exactly the table's fields plus the integrator.
+        let v: serde_json::Value = serde_json::from_str(&Params::default().to_json()).unwrap();
+        let keys: Vec<_> = v.as_object().unwrap().keys().cloned().collect();
+        assert_eq!(keys.len(), REAL_PARAMS.len() + 1);
+        for info in REAL_PARAMS {
+            assert!(keys.iter().any(|k| k == info.name), "{} missing", info.name);
+            let mut p = Params::default();
+            (info.set)(&mut p, 0.123);
+            assert_eq!((info.get)(&p), 0.123, "{} get/set", info.name);
+        }
+    }
+}
