@@ -388,7 +388,9 @@ pub fn stored_energy(model: &Model, y: &[f64], ws: &Workspace) -> f64 {
         .film()
         .iter()
         .zip(&f.rest)
-        .map(|(q, r)| -2.0 * f.k * (0.5 * (q - r)).cos().ln())
+        // -2k ln cos(d/2), written as ln_1p(-2 sin^2(d/4)) so that small angles keep their
+        // digits (ln(cos) rounds to multiples of 2k * 2^-53 near rest).
+        .map(|(q, r)| -2.0 * f.k * (-2.0 * (0.25 * (q - r)).sin().powi(2)).ln_1p())
         .sum();
     let contact: f64 = ws
         .contacts

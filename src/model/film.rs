@@ -190,32 +190,45 @@ pub fn closure_jacobian(f: &FilmLayout, kin: &Kinematics, jac: &mut [f64]) {
     }
 }
 
-/// Projects `q` onto the closure manifold by Gauss-Newton steps of minimal norm
-/// (`dq = -G^T (G G^T)^-1 g`). Returns the final residual norm [m].
+/// Projects `q` onto the closure manifold: the nearest closed configuration in the joint
+/// angles (the minimal-norm correction). Each iteration linearises the closure at the current
+/// iterate and takes the point of that plane nearest the *original* angles
+/// (`q = q0 + G^T y`, `G G^T y = -(g + G (q0 - q))`); at the fixed point `g = 0` and the
+/// correction is normal to the manifold. Plain Gauss-Newton would stop at a closed point that
+/// depends on how the closure is parametrised (the cut link is in the right chain), which
+/// breaks the model's mirror symmetry by ~1e-8 rad. Returns the final residual norm [m].
 pub fn project_closure(f: &FilmLayout, q: &mut [f64], tol: f64) -> f64 {
     let nj = f.joints();
+    let q0 = q.to_vec();
     let mut kin = Kinematics::new(f);
     let mut jac = vec![0.0; 3 * nj];
     let mut res = f64::INFINITY;
-    for _ in 0..50 {
+    for _ in 0..100 {
         film_kinematics(f, q, &mut kin);
         let g = closure_residual(f, &kin);
         res = closure_norm(f, &g);
-        if res <= tol {
-            break;
-        }
         closure_jacobian(f, &kin, &mut jac);
         let gm = nalgebra::DMatrix::from_row_slice(3, nj, &jac);
-        let ggt = &gm * gm.transpose();
-        let Some(y) = ggt.lu().solve(&nalgebra::Vector3::from(g)) else {
+        let offset =
+            nalgebra::DVector::from_iterator(nj, q0.iter().zip(q.iter()).map(|(a, b)| a - b));
+        let rhs = -(nalgebra::Vector3::from(g) + &gm * offset);
+        let Some(y) = (&gm * gm.transpose()).lu().solve(&rhs) else {
             break;
         };
-        let dq = gm.transpose() * y;
-        for (qi, d) in q.iter_mut().zip(dq.iter()) {
-            *qi -= d;
+        let next = gm.transpose() * y;
+        let mut change = 0.0f64;
+        for ((qi, q0i), d) in q.iter_mut().zip(&q0).zip(next.iter()) {
+            change = change.max((q0i + d - *qi).abs());
+            *qi = q0i + d;
+        }
+        if res <= tol && change <= 1e-15 {
+            break;
         }
     }
-    res
+    film_kinematics(f, q, &mut kin);
+    closure_norm(f, &closure_residual(f, &kin))
+        .min(res.max(0.0))
+        .max(0.0)
 }
 
 /// Signed enclosed area of the loop, by the shoelace formula over R1..R(n+1), Ln..L1 [m^2].
