@@ -1,0 +1,118 @@
+//! documentation/index.html, generated from the variable table.
+
+use lamfin::fmi2::variables::{Causality, Initial, Table, Variability, MODEL_IDENTIFIER};
+
+fn esc(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+}
+
+/// The page.
+pub fn index_html(t: &Table) -> String {
+    let mut rows = String::new();
+    for v in &t.vars {
+        let causality = match v.causality {
+            Causality::Parameter => "parameter",
+            Causality::Input => "input",
+            Causality::Output => "output",
+            Causality::Local => "local",
+        };
+        let variability = match v.variability {
+            Variability::Fixed => "fixed",
+            Variability::Tunable => "tunable",
+            Variability::Continuous => "continuous",
+        };
+        let start = match (v.initial, v.start) {
+            (_, Some(s)) => format!("{s:?}"),
+            (Some(Initial::Calculated), None) => "calculated".into(),
+            _ => String::new(),
+        };
+        let unit = match v.display_unit {
+            Some(d) => format!("{} (display {d})", v.unit),
+            None => v.unit.to_string(),
+        };
+        rows += &format!(
+            "<tr><td>{}</td><td><code>{}</code></td><td>{causality}</td><td>{variability}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            v.vr,
+            esc(&v.name),
+            esc(&unit),
+            esc(&start),
+            esc(&v.description)
+        );
+    }
+    format!(
+        r#"<!DOCTYPE html>
+<html lang="en">
+<head><meta charset="utf-8"><title>{id}: the laminated fin robot</title>
+<style>body{{font-family:sans-serif;max-width:60em;margin:2em auto}} table{{border-collapse:collapse}} td,th{{border:1px solid #ccc;padding:2px 6px;font-size:90%}}</style>
+</head>
+<body>
+<h1>{id}: the laminated fin robot (FMI 2.0, Model Exchange and Co-Simulation)</h1>
+
+<h2>What the model is</h2>
+<p>A rigid fin (an 80 mm plate, 2 mm thick) pivots on a motor joint at the origin inside a
+closed loop of plastic film: {links} massless links of {l_mm} mm joined by {joints} passive
+elastic revolute joints (right chain R1..R{nr} first, then L1..L{n}; film refinement m = {m}).
+The film touches the fin through penalty contacts at its joints, is pushed back by one-sided
+hydrodynamic drag when it moves outward, and the fluid it encloses (Fluorinert FC-3283) adds
+inertia to the fin. After "Dynamic Modeling of a Serial Link Robot Laminated with Plastic Film"
+(IntechOpen, 2018). All units SI.</p>
+
+<h2>Equations in brief</h2>
+<ul>
+<li>Fin: (I_R + I_F) d&sup2;theta/dt&sup2; = tau_applied + tau_p, with tau_applied = clamp(tau_A, -tau_max, tau_max)
+and tau_p the torque of the contact forces on the fin.</li>
+<li>Film (massless, first order): B dq/dt + K tan(Dq/2) = tau + G<sup>T</sup> lambda, G dq/dt = -beta g,
+with k = 2 EI / l, b the joint damping, tau the generalised torques of contact and drag,
+G the 3 x {joints} loop-closure Jacobian and g its residual (Baumgarte gain beta = closure_gain).</li>
+<li>The rates solve a convex problem (Newton on its KKT system), so drag and contact damping,
+which depend on the rates they shape, are consistent: the solve happens inside
+fmi2GetDerivatives, the importer sees no algebraic loop.</li>
+<li>Contact at each joint: penetration D into the plate (|t| &lt;= h, side-aware) or its round tip
+cap; normal force max(0, K_p D + B_p dD/dt). The penetrations are the {joints} event
+indicators (the force jumps by B_p dD/dt at onset).</li>
+<li>Drag on each link moving outward: f = 1/2 C_d rho_w S v|v|, zero when moving toward the fin.</li>
+<li>Fluid inertia I_F = sum rho d A_k |c_k|&sup2; over the film's slices (dI_F/dt neglected in the fin
+equation, as in the chapter; its power is the output P_inertia_change).</li>
+</ul>
+<p>Model Exchange states: theta, omega and the {joints} film joint angles q[i]. Co-Simulation
+integrates them internally with <code>integrator</code> (RK-Gill, the chapter's method, RK4, or
+adaptive Dormand-Prince with rtol/atol) in steps of at most dt_internal, landing exactly on each
+communication point.</p>
+
+<h2>Errata of the chapter applied</h2>
+<ul>
+<li>Table 1 puts the film's base joints at (&plusmn;0.001, 0) m: with those the loop of Eq. 18 does not
+close (the chains miss by about 18 mm). The design closes for a = 0.01 m, the default of
+<code>base_half_width</code>; the initial angles are projected onto the closure manifold
+(a minimal-norm correction under 1e-3 deg); the springs' rest angles stay those of Eq. 18.</li>
+<li>The sign of the contact damping term is lost in the chapter's text; the dissipative + is used.</li>
+<li>Flexural rigidity is given in gf cm&sup2;: EI = 3.14 gf cm&sup2; = 3.0793e-6 N m&sup2; gives the chapter's
+k = 0.001231. The parameter <code>EI</code> is in N.m2 with the display unit gf.cm2.</li>
+<li>The chapter reports the fin swinging about &plusmn;8 deg and the 314 gf cm&sup2; film hindering it; this
+model (an independent reading of the chapter) tracks the servo's &plusmn;10 deg for all three films.</li>
+<li>Known limit of the chapter's joint-only contact: the film corner joint at the fin tip (R17/L17)
+rolls over the tip cap for about 0.1 s of each stroke and the link behind it crosses the plate.</li>
+</ul>
+
+<h2>Resources</h2>
+<p><code>resources/film_EI_&lt;EI&gt;_gfcm2.json</code>: the chapter's three films (EI = 3.14, 31.4 and
+314 gf cm&sup2;) as the physics library's parameter files; set the FMU's parameters from them.</p>
+
+<h2>Variables</h2>
+<table>
+<tr><th>vr</th><th>name</th><th>causality</th><th>variability</th><th>unit</th><th>start</th><th>description</th></tr>
+{rows}</table>
+</body>
+</html>
+"#,
+        id = MODEL_IDENTIFIER,
+        links = 2 * t.n,
+        l_mm = 5.0 / t.refine as f64,
+        joints = t.joints,
+        nr = t.n + 1,
+        n = t.n,
+        m = t.refine,
+    )
+}

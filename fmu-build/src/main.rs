@@ -1,0 +1,170 @@
+//! fmu-build: packages the lamfin library as the LaminatedFin FMI 2.0 FMU (xtask style).
+//!
+//! `cargo run --release -p fmu-build [-- --refine m --out PATH]`
+//!
+//! 1. builds the cdylib in release for film refinement m (`LAMFIN_REFINE`; m > 1 in its own
+//!    target directory, so the default build is never overwritten);
+//! 2. renders modelDescription.xml from the variable table (the same code the library uses for
+//!    its GUID);
+//! 3. writes `target/fmu/LaminatedFin.fmu` (`LaminatedFin_m<m>.fmu` for m > 1): the binary as
+//!    `binaries/linux64/LaminatedFin.so`, modelDescription.xml, a generated
+//!    `documentation/index.html`, and `resources/` with the chapter's three films as parameter
+//!    JSON files.
+
+mod docs;
+
+use lamfin::experiment::CHAPTER_FILMS_GFCM2;
+use lamfin::fmi2::model_description::render;
+use lamfin::fmi2::variables::{Table, MODEL_IDENTIFIER};
+use lamfin::model::Params;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Command, ExitCode};
+
+const USAGE: &str = "usage: cargo run --release -p fmu-build [-- --refine M] [--out PATH]
+
+  --refine M   film refinement m (every 5 mm link split in m; 2*20*m+1 joints); default 1
+  --out PATH   where to write the .fmu; default target/fmu/LaminatedFin.fmu
+               (target/fmu/LaminatedFin_m<M>.fmu for M > 1)";
+
+struct Options {
+    refine: usize,
+    out: Option<PathBuf>,
+}
+
+fn main() -> ExitCode {
+    match try_main() {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("fmu-build: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn parse_args() -> Result<Options, String> {
+    let mut o = Options {
+        refine: 1,
+        out: None,
+    };
+    let mut args = std::env::args().skip(1);
+    while let Some(a) = args.next() {
+        match a.as_str() {
+            "--refine" => {
+                let v = args.next().ok_or("--refine needs a value")?;
+                o.refine = v
+                    .parse()
+                    .ok()
+                    .filter(|&m: &usize| (1..=50).contains(&m))
+                    .ok_or(format!("--refine {v}: must be an integer from 1 to 50"))?;
+            }
+            "--out" => o.out = Some(args.next().ok_or("--out needs a path")?.into()),
+            "-h" | "--help" => {
+                println!("{USAGE}");
+                std::process::exit(0);
+            }
+            other => return Err(format!("unknown argument {other:?}\n{USAGE}")),
+        }
+    }
+    Ok(o)
+}
+
+fn try_main() -> Result<(), String> {
+    let opts = parse_args()?;
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .ok_or("no workspace root")?
+        .to_path_buf();
+    let m = opts.refine;
+    let target = if m == 1 {
+        root.join("target")
+    } else {
+        root.join("target").join(format!("refine-m{m}"))
+    };
+    let lib = build_library(&root, &target, m)?;
+    let table = Table::new(m);
+    let xml = render(&table);
+    let out = opts.out.unwrap_or_else(|| {
+        let name = if m == 1 {
+            format!("{MODEL_IDENTIFIER}.fmu")
+        } else {
+            format!("{MODEL_IDENTIFIER}_m{m}.fmu")
+        };
+        root.join("target").join("fmu").join(name)
+    });
+    if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    }
+    let so = std::fs::read(&lib).map_err(|e| format!("{}: {e}", lib.display()))?;
+    let mut entries: Vec<(String, Vec<u8>)> = vec![
+        ("modelDescription.xml".into(), xml.clone().into_bytes()),
+        (format!("binaries/linux64/{MODEL_IDENTIFIER}.so"), so),
+        (
+            "documentation/index.html".into(),
+            docs::index_html(&table).into_bytes(),
+        ),
+    ];
+    for ei in CHAPTER_FILMS_GFCM2 {
+        entries.push((
+            format!("resources/film_EI_{ei}_gfcm2.json"),
+            (Params::with_ei_gfcm2(ei).to_json() + "\n").into_bytes(),
+        ));
+    }
+    write_zip(&out, &entries)?;
+    println!(
+        "fmu-build: wrote {} (modelIdentifier {MODEL_IDENTIFIER}, refinement m = {m}, {} film joints, {} variables, {} states, {} event indicators)",
+        out.display(),
+        table.joints,
+        table.vars.len(),
+        table.n_states(),
+        table.n_event_indicators()
+    );
+    for (name, data) in &entries {
+        println!("  {:>9} bytes  {name}", data.len());
+    }
+    Ok(())
+}
+
+/// Builds the cdylib in release for refinement m and returns the path of the .so.
+fn build_library(root: &Path, target: &Path, m: usize) -> Result<PathBuf, String> {
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let status = Command::new(&cargo)
+        .current_dir(root)
+        .args([
+            "build",
+            "--release",
+            "--lib",
+            "-p",
+            "lamfin",
+            "--target-dir",
+        ])
+        .arg(target)
+        .env("LAMFIN_REFINE", m.to_string())
+        .status()
+        .map_err(|e| format!("cannot run {cargo}: {e}"))?;
+    if !status.success() {
+        return Err(format!("cargo build of the library failed ({status})"));
+    }
+    let lib = target.join("release").join("liblamfin.so");
+    if !lib.is_file() {
+        return Err(format!("{} was not built", lib.display()));
+    }
+    Ok(lib)
+}
+
+fn write_zip(out: &Path, entries: &[(String, Vec<u8>)]) -> Result<(), String> {
+    let err = |e: &dyn std::fmt::Display| format!("{}: {e}", out.display());
+    let tmp = out.with_extension("fmu.tmp");
+    let file = std::fs::File::create(&tmp).map_err(|e| err(&e))?;
+    let mut zip = zip::ZipWriter::new(file);
+    let opts = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated)
+        .unix_permissions(0o644);
+    for (name, data) in entries {
+        zip.start_file(name.as_str(), opts).map_err(|e| err(&e))?;
+        zip.write_all(data).map_err(|e| err(&e))?;
+    }
+    zip.finish().map_err(|e| err(&e))?;
+    std::fs::rename(&tmp, out).map_err(|e| err(&e))?;
+    Ok(())
+}

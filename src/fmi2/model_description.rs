@@ -1,0 +1,340 @@
+//! Renders modelDescription.xml from the variable table ([`super::variables`]); never edited
+//! by hand. The GUID is a hash of the rendered interface, so the library (which renders the
+//! same text for its own refinement) and the XML always agree.
+
+use super::variables::{
+    Causality, Initial, Table, Type, Variability, INTEGRATOR_ITEMS, MODEL_IDENTIFIER, MODEL_NAME,
+};
+use crate::model::GF_CM2;
+use std::fmt::Write;
+use std::sync::OnceLock;
+
+/// Log categories the FMU declares, in the order of [`super::instance::Category`].
+pub const LOG_CATEGORIES: [(&str, &str); 4] = [
+    (
+        "logEvents",
+        "Initialisation, mode changes, events and steps",
+    ),
+    (
+        "logStatusWarning",
+        "Messages of calls that return fmi2Warning",
+    ),
+    (
+        "logStatusError",
+        "Messages of calls that return fmi2Error or fmi2Discard (on by default)",
+    ),
+    ("logAll", "Everything, including a line for every fmi2 call"),
+];
+
+/// Exponents of the SI base units (kg, m, s, rad) of a unit used by the table.
+pub fn base_unit(unit: &str) -> Option<[i32; 4]> {
+    Some(match unit {
+        "kg.m2" => [1, 2, 0, 0],
+        "m" => [0, 1, 0, 0],
+        "N.m2" => [1, 3, -2, 0],
+        "N.m.s/rad" => [1, 2, -1, -1],
+        "N/m" => [1, 0, -2, 0],
+        "N.s/m" => [1, 0, -1, 0],
+        "kg/m3" => [1, -3, 0, 0],
+        "N.m" => [1, 2, -2, 0],
+        "rad" => [0, 0, 0, 1],
+        "rad/s" => [0, 0, -1, 1],
+        "rad/s2" => [0, 0, -2, 1],
+        "1/s" => [0, 0, -1, 0],
+        "s" => [0, 0, 1, 0],
+        "N" => [1, 1, -2, 0],
+        "W" => [1, 2, -3, 0],
+        _ => return None,
+    })
+}
+
+/// Display units: (unit, display unit, factor) with display = factor * value.
+pub const DISPLAY_UNITS: [(&str, &str, f64); 2] = [
+    ("N.m2", "gf.cm2", 1.0 / GF_CM2),
+    ("rad", "deg", 180.0 / std::f64::consts::PI),
+];
+
+fn esc(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// Shortest round-trip decimal of a real.
+fn real(v: f64) -> String {
+    let s = format!("{v:?}");
+    s.strip_suffix(".0").map(str::to_string).unwrap_or(s)
+}
+
+fn causality(c: Causality) -> &'static str {
+    match c {
+        Causality::Parameter => "parameter",
+        Causality::Input => "input",
+        Causality::Output => "output",
+        Causality::Local => "local",
+    }
+}
+
+fn variability(v: Variability) -> &'static str {
+    match v {
+        Variability::Fixed => "fixed",
+        Variability::Tunable => "tunable",
+        Variability::Continuous => "continuous",
+    }
+}
+
+const GUID_PLACEHOLDER: &str = "{GUID}";
+
+/// 128-bit FNV-1a of the text, formatted as a GUID.
+fn guid_of(text: &str) -> String {
+    let mut h: u128 = 0x6c62272e07bb014262b821756295c58d;
+    for b in text.bytes() {
+        h ^= b as u128;
+        h = h.wrapping_mul(0x0000000001000000000000000000013B);
+    }
+    let x = format!("{h:032x}");
+    format!(
+        "{{{}-{}-{}-{}-{}}}",
+        &x[0..8],
+        &x[8..12],
+        &x[12..16],
+        &x[16..20],
+        &x[20..32]
+    )
+}
+
+/// The GUID of the FMU built for the table's refinement.
+pub fn guid(table: &Table) -> String {
+    guid_of(&render_template(table))
+}
+
+/// modelDescription.xml for the table.
+pub fn render(table: &Table) -> String {
+    let t = render_template(table);
+    t.replacen(GUID_PLACEHOLDER, &guid_of(&t), 1)
+}
+
+/// The GUID of this library's own build (computed once).
+pub fn own_guid() -> &'static str {
+    static GUID: OnceLock<String> = OnceLock::new();
+    GUID.get_or_init(|| guid(super::variables::table()))
+}
+
+fn render_template(table: &Table) -> String {
+    let mut x = String::new();
+    let w = &mut x;
+    let nstates = table.n_states();
+    let caps = "canNotUseMemoryManagementFunctions=\"true\" canGetAndSetFMUstate=\"true\" \
+                canSerializeFMUstate=\"true\" providesDirectionalDerivative=\"true\"";
+    let _ = writeln!(w, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+    let _ = writeln!(
+        w,
+        r#"<fmiModelDescription fmiVersion="2.0" modelName="{MODEL_NAME}" guid="{GUID_PLACEHOLDER}" description="Laminated fin robot: a rigid fin on a motor joint inside a closed loop of {} massless film links (refinement m = {}), penalty contact, one-sided drag, enclosed-fluid inertia" author="lamfin" version="{}" generationTool="lamfin fmu-build" variableNamingConvention="structured" numberOfEventIndicators="{}">"#,
+        2 * table.n,
+        table.refine,
+        env!("CARGO_PKG_VERSION"),
+        table.n_event_indicators()
+    );
+    let _ = writeln!(
+        w,
+        r#"  <ModelExchange modelIdentifier="{MODEL_IDENTIFIER}" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" {caps}/>"#
+    );
+    let _ = writeln!(
+        w,
+        r#"  <CoSimulation modelIdentifier="{MODEL_IDENTIFIER}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" {caps}/>"#
+    );
+
+    // Units: every unit the table uses, sorted, with its SI base units.
+    let mut units: Vec<&str> = table
+        .vars
+        .iter()
+        .map(|v| v.unit)
+        .filter(|u| !u.is_empty())
+        .collect();
+    units.sort_unstable();
+    units.dedup();
+    let _ = writeln!(w, "  <UnitDefinitions>");
+    for u in units {
+        let e = base_unit(u).unwrap_or_else(|| panic!("unit {u} has no base-unit definition"));
+        let mut attrs = String::new();
+        for (name, exp) in ["kg", "m", "s", "rad"].iter().zip(e) {
+            if exp != 0 {
+                let _ = write!(attrs, r#" {name}="{exp}""#);
+            }
+        }
+        let displays: Vec<_> = DISPLAY_UNITS.iter().filter(|d| d.0 == u).collect();
+        if displays.is_empty() {
+            let _ = writeln!(
+                w,
+                r#"    <Unit name="{}"><BaseUnit{attrs}/></Unit>"#,
+                esc(u)
+            );
+        } else {
+            let _ = writeln!(w, r#"    <Unit name="{}">"#, esc(u));
+            let _ = writeln!(w, r#"      <BaseUnit{attrs}/>"#);
+            for d in displays {
+                let _ = writeln!(
+                    w,
+                    r#"      <DisplayUnit name="{}" factor="{}"/>"#,
+                    esc(d.1),
+                    real(d.2)
+                );
+            }
+            let _ = writeln!(w, "    </Unit>");
+        }
+    }
+    let _ = writeln!(w, "  </UnitDefinitions>");
+
+    let _ = writeln!(w, "  <TypeDefinitions>");
+    let _ = writeln!(w, r#"    <SimpleType name="IntegratorKind">"#);
+    let _ = writeln!(w, "      <Enumeration>");
+    for (k, (name, desc)) in INTEGRATOR_ITEMS.iter().enumerate() {
+        let _ = writeln!(
+            w,
+            r#"        <Item name="{name}" value="{}" description="{}"/>"#,
+            k + 1,
+            esc(desc)
+        );
+    }
+    let _ = writeln!(w, "      </Enumeration>");
+    let _ = writeln!(w, "    </SimpleType>");
+    let _ = writeln!(w, "  </TypeDefinitions>");
+
+    let _ = writeln!(w, "  <LogCategories>");
+    for (name, desc) in LOG_CATEGORIES {
+        let _ = writeln!(
+            w,
+            r#"    <Category name="{name}" description="{}"/>"#,
+            esc(desc)
+        );
+    }
+    let _ = writeln!(w, "  </LogCategories>");
+
+    let _ = writeln!(
+        w,
+        r#"  <DefaultExperiment startTime="0" stopTime="3" stepSize="0.001"/>"#
+    );
+
+    let _ = writeln!(w, "  <ModelVariables>");
+    for v in &table.vars {
+        let _ = writeln!(w, "    <!-- index {} -->", v.vr + 1);
+        let mut a = format!(
+            r#"name="{}" valueReference="{}" description="{}" causality="{}" variability="{}""#,
+            esc(&v.name),
+            v.vr,
+            esc(&v.description),
+            causality(v.causality),
+            variability(v.variability)
+        );
+        if let Some(i) = v.initial {
+            a += match i {
+                Initial::Exact => r#" initial="exact""#,
+                Initial::Calculated => r#" initial="calculated""#,
+            };
+        }
+        let _ = writeln!(w, "    <ScalarVariable {a}>");
+        let mut inner = String::new();
+        if !v.unit.is_empty() {
+            let _ = write!(inner, r#" unit="{}""#, esc(v.unit));
+        }
+        if let Some(d) = v.display_unit {
+            let _ = write!(inner, r#" displayUnit="{}""#, esc(d));
+        }
+        if let super::variables::Role::Derivative(i) = v.role {
+            let _ = write!(inner, r#" derivative="{}""#, table.state_vr[i] + 1);
+        }
+        match v.ty {
+            Type::Real => {
+                if let Some(s) = v.start {
+                    let _ = write!(inner, r#" start="{}""#, real(s));
+                }
+                let _ = writeln!(w, "      <Real{inner}/>");
+            }
+            Type::Enumeration => {
+                let _ = writeln!(
+                    w,
+                    r#"      <Enumeration declaredType="IntegratorKind" start="{}"/>"#,
+                    v.start.unwrap_or(1.0) as i64
+                );
+            }
+        }
+        let _ = writeln!(w, "    </ScalarVariable>");
+    }
+    let _ = writeln!(w, "  </ModelVariables>");
+
+    let _ = writeln!(w, "  <ModelStructure>");
+    let deps = |vr: u32| -> String {
+        let d = table
+            .dependencies(&table.vars[vr as usize])
+            .unwrap_or_default();
+        d.iter()
+            .map(|v| (v + 1).to_string())
+            .collect::<Vec<_>>()
+            .join(" ")
+    };
+    let _ = writeln!(w, "    <Outputs>");
+    for v in table
+        .vars
+        .iter()
+        .filter(|v| v.causality == Causality::Output)
+    {
+        let _ = writeln!(
+            w,
+            r#"      <Unknown index="{}" dependencies="{}"/>"#,
+            v.vr + 1,
+            deps(v.vr)
+        );
+    }
+    let _ = writeln!(w, "    </Outputs>");
+    let _ = writeln!(w, "    <Derivatives>");
+    for i in 0..nstates {
+        let vr = table.derivative_vr[i];
+        let _ = writeln!(
+            w,
+            r#"      <Unknown index="{}" dependencies="{}"/>"#,
+            vr + 1,
+            deps(vr)
+        );
+    }
+    let _ = writeln!(w, "    </Derivatives>");
+    // Every output, state and derivative is calculated at initialisation, from the parameters
+    // and the input: no dependencies attribute (they depend on all the knowns).
+    let _ = writeln!(w, "    <InitialUnknowns>");
+    for v in table
+        .vars
+        .iter()
+        .filter(|v| v.initial == Some(Initial::Calculated))
+    {
+        let _ = writeln!(w, r#"      <Unknown index="{}"/>"#, v.vr + 1);
+    }
+    let _ = writeln!(w, "    </InitialUnknowns>");
+    let _ = writeln!(w, "  </ModelStructure>");
+    let _ = writeln!(w, "</fmiModelDescription>");
+    x
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn guid_is_stable_and_depends_on_refinement() {
+        let a = guid(&Table::new(1));
+        assert_eq!(a, guid(&Table::new(1)));
+        assert_ne!(a, guid(&Table::new(2)));
+        assert_eq!(a.len(), 38);
+        assert!(render(&Table::new(1)).contains(&a));
+    }
+
+    #[test]
+    fn every_unit_is_defined() {
+        for v in &Table::new(1).vars {
+            assert!(
+                v.unit.is_empty() || base_unit(v.unit).is_some(),
+                "{}",
+                v.unit
+            );
+        }
+    }
+}
