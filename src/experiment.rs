@@ -7,6 +7,7 @@ use crate::servo::Servo;
 use std::fmt;
 
 /// The chapter's three films, EI in gf cm^2.
+#[allow(clippy::approx_constant)] // 3.14 gf cm^2 is the prototype's film, not pi
 pub const CHAPTER_FILMS_GFCM2: [f64; 3] = [3.14, 31.4, 314.0];
 
 /// Settings of one experiment run.

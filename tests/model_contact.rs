@@ -11,6 +11,7 @@
 
 use lamfin::integrate::Simulator;
 use lamfin::model::contact::{contact_geometry, normal_force};
+use lamfin::model::params::PROTOTYPE_EI_GFCM2;
 use lamfin::model::vec2::{dot, unit};
 use lamfin::model::Params;
 use lamfin::servo::Servo;
@@ -79,7 +80,7 @@ fn run_against_film(params: Params, servo: Servo, t_drive: f64, settle: f64) -> 
 
 #[test]
 fn no_joint_tunnels_in_the_chapter_experiment() {
-    for ei in [3.14, 314.0] {
+    for ei in [PROTOTYPE_EI_GFCM2, 314.0] {
         let d = run_against_film(Params::with_ei_gfcm2(ei), Servo::default(), 1.5, 0.5);
         eprintln!("EI {ei}: {d:?}");
         // The far face is never reached with the chapter's servo.

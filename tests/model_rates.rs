@@ -7,6 +7,7 @@
 
 use lamfin::integrate::Simulator;
 use lamfin::model::film::{film_kinematics, Kinematics};
+use lamfin::model::params::PROTOTYPE_EI_GFCM2;
 use lamfin::model::vec2::{add, dot, scale, sub};
 use lamfin::model::{derivatives, Model, Params, Workspace};
 use lamfin::servo::Servo;
@@ -56,21 +57,12 @@ fn check_rate_equations(m: &Model, y: &[f64], tau: f64) -> (usize, usize) {
     let q = &y[2..];
     let u = &dy[2..];
     // Forces on the physical points: contact F n at joints, drag -f n_out at midpoints.
-    let mut force = vec![[0.0; 2]; nj + f.links()];
-    let mut n_contacts = 0;
-    for j in 0..nj {
-        if ws.contact_force[j] > 0.0 {
-            n_contacts += 1;
-        }
-        force[j] = scale(ws.contact_force[j], ws.contacts[j].normal);
-    }
-    let mut n_drag = 0;
-    for k in 0..f.links() {
-        if ws.drag_force[k] > 0.0 {
-            n_drag += 1;
-        }
-        force[nj + k] = scale(-ws.drag_force[k], ws.links[k].n_out);
-    }
+    let force: Vec<[f64; 2]> = (0..nj)
+        .map(|j| scale(ws.contact_force[j], ws.contacts[j].normal))
+        .chain((0..f.links()).map(|k| scale(-ws.drag_force[k], ws.links[k].n_out)))
+        .collect();
+    let n_contacts = ws.contact_force.iter().filter(|&&v| v > 0.0).count();
+    let n_drag = ws.drag_force.iter().filter(|&&v| v > 0.0).count();
     // Generalized forces by central differences of the points' positions.
     let h = 1e-7;
     let mut tau_ext = vec![0.0; nj];
@@ -125,7 +117,8 @@ fn check_rate_equations(m: &Model, y: &[f64], tau: f64) -> (usize, usize) {
 #[test]
 fn solved_rates_satisfy_the_rate_equations_in_contact() {
     // t = 0.25 s and 0.3 s of the chapter's experiment: the fin presses the film.
-    for (ei, t) in [(3.14, 0.25), (314.0, 0.3), (3.14, 0.62)] {
+    let e = PROTOTYPE_EI_GFCM2;
+    for (ei, t) in [(e, 0.25), (314.0, 0.3), (e, 0.62)] {
         let (m, y, tau) = experiment_state(Params::with_ei_gfcm2(ei), 1, t);
         let (nc, nd) = check_rate_equations(&m, &y, tau);
         assert!(

@@ -3,6 +3,7 @@
 
 use lamfin::integrate::Simulator;
 use lamfin::model::film::project_closure;
+use lamfin::model::params::PROTOTYPE_EI_GFCM2;
 use lamfin::model::{stored_energy, Params, State};
 
 fn clear_fin(ei_gfcm2: f64) -> Params {
@@ -14,7 +15,7 @@ fn clear_fin(ei_gfcm2: f64) -> Params {
 
 #[test]
 fn film_at_rest_stays_at_rest_and_closed() {
-    let mut sim = Simulator::new(clear_fin(3.14), 1).unwrap();
+    let mut sim = Simulator::new(clear_fin(PROTOTYPE_EI_GFCM2), 1).unwrap();
     let start = sim.state().to_vec();
     for _ in 0..500 {
         sim.advance(1e-3).unwrap();

@@ -27,9 +27,9 @@ pub struct DragLink {
 pub fn drag_links(f: &FilmLayout, kin: &Kinematics, out: &mut [DragLink]) {
     let n = f.n;
     let half = 0.5 * f.l;
-    for k in 0..=n {
+    for (k, link) in out[..=n].iter_mut().enumerate() {
         let t = unit(kin.phi_right[k]);
-        out[k] = DragLink {
+        *link = DragLink {
             mid: add(kin.right[k], scale(half, t)),
             n_out: [t[1], -t[0]],
             first_joint: 0,

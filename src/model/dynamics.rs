@@ -218,7 +218,6 @@ pub fn derivatives(
     let p = &model.params;
     let f = &model.film;
     let n = f.n;
-    let nj = f.joints();
     if let Some(index) = y.iter().position(|v| !v.is_finite()) {
         return Err(ModelError::NonFiniteState { index });
     }
@@ -256,12 +255,17 @@ pub fn derivatives(
     solver.b = f.b;
     solver.drag_c = f.drag_c;
     solver.bp = f.bp;
-    for j in 0..nj {
-        let d = q[j] - f.rest[j];
+    for (j, (kappa, (qj, rest))) in solver
+        .kappa
+        .iter_mut()
+        .zip(q.iter().zip(&f.rest))
+        .enumerate()
+    {
+        let d = qj - rest;
         if d.abs() >= std::f64::consts::PI {
             return Err(ModelError::Folded { joint: j });
         }
-        solver.kappa[j] = f.k * (0.5 * d).tan();
+        *kappa = f.k * (0.5 * d).tan();
     }
     solver.clear_rows();
     for link in ws.links.iter() {

@@ -12,6 +12,10 @@ use std::path::Path;
 /// 1 gf cm^2 in N m^2 (the chapter states flexural rigidity in gram-force square centimetres).
 pub const GF_CM2: f64 = 9.80665e-7;
 
+/// Flexural rigidity of the prototype's film (poly bag TL12-38), in gf cm^2.
+#[allow(clippy::approx_constant)] // the film's measured value, not pi
+pub const PROTOTYPE_EI_GFCM2: f64 = 3.14;
+
 /// Which integrator advances the state.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "kebab-case")]
@@ -137,7 +141,7 @@ params! {
     /// Depth of fin and film out of the plane, d [m].
     depth ["m"] = 0.1, Positive, Tunable;
     /// Flexural rigidity of the film, EI; joint stiffness k = 2 EI / l (3.14 gf cm^2) [N m^2].
-    ei ["N.m2"] = 3.14 * GF_CM2, Positive, Tunable;
+    ei ["N.m2"] = PROTOTYPE_EI_GFCM2 * GF_CM2, Positive, Tunable;
     /// Damping of one film joint of the chapter's 5 mm link, b [N m s/rad].
     joint_damping ["N.m.s/rad"] = 0.004, Positive, Tunable;
     /// Penalty stiffness of one fin-joint contact of the chapter's film, K_p [N/m].

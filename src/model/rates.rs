@@ -276,8 +276,11 @@ impl RateSolver {
                 self.force[r] = f;
                 let (lo, hi) = (self.lo[r], self.hi[r]);
                 let row = &self.rows[r * nj..(r + 1) * nj];
-                for j in lo..hi {
-                    self.grad[j] += f * row[j];
+                for (g, a) in self.grad.as_mut_slice()[lo..hi]
+                    .iter_mut()
+                    .zip(&row[lo..hi])
+                {
+                    *g += f * a;
                 }
                 if w > 0.0 {
                     // Lower triangle only: Cholesky reads no more.
