@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# Every test: formatting, clippy, the Rust tests (physics, integrators, CLI, FMU loaded as a
+# shared library), then the FMU itself through fmpy in a Python venv (scripts/fmu-tests.sh).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cargo fmt --all -- --check
+cargo clippy --workspace --all-targets --release -- -D warnings
+cargo test --workspace --release
+bash scripts/fmu-tests.sh
