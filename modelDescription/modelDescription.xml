@@ -1,0 +1,1453 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="LaminatedFin" guid="{d2a9f413-d52b-4cb2-9e3e-0e163e21dd3f}" description="Laminated fin robot: a rigid fin on a motor joint inside a closed loop of 40 massless film links (refinement m = 1), penalty contact, one-sided drag, enclosed-fluid inertia" author="lamfin" version="0.1.0" generationTool="lamfin fmu-build" variableNamingConvention="structured" numberOfEventIndicators="41">
+  <ModelExchange modelIdentifier="LaminatedFin" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
+  <CoSimulation modelIdentifier="LaminatedFin" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
+  <UnitDefinitions>
+    <Unit name="1/s"><BaseUnit s="-1"/></Unit>
+    <Unit name="N"><BaseUnit kg="1" m="1" s="-2"/></Unit>
+    <Unit name="N.m"><BaseUnit kg="1" m="2" s="-2"/></Unit>
+    <Unit name="N.m.s/rad"><BaseUnit kg="1" m="2" s="-1" rad="-1"/></Unit>
+    <Unit name="N.m2">
+      <BaseUnit kg="1" m="3" s="-2"/>
+      <DisplayUnit name="gf.cm2" factor="1019716.2129779281"/>
+    </Unit>
+    <Unit name="N.s/m"><BaseUnit kg="1" s="-1"/></Unit>
+    <Unit name="N/m"><BaseUnit kg="1" s="-2"/></Unit>
+    <Unit name="W"><BaseUnit kg="1" m="2" s="-3"/></Unit>
+    <Unit name="kg.m2"><BaseUnit kg="1" m="2"/></Unit>
+    <Unit name="kg/m3"><BaseUnit kg="1" m="-3"/></Unit>
+    <Unit name="m"><BaseUnit m="1"/></Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+      <DisplayUnit name="deg" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="rad/s"><BaseUnit s="-1" rad="1"/></Unit>
+    <Unit name="rad/s2"><BaseUnit s="-2" rad="1"/></Unit>
+    <Unit name="s"><BaseUnit s="1"/></Unit>
+  </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="IntegratorKind">
+      <Enumeration>
+        <Item name="rk_gill" value="1" description="Runge-Kutta-Gill, fixed step dt_internal (the chapter's method)"/>
+        <Item name="rk4" value="2" description="Classical fourth-order Runge-Kutta, fixed step dt_internal"/>
+        <Item name="dopri5" value="3" description="Dormand-Prince 5(4), adaptive (rtol, atol), steps of at most dt_internal"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Initialisation, mode changes, events and steps"/>
+    <Category name="logStatusWarning" description="Messages of calls that return fmi2Warning"/>
+    <Category name="logStatusError" description="Messages of calls that return fmi2Error or fmi2Discard (on by default)"/>
+    <Category name="logAll" description="Everything, including a line for every fmi2 call"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="3" stepSize="0.001"/>
+  <ModelVariables>
+    <!-- index 1 -->
+    <ScalarVariable name="inertia_fin" valueReference="0" description="Moment of inertia of the rigid fin about its pivot, I_R [kg m^2]" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="kg.m2" start="0.0004033"/>
+    </ScalarVariable>
+    <!-- index 2 -->
+    <ScalarVariable name="fin_length" valueReference="1" description="Length of the fin plate from the pivot to the start of its round tip cap, L_fin [m]" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="m" start="0.08"/>
+    </ScalarVariable>
+    <!-- index 3 -->
+    <ScalarVariable name="fin_half_thickness" valueReference="2" description="Half-thickness of the fin plate, h (also the tip cap's radius) [m]" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="m" start="0.001"/>
+    </ScalarVariable>
+    <!-- index 4 -->
+    <ScalarVariable name="base_half_width" valueReference="3" description="Half the distance between the film's fixed base joints, a: R1 at (+a, 0), L1 at (-a, 0) [m]" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.01"/>
+    </ScalarVariable>
+    <!-- index 5 -->
+    <ScalarVariable name="link_length" valueReference="4" description="Length of one film link of the chapter's film (refinement m divides it), l [m]" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.005"/>
+    </ScalarVariable>
+    <!-- index 6 -->
+    <ScalarVariable name="depth" valueReference="5" description="Depth of fin and film out of the plane, d [m]" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="m" start="0.1"/>
+    </ScalarVariable>
+    <!-- index 7 -->
+    <ScalarVariable name="EI" valueReference="6" description="Flexural rigidity of the film, EI; joint stiffness k = 2 EI / l (3.14 gf cm^2) [N m^2]" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="N.m2" displayUnit="gf.cm2" start="3.0792881000000003e-6"/>
+    </ScalarVariable>
+    <!-- index 8 -->
+    <ScalarVariable name="joint_damping" valueReference="7" description="Damping of one film joint of the chapter's 5 mm link, b [N m s/rad]" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="N.m.s/rad" start="0.004"/>
+    </ScalarVariable>
+    <!-- index 9 -->
+    <ScalarVariable name="contact_stiffness" valueReference="8" description="Penalty stiffness of one fin-joint contact of the chapter's film, K_p [N/m]" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="N/m" start="300"/>
+    </ScalarVariable>
+    <!-- index 10 -->
+    <ScalarVariable name="contact_damping" valueReference="9" description="Penalty damping of one fin-joint contact of the chapter's film, B_p [N s/m]" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="N.s/m" start="0.1"/>
+    </ScalarVariable>
+    <!-- index 11 -->
+    <ScalarVariable name="fluid_density" valueReference="10" description="Density of the enclosed insulating fluid (Fluorinert FC-3283), rho [kg/m^3]" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="kg/m3" start="1830"/>
+    </ScalarVariable>
+    <!-- index 12 -->
+    <ScalarVariable name="water_density" valueReference="11" description="Density of the surrounding water, rho_w [kg/m^3]" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="kg/m3" start="1000"/>
+    </ScalarVariable>
+    <!-- index 13 -->
+    <ScalarVariable name="drag_coefficient" valueReference="12" description="Drag coefficient of a film link moving outward, C_d [1]" causality="parameter" variability="tunable" initial="exact">
+      <Real start="1.3"/>
+    </ScalarVariable>
+    <!-- index 14 -->
+    <ScalarVariable name="tau_max" valueReference="13" description="Actuator torque limit: the applied torque is the input clamped to +-tau_max [N m]" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="N.m" start="0.0588"/>
+    </ScalarVariable>
+    <!-- index 15 -->
+    <ScalarVariable name="rest_r1" valueReference="14" description="Rest angle of joint R1 (Eq. 18), also its initial angle [rad]" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" start="1.6207548058369075"/>
+    </ScalarVariable>
+    <!-- index 16 -->
+    <ScalarVariable name="rest_r17" valueReference="15" description="Rest angle of joint R17, the right bend at the fin's tip height (Eq. 18) [rad]" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" start="0.2547342949870764"/>
+    </ScalarVariable>
+    <!-- index 17 -->
+    <ScalarVariable name="rest_r21" valueReference="16" description="Rest angle of joint R21, the apex (Eq. 18) [rad]" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" start="2.532207454597469"/>
+    </ScalarVariable>
+    <!-- index 18 -->
+    <ScalarVariable name="rest_l1" valueReference="17" description="Rest angle of joint L1 (Eq. 18) [rad]" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" start="1.520838022285811"/>
+    </ScalarVariable>
+    <!-- index 19 -->
+    <ScalarVariable name="rest_l17" valueReference="18" description="Rest angle of joint L17, the left bend at the fin's tip height (Eq. 18) [rad]" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" start="-0.2547342949870764"/>
+    </ScalarVariable>
+    <!-- index 20 -->
+    <ScalarVariable name="theta_start" valueReference="19" description="Initial fin angle, counter-clockwise from +x (pi/2: along +y, at rest) [rad]" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" start="1.5707963267948966"/>
+    </ScalarVariable>
+    <!-- index 21 -->
+    <ScalarVariable name="omega_start" valueReference="20" description="Initial fin angular rate [rad/s]" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" start="0"/>
+    </ScalarVariable>
+    <!-- index 22 -->
+    <ScalarVariable name="closure_gain" valueReference="21" description="Baumgarte gain holding the loop closure: the residual decays as exp(-beta t) [1/s]" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="1/s" start="20"/>
+    </ScalarVariable>
+    <!-- index 23 -->
+    <ScalarVariable name="dt_internal" valueReference="22" description="Largest internal integration step (the fixed step of RK-Gill and RK4) [s] (Co-Simulation only)" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="s" start="0.001"/>
+    </ScalarVariable>
+    <!-- index 24 -->
+    <ScalarVariable name="rtol" valueReference="23" description="Relative tolerance of the adaptive integrator [1] (Co-Simulation only)" causality="parameter" variability="tunable" initial="exact">
+      <Real start="1e-6"/>
+    </ScalarVariable>
+    <!-- index 25 -->
+    <ScalarVariable name="atol" valueReference="24" description="Absolute tolerance of the adaptive integrator (on angles and rates) [1] (Co-Simulation only)" causality="parameter" variability="tunable" initial="exact">
+      <Real start="1e-9"/>
+    </ScalarVariable>
+    <!-- index 26 -->
+    <ScalarVariable name="integrator" valueReference="25" description="Integrator of the Co-Simulation interface (unused in Model Exchange)" causality="parameter" variability="tunable" initial="exact">
+      <Enumeration declaredType="IntegratorKind" start="1"/>
+    </ScalarVariable>
+    <!-- index 27 -->
+    <ScalarVariable name="tau_A" valueReference="26" description="Actuator torque asked for; the plant applies it clamped to +-tau_max" causality="input" variability="continuous">
+      <Real unit="N.m" start="0"/>
+    </ScalarVariable>
+    <!-- index 28 -->
+    <ScalarVariable name="theta" valueReference="27" description="Fin angle, counter-clockwise from +x (pi/2 at rest); a state" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 29 -->
+    <ScalarVariable name="omega" valueReference="28" description="Fin angular rate; a state" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 30 -->
+    <ScalarVariable name="tau_applied" valueReference="29" description="Actuator torque applied (tau_A clamped to +-tau_max)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 31 -->
+    <ScalarVariable name="tau_p" valueReference="30" description="Torque of the film's contact forces on the fin about the pivot" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 32 -->
+    <ScalarVariable name="I_F" valueReference="31" description="Inertia of the fluid enclosed by the film, carried by the fin" causality="output" variability="continuous" initial="calculated">
+      <Real unit="kg.m2"/>
+    </ScalarVariable>
+    <!-- index 33 -->
+    <ScalarVariable name="F_contact_x" valueReference="32" description="Total contact force on the fin, x component" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 34 -->
+    <ScalarVariable name="F_contact_y" valueReference="33" description="Total contact force on the fin, y component" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 35 -->
+    <ScalarVariable name="f_contact[1]" valueReference="34" description="Normal contact force at film joint R1" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 36 -->
+    <ScalarVariable name="f_contact[2]" valueReference="35" description="Normal contact force at film joint R2" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 37 -->
+    <ScalarVariable name="f_contact[3]" valueReference="36" description="Normal contact force at film joint R3" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 38 -->
+    <ScalarVariable name="f_contact[4]" valueReference="37" description="Normal contact force at film joint R4" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 39 -->
+    <ScalarVariable name="f_contact[5]" valueReference="38" description="Normal contact force at film joint R5" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 40 -->
+    <ScalarVariable name="f_contact[6]" valueReference="39" description="Normal contact force at film joint R6" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 41 -->
+    <ScalarVariable name="f_contact[7]" valueReference="40" description="Normal contact force at film joint R7" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 42 -->
+    <ScalarVariable name="f_contact[8]" valueReference="41" description="Normal contact force at film joint R8" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 43 -->
+    <ScalarVariable name="f_contact[9]" valueReference="42" description="Normal contact force at film joint R9" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 44 -->
+    <ScalarVariable name="f_contact[10]" valueReference="43" description="Normal contact force at film joint R10" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 45 -->
+    <ScalarVariable name="f_contact[11]" valueReference="44" description="Normal contact force at film joint R11" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 46 -->
+    <ScalarVariable name="f_contact[12]" valueReference="45" description="Normal contact force at film joint R12" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 47 -->
+    <ScalarVariable name="f_contact[13]" valueReference="46" description="Normal contact force at film joint R13" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 48 -->
+    <ScalarVariable name="f_contact[14]" valueReference="47" description="Normal contact force at film joint R14" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 49 -->
+    <ScalarVariable name="f_contact[15]" valueReference="48" description="Normal contact force at film joint R15" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 50 -->
+    <ScalarVariable name="f_contact[16]" valueReference="49" description="Normal contact force at film joint R16" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 51 -->
+    <ScalarVariable name="f_contact[17]" valueReference="50" description="Normal contact force at film joint R17" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 52 -->
+    <ScalarVariable name="f_contact[18]" valueReference="51" description="Normal contact force at film joint R18" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 53 -->
+    <ScalarVariable name="f_contact[19]" valueReference="52" description="Normal contact force at film joint R19" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 54 -->
+    <ScalarVariable name="f_contact[20]" valueReference="53" description="Normal contact force at film joint R20" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 55 -->
+    <ScalarVariable name="f_contact[21]" valueReference="54" description="Normal contact force at film joint R21" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 56 -->
+    <ScalarVariable name="f_contact[22]" valueReference="55" description="Normal contact force at film joint L1" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 57 -->
+    <ScalarVariable name="f_contact[23]" valueReference="56" description="Normal contact force at film joint L2" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 58 -->
+    <ScalarVariable name="f_contact[24]" valueReference="57" description="Normal contact force at film joint L3" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 59 -->
+    <ScalarVariable name="f_contact[25]" valueReference="58" description="Normal contact force at film joint L4" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 60 -->
+    <ScalarVariable name="f_contact[26]" valueReference="59" description="Normal contact force at film joint L5" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 61 -->
+    <ScalarVariable name="f_contact[27]" valueReference="60" description="Normal contact force at film joint L6" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 62 -->
+    <ScalarVariable name="f_contact[28]" valueReference="61" description="Normal contact force at film joint L7" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 63 -->
+    <ScalarVariable name="f_contact[29]" valueReference="62" description="Normal contact force at film joint L8" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 64 -->
+    <ScalarVariable name="f_contact[30]" valueReference="63" description="Normal contact force at film joint L9" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 65 -->
+    <ScalarVariable name="f_contact[31]" valueReference="64" description="Normal contact force at film joint L10" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 66 -->
+    <ScalarVariable name="f_contact[32]" valueReference="65" description="Normal contact force at film joint L11" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 67 -->
+    <ScalarVariable name="f_contact[33]" valueReference="66" description="Normal contact force at film joint L12" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 68 -->
+    <ScalarVariable name="f_contact[34]" valueReference="67" description="Normal contact force at film joint L13" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 69 -->
+    <ScalarVariable name="f_contact[35]" valueReference="68" description="Normal contact force at film joint L14" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 70 -->
+    <ScalarVariable name="f_contact[36]" valueReference="69" description="Normal contact force at film joint L15" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 71 -->
+    <ScalarVariable name="f_contact[37]" valueReference="70" description="Normal contact force at film joint L16" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 72 -->
+    <ScalarVariable name="f_contact[38]" valueReference="71" description="Normal contact force at film joint L17" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 73 -->
+    <ScalarVariable name="f_contact[39]" valueReference="72" description="Normal contact force at film joint L18" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 74 -->
+    <ScalarVariable name="f_contact[40]" valueReference="73" description="Normal contact force at film joint L19" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 75 -->
+    <ScalarVariable name="f_contact[41]" valueReference="74" description="Normal contact force at film joint L20" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 76 -->
+    <ScalarVariable name="x_joint[1]" valueReference="75" description="x of film joint R1" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 77 -->
+    <ScalarVariable name="x_joint[2]" valueReference="76" description="x of film joint R2" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 78 -->
+    <ScalarVariable name="x_joint[3]" valueReference="77" description="x of film joint R3" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 79 -->
+    <ScalarVariable name="x_joint[4]" valueReference="78" description="x of film joint R4" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 80 -->
+    <ScalarVariable name="x_joint[5]" valueReference="79" description="x of film joint R5" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 81 -->
+    <ScalarVariable name="x_joint[6]" valueReference="80" description="x of film joint R6" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 82 -->
+    <ScalarVariable name="x_joint[7]" valueReference="81" description="x of film joint R7" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 83 -->
+    <ScalarVariable name="x_joint[8]" valueReference="82" description="x of film joint R8" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 84 -->
+    <ScalarVariable name="x_joint[9]" valueReference="83" description="x of film joint R9" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 85 -->
+    <ScalarVariable name="x_joint[10]" valueReference="84" description="x of film joint R10" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 86 -->
+    <ScalarVariable name="x_joint[11]" valueReference="85" description="x of film joint R11" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 87 -->
+    <ScalarVariable name="x_joint[12]" valueReference="86" description="x of film joint R12" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 88 -->
+    <ScalarVariable name="x_joint[13]" valueReference="87" description="x of film joint R13" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 89 -->
+    <ScalarVariable name="x_joint[14]" valueReference="88" description="x of film joint R14" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 90 -->
+    <ScalarVariable name="x_joint[15]" valueReference="89" description="x of film joint R15" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 91 -->
+    <ScalarVariable name="x_joint[16]" valueReference="90" description="x of film joint R16" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 92 -->
+    <ScalarVariable name="x_joint[17]" valueReference="91" description="x of film joint R17" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 93 -->
+    <ScalarVariable name="x_joint[18]" valueReference="92" description="x of film joint R18" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 94 -->
+    <ScalarVariable name="x_joint[19]" valueReference="93" description="x of film joint R19" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 95 -->
+    <ScalarVariable name="x_joint[20]" valueReference="94" description="x of film joint R20" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 96 -->
+    <ScalarVariable name="x_joint[21]" valueReference="95" description="x of film joint R21" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 97 -->
+    <ScalarVariable name="x_joint[22]" valueReference="96" description="x of film joint L1" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 98 -->
+    <ScalarVariable name="x_joint[23]" valueReference="97" description="x of film joint L2" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 99 -->
+    <ScalarVariable name="x_joint[24]" valueReference="98" description="x of film joint L3" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 100 -->
+    <ScalarVariable name="x_joint[25]" valueReference="99" description="x of film joint L4" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 101 -->
+    <ScalarVariable name="x_joint[26]" valueReference="100" description="x of film joint L5" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 102 -->
+    <ScalarVariable name="x_joint[27]" valueReference="101" description="x of film joint L6" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 103 -->
+    <ScalarVariable name="x_joint[28]" valueReference="102" description="x of film joint L7" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 104 -->
+    <ScalarVariable name="x_joint[29]" valueReference="103" description="x of film joint L8" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 105 -->
+    <ScalarVariable name="x_joint[30]" valueReference="104" description="x of film joint L9" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 106 -->
+    <ScalarVariable name="x_joint[31]" valueReference="105" description="x of film joint L10" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 107 -->
+    <ScalarVariable name="x_joint[32]" valueReference="106" description="x of film joint L11" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 108 -->
+    <ScalarVariable name="x_joint[33]" valueReference="107" description="x of film joint L12" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 109 -->
+    <ScalarVariable name="x_joint[34]" valueReference="108" description="x of film joint L13" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 110 -->
+    <ScalarVariable name="x_joint[35]" valueReference="109" description="x of film joint L14" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 111 -->
+    <ScalarVariable name="x_joint[36]" valueReference="110" description="x of film joint L15" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 112 -->
+    <ScalarVariable name="x_joint[37]" valueReference="111" description="x of film joint L16" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 113 -->
+    <ScalarVariable name="x_joint[38]" valueReference="112" description="x of film joint L17" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 114 -->
+    <ScalarVariable name="x_joint[39]" valueReference="113" description="x of film joint L18" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 115 -->
+    <ScalarVariable name="x_joint[40]" valueReference="114" description="x of film joint L19" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 116 -->
+    <ScalarVariable name="x_joint[41]" valueReference="115" description="x of film joint L20" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 117 -->
+    <ScalarVariable name="y_joint[1]" valueReference="116" description="y of film joint R1" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 118 -->
+    <ScalarVariable name="y_joint[2]" valueReference="117" description="y of film joint R2" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 119 -->
+    <ScalarVariable name="y_joint[3]" valueReference="118" description="y of film joint R3" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 120 -->
+    <ScalarVariable name="y_joint[4]" valueReference="119" description="y of film joint R4" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 121 -->
+    <ScalarVariable name="y_joint[5]" valueReference="120" description="y of film joint R5" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 122 -->
+    <ScalarVariable name="y_joint[6]" valueReference="121" description="y of film joint R6" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 123 -->
+    <ScalarVariable name="y_joint[7]" valueReference="122" description="y of film joint R7" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 124 -->
+    <ScalarVariable name="y_joint[8]" valueReference="123" description="y of film joint R8" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 125 -->
+    <ScalarVariable name="y_joint[9]" valueReference="124" description="y of film joint R9" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 126 -->
+    <ScalarVariable name="y_joint[10]" valueReference="125" description="y of film joint R10" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 127 -->
+    <ScalarVariable name="y_joint[11]" valueReference="126" description="y of film joint R11" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 128 -->
+    <ScalarVariable name="y_joint[12]" valueReference="127" description="y of film joint R12" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 129 -->
+    <ScalarVariable name="y_joint[13]" valueReference="128" description="y of film joint R13" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 130 -->
+    <ScalarVariable name="y_joint[14]" valueReference="129" description="y of film joint R14" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 131 -->
+    <ScalarVariable name="y_joint[15]" valueReference="130" description="y of film joint R15" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 132 -->
+    <ScalarVariable name="y_joint[16]" valueReference="131" description="y of film joint R16" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 133 -->
+    <ScalarVariable name="y_joint[17]" valueReference="132" description="y of film joint R17" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 134 -->
+    <ScalarVariable name="y_joint[18]" valueReference="133" description="y of film joint R18" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 135 -->
+    <ScalarVariable name="y_joint[19]" valueReference="134" description="y of film joint R19" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 136 -->
+    <ScalarVariable name="y_joint[20]" valueReference="135" description="y of film joint R20" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 137 -->
+    <ScalarVariable name="y_joint[21]" valueReference="136" description="y of film joint R21" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 138 -->
+    <ScalarVariable name="y_joint[22]" valueReference="137" description="y of film joint L1" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 139 -->
+    <ScalarVariable name="y_joint[23]" valueReference="138" description="y of film joint L2" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 140 -->
+    <ScalarVariable name="y_joint[24]" valueReference="139" description="y of film joint L3" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 141 -->
+    <ScalarVariable name="y_joint[25]" valueReference="140" description="y of film joint L4" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 142 -->
+    <ScalarVariable name="y_joint[26]" valueReference="141" description="y of film joint L5" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 143 -->
+    <ScalarVariable name="y_joint[27]" valueReference="142" description="y of film joint L6" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 144 -->
+    <ScalarVariable name="y_joint[28]" valueReference="143" description="y of film joint L7" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 145 -->
+    <ScalarVariable name="y_joint[29]" valueReference="144" description="y of film joint L8" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 146 -->
+    <ScalarVariable name="y_joint[30]" valueReference="145" description="y of film joint L9" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 147 -->
+    <ScalarVariable name="y_joint[31]" valueReference="146" description="y of film joint L10" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 148 -->
+    <ScalarVariable name="y_joint[32]" valueReference="147" description="y of film joint L11" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 149 -->
+    <ScalarVariable name="y_joint[33]" valueReference="148" description="y of film joint L12" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 150 -->
+    <ScalarVariable name="y_joint[34]" valueReference="149" description="y of film joint L13" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 151 -->
+    <ScalarVariable name="y_joint[35]" valueReference="150" description="y of film joint L14" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 152 -->
+    <ScalarVariable name="y_joint[36]" valueReference="151" description="y of film joint L15" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 153 -->
+    <ScalarVariable name="y_joint[37]" valueReference="152" description="y of film joint L16" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 154 -->
+    <ScalarVariable name="y_joint[38]" valueReference="153" description="y of film joint L17" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 155 -->
+    <ScalarVariable name="y_joint[39]" valueReference="154" description="y of film joint L18" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 156 -->
+    <ScalarVariable name="y_joint[40]" valueReference="155" description="y of film joint L19" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 157 -->
+    <ScalarVariable name="y_joint[41]" valueReference="156" description="y of film joint L20" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 158 -->
+    <ScalarVariable name="P_actuator" valueReference="157" description="Actuator power tau_applied * omega" causality="output" variability="continuous" initial="calculated">
+      <Real unit="W"/>
+    </ScalarVariable>
+    <!-- index 159 -->
+    <ScalarVariable name="P_joint_damping" valueReference="158" description="Power dissipated by film joint damping" causality="output" variability="continuous" initial="calculated">
+      <Real unit="W"/>
+    </ScalarVariable>
+    <!-- index 160 -->
+    <ScalarVariable name="P_contact_damping" valueReference="159" description="Power dissipated by contact damping" causality="output" variability="continuous" initial="calculated">
+      <Real unit="W"/>
+    </ScalarVariable>
+    <!-- index 161 -->
+    <ScalarVariable name="P_drag" valueReference="160" description="Power dissipated by hydrodynamic drag on the film" causality="output" variability="continuous" initial="calculated">
+      <Real unit="W"/>
+    </ScalarVariable>
+    <!-- index 162 -->
+    <ScalarVariable name="P_inertia_change" valueReference="161" description="1/2 dI_F/dt omega^2, left unbalanced by the chapter's fin equation" causality="output" variability="continuous" initial="calculated">
+      <Real unit="W"/>
+    </ScalarVariable>
+    <!-- index 163 -->
+    <ScalarVariable name="P_closure" valueReference="162" description="Work rate of the Baumgarte loop-closure correction" causality="output" variability="continuous" initial="calculated">
+      <Real unit="W"/>
+    </ScalarVariable>
+    <!-- index 164 -->
+    <ScalarVariable name="P_stored_rate" valueReference="163" description="Rate of change of stored energy (kinetic + elastic)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="W"/>
+    </ScalarVariable>
+    <!-- index 165 -->
+    <ScalarVariable name="closure_residual" valueReference="164" description="Film loop closure residual (as a length)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 166 -->
+    <ScalarVariable name="q[1]" valueReference="165" description="Relative angle of film joint R1 (a state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 167 -->
+    <ScalarVariable name="q[2]" valueReference="166" description="Relative angle of film joint R2 (a state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 168 -->
+    <ScalarVariable name="q[3]" valueReference="167" description="Relative angle of film joint R3 (a state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 169 -->
+    <ScalarVariable name="q[4]" valueReference="168" description="Relative angle of film joint R4 (a state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 170 -->
+    <ScalarVariable name="q[5]" valueReference="169" description="Relative angle of film joint R5 (a state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 171 -->
+    <ScalarVariable name="q[6]" valueReference="170" description="Relative angle of film joint R6 (a state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 172 -->
+    <ScalarVariable name="q[7]" valueReference="171" description="Relative angle of film joint R7 (a state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 173 -->
+    <ScalarVariable name="q[8]" valueReference="172" description="Relative angle of film joint R8 (a state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 174 -->
+    <ScalarVariable name="q[9]" valueReference="173" description="Relative angle of film joint R9 (a state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 175 -->
+    <ScalarVariable name="q[10]" valueReference="174" description="Relative angle of film joint R10 (a state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 176 -->
+    <ScalarVariable name="q[11]" valueReference="175" description="Relative angle of film joint R11 (a state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 177 -->
+    <ScalarVariable name="q[12]" valueReference="176" description="Relative angle of film joint R12 (a state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 178 -->
+    <ScalarVariable name="q[13]" valueReference="177" description="Relative angle of film joint R13 (a state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 179 -->
+    <ScalarVariable name="q[14]" valueReference="178" description="Relative angle of film joint R14 (a state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 180 -->
+    <ScalarVariable name="q[15]" valueReference="179" description="Relative angle of film joint R15 (a state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 181 -->
+    <ScalarVariable name="q[16]" valueReference="180" description="Relative angle of film joint R16 (a state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 182 -->
+    <ScalarVariable name="q[17]" valueReference="181" description="Relative angle of film joint R17 (a state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 183 -->
+    <ScalarVariable name="q[18]" valueReference="182" description="Relative angle of film joint R18 (a state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 184 -->
+    <ScalarVariable name="q[19]" valueReference="183" description="Relative angle of film joint R19 (a state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 185 -->
+    <ScalarVariable name="q[20]" valueReference="184" description="Relative angle of film joint R20 (a state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 186 -->
+    <ScalarVariable name="q[21]" valueReference="185" description="Relative angle of film joint R21 (a state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 187 -->
+    <ScalarVariable name="q[22]" valueReference="186" description="Relative angle of film joint L1 (a state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 188 -->
+    <ScalarVariable name="q[23]" valueReference="187" description="Relative angle of film joint L2 (a state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 189 -->
+    <ScalarVariable name="q[24]" valueReference="188" description="Relative angle of film joint L3 (a state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 190 -->
+    <ScalarVariable name="q[25]" valueReference="189" description="Relative angle of film joint L4 (a state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 191 -->
+    <ScalarVariable name="q[26]" valueReference="190" description="Relative angle of film joint L5 (a state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 192 -->
+    <ScalarVariable name="q[27]" valueReference="191" description="Relative angle of film joint L6 (a state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 193 -->
+    <ScalarVariable name="q[28]" valueReference="192" description="Relative angle of film joint L7 (a state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 194 -->
+    <ScalarVariable name="q[29]" valueReference="193" description="Relative angle of film joint L8 (a state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 195 -->
+    <ScalarVariable name="q[30]" valueReference="194" description="Relative angle of film joint L9 (a state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 196 -->
+    <ScalarVariable name="q[31]" valueReference="195" description="Relative angle of film joint L10 (a state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 197 -->
+    <ScalarVariable name="q[32]" valueReference="196" description="Relative angle of film joint L11 (a state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 198 -->
+    <ScalarVariable name="q[33]" valueReference="197" description="Relative angle of film joint L12 (a state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 199 -->
+    <ScalarVariable name="q[34]" valueReference="198" description="Relative angle of film joint L13 (a state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 200 -->
+    <ScalarVariable name="q[35]" valueReference="199" description="Relative angle of film joint L14 (a state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 201 -->
+    <ScalarVariable name="q[36]" valueReference="200" description="Relative angle of film joint L15 (a state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 202 -->
+    <ScalarVariable name="q[37]" valueReference="201" description="Relative angle of film joint L16 (a state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 203 -->
+    <ScalarVariable name="q[38]" valueReference="202" description="Relative angle of film joint L17 (a state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 204 -->
+    <ScalarVariable name="q[39]" valueReference="203" description="Relative angle of film joint L18 (a state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 205 -->
+    <ScalarVariable name="q[40]" valueReference="204" description="Relative angle of film joint L19 (a state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 206 -->
+    <ScalarVariable name="q[41]" valueReference="205" description="Relative angle of film joint L20 (a state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 207 -->
+    <ScalarVariable name="der(theta)" valueReference="206" description="Time derivative of theta" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="28"/>
+    </ScalarVariable>
+    <!-- index 208 -->
+    <ScalarVariable name="der(omega)" valueReference="207" description="Time derivative of omega" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s2" derivative="29"/>
+    </ScalarVariable>
+    <!-- index 209 -->
+    <ScalarVariable name="der(q[1])" valueReference="208" description="Time derivative of q[1]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="166"/>
+    </ScalarVariable>
+    <!-- index 210 -->
+    <ScalarVariable name="der(q[2])" valueReference="209" description="Time derivative of q[2]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="167"/>
+    </ScalarVariable>
+    <!-- index 211 -->
+    <ScalarVariable name="der(q[3])" valueReference="210" description="Time derivative of q[3]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="168"/>
+    </ScalarVariable>
+    <!-- index 212 -->
+    <ScalarVariable name="der(q[4])" valueReference="211" description="Time derivative of q[4]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="169"/>
+    </ScalarVariable>
+    <!-- index 213 -->
+    <ScalarVariable name="der(q[5])" valueReference="212" description="Time derivative of q[5]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="170"/>
+    </ScalarVariable>
+    <!-- index 214 -->
+    <ScalarVariable name="der(q[6])" valueReference="213" description="Time derivative of q[6]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="171"/>
+    </ScalarVariable>
+    <!-- index 215 -->
+    <ScalarVariable name="der(q[7])" valueReference="214" description="Time derivative of q[7]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="172"/>
+    </ScalarVariable>
+    <!-- index 216 -->
+    <ScalarVariable name="der(q[8])" valueReference="215" description="Time derivative of q[8]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="173"/>
+    </ScalarVariable>
+    <!-- index 217 -->
+    <ScalarVariable name="der(q[9])" valueReference="216" description="Time derivative of q[9]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="174"/>
+    </ScalarVariable>
+    <!-- index 218 -->
+    <ScalarVariable name="der(q[10])" valueReference="217" description="Time derivative of q[10]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="175"/>
+    </ScalarVariable>
+    <!-- index 219 -->
+    <ScalarVariable name="der(q[11])" valueReference="218" description="Time derivative of q[11]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="176"/>
+    </ScalarVariable>
+    <!-- index 220 -->
+    <ScalarVariable name="der(q[12])" valueReference="219" description="Time derivative of q[12]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="177"/>
+    </ScalarVariable>
+    <!-- index 221 -->
+    <ScalarVariable name="der(q[13])" valueReference="220" description="Time derivative of q[13]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="178"/>
+    </ScalarVariable>
+    <!-- index 222 -->
+    <ScalarVariable name="der(q[14])" valueReference="221" description="Time derivative of q[14]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="179"/>
+    </ScalarVariable>
+    <!-- index 223 -->
+    <ScalarVariable name="der(q[15])" valueReference="222" description="Time derivative of q[15]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="180"/>
+    </ScalarVariable>
+    <!-- index 224 -->
+    <ScalarVariable name="der(q[16])" valueReference="223" description="Time derivative of q[16]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="181"/>
+    </ScalarVariable>
+    <!-- index 225 -->
+    <ScalarVariable name="der(q[17])" valueReference="224" description="Time derivative of q[17]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="182"/>
+    </ScalarVariable>
+    <!-- index 226 -->
+    <ScalarVariable name="der(q[18])" valueReference="225" description="Time derivative of q[18]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="183"/>
+    </ScalarVariable>
+    <!-- index 227 -->
+    <ScalarVariable name="der(q[19])" valueReference="226" description="Time derivative of q[19]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="184"/>
+    </ScalarVariable>
+    <!-- index 228 -->
+    <ScalarVariable name="der(q[20])" valueReference="227" description="Time derivative of q[20]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="185"/>
+    </ScalarVariable>
+    <!-- index 229 -->
+    <ScalarVariable name="der(q[21])" valueReference="228" description="Time derivative of q[21]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="186"/>
+    </ScalarVariable>
+    <!-- index 230 -->
+    <ScalarVariable name="der(q[22])" valueReference="229" description="Time derivative of q[22]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="187"/>
+    </ScalarVariable>
+    <!-- index 231 -->
+    <ScalarVariable name="der(q[23])" valueReference="230" description="Time derivative of q[23]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="188"/>
+    </ScalarVariable>
+    <!-- index 232 -->
+    <ScalarVariable name="der(q[24])" valueReference="231" description="Time derivative of q[24]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="189"/>
+    </ScalarVariable>
+    <!-- index 233 -->
+    <ScalarVariable name="der(q[25])" valueReference="232" description="Time derivative of q[25]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="190"/>
+    </ScalarVariable>
+    <!-- index 234 -->
+    <ScalarVariable name="der(q[26])" valueReference="233" description="Time derivative of q[26]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="191"/>
+    </ScalarVariable>
+    <!-- index 235 -->
+    <ScalarVariable name="der(q[27])" valueReference="234" description="Time derivative of q[27]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="192"/>
+    </ScalarVariable>
+    <!-- index 236 -->
+    <ScalarVariable name="der(q[28])" valueReference="235" description="Time derivative of q[28]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="193"/>
+    </ScalarVariable>
+    <!-- index 237 -->
+    <ScalarVariable name="der(q[29])" valueReference="236" description="Time derivative of q[29]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="194"/>
+    </ScalarVariable>
+    <!-- index 238 -->
+    <ScalarVariable name="der(q[30])" valueReference="237" description="Time derivative of q[30]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="195"/>
+    </ScalarVariable>
+    <!-- index 239 -->
+    <ScalarVariable name="der(q[31])" valueReference="238" description="Time derivative of q[31]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="196"/>
+    </ScalarVariable>
+    <!-- index 240 -->
+    <ScalarVariable name="der(q[32])" valueReference="239" description="Time derivative of q[32]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="197"/>
+    </ScalarVariable>
+    <!-- index 241 -->
+    <ScalarVariable name="der(q[33])" valueReference="240" description="Time derivative of q[33]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="198"/>
+    </ScalarVariable>
+    <!-- index 242 -->
+    <ScalarVariable name="der(q[34])" valueReference="241" description="Time derivative of q[34]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="199"/>
+    </ScalarVariable>
+    <!-- index 243 -->
+    <ScalarVariable name="der(q[35])" valueReference="242" description="Time derivative of q[35]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="200"/>
+    </ScalarVariable>
+    <!-- index 244 -->
+    <ScalarVariable name="der(q[36])" valueReference="243" description="Time derivative of q[36]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="201"/>
+    </ScalarVariable>
+    <!-- index 245 -->
+    <ScalarVariable name="der(q[37])" valueReference="244" description="Time derivative of q[37]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="202"/>
+    </ScalarVariable>
+    <!-- index 246 -->
+    <ScalarVariable name="der(q[38])" valueReference="245" description="Time derivative of q[38]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="203"/>
+    </ScalarVariable>
+    <!-- index 247 -->
+    <ScalarVariable name="der(q[39])" valueReference="246" description="Time derivative of q[39]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="204"/>
+    </ScalarVariable>
+    <!-- index 248 -->
+    <ScalarVariable name="der(q[40])" valueReference="247" description="Time derivative of q[40]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="205"/>
+    </ScalarVariable>
+    <!-- index 249 -->
+    <ScalarVariable name="der(q[41])" valueReference="248" description="Time derivative of q[41]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="206"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="28" dependencies="28"/>
+      <Unknown index="29" dependencies="29"/>
+      <Unknown index="30" dependencies="27"/>
+      <Unknown index="31" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="32" dependencies="166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="33" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="34" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="35" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="36" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="37" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="38" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="39" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="40" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="41" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="42" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="43" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="44" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="45" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="46" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="47" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="48" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="49" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="50" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="51" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="52" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="53" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="54" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="55" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="56" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="57" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="58" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="59" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="60" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="61" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="62" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="63" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="64" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="65" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="66" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="67" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="68" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="69" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="70" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="71" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="72" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="73" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="74" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="75" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="76" dependencies=""/>
+      <Unknown index="77" dependencies="166"/>
+      <Unknown index="78" dependencies="166 167"/>
+      <Unknown index="79" dependencies="166 167 168"/>
+      <Unknown index="80" dependencies="166 167 168 169"/>
+      <Unknown index="81" dependencies="166 167 168 169 170"/>
+      <Unknown index="82" dependencies="166 167 168 169 170 171"/>
+      <Unknown index="83" dependencies="166 167 168 169 170 171 172"/>
+      <Unknown index="84" dependencies="166 167 168 169 170 171 172 173"/>
+      <Unknown index="85" dependencies="166 167 168 169 170 171 172 173 174"/>
+      <Unknown index="86" dependencies="166 167 168 169 170 171 172 173 174 175"/>
+      <Unknown index="87" dependencies="166 167 168 169 170 171 172 173 174 175 176"/>
+      <Unknown index="88" dependencies="166 167 168 169 170 171 172 173 174 175 176 177"/>
+      <Unknown index="89" dependencies="166 167 168 169 170 171 172 173 174 175 176 177 178"/>
+      <Unknown index="90" dependencies="166 167 168 169 170 171 172 173 174 175 176 177 178 179"/>
+      <Unknown index="91" dependencies="166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="92" dependencies="166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181"/>
+      <Unknown index="93" dependencies="166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182"/>
+      <Unknown index="94" dependencies="166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183"/>
+      <Unknown index="95" dependencies="166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184"/>
+      <Unknown index="96" dependencies="166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185"/>
+      <Unknown index="97" dependencies=""/>
+      <Unknown index="98" dependencies="187"/>
+      <Unknown index="99" dependencies="187 188"/>
+      <Unknown index="100" dependencies="187 188 189"/>
+      <Unknown index="101" dependencies="187 188 189 190"/>
+      <Unknown index="102" dependencies="187 188 189 190 191"/>
+      <Unknown index="103" dependencies="187 188 189 190 191 192"/>
+      <Unknown index="104" dependencies="187 188 189 190 191 192 193"/>
+      <Unknown index="105" dependencies="187 188 189 190 191 192 193 194"/>
+      <Unknown index="106" dependencies="187 188 189 190 191 192 193 194 195"/>
+      <Unknown index="107" dependencies="187 188 189 190 191 192 193 194 195 196"/>
+      <Unknown index="108" dependencies="187 188 189 190 191 192 193 194 195 196 197"/>
+      <Unknown index="109" dependencies="187 188 189 190 191 192 193 194 195 196 197 198"/>
+      <Unknown index="110" dependencies="187 188 189 190 191 192 193 194 195 196 197 198 199"/>
+      <Unknown index="111" dependencies="187 188 189 190 191 192 193 194 195 196 197 198 199 200"/>
+      <Unknown index="112" dependencies="187 188 189 190 191 192 193 194 195 196 197 198 199 200 201"/>
+      <Unknown index="113" dependencies="187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202"/>
+      <Unknown index="114" dependencies="187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203"/>
+      <Unknown index="115" dependencies="187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204"/>
+      <Unknown index="116" dependencies="187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205"/>
+      <Unknown index="117" dependencies=""/>
+      <Unknown index="118" dependencies="166"/>
+      <Unknown index="119" dependencies="166 167"/>
+      <Unknown index="120" dependencies="166 167 168"/>
+      <Unknown index="121" dependencies="166 167 168 169"/>
+      <Unknown index="122" dependencies="166 167 168 169 170"/>
+      <Unknown index="123" dependencies="166 167 168 169 170 171"/>
+      <Unknown index="124" dependencies="166 167 168 169 170 171 172"/>
+      <Unknown index="125" dependencies="166 167 168 169 170 171 172 173"/>
+      <Unknown index="126" dependencies="166 167 168 169 170 171 172 173 174"/>
+      <Unknown index="127" dependencies="166 167 168 169 170 171 172 173 174 175"/>
+      <Unknown index="128" dependencies="166 167 168 169 170 171 172 173 174 175 176"/>
+      <Unknown index="129" dependencies="166 167 168 169 170 171 172 173 174 175 176 177"/>
+      <Unknown index="130" dependencies="166 167 168 169 170 171 172 173 174 175 176 177 178"/>
+      <Unknown index="131" dependencies="166 167 168 169 170 171 172 173 174 175 176 177 178 179"/>
+      <Unknown index="132" dependencies="166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="133" dependencies="166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181"/>
+      <Unknown index="134" dependencies="166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182"/>
+      <Unknown index="135" dependencies="166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183"/>
+      <Unknown index="136" dependencies="166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184"/>
+      <Unknown index="137" dependencies="166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185"/>
+      <Unknown index="138" dependencies=""/>
+      <Unknown index="139" dependencies="187"/>
+      <Unknown index="140" dependencies="187 188"/>
+      <Unknown index="141" dependencies="187 188 189"/>
+      <Unknown index="142" dependencies="187 188 189 190"/>
+      <Unknown index="143" dependencies="187 188 189 190 191"/>
+      <Unknown index="144" dependencies="187 188 189 190 191 192"/>
+      <Unknown index="145" dependencies="187 188 189 190 191 192 193"/>
+      <Unknown index="146" dependencies="187 188 189 190 191 192 193 194"/>
+      <Unknown index="147" dependencies="187 188 189 190 191 192 193 194 195"/>
+      <Unknown index="148" dependencies="187 188 189 190 191 192 193 194 195 196"/>
+      <Unknown index="149" dependencies="187 188 189 190 191 192 193 194 195 196 197"/>
+      <Unknown index="150" dependencies="187 188 189 190 191 192 193 194 195 196 197 198"/>
+      <Unknown index="151" dependencies="187 188 189 190 191 192 193 194 195 196 197 198 199"/>
+      <Unknown index="152" dependencies="187 188 189 190 191 192 193 194 195 196 197 198 199 200"/>
+      <Unknown index="153" dependencies="187 188 189 190 191 192 193 194 195 196 197 198 199 200 201"/>
+      <Unknown index="154" dependencies="187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202"/>
+      <Unknown index="155" dependencies="187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203"/>
+      <Unknown index="156" dependencies="187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204"/>
+      <Unknown index="157" dependencies="187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205"/>
+      <Unknown index="158" dependencies="27 29"/>
+      <Unknown index="159" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="160" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="161" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="162" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="163" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="164" dependencies="27 28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="165" dependencies="166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+    </Outputs>
+    <Derivatives>
+      <Unknown index="207" dependencies="29"/>
+      <Unknown index="208" dependencies="27 28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="209" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="210" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="211" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="212" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="213" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="214" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="215" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="216" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="217" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="218" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="219" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="220" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="221" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="222" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="223" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="224" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="225" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="226" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="227" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="228" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="229" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="230" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="231" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="232" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="233" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="234" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="235" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="236" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="237" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="238" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="239" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="240" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="241" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="242" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="243" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="244" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="245" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="246" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="247" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="248" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="249" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+    </Derivatives>
+    <InitialUnknowns>
+      <Unknown index="28"/>
+      <Unknown index="29"/>
+      <Unknown index="30"/>
+      <Unknown index="31"/>
+      <Unknown index="32"/>
+      <Unknown index="33"/>
+      <Unknown index="34"/>
+      <Unknown index="35"/>
+      <Unknown index="36"/>
+      <Unknown index="37"/>
+      <Unknown index="38"/>
+      <Unknown index="39"/>
+      <Unknown index="40"/>
+      <Unknown index="41"/>
+      <Unknown index="42"/>
+      <Unknown index="43"/>
+      <Unknown index="44"/>
+      <Unknown index="45"/>
+      <Unknown index="46"/>
+      <Unknown index="47"/>
+      <Unknown index="48"/>
+      <Unknown index="49"/>
+      <Unknown index="50"/>
+      <Unknown index="51"/>
+      <Unknown index="52"/>
+      <Unknown index="53"/>
+      <Unknown index="54"/>
+      <Unknown index="55"/>
+      <Unknown index="56"/>
+      <Unknown index="57"/>
+      <Unknown index="58"/>
+      <Unknown index="59"/>
+      <Unknown index="60"/>
+      <Unknown index="61"/>
+      <Unknown index="62"/>
+      <Unknown index="63"/>
+      <Unknown index="64"/>
+      <Unknown index="65"/>
+      <Unknown index="66"/>
+      <Unknown index="67"/>
+      <Unknown index="68"/>
+      <Unknown index="69"/>
+      <Unknown index="70"/>
+      <Unknown index="71"/>
+      <Unknown index="72"/>
+      <Unknown index="73"/>
+      <Unknown index="74"/>
+      <Unknown index="75"/>
+      <Unknown index="76"/>
+      <Unknown index="77"/>
+      <Unknown index="78"/>
+      <Unknown index="79"/>
+      <Unknown index="80"/>
+      <Unknown index="81"/>
+      <Unknown index="82"/>
+      <Unknown index="83"/>
+      <Unknown index="84"/>
+      <Unknown index="85"/>
+      <Unknown index="86"/>
+      <Unknown index="87"/>
+      <Unknown index="88"/>
+      <Unknown index="89"/>
+      <Unknown index="90"/>
+      <Unknown index="91"/>
+      <Unknown index="92"/>
+      <Unknown index="93"/>
+      <Unknown index="94"/>
+      <Unknown index="95"/>
+      <Unknown index="96"/>
+      <Unknown index="97"/>
+      <Unknown index="98"/>
+      <Unknown index="99"/>
+      <Unknown index="100"/>
+      <Unknown index="101"/>
+      <Unknown index="102"/>
+      <Unknown index="103"/>
+      <Unknown index="104"/>
+      <Unknown index="105"/>
+      <Unknown index="106"/>
+      <Unknown index="107"/>
+      <Unknown index="108"/>
+      <Unknown index="109"/>
+      <Unknown index="110"/>
+      <Unknown index="111"/>
+      <Unknown index="112"/>
+      <Unknown index="113"/>
+      <Unknown index="114"/>
+      <Unknown index="115"/>
+      <Unknown index="116"/>
+      <Unknown index="117"/>
+      <Unknown index="118"/>
+      <Unknown index="119"/>
+      <Unknown index="120"/>
+      <Unknown index="121"/>
+      <Unknown index="122"/>
+      <Unknown index="123"/>
+      <Unknown index="124"/>
+      <Unknown index="125"/>
+      <Unknown index="126"/>
+      <Unknown index="127"/>
+      <Unknown index="128"/>
+      <Unknown index="129"/>
+      <Unknown index="130"/>
+      <Unknown index="131"/>
+      <Unknown index="132"/>
+      <Unknown index="133"/>
+      <Unknown index="134"/>
+      <Unknown index="135"/>
+      <Unknown index="136"/>
+      <Unknown index="137"/>
+      <Unknown index="138"/>
+      <Unknown index="139"/>
+      <Unknown index="140"/>
+      <Unknown index="141"/>
+      <Unknown index="142"/>
+      <Unknown index="143"/>
+      <Unknown index="144"/>
+      <Unknown index="145"/>
+      <Unknown index="146"/>
+      <Unknown index="147"/>
+      <Unknown index="148"/>
+      <Unknown index="149"/>
+      <Unknown index="150"/>
+      <Unknown index="151"/>
+      <Unknown index="152"/>
+      <Unknown index="153"/>
+      <Unknown index="154"/>
+      <Unknown index="155"/>
+      <Unknown index="156"/>
+      <Unknown index="157"/>
+      <Unknown index="158"/>
+      <Unknown index="159"/>
+      <Unknown index="160"/>
+      <Unknown index="161"/>
+      <Unknown index="162"/>
+      <Unknown index="163"/>
+      <Unknown index="164"/>
+      <Unknown index="165"/>
+      <Unknown index="166"/>
+      <Unknown index="167"/>
+      <Unknown index="168"/>
+      <Unknown index="169"/>
+      <Unknown index="170"/>
+      <Unknown index="171"/>
+      <Unknown index="172"/>
+      <Unknown index="173"/>
+      <Unknown index="174"/>
+      <Unknown index="175"/>
+      <Unknown index="176"/>
+      <Unknown index="177"/>
+      <Unknown index="178"/>
+      <Unknown index="179"/>
+      <Unknown index="180"/>
+      <Unknown index="181"/>
+      <Unknown index="182"/>
+      <Unknown index="183"/>
+      <Unknown index="184"/>
+      <Unknown index="185"/>
+      <Unknown index="186"/>
+      <Unknown index="187"/>
+      <Unknown index="188"/>
+      <Unknown index="189"/>
+      <Unknown index="190"/>
+      <Unknown index="191"/>
+      <Unknown index="192"/>
+      <Unknown index="193"/>
+      <Unknown index="194"/>
+      <Unknown index="195"/>
+      <Unknown index="196"/>
+      <Unknown index="197"/>
+      <Unknown index="198"/>
+      <Unknown index="199"/>
+      <Unknown index="200"/>
+      <Unknown index="201"/>
+      <Unknown index="202"/>
+      <Unknown index="203"/>
+      <Unknown index="204"/>
+      <Unknown index="205"/>
+      <Unknown index="206"/>
+      <Unknown index="207"/>
+      <Unknown index="208"/>
+      <Unknown index="209"/>
+      <Unknown index="210"/>
+      <Unknown index="211"/>
+      <Unknown index="212"/>
+      <Unknown index="213"/>
+      <Unknown index="214"/>
+      <Unknown index="215"/>
+      <Unknown index="216"/>
+      <Unknown index="217"/>
+      <Unknown index="218"/>
+      <Unknown index="219"/>
+      <Unknown index="220"/>
+      <Unknown index="221"/>
+      <Unknown index="222"/>
+      <Unknown index="223"/>
+      <Unknown index="224"/>
+      <Unknown index="225"/>
+      <Unknown index="226"/>
+      <Unknown index="227"/>
+      <Unknown index="228"/>
+      <Unknown index="229"/>
+      <Unknown index="230"/>
+      <Unknown index="231"/>
+      <Unknown index="232"/>
+      <Unknown index="233"/>
+      <Unknown index="234"/>
+      <Unknown index="235"/>
+      <Unknown index="236"/>
+      <Unknown index="237"/>
+      <Unknown index="238"/>
+      <Unknown index="239"/>
+      <Unknown index="240"/>
+      <Unknown index="241"/>
+      <Unknown index="242"/>
+      <Unknown index="243"/>
+      <Unknown index="244"/>
+      <Unknown index="245"/>
+      <Unknown index="246"/>
+      <Unknown index="247"/>
+      <Unknown index="248"/>
+      <Unknown index="249"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>

@@ -1,0 +1,49 @@
+"""Fixtures of the fmpy tests: the built FMU (on disk, as shipped) and the physics library's
+own run of the chapter's experiment (the reference), both made by the project's Rust tools."""
+
+import json
+import os
+import shutil
+import subprocess
+import zipfile
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+FMU_DEFAULT = ROOT / "target" / "fmu" / "LaminatedFin.fmu"
+
+
+def cargo():
+    return os.environ.get("CARGO", shutil.which("cargo") or "cargo")
+
+
+@pytest.fixture(scope="session")
+def fmu_path():
+    """The .fmu under test: $LAMFIN_FMU, else target/fmu/LaminatedFin.fmu (built if missing)."""
+    path = Path(os.environ.get("LAMFIN_FMU", FMU_DEFAULT))
+    if not path.exists():
+        subprocess.run([cargo(), "run", "--release", "-p", "fmu-build"], cwd=ROOT, check=True)
+    assert path.exists(), f"{path} was not built"
+    return str(path)
+
+
+@pytest.fixture(scope="session")
+def fmu_dir(fmu_path, tmp_path_factory):
+    """The FMU unpacked (for its resources and its modelDescription.xml)."""
+    d = tmp_path_factory.mktemp("fmu")
+    with zipfile.ZipFile(fmu_path) as z:
+        z.extractall(d)
+    return d
+
+
+@pytest.fixture(scope="session")
+def reference(tmp_path_factory):
+    """The chapter's experiment run by the physics library (fmu-reference), per film."""
+    out = tmp_path_factory.mktemp("ref") / "reference.json"
+    subprocess.run(
+        [cargo(), "run", "--release", "-q", "-p", "fmu-build", "--bin", "fmu-reference", "--", str(out)],
+        cwd=ROOT,
+        check=True,
+    )
+    return json.loads(out.read_text())["films"]

@@ -1,0 +1,104 @@
+"""fmpy's simulate_fmu on the FMU in Co-Simulation and Model Exchange (fmpy's CVode) with a
+torque input signal, and the agreement of the two."""
+
+import numpy as np
+import pytest
+from fmpy import simulate_fmu
+
+TAU_MAX = 0.0588
+OUT = ["theta", "omega", "tau_applied", "tau_p", "I_F", "closure_residual", "f_contact[17]"]
+# Piecewise-constant torque, switching on 1 ms control instants; the last level is beyond the
+# actuator's limit, so the applied torque saturates.
+LEVELS = [(0.0, 0.02), (0.1, -0.03), (0.2, 0.0), (0.25, 0.1)]
+STOP = 0.4
+
+
+def torque_signal():
+    rows = []
+    for k, (t, tau) in enumerate(LEVELS):
+        t_next = LEVELS[k + 1][0] if k + 1 < len(LEVELS) else STOP
+        rows += [(t, tau), (t_next, tau)]
+    return np.array(rows, dtype=[("time", np.float64), ("tau_A", np.float64)])
+
+
+def expected_torque(t):
+    tau = [lv for (t0, lv) in LEVELS if t0 <= t + 1e-12][-1]
+    return np.clip(tau, -TAU_MAX, TAU_MAX)
+
+
+def on_grid(result, times):
+    """The last row at each time of the grid (ME results repeat event instants)."""
+    idx = [np.nonzero(np.abs(result["time"] - t) < 1e-9)[0][-1] for t in times]
+    return result[idx]
+
+
+@pytest.fixture(scope="module")
+def cs(fmu_path):
+    return simulate_fmu(
+        fmu_path, fmi_type="CoSimulation", stop_time=STOP, output_interval=1e-3,
+        input=torque_signal(), output=OUT,
+    )
+
+
+@pytest.fixture(scope="module")
+def cs_fine(fmu_path):
+    return simulate_fmu(
+        fmu_path, fmi_type="CoSimulation", stop_time=STOP, output_interval=1e-3,
+        input=torque_signal(), output=OUT, start_values={"dt_internal": 1e-4},
+    )
+
+
+@pytest.fixture(scope="module")
+def me(fmu_path):
+    return simulate_fmu(
+        fmu_path, fmi_type="ModelExchange", solver="CVode", relative_tolerance=1e-8,
+        stop_time=STOP, output_interval=1e-3, input=torque_signal(), output=OUT,
+    )
+
+
+def check_run(r):
+    assert r["time"][-1] == pytest.approx(STOP)
+    for name in OUT:
+        assert np.all(np.isfinite(r[name])), name
+    # The applied torque is the input clamped to the limit (away from the switching instants).
+    for row in r:
+        t = row["time"]
+        if min(abs(t - t0) for (t0, _) in LEVELS[1:]) > 1e-6:
+            assert row["tau_applied"] == pytest.approx(expected_torque(t), abs=1e-12), t
+    # The fin answers the torque: it turns counter-clockwise under +0.02, then back.
+    i1 = np.searchsorted(r["time"], 0.1)
+    assert r["theta"][i1] > r["theta"][0] + 0.05
+    assert r["omega"][i1 - 1] > 0.5
+    assert np.max(r["closure_residual"]) < 1e-8
+
+
+def test_co_simulation_with_torque_input(cs):
+    check_run(cs)
+
+
+def test_model_exchange_cvode_with_torque_input(me):
+    check_run(me)
+
+
+def differences(cs, me):
+    m = on_grid(me, cs["time"])
+    return (
+        np.max(np.abs(cs["theta"] - m["theta"])),
+        np.max(np.abs(cs["omega"] - m["omega"])),
+        np.max(np.abs(cs["I_F"] - m["I_F"])) / np.max(cs["I_F"]),
+        np.max(np.abs(cs["tau_p"] - m["tau_p"])),
+    )
+
+
+def test_model_exchange_and_co_simulation_agree(cs, cs_fine, me):
+    for label, run in [("RK-Gill, dt_internal 1 ms", cs), ("RK-Gill, dt_internal 0.1 ms", cs_fine)]:
+        d = differences(run, me)
+        print(f"ME (CVode, rtol 1e-8) vs CS ({label}) over {STOP} s: "
+              f"max |d theta| = {d[0]:.3e} rad, max |d omega| = {d[1]:.3e} rad/s, "
+              f"max |d I_F|/I_F = {d[2]:.3e}, max |d tau_p| = {d[3]:.3e} N.m "
+              f"(theta range {np.ptp(run['theta']):.3f} rad)")
+    d = differences(cs, me)
+    assert d[0] < 2e-5 and d[1] < 1e-3 and d[2] < 5e-5 and d[3] < 1e-3
+    fine = differences(cs_fine, me)
+    # A finer internal step brings Co-Simulation closer to CVode.
+    assert fine[0] < d[0] and fine[0] < 2e-6
