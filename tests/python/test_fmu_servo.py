@@ -30,7 +30,7 @@ def run_servo_loop(fmu_path, fmu_dir, film):
     fmu.setupExperiment(startTime=0.0)
     fmu.enterInitializationMode()
     # The film's parameters come from the FMU's own resources (the chapter's three films).
-    params = json.loads((fmu_dir / "resources" / f"film_EI_{film["ei_gfcm2"]:g}_gfcm2.json").read_text())
+    params = json.loads((fmu_dir / "resources" / f"film_EI_{film['ei_gfcm2']:g}_gfcm2.json").read_text())
     names = {"ei": "EI", "dt": "dt_internal"}
     reals = [(vr[names.get(k, k)], v) for k, v in params.items() if k != "integrator"]
     fmu.setReal([r for r, _ in reals], [v for _, v in reals])
