@@ -232,6 +232,8 @@ pub struct FmuState {
     pub params: Params,
     /// Whether the parameters were changed since the simulator was built (initialisation).
     pub rebuild: bool,
+    /// Whether the point was evaluated (restoring evaluates it again, from the same warm start).
+    pub evaluated: bool,
 }
 
 /// Relative tolerance on `currentCommunicationPoint` (importers accumulate it in floating point).
@@ -259,6 +261,7 @@ pub struct Instance {
     ws: Workspace,
     dy: Vec<f64>,
     evaluated: bool,
+    pre_warm: Vec<f64>,
 }
 
 impl fmt::Debug for Instance {
@@ -332,6 +335,7 @@ impl Instance {
             stop_time: None,
             ws,
             evaluated: false,
+            pre_warm: Vec::new(),
         };
         if let Some(uri) = resource_location {
             match resource_dir(uri) {
@@ -513,8 +517,8 @@ impl Instance {
 
     /// fmi2ExitInitializationMode.
     pub fn exit_initialization_mode(&mut self) -> FmiResult {
+        // Validates the parameters; evaluation stays lazy (an evaluation moves the warm start).
         self.ensure_sim()?;
-        self.ensure_evaluated()?;
         self.mode = match self.kind {
             Kind::ModelExchange => Mode::EventMode,
             Kind::CoSimulation => Mode::StepComplete,
@@ -581,31 +585,41 @@ impl Instance {
         Ok(())
     }
 
-    /// Evaluates the model at the current point on the instance's workspace (once per point).
+    /// Evaluates the model at the current point (once per point). Co-Simulation evaluates on
+    /// the simulator's own workspace, exactly as the physics library's experiment does (so an
+    /// importer's loop reproduces it), then copies the results to the instance's workspace;
+    /// Model Exchange evaluates on the instance's workspace, whose rates warm-start the next
+    /// call. The warm start before the evaluation is kept, for exact FMU states.
     fn ensure_evaluated(&mut self) -> FmiResult {
         self.ensure_sim()?;
         if self.evaluated {
             return Ok(());
         }
-        if self.kind == Kind::CoSimulation {
-            // Start from the simulator's own warm start: the outputs are then a function of the
-            // simulator's state alone.
-            let warm = self.sim.workspace().film_rates();
-            self.ws.solver.u.as_mut_slice().copy_from_slice(warm);
+        let t = self.sim.time();
+        let fail = |e: &dyn fmt::Display| {
+            FmiError::error(format!("model evaluation failed at t = {t}: {e}"))
+        };
+        match self.kind {
+            Kind::CoSimulation => {
+                self.pre_warm.clear();
+                self.pre_warm
+                    .extend_from_slice(self.sim.workspace().film_rates());
+                self.sim.evaluate_into(&mut self.dy).map_err(|e| fail(&e))?;
+                self.ws.clone_from(self.sim.workspace());
+            }
+            Kind::ModelExchange => {
+                self.pre_warm.clear();
+                self.pre_warm.extend_from_slice(self.ws.film_rates());
+                derivatives(
+                    self.sim.model(),
+                    self.sim.state(),
+                    self.sim.input(),
+                    &mut self.ws,
+                    &mut self.dy,
+                )
+                .map_err(|e| fail(&e))?;
+            }
         }
-        derivatives(
-            self.sim.model(),
-            self.sim.state(),
-            self.sim.input(),
-            &mut self.ws,
-            &mut self.dy,
-        )
-        .map_err(|e| {
-            FmiError::error(format!(
-                "model evaluation failed at t = {}: {e}",
-                self.sim.time()
-            ))
-        })?;
         self.evaluated = true;
         Ok(())
     }
@@ -769,13 +783,24 @@ impl Instance {
         Ok(())
     }
 
-    /// fmi2GetFMUstate.
+    /// fmi2GetFMUstate. If the current point was evaluated, the warm starts saved are those
+    /// from before the evaluation, which restoring repeats: every number after a restore is
+    /// then the same, bit for bit, whatever the importer calls next.
     pub fn get_state(&mut self) -> FmiResult<FmuState> {
+        let mut snapshot = self.sim.snapshot();
+        let mut eval_warm = self.ws.film_rates().to_vec();
+        if self.evaluated {
+            match self.kind {
+                Kind::CoSimulation => snapshot.warm.clone_from(&self.pre_warm),
+                Kind::ModelExchange => eval_warm.clone_from(&self.pre_warm),
+            }
+        }
         Ok(FmuState {
-            snapshot: self.sim.snapshot(),
-            eval_warm: self.ws.film_rates().to_vec(),
+            snapshot,
+            eval_warm,
             params: self.params.clone(),
             rebuild: self.rebuild,
+            evaluated: self.evaluated,
         })
     }
 
@@ -795,6 +820,9 @@ impl Instance {
         self.params = s.params.clone();
         self.rebuild = s.rebuild;
         self.evaluated = false;
+        if s.evaluated {
+            self.ensure_evaluated()?;
+        }
         Ok(())
     }
 
@@ -1088,6 +1116,7 @@ pub mod serial {
         params(&mut b, &sn.params);
         params(&mut b, &s.params);
         b.push(s.rebuild as u8);
+        b.push(s.evaluated as u8);
         for x in [sn.t, sn.input, sn.h_next, sn.closure_max] {
             b.extend_from_slice(&x.to_le_bytes());
         }
@@ -1156,6 +1185,7 @@ pub mod serial {
         let sp = r.params()?;
         let params = r.params()?;
         let rebuild = r.u8()? != 0;
+        let evaluated = r.u8()? != 0;
         let (t, input, h_next, closure_max) = (r.f64()?, r.f64()?, r.f64()?, r.f64()?);
         let stats = Stats {
             steps: r.u64()?,
@@ -1184,6 +1214,7 @@ pub mod serial {
             eval_warm,
             params,
             rebuild,
+            evaluated,
         })
     }
 }

@@ -10,10 +10,10 @@ import pytest
 from fmpy import read_model_description
 from fmpy.fmi2 import FMU2Slave
 
-# Tolerances: the FMU and the library integrate the same equations with the same RK-Gill steps;
-# they differ only in where the film's Newton rate solve is warm-started from (the library's
-# experiment evaluates outputs on the simulator's own workspace, the FMU on a copy), i.e. at
-# the rate solve's convergence level.
+# Tolerances: the FMU and the library integrate the same equations with the same RK-Gill steps
+# and the same sequence of evaluations (outputs read after the torque is set, as the library's
+# experiment does), so they agree bit for bit here (0.0 seen); the tolerances only allow for a
+# different libm sin in the servo's reference between Python and Rust.
 THETA_TOL = 1e-9  # rad, whole trajectory
 DEG_TOL = 1e-6  # deg, amplitude and tracking figures
 FORCE_TOL = 1e-6  # N

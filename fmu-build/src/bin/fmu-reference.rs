@@ -22,8 +22,16 @@ fn main() -> ExitCode {
         };
         let s = &run.summary;
         let sv = &exp.servo;
-        let theta: Vec<String> = run.samples.iter().map(|x| format!("{:?}", x.theta)).collect();
-        let tau: Vec<String> = run.samples.iter().map(|x| format!("{:?}", x.tau_a)).collect();
+        let theta: Vec<String> = run
+            .samples
+            .iter()
+            .map(|x| format!("{:?}", x.theta))
+            .collect();
+        let tau: Vec<String> = run
+            .samples
+            .iter()
+            .map(|x| format!("{:?}", x.tau_a))
+            .collect();
         let _ = write!(
             json,
             concat!(
