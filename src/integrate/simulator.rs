@@ -258,6 +258,12 @@ impl Simulator {
         r.map(|_| &self.ws)
     }
 
+    /// Solves the film rates with the dense Cholesky (the O(n^3) test oracle) instead of the
+    /// O(n) chain recursion.
+    pub fn use_dense_rate_solver(&mut self, dense: bool) {
+        self.ws.solver.dense = dense;
+    }
+
     /// The workspace of the last evaluation.
     pub fn workspace(&self) -> &Workspace {
         &self.ws

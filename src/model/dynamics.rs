@@ -15,7 +15,7 @@ use super::film::{
 use super::fin::{applied_torque, fin_acceleration};
 use super::fluid::fluid_inertia;
 use super::params::Params;
-use super::rates::{RateError, RateSolver, RowKind};
+use super::rates::{RateError, RateSolver, Row, RowKind};
 use super::state::State;
 use super::vec2::{cross, rot90, scale, sub, V2};
 use std::fmt;
@@ -135,7 +135,7 @@ impl Workspace {
             closure_norm: 0.0,
             contacts: vec![ContactGeom::default(); nj],
             links: vec![DragLink::default(); f.links()],
-            solver: RateSolver::new(nj, f.links() + nj),
+            solver: RateSolver::new(nj, f.n + 1, f.links() + nj),
             vel: vec![[0.0; 2]; nj],
             contact_force: vec![0.0; nj],
             depth_rate: vec![0.0; nj],
@@ -186,12 +186,10 @@ impl fmt::Display for ModelError {
 
 impl std::error::Error for ModelError {}
 
-/// One row of the rate problem: the normal speed `n . v(p)` of a point `p` carried by the
-/// chain joints `first..=last` (positions `pts[0..]`, film index `first + k`), into `row`.
-fn chain_row(row: &mut [f64], p: V2, normal: V2, pts: &[V2], first: usize, last: usize, sign: f64) {
-    for j in first..=last {
-        row[j] = sign * cross(sub(p, pts[j - first]), normal);
-    }
+/// Features `psi` of the row `sign * n . v(p)` for a point p moved by a chain's joints:
+/// entry j is `phi_j . psi = sign * (p - P_j) x n` with `phi_j = (1, P_jx, P_jy)`.
+fn row_features(p: V2, normal: V2, sign: f64) -> [f64; 3] {
+    [sign * cross(p, normal), -sign * normal[1], sign * normal[0]]
 }
 
 /// Velocities of the points of one chain from its joint rates, by prefix sums:
@@ -267,43 +265,33 @@ pub fn derivatives(
         }
         *kappa = f.k * (0.5 * d).tan();
     }
+    for (j, phi) in solver.phi.iter_mut().enumerate() {
+        let p = ws.kin.joint(f, j);
+        *phi = [1.0, p[0], p[1]];
+    }
     solver.clear_rows();
     for link in ws.links.iter() {
-        let (pts, first) = if link.first_joint == 0 {
-            (&ws.kin.right[..], 0)
-        } else {
-            (&ws.kin.left[..], n + 1)
-        };
-        let row = solver.push_row(
-            RowKind::Drag,
-            link.first_joint,
-            link.last_joint + 1,
-            0.0,
-            0.0,
-        );
-        chain_row(row, link.mid, link.n_out, pts, first, link.last_joint, 1.0);
+        solver.push_row(Row {
+            kind: RowKind::Drag,
+            last: Some(link.last_joint),
+            psi: row_features(link.mid, link.n_out, 1.0),
+            offset: 0.0,
+            kpd: 0.0,
+        });
     }
     for (j, c) in ws.contacts.iter().enumerate() {
         if c.depth <= 0.0 {
             continue;
         }
         // dD/dt = -n . v_joint + omega cross(c, n); the joint moves with the joints before it.
-        let (pts, first) = if f.is_right(j) {
-            (&ws.kin.right[..], 0)
-        } else {
-            (&ws.kin.left[..], n + 1)
-        };
-        let offset = omega * fin_rate_factor(c);
-        let row = solver.push_row(
-            RowKind::Contact,
-            first,
-            j.max(first),
-            offset,
-            f.kp * c.depth,
-        );
-        if j > first {
-            chain_row(row, pts[j - first], c.normal, pts, first, j - 1, -1.0);
-        }
+        let first = if f.is_right(j) { 0 } else { n + 1 };
+        solver.push_row(Row {
+            kind: RowKind::Contact,
+            last: (j > first).then(|| j - 1),
+            psi: row_features(ws.kin.joint(f, j), c.normal, -1.0),
+            offset: omega * fin_rate_factor(c),
+            kpd: f.kp * c.depth,
+        });
     }
     solver.solve().map_err(ModelError::Rates)?;
     let u = solver.u.as_slice();

@@ -2,15 +2,21 @@
 //!
 //! With the fin's state known, the film rates u minimise the strictly convex
 //! `Phi(u) = 1/2 b |u|^2 + kappa . u + sum_drag (c/3) max(0, a.u)^3
-//!          + sum_contact 1/(2 B_p) max(0, K_p D + B_p (d.u + e))^2`
+//!          + sum_contact 1/(2 B_p) max(0, K_p D + B_p (a.u + e))^2`
 //! under the closure constraint `G u = -beta g`. Its stationarity conditions are the rate
 //! equations `B u + K tan(Dtheta/2) = tau(u) + G^T lambda`, so the minimiser is the unique
 //! solution. Newton on the KKT system, started from a feasible warm start, with a backtracking
 //! line search on Phi, converges from anywhere.
 //!
-//! Every term acts through a *row*: a linear map from u to a point's normal speed (a link's
-//! outward speed for drag, the penetration rate for a contact). Rows are supported on a
-//! prefix of one chain's joints.
+//! Every term acts through a *row* `a`: the normal speed of a point p along a direction n,
+//! carried by the joints `0..=k` of one chain, `a.u = sum_j u_j (p - P_j) x n`. Each entry is
+//! `phi_j . psi` with the joint's features `phi_j = (1, P_jx, P_jy)` and the row's
+//! `psi = (p x n, -n_y, n_x)`. So the Hessian `b I + sum w a a^T` is, per chain, the mass
+//! matrix of a serial chain whose link k carries the 3x3 "inertia" `sum w psi psi^T` of the
+//! rows ending there: the articulated-body recursion factors it in O(n) (backward pass of
+//! 3x3 articulated matrices, forward pass for each right-hand side), and the closure's 3x3
+//! system is solved once per Newton iteration. The dense Cholesky of the same Hessian is kept
+//! as the oracle (`RateSolver::dense`).
 
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 use std::fmt;
@@ -22,6 +28,22 @@ pub enum RowKind {
     Drag,
     /// Penalty contact at a joint: value = penetration rate dD/dt [m/s].
     Contact,
+}
+
+/// One term of the rate problem.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Row {
+    /// Drag or contact.
+    pub kind: RowKind,
+    /// Last joint (film indexing) of the support, which runs from its chain's first joint;
+    /// `None` for a row no joint rate moves (a base joint's contact).
+    pub last: Option<usize>,
+    /// Row features `psi`: entry j of the row is `phi_j . psi`.
+    pub psi: [f64; 3],
+    /// Constant part of the row's value (the fin's share of dD/dt; 0 for drag) [m/s].
+    pub offset: f64,
+    /// K_p D for a contact row (0 for drag) [N].
+    pub kpd: f64,
 }
 
 /// The rate solve failed.
@@ -50,7 +72,9 @@ impl fmt::Display for RateError {
                 "film rate solve did not converge in {iterations} Newton iterations (last step {step:e} rad/s)"
             ),
             RateError::NonFinite => write!(f, "film rate solve met a non-finite value"),
-            RateError::NotPositiveDefinite => write!(f, "film rate Hessian is not positive definite"),
+            RateError::NotPositiveDefinite => {
+                write!(f, "film rate Hessian is not positive definite")
+            }
             RateError::SingularClosure => write!(f, "film closure Jacobian is singular"),
         }
     }
@@ -63,11 +87,27 @@ pub const MAX_ITERATIONS: usize = 60;
 /// Newton stops after a full step no larger than this, relative to (1 + max |u|).
 pub const STEP_TOL: f64 = 1e-10;
 
+type M3 = [[f64; 3]; 3];
+
+#[inline]
+fn dot3(a: &[f64; 3], b: &[f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+#[inline]
+fn mul3(m: &M3, v: &[f64; 3]) -> [f64; 3] {
+    [dot3(&m[0], v), dot3(&m[1], v), dot3(&m[2], v)]
+}
+
 /// The rate problem at one configuration and its solution. Reused between evaluations: the
 /// previous solution is the next warm start, and no buffer is reallocated once sized.
 #[derive(Debug, Clone)]
 pub struct RateSolver {
     nj: usize,
+    /// Film index where the left chain starts (the right chain is `0..split`).
+    split: usize,
+    /// Use the dense Cholesky (the test oracle) instead of the O(n) chain recursion.
+    pub dense: bool,
     /// Joint damping b (every joint) [N m s/rad].
     pub b: f64,
     /// Drag factor c [kg/m].
@@ -76,23 +116,14 @@ pub struct RateSolver {
     pub bp: f64,
     /// Elastic joint torques K tan(Dtheta/2) [N m].
     pub kappa: Vec<f64>,
+    /// Joint features `phi_j = (1, P_jx, P_jy)` from the joint positions.
+    pub phi: Vec<[f64; 3]>,
     /// Closure Jacobian G, 3 x nj row-major.
     pub g: Vec<f64>,
     /// Closure right-hand side -beta g [m/s, m/s, rad/s].
     pub rhs: [f64; 3],
-    /// Row coefficients, `n_rows x nj` row-major, zero outside `[lo, hi)`.
-    pub rows: Vec<f64>,
-    /// Kind of each row.
-    pub kind: Vec<RowKind>,
-    /// Support start of each row.
-    pub lo: Vec<usize>,
-    /// Support end (exclusive) of each row.
-    pub hi: Vec<usize>,
-    /// Constant part of each row's value (the fin's share of dD/dt; 0 for drag) [m/s].
-    pub offset: Vec<f64>,
-    /// K_p D of each contact row (0 for drag) [N].
-    pub kpd: Vec<f64>,
-    n_rows: usize,
+    /// The rows.
+    pub rows: Vec<Row>,
     /// Solution: joint rates u [rad/s]; on entry, the warm start.
     pub u: DVector<f64>,
     /// Multipliers mu of `grad Phi + G^T mu = 0`; the physical closure reaction is -mu.
@@ -104,43 +135,57 @@ pub struct RateSolver {
     /// Newton iterations of the last solve.
     pub iterations: usize,
     // scratch
-    hess: DMatrix<f64>,
-    x: DMatrix<f64>,
+    weight: Vec<f64>,
+    dz: Vec<f64>,
     grad: DVector<f64>,
     y: DVector<f64>,
+    x: [DVector<f64>; 3],
     du: DVector<f64>,
-    dz: Vec<f64>,
+    prefix: Vec<[f64; 3]>,
+    bucket: Vec<[f64; 3]>,
+    link_q: Vec<M3>,
+    art_u: Vec<[f64; 3]>,
+    art_d: Vec<f64>,
+    back: Vec<f64>,
+    hess: DMatrix<f64>,
+    dense_rows: Vec<f64>,
 }
 
 impl RateSolver {
-    /// A solver for `nj` joints with room for `max_rows` rows; the warm start is zero.
-    pub fn new(nj: usize, max_rows: usize) -> Self {
+    /// A solver for `nj` joints whose left chain starts at film index `split`, with room for
+    /// `max_rows` rows; the warm start is zero.
+    pub fn new(nj: usize, split: usize, max_rows: usize) -> Self {
         RateSolver {
             nj,
+            split,
+            dense: false,
             b: 0.0,
             drag_c: 0.0,
             bp: 0.0,
             kappa: vec![0.0; nj],
+            phi: vec![[0.0; 3]; nj],
             g: vec![0.0; 3 * nj],
             rhs: [0.0; 3],
-            rows: vec![0.0; max_rows * nj],
-            kind: vec![RowKind::Drag; max_rows],
-            lo: vec![0; max_rows],
-            hi: vec![0; max_rows],
-            offset: vec![0.0; max_rows],
-            kpd: vec![0.0; max_rows],
-            n_rows: 0,
+            rows: Vec::with_capacity(max_rows),
             u: DVector::zeros(nj),
             mu: [0.0; 3],
             value: vec![0.0; max_rows],
             force: vec![0.0; max_rows],
             iterations: 0,
-            hess: DMatrix::zeros(nj, nj),
-            x: DMatrix::zeros(nj, 3),
+            weight: vec![0.0; max_rows],
+            dz: vec![0.0; max_rows],
             grad: DVector::zeros(nj),
             y: DVector::zeros(nj),
+            x: [DVector::zeros(nj), DVector::zeros(nj), DVector::zeros(nj)],
             du: DVector::zeros(nj),
-            dz: vec![0.0; max_rows],
+            prefix: vec![[0.0; 3]; nj],
+            bucket: vec![[0.0; 3]; nj],
+            link_q: vec![[[0.0; 3]; 3]; nj],
+            art_u: vec![[0.0; 3]; nj],
+            art_d: vec![0.0; nj],
+            back: vec![0.0; nj],
+            hess: DMatrix::zeros(0, 0),
+            dense_rows: Vec::new(),
         }
     }
 
@@ -151,72 +196,82 @@ impl RateSolver {
 
     /// Removes all rows.
     pub fn clear_rows(&mut self) {
-        self.n_rows = 0;
+        self.rows.clear();
     }
 
-    /// Number of rows.
-    pub fn n_rows(&self) -> usize {
-        self.n_rows
+    /// Appends a row (see [`Row`]); the capacity is fixed at construction.
+    pub fn push_row(&mut self, row: Row) {
+        assert!(
+            self.rows.len() < self.value.len(),
+            "rate solver row capacity exceeded"
+        );
+        self.rows.push(row);
     }
 
-    /// Appends a row supported on `[lo, hi)` and returns its coefficients to fill (zeroed).
-    pub fn push_row(
-        &mut self,
-        kind: RowKind,
-        lo: usize,
-        hi: usize,
-        offset: f64,
-        kpd: f64,
-    ) -> &mut [f64] {
-        let r = self.n_rows;
-        assert!(r < self.kind.len(), "rate solver row capacity exceeded");
-        self.n_rows += 1;
-        self.kind[r] = kind;
-        self.lo[r] = lo;
-        self.hi[r] = hi;
-        self.offset[r] = offset;
-        self.kpd[r] = kpd;
-        let row = &mut self.rows[r * self.nj..(r + 1) * self.nj];
-        row.fill(0.0);
-        row
+    /// The chain (as a film-index range) that joint `j` belongs to.
+    fn chain_of(&self, j: usize) -> std::ops::Range<usize> {
+        if j < self.split {
+            0..self.split
+        } else {
+            self.split..self.nj
+        }
     }
 
-    fn row(&self, r: usize) -> &[f64] {
-        &self.rows[r * self.nj + self.lo[r]..r * self.nj + self.hi[r]]
+    /// Entry j of row r (zero outside its support).
+    pub fn row_entry(&self, r: usize, j: usize) -> f64 {
+        let row = &self.rows[r];
+        match row.last {
+            Some(last) if j <= last && self.chain_of(last).contains(&j) => {
+                dot3(&self.phi[j], &row.psi)
+            }
+            _ => 0.0,
+        }
     }
 
-    fn row_dot(&self, r: usize, v: &DVector<f64>) -> f64 {
-        let lo = self.lo[r];
-        self.row(r)
-            .iter()
-            .zip(&v.as_slice()[lo..self.hi[r]])
-            .map(|(a, b)| a * b)
-            .sum()
+    /// Values `a_r . v` of every row (without offsets) into `out`, in O(n + rows).
+    fn row_values(&mut self, v: &DVector<f64>, out_dz: bool) {
+        for range in [0..self.split, self.split..self.nj] {
+            let mut s = [0.0; 3];
+            for j in range {
+                let w = v[j];
+                let p = &self.phi[j];
+                s = [s[0] + w * p[0], s[1] + w * p[1], s[2] + w * p[2]];
+                self.prefix[j] = s;
+            }
+        }
+        let out = if out_dz {
+            &mut self.dz
+        } else {
+            &mut self.value
+        };
+        for (r, row) in self.rows.iter().enumerate() {
+            out[r] = row.last.map_or(0.0, |k| dot3(&self.prefix[k], &row.psi));
+        }
     }
 
-    /// Value of the non-quadratic part of Phi for row values `z` (with offsets included).
-    fn row_energy(&self, r: usize, z: f64) -> f64 {
-        match self.kind[r] {
+    /// Value of the non-quadratic part of Phi for a row value `z` (offset included).
+    fn row_energy(&self, row: &Row, z: f64) -> f64 {
+        match row.kind {
             RowKind::Drag => {
                 let zp = z.max(0.0);
                 self.drag_c / 3.0 * zp * zp * zp
             }
             RowKind::Contact => {
-                let f = (self.kpd[r] + self.bp * z).max(0.0);
+                let f = (row.kpd + self.bp * z).max(0.0);
                 f * f / (2.0 * self.bp)
             }
         }
     }
 
     /// Force of a row at value `z`, and its Hessian weight (d force / d z).
-    fn row_force(&self, r: usize, z: f64) -> (f64, f64) {
-        match self.kind[r] {
+    fn row_force(&self, row: &Row, z: f64) -> (f64, f64) {
+        match row.kind {
             RowKind::Drag => {
                 let zp = z.max(0.0);
                 (self.drag_c * zp * zp, 2.0 * self.drag_c * zp)
             }
             RowKind::Contact => {
-                let f = (self.kpd[r] + self.bp * z).max(0.0);
+                let f = (row.kpd + self.bp * z).max(0.0);
                 (f, if f > 0.0 { self.bp } else { 0.0 })
             }
         }
@@ -247,50 +302,180 @@ impl RateSolver {
         Ok(())
     }
 
+    /// Factors the Hessian `b I + sum_r weight_r a_r a_r^T`.
+    fn factor(&mut self) -> Result<(), RateError> {
+        if self.dense {
+            return self.factor_dense();
+        }
+        for q in self.link_q.iter_mut() {
+            *q = [[0.0; 3]; 3];
+        }
+        for (r, row) in self.rows.iter().enumerate() {
+            let (w, Some(k)) = (self.weight[r], row.last) else {
+                continue;
+            };
+            if w > 0.0 {
+                let q = &mut self.link_q[k];
+                for (a, qa) in q.iter_mut().enumerate() {
+                    let wa = w * row.psi[a];
+                    for (b, qab) in qa.iter_mut().enumerate() {
+                        *qab += wa * row.psi[b];
+                    }
+                }
+            }
+        }
+        // Backward pass per chain: articulated matrix A (3x3) from the tip to the base.
+        for range in [0..self.split, self.split..self.nj] {
+            let mut art: M3 = [[0.0; 3]; 3];
+            for k in range.rev() {
+                let q = &self.link_q[k];
+                for a in 0..3 {
+                    for b in 0..3 {
+                        art[a][b] += q[a][b];
+                    }
+                }
+                let phi = &self.phi[k];
+                let uk = mul3(&art, phi);
+                let d = self.b + dot3(phi, &uk);
+                if !(d > 0.0 && d.is_finite()) {
+                    return Err(RateError::NotPositiveDefinite);
+                }
+                for a in 0..3 {
+                    for b in 0..3 {
+                        art[a][b] -= uk[a] * uk[b] / d;
+                    }
+                }
+                self.art_u[k] = uk;
+                self.art_d[k] = d;
+            }
+        }
+        Ok(())
+    }
+
+    /// Solves `H x = v` in place with the factorisation of [`RateSolver::factor`].
+    fn solve_in_place(&mut self, v: &mut DVector<f64>) {
+        if self.dense {
+            return self.solve_dense(v);
+        }
+        for range in [0..self.split, self.split..self.nj] {
+            // Backward: g_k = v_k + phi_k . beta_(k+1), beta_k = beta_(k+1) - U_k g_k / D_k
+            // (the cost-to-go from joint k on is 1/2 V^T A_k V - beta_k . V).
+            let mut beta = [0.0; 3];
+            for k in range.clone().rev() {
+                let gk = v[k] + dot3(&self.phi[k], &beta);
+                self.back[k] = gk;
+                let s = gk / self.art_d[k];
+                let uk = &self.art_u[k];
+                beta = [
+                    beta[0] - uk[0] * s,
+                    beta[1] - uk[1] * s,
+                    beta[2] - uk[2] * s,
+                ];
+            }
+            // Forward: x_k = (g_k - U_k . V) / D_k, V += phi_k x_k (V: twist before joint k).
+            let mut tw = [0.0; 3];
+            for k in range {
+                let xk = (self.back[k] - dot3(&self.art_u[k], &tw)) / self.art_d[k];
+                v[k] = xk;
+                let p = &self.phi[k];
+                tw = [tw[0] + p[0] * xk, tw[1] + p[1] * xk, tw[2] + p[2] * xk];
+            }
+        }
+    }
+
+    fn factor_dense(&mut self) -> Result<(), RateError> {
+        let nj = self.nj;
+        let nr = self.rows.len();
+        self.dense_rows.clear();
+        self.dense_rows.resize(nr * nj, 0.0);
+        for r in 0..nr {
+            for j in 0..nj {
+                self.dense_rows[r * nj + j] = self.row_entry(r, j);
+            }
+        }
+        let mut h = DMatrix::zeros(nj, nj);
+        for j in 0..nj {
+            h[(j, j)] = self.b;
+        }
+        for r in 0..nr {
+            let w = self.weight[r];
+            if w > 0.0 {
+                let a = &self.dense_rows[r * nj..(r + 1) * nj];
+                for c in 0..nj {
+                    for i in 0..nj {
+                        h[(i, c)] += w * a[i] * a[c];
+                    }
+                }
+            }
+        }
+        let chol = nalgebra::linalg::Cholesky::new(h).ok_or(RateError::NotPositiveDefinite)?;
+        self.hess = chol.unpack();
+        Ok(())
+    }
+
+    fn solve_dense(&mut self, v: &mut DVector<f64>) {
+        let l = &self.hess;
+        l.solve_lower_triangular_mut(v);
+        l.tr_solve_lower_triangular_mut(v);
+    }
+
+    /// Solves `(b I + sum_r w_r a_r a_r^T) x = v` in place for given row weights (one per
+    /// row): the linear solve inside each Newton iteration, exposed to test the O(n)
+    /// recursion against the dense oracle.
+    pub fn solve_linear(&mut self, weights: &[f64], v: &mut DVector<f64>) -> Result<(), RateError> {
+        self.weight[..weights.len()].copy_from_slice(weights);
+        self.factor()?;
+        self.solve_in_place(v);
+        Ok(())
+    }
+
     /// Solves for the rates. On success `u`, `mu`, `value` and `force` hold the solution.
     pub fn solve(&mut self) -> Result<(), RateError> {
         let nj = self.nj;
+        let nr = self.rows.len();
         if !self.u.iter().all(|v| v.is_finite()) {
             self.u.fill(0.0);
         }
         self.make_feasible()?;
         for it in 1..=MAX_ITERATIONS {
             self.iterations = it;
-            // Gradient, Phi and Hessian at u.
-            let u = &self.u;
-            let uu = u.dot(u);
-            let ku: f64 = self.kappa.iter().zip(u.iter()).map(|(a, b)| a * b).sum();
+            // Row values, forces and Hessian weights at u; Phi and its gradient.
+            let u = std::mem::replace(&mut self.u, DVector::zeros(0));
+            self.row_values(&u, false);
+            self.u = u;
+            let uu = self.u.dot(&self.u);
+            let ku: f64 = self
+                .kappa
+                .iter()
+                .zip(self.u.iter())
+                .map(|(a, b)| a * b)
+                .sum();
             let mut phi = 0.5 * self.b * uu + ku;
-            for j in 0..nj {
-                self.grad[j] = self.b * u[j] + self.kappa[j];
+            for b in self.bucket.iter_mut() {
+                *b = [0.0; 3];
             }
-            self.hess.fill(0.0);
-            for j in 0..nj {
-                self.hess[(j, j)] = self.b;
-            }
-            for r in 0..self.n_rows {
-                let z = self.row_dot(r, &self.u) + self.offset[r];
+            for r in 0..nr {
+                let row = self.rows[r];
+                let z = self.value[r] + row.offset;
                 self.value[r] = z;
-                phi += self.row_energy(r, z);
-                let (f, w) = self.row_force(r, z);
+                phi += self.row_energy(&row, z);
+                let (f, w) = self.row_force(&row, z);
                 self.force[r] = f;
-                let (lo, hi) = (self.lo[r], self.hi[r]);
-                let row = &self.rows[r * nj..(r + 1) * nj];
-                for (g, a) in self.grad.as_mut_slice()[lo..hi]
-                    .iter_mut()
-                    .zip(&row[lo..hi])
-                {
-                    *g += f * a;
-                }
-                if w > 0.0 {
-                    // Lower triangle only: Cholesky reads no more.
-                    for c in lo..hi {
-                        let wc = w * row[c];
-                        let col = &mut self.hess.as_mut_slice()[c * nj..(c + 1) * nj];
-                        for (h, a) in col[c..hi].iter_mut().zip(&row[c..hi]) {
-                            *h += wc * a;
-                        }
+                self.weight[r] = w;
+                if let Some(k) = row.last {
+                    let bk = &mut self.bucket[k];
+                    for (c, p) in bk.iter_mut().zip(&row.psi) {
+                        *c += f * p;
                     }
+                }
+            }
+            // grad_j = b u_j + kappa_j + phi_j . (sum of f psi over rows reaching j).
+            for range in [0..self.split, self.split..self.nj] {
+                let mut t = [0.0; 3];
+                for j in range.rev() {
+                    let bj = &self.bucket[j];
+                    t = [t[0] + bj[0], t[1] + bj[1], t[2] + bj[2]];
+                    self.grad[j] = self.b * self.u[j] + self.kappa[j] + dot3(&self.phi[j], &t);
                 }
             }
             if !phi.is_finite() || !self.grad.iter().all(|g| g.is_finite()) {
@@ -298,31 +483,30 @@ impl RateSolver {
             }
             // Newton direction on the constraint's null space:
             // H du + G^T mu = -grad, G du = 0.
-            let hess = std::mem::replace(&mut self.hess, DMatrix::zeros(0, 0));
-            let Some(chol) = nalgebra::linalg::Cholesky::new(hess) else {
-                self.hess = DMatrix::zeros(nj, nj);
-                return Err(RateError::NotPositiveDefinite);
-            };
-            self.y.copy_from(&self.grad);
-            chol.solve_mut(&mut self.y);
+            self.factor()?;
+            let mut y = std::mem::replace(&mut self.y, DVector::zeros(0));
+            y.copy_from(&self.grad);
+            self.solve_in_place(&mut y);
+            self.y = y;
             for i in 0..3 {
-                for j in 0..nj {
-                    self.x[(j, i)] = self.g[i * nj + j];
-                }
+                let mut x = std::mem::replace(&mut self.x[i], DVector::zeros(0));
+                x.as_mut_slice()
+                    .copy_from_slice(&self.g[i * nj..(i + 1) * nj]);
+                self.solve_in_place(&mut x);
+                self.x[i] = x;
             }
-            chol.solve_mut(&mut self.x);
-            self.hess = chol.unpack();
             let mut s = Matrix3::zeros();
             let mut gy = Vector3::zeros();
             for i in 0..3 {
                 gy[i] = self.g_dot(i, self.y.as_slice());
                 for k in 0..3 {
-                    s[(i, k)] = self.g_dot(i, self.x.column(k).as_slice());
+                    s[(i, k)] = self.g_dot(i, self.x[k].as_slice());
                 }
             }
             let mu = s.lu().solve(&(-gy)).ok_or(RateError::SingularClosure)?;
             for j in 0..nj {
-                self.du[j] = -self.y[j] - (0..3).map(|k| self.x[(j, k)] * mu[k]).sum::<f64>();
+                self.du[j] =
+                    -self.y[j] - self.x[0][j] * mu[0] - self.x[1][j] * mu[1] - self.x[2][j] * mu[2];
             }
             self.mu = [mu[0], mu[1], mu[2]];
             let step = self.du.amax();
@@ -345,14 +529,14 @@ impl RateSolver {
                 .zip(self.du.iter())
                 .map(|(a, b)| a * b)
                 .sum();
-            for r in 0..self.n_rows {
-                self.dz[r] = self.row_dot(r, &self.du);
-            }
+            let du = std::mem::replace(&mut self.du, DVector::zeros(0));
+            self.row_values(&du, true);
+            self.du = du;
             let mut t = 1.0;
             loop {
                 let mut phi_t = 0.5 * self.b * (uu + 2.0 * t * udu + t * t * dudu) + ku + t * kdu;
-                for r in 0..self.n_rows {
-                    phi_t += self.row_energy(r, self.value[r] + t * self.dz[r]);
+                for r in 0..nr {
+                    phi_t += self.row_energy(&self.rows[r], self.value[r] + t * self.dz[r]);
                 }
                 // The slack absorbs rounding in Phi once the decrease is at machine precision.
                 if phi_t <= phi + 1e-4 * t * slope + 1e-15 * phi.abs() {
@@ -382,12 +566,12 @@ impl RateSolver {
     /// True if a full step along du switches a row between its smooth pieces (drag on/off,
     /// contact force clipped or not), where Newton's local model was not the function's.
     fn activity_changed(&self) -> bool {
-        (0..self.n_rows).any(|r| {
+        self.rows.iter().enumerate().any(|(r, row)| {
             let (z0, z1) = (self.value[r], self.value[r] + self.dz[r]);
-            match self.kind[r] {
+            match row.kind {
                 RowKind::Drag => (z0 > 0.0) != (z1 > 0.0),
                 RowKind::Contact => {
-                    (self.kpd[r] + self.bp * z0 > 0.0) != (self.kpd[r] + self.bp * z1 > 0.0)
+                    (row.kpd + self.bp * z0 > 0.0) != (row.kpd + self.bp * z1 > 0.0)
                 }
             }
         })
@@ -395,10 +579,14 @@ impl RateSolver {
 
     /// Row values and forces at the final u.
     fn finish(&mut self) {
-        for r in 0..self.n_rows {
-            let z = self.row_dot(r, &self.u) + self.offset[r];
+        let u = std::mem::replace(&mut self.u, DVector::zeros(0));
+        self.row_values(&u, false);
+        self.u = u;
+        for r in 0..self.rows.len() {
+            let row = self.rows[r];
+            let z = self.value[r] + row.offset;
             self.value[r] = z;
-            self.force[r] = self.row_force(r, z).0;
+            self.force[r] = self.row_force(&row, z).0;
         }
     }
 }
