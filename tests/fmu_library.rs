@@ -1150,3 +1150,47 @@ fn the_integrator_enumeration_selects_the_co_simulation_method() {
     // SAFETY: live instance.
     assert_eq!(unsafe { (api.set_integer)(i.c, &vr, 1, &4) }, ERROR);
 }
+
+#[test]
+fn model_structure_dependencies_cover_the_numerical_jacobian() {
+    let t = table();
+    let fmu = Inst::new(ME, false);
+    fmu.init();
+    fmu.me_to_continuous();
+    // A state with the film moving and touching the fin, the torque unsaturated.
+    fmu.set1("tau_A", 0.03);
+    let mut x = fmu.states();
+    for _ in 0..150 {
+        fmu.set_states(&x);
+        let d = fmu.derivatives();
+        for (xi, di) in x.iter_mut().zip(&d) {
+            *xi += 5e-4 * di;
+        }
+    }
+    fmu.set_states(&x);
+    let unknowns: Vec<&lamfin::fmi2::variables::Variable> = t
+        .vars
+        .iter()
+        .filter(|v| t.dependencies(v).is_some())
+        .collect();
+    let uvr: Vec<u32> = unknowns.iter().map(|v| v.vr).collect();
+    let mut knowns = t.state_vr.clone();
+    knowns.push(t.input_vr);
+    let mut entries = 0;
+    for &k in &knowns {
+        let col = fmu.directional(&uvr, &[k], &[1.0]);
+        for (v, d) in unknowns.iter().zip(&col) {
+            if d.abs() > 1e-7 {
+                entries += 1;
+                let deps = t.dependencies(v).unwrap();
+                assert!(
+                    deps.contains(&k),
+                    "{} depends on {} (d = {d:e}) but ModelStructure does not say so",
+                    v.name,
+                    t.vars[k as usize].name
+                );
+            }
+        }
+    }
+    assert!(entries > 1000, "only {entries} nonzero entries");
+}
