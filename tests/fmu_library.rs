@@ -23,18 +23,10 @@ const ERROR: St = 3;
 const ME: c_int = 0;
 const CS: c_int = 1;
 
-/// The importer's logger. The FMU calls it as the variadic fmi2CallbackLogger with the format
-/// "%s" and the message as the one variadic argument; on the x86-64 and AArch64 Linux calling
-/// conventions that is passed exactly like a sixth fixed argument, which this reads (stable
-/// Rust cannot define a variadic function).
-type LoggerFn = unsafe extern "C" fn(
-    *mut c_void,
-    *const c_char,
-    St,
-    *const c_char,
-    *const c_char,
-    *const c_char,
-);
+/// The importer's logger. fmi2CallbackLogger is variadic; the FMU calls it with the message as
+/// the format ('%' doubled) and no variadic arguments, so a fixed-argument function reads it
+/// (stable Rust cannot define a variadic function).
+type LoggerFn = unsafe extern "C" fn(*mut c_void, *const c_char, St, *const c_char, *const c_char);
 
 #[repr(C)]
 struct Callbacks {
@@ -231,7 +223,6 @@ unsafe extern "C" fn collect(
     _name: *const c_char,
     status: St,
     category: *const c_char,
-    _format: *const c_char,
     message: *const c_char,
 ) {
     // SAFETY: env is the Arc<Logs> pointer given at instantiation (alive as long as the
@@ -242,7 +233,7 @@ unsafe extern "C" fn collect(
         logs.lock().unwrap().push(Log {
             status,
             category: s(category),
-            message: s(message),
+            message: s(message).replace("%%", "%"),
         });
     }
 }
@@ -738,6 +729,14 @@ fn logging_categories_are_honoured() {
         .any(|l| l.category == "logAll" && l.message == "fmi2GetReal"));
     // Unknown categories are refused.
     assert_eq!(a.categories(true, &["logNonsense"]), ERROR);
+    // A '%' in a message reaches the importer's printf-style logger intact.
+    assert_eq!(a.categories(true, &["log%sNonsense"]), ERROR);
+    assert!(a
+        .logs
+        .lock()
+        .unwrap()
+        .iter()
+        .any(|l| l.message.contains("\"log%sNonsense\"")));
     // loggingOn = true at instantiation: events from the start.
     let b = Inst::new(ME, true);
     assert!(count(&b, "logEvents") >= 1);

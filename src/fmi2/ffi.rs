@@ -280,16 +280,17 @@ fn c_string(s: &str) -> CString {
 impl CLogger {
     fn log(&self, status: Status, category: &str, message: &str) {
         let category = c_string(category);
-        let message = c_string(message);
+        // The message is the logger's printf format, with no arguments: a '%' in it is doubled,
+        // so importers that format print it as is, and those that do not still get the text.
+        let message = c_string(&message.replace('%', "%%"));
         // SAFETY: the logger is the importer's function for this instance; the strings live
-        // for the call, and the message goes through "%s" so no '%' in it is interpreted.
+        // for the call, and the format has no conversion that would read a variadic argument.
         unsafe {
             (self.f)(
                 self.env,
                 self.name.as_ptr(),
                 status as fmi2Status,
                 category.as_ptr(),
-                c"%s".as_ptr(),
                 message.as_ptr(),
             )
         }
