@@ -5,5 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo fmt --all -- --check
 cargo clippy --workspace --all-targets --release -- -D warnings
+# The FMU first: the Rust FMU tests load the .so out of target/fmu/LaminatedFin.fmu.
+cargo run --release -p fmu-build
 cargo test --workspace --release
 bash scripts/fmu-tests.sh

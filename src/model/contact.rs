@@ -22,7 +22,11 @@ pub struct ContactGeom {
 
 /// Penetration and normal of a joint at `p`, side sign `sigma`, fin at angle `theta`.
 pub fn contact_geometry(p: V2, sigma: f64, theta: f64, fin_length: f64, h: f64) -> ContactGeom {
-    let e = unit(theta);
+    contact_geometry_along(p, sigma, unit(theta), fin_length, h)
+}
+
+/// As [`contact_geometry`], with the fin's unit vector `e = (cos theta, sin theta)` given.
+fn contact_geometry_along(p: V2, sigma: f64, e: V2, fin_length: f64, h: f64) -> ContactGeom {
     let nn = [-e[1], e[0]];
     let s = dot(p, e);
     let t = dot(p, nn);
@@ -69,9 +73,10 @@ pub fn contact_geometries(
     h: f64,
     out: &mut [ContactGeom],
 ) {
+    let e = unit(theta);
     for (j, g) in out.iter_mut().enumerate() {
         let sigma = if f.is_right(j) { -1.0 } else { 1.0 };
-        *g = contact_geometry(kin.joint(f, j), sigma, theta, fin_length, h);
+        *g = contact_geometry_along(kin.joint(f, j), sigma, e, fin_length, h);
     }
 }
 

@@ -5,7 +5,7 @@
 //! force when it moves inward (the enclosed fluid moves with it), `c = 1/2 C_d rho_w d l`.
 
 use super::film::{FilmLayout, Kinematics};
-use super::vec2::{add, scale, unit, V2};
+use super::vec2::{add, scale, sub, V2};
 
 /// One physical link as drag sees it.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -26,11 +26,13 @@ pub struct DragLink {
 /// normal is the traversal tangent turned clockwise.
 pub fn drag_links(f: &FilmLayout, kin: &Kinematics, out: &mut [DragLink]) {
     let n = f.n;
-    let half = 0.5 * f.l;
+    let inv_l = 1.0 / f.l;
+    // Unit tangent of a link from its end points (the kinematics' own sin/cos).
+    let tangent = |a: V2, b: V2| scale(inv_l, sub(b, a));
     for (k, link) in out[..=n].iter_mut().enumerate() {
-        let t = unit(kin.phi_right[k]);
+        let t = tangent(kin.right[k], kin.right[k + 1]);
         *link = DragLink {
-            mid: add(kin.right[k], scale(half, t)),
+            mid: scale(0.5, add(kin.right[k], kin.right[k + 1])),
             n_out: [t[1], -t[0]],
             first_joint: 0,
             last_joint: k,
@@ -38,9 +40,9 @@ pub fn drag_links(f: &FilmLayout, kin: &Kinematics, out: &mut [DragLink]) {
     }
     for k in 0..n - 1 {
         // Traversed downward: the traversal tangent is -t, turned clockwise is (-t_y, t_x).
-        let t = unit(kin.phi_left[k]);
+        let t = tangent(kin.left[k], kin.left[k + 1]);
         out[n + 1 + k] = DragLink {
-            mid: add(kin.left[k], scale(half, t)),
+            mid: scale(0.5, add(kin.left[k], kin.left[k + 1])),
             n_out: [-t[1], t[0]],
             first_joint: n + 1,
             last_joint: n + 1 + k,

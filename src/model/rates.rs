@@ -134,19 +134,20 @@ pub struct RateSolver {
     pub force: Vec<f64>,
     /// Newton iterations of the last solve.
     pub iterations: usize,
+    /// Newton iterations of every solve since construction.
+    pub total_iterations: u64,
     // scratch
     weight: Vec<f64>,
     dz: Vec<f64>,
     grad: DVector<f64>,
-    y: DVector<f64>,
-    x: [DVector<f64>; 3],
     du: DVector<f64>,
     prefix: Vec<[f64; 3]>,
     bucket: Vec<[f64; 3]>,
     link_q: Vec<M3>,
     art_u: Vec<[f64; 3]>,
-    art_d: Vec<f64>,
-    back: Vec<f64>,
+    art_inv_d: Vec<f64>,
+    rhs4: Vec<[f64; 4]>,
+    back4: Vec<[f64; 4]>,
     hess: DMatrix<f64>,
     dense_rows: Vec<f64>,
 }
@@ -172,18 +173,18 @@ impl RateSolver {
             value: vec![0.0; max_rows],
             force: vec![0.0; max_rows],
             iterations: 0,
+            total_iterations: 0,
             weight: vec![0.0; max_rows],
             dz: vec![0.0; max_rows],
             grad: DVector::zeros(nj),
-            y: DVector::zeros(nj),
-            x: [DVector::zeros(nj), DVector::zeros(nj), DVector::zeros(nj)],
             du: DVector::zeros(nj),
             prefix: vec![[0.0; 3]; nj],
             bucket: vec![[0.0; 3]; nj],
             link_q: vec![[[0.0; 3]; 3]; nj],
             art_u: vec![[0.0; 3]; nj],
-            art_d: vec![0.0; nj],
-            back: vec![0.0; nj],
+            art_inv_d: vec![0.0; nj],
+            rhs4: vec![[0.0; 4]; nj],
+            back4: vec![[0.0; 4]; nj],
             hess: DMatrix::zeros(0, 0),
             dense_rows: Vec::new(),
         }
@@ -346,39 +347,60 @@ impl RateSolver {
                     }
                 }
                 self.art_u[k] = uk;
-                self.art_d[k] = d;
+                self.art_inv_d[k] = 1.0 / d;
             }
         }
         Ok(())
     }
 
-    /// Solves `H x = v` in place with the factorisation of [`RateSolver::factor`].
-    fn solve_in_place(&mut self, v: &mut DVector<f64>) {
+    /// Solves `H x = v` for the four right-hand sides interleaved in `rhs4` (one `[f64; 4]`
+    /// per joint), in place, with the factorisation of [`RateSolver::factor`].
+    fn solve4(&mut self) {
         if self.dense {
-            return self.solve_dense(v);
+            for c in 0..4 {
+                let mut v = DVector::from_fn(self.nj, |j, _| self.rhs4[j][c]);
+                self.solve_dense(&mut v);
+                for (r, x) in self.rhs4.iter_mut().zip(v.iter()) {
+                    r[c] = *x;
+                }
+            }
+            return;
         }
         for range in [0..self.split, self.split..self.nj] {
             // Backward: g_k = v_k + phi_k . beta_(k+1), beta_k = beta_(k+1) - U_k g_k / D_k
             // (the cost-to-go from joint k on is 1/2 V^T A_k V - beta_k . V).
-            let mut beta = [0.0; 3];
+            let mut beta = [[0.0; 4]; 3];
             for k in range.clone().rev() {
-                let gk = v[k] + dot3(&self.phi[k], &beta);
-                self.back[k] = gk;
-                let s = gk / self.art_d[k];
-                let uk = &self.art_u[k];
-                beta = [
-                    beta[0] - uk[0] * s,
-                    beta[1] - uk[1] * s,
-                    beta[2] - uk[2] * s,
-                ];
+                let (phi, uk, inv_d) = (&self.phi[k], &self.art_u[k], self.art_inv_d[k]);
+                let v = &self.rhs4[k];
+                let mut gk = [0.0; 4];
+                for c in 0..4 {
+                    gk[c] = v[c] + phi[0] * beta[0][c] + phi[1] * beta[1][c] + phi[2] * beta[2][c];
+                }
+                self.back4[k] = gk;
+                for (a, ba) in beta.iter_mut().enumerate() {
+                    let ua = uk[a] * inv_d;
+                    for c in 0..4 {
+                        ba[c] -= ua * gk[c];
+                    }
+                }
             }
             // Forward: x_k = (g_k - U_k . V) / D_k, V += phi_k x_k (V: twist before joint k).
-            let mut tw = [0.0; 3];
+            let mut tw = [[0.0; 4]; 3];
             for k in range {
-                let xk = (self.back[k] - dot3(&self.art_u[k], &tw)) / self.art_d[k];
-                v[k] = xk;
-                let p = &self.phi[k];
-                tw = [tw[0] + p[0] * xk, tw[1] + p[1] * xk, tw[2] + p[2] * xk];
+                let (phi, uk, inv_d) = (&self.phi[k], &self.art_u[k], self.art_inv_d[k]);
+                let gk = &self.back4[k];
+                let mut xk = [0.0; 4];
+                for c in 0..4 {
+                    xk[c] =
+                        (gk[c] - uk[0] * tw[0][c] - uk[1] * tw[1][c] - uk[2] * tw[2][c]) * inv_d;
+                }
+                self.rhs4[k] = xk;
+                for (a, ta) in tw.iter_mut().enumerate() {
+                    for c in 0..4 {
+                        ta[c] += phi[a] * xk[c];
+                    }
+                }
             }
         }
     }
@@ -425,7 +447,13 @@ impl RateSolver {
     pub fn solve_linear(&mut self, weights: &[f64], v: &mut DVector<f64>) -> Result<(), RateError> {
         self.weight[..weights.len()].copy_from_slice(weights);
         self.factor()?;
-        self.solve_in_place(v);
+        for (r, x) in self.rhs4.iter_mut().zip(v.iter()) {
+            *r = [*x, 0.0, 0.0, 0.0];
+        }
+        self.solve4();
+        for (x, r) in v.iter_mut().zip(&self.rhs4) {
+            *x = r[0];
+        }
         Ok(())
     }
 
@@ -439,6 +467,7 @@ impl RateSolver {
         self.make_feasible()?;
         for it in 1..=MAX_ITERATIONS {
             self.iterations = it;
+            self.total_iterations += 1;
             // Row values, forces and Hessian weights at u; Phi and its gradient.
             let u = std::mem::replace(&mut self.u, DVector::zeros(0));
             self.row_values(&u, false);
@@ -484,29 +513,29 @@ impl RateSolver {
             // Newton direction on the constraint's null space:
             // H du + G^T mu = -grad, G du = 0.
             self.factor()?;
-            let mut y = std::mem::replace(&mut self.y, DVector::zeros(0));
-            y.copy_from(&self.grad);
-            self.solve_in_place(&mut y);
-            self.y = y;
-            for i in 0..3 {
-                let mut x = std::mem::replace(&mut self.x[i], DVector::zeros(0));
-                x.as_mut_slice()
-                    .copy_from_slice(&self.g[i * nj..(i + 1) * nj]);
-                self.solve_in_place(&mut x);
-                self.x[i] = x;
+            for j in 0..nj {
+                self.rhs4[j] = [self.grad[j], self.g[j], self.g[nj + j], self.g[2 * nj + j]];
             }
+            self.solve4();
+            // rhs4[j] = [(H^-1 grad)_j, (H^-1 G^T)_j0, _j1, _j2]
             let mut s = Matrix3::zeros();
             let mut gy = Vector3::zeros();
             for i in 0..3 {
-                gy[i] = self.g_dot(i, self.y.as_slice());
+                let gi = &self.g[i * nj..(i + 1) * nj];
+                let mut acc = [0.0; 4];
+                for (gij, x) in gi.iter().zip(&self.rhs4) {
+                    for c in 0..4 {
+                        acc[c] += gij * x[c];
+                    }
+                }
+                gy[i] = acc[0];
                 for k in 0..3 {
-                    s[(i, k)] = self.g_dot(i, self.x[k].as_slice());
+                    s[(i, k)] = acc[1 + k];
                 }
             }
             let mu = s.lu().solve(&(-gy)).ok_or(RateError::SingularClosure)?;
-            for j in 0..nj {
-                self.du[j] =
-                    -self.y[j] - self.x[0][j] * mu[0] - self.x[1][j] * mu[1] - self.x[2][j] * mu[2];
+            for (d, x) in self.du.iter_mut().zip(&self.rhs4) {
+                *d = -x[0] - x[1] * mu[0] - x[2] * mu[1] - x[3] * mu[2];
             }
             self.mu = [mu[0], mu[1], mu[2]];
             let step = self.du.amax();
