@@ -1193,3 +1193,44 @@ fn model_structure_dependencies_cover_the_numerical_jacobian() {
     }
     assert!(entries > 1000, "only {entries} nonzero entries");
 }
+
+#[test]
+fn model_exchange_derivatives_are_a_function_of_the_point_alone() {
+    let a = Inst::new(ME, false);
+    let b = Inst::new(ME, false);
+    for i in [&a, &b] {
+        i.init();
+        i.me_to_continuous();
+        i.set1("tau_A", 0.03);
+    }
+    let x0 = a.states();
+    // a wanders off first; b goes straight to the point.
+    let mut x = x0.clone();
+    for _ in 0..50 {
+        a.set_states(&x);
+        let d = a.derivatives();
+        for (xi, di) in x.iter_mut().zip(&d) {
+            *xi += 1e-3 * di;
+        }
+    }
+    for i in [&a, &b] {
+        assert_eq!(i.set_states(&x), OK);
+    }
+    assert_eq!(a.derivatives(), b.derivatives());
+    // Near equilibrium, a state nudged by 1e-20 changes the derivatives by no noise.
+    for i in [&a, &b] {
+        i.set1("tau_A", 0.0);
+        assert_eq!(i.set_states(&x0), OK);
+    }
+    let d0 = a.derivatives();
+    let mut x1 = x0.clone();
+    x1[1] += 1e-20;
+    b.set_states(&x1);
+    let d1 = b.derivatives();
+    assert_eq!(d1[0], 1e-20);
+    assert_eq!(
+        d0[2..],
+        d1[2..],
+        "film rates do not depend on omega without contact"
+    );
+}

@@ -588,8 +588,8 @@ impl Instance {
     /// Evaluates the model at the current point (once per point). Co-Simulation evaluates on
     /// the simulator's own workspace, exactly as the physics library's experiment does (so an
     /// importer's loop reproduces it), then copies the results to the instance's workspace;
-    /// Model Exchange evaluates on the instance's workspace, whose rates warm-start the next
-    /// call. The warm start before the evaluation is kept, for exact FMU states.
+    /// Model Exchange evaluates on the instance's workspace from a cold start. The warm start
+    /// before the evaluation is kept, for exact FMU states.
     fn ensure_evaluated(&mut self) -> FmiResult {
         self.ensure_sim()?;
         if self.evaluated {
@@ -610,6 +610,11 @@ impl Instance {
             Kind::ModelExchange => {
                 self.pre_warm.clear();
                 self.pre_warm.extend_from_slice(self.ws.film_rates());
+                // A cold start: the derivatives are then a function of (x, u, p) alone, to the
+                // last bit. With a warm start carried from the previous call they would depend
+                // on the call history at rounding level, which ruins an importer's
+                // difference-quotient Jacobian near equilibrium (CVode from rest diverged).
+                self.ws.solver.u.fill(0.0);
                 derivatives(
                     self.sim.model(),
                     self.sim.state(),
@@ -986,6 +991,9 @@ impl Instance {
             }
         }
         let mut ws = self.ws.clone();
+        if self.kind == Kind::ModelExchange {
+            ws.solver.u.fill(0.0); // as ensure_evaluated: a pure function of the point
+        }
         let mut dy = vec![0.0; y.len()];
         derivatives(self.sim.model(), &y, tau, &mut ws, &mut dy)
             .map_err(|e| FmiError::error(format!("model evaluation failed: {e}")))?;

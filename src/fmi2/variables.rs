@@ -524,12 +524,13 @@ impl TableBuilder {
             Tuning::Tunable => Variability::Tunable,
             Tuning::Fixed => Variability::Fixed,
         };
-        // The physics docs end with " [unit]": the unit has its own attribute.
-        let desc = match info.description.rfind(" [") {
-            Some(k) if info.description.ends_with(']') => &info.description[..k],
-            _ => info.description,
+        // The physics docs end with " [unit].": the unit has its own attribute.
+        let desc = info.description.trim().trim_end_matches('.');
+        let desc = match desc.rfind(" [") {
+            Some(k) if desc.ends_with(']') => &desc[..k],
+            _ => desc,
         };
-        let desc = desc.trim().trim_end_matches('.').to_string();
+        let desc = desc.trim_end_matches('.').to_string();
         let desc = match info.name {
             "dt" | "rtol" | "atol" => format!("{desc} (Co-Simulation only)"),
             _ => desc,

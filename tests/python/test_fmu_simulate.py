@@ -102,3 +102,22 @@ def test_model_exchange_and_co_simulation_agree(cs, cs_fine, me):
     fine = differences(cs_fine, me)
     # A finer internal step brings Co-Simulation closer to CVode.
     assert fine[0] < d[0] and fine[0] < 2e-6
+
+
+@pytest.mark.parametrize("ei", [3.14, 31.4, 314.0])
+def test_model_exchange_from_exact_rest_under_a_sine_torque(fmu_path, ei):
+    """Regression: from the exact equilibrium with zero torque, CVode's difference-quotient
+    Jacobian needs derivatives that are a function of the state alone (no warm-start history):
+    with them it runs, and follows Co-Simulation (which holds the input over each 1 ms step,
+    where ME interpolates it linearly)."""
+    t = np.linspace(0.0, 1.0, 1001)
+    sig = np.array(list(zip(t, 0.04 * np.sin(2 * np.pi * 2 * t))), dtype=[("time", np.float64), ("tau_A", np.float64)])
+    start = {"EI": ei * 9.80665e-7}
+    me = simulate_fmu(fmu_path, fmi_type="ModelExchange", solver="CVode", relative_tolerance=1e-6,
+                      stop_time=1.0, output_interval=1e-3, input=sig, start_values=start, output=["theta"])
+    cs = simulate_fmu(fmu_path, fmi_type="CoSimulation", stop_time=1.0, output_interval=1e-3,
+                      input=sig, start_values=start, output=["theta"])
+    d = np.degrees(np.max(np.abs(on_grid(me, cs["time"])["theta"] - cs["theta"])))
+    print(f"EI = {ei}: ME from rest vs CS, max |d theta| = {d:.3e} deg "
+          f"(swing {np.degrees(np.ptp(cs['theta'])):.1f} deg)")
+    assert d < 0.5
