@@ -507,6 +507,22 @@ fn co_simulation_matches_the_library_bit_for_bit() {
     let want = [sim.state()[0], sim.state()[1], sim.state()[2 + 6]];
     assert_eq!(got, want, "FMU vs library after 0.3 s");
     assert!(got[0] > 1.6, "the fin moved: theta = {}", got[0]);
+    // Variable communication steps, sub-stepped to at most dt_internal, land exactly.
+    let mut t = 0.3;
+    for h in [2.5e-3, 0.7e-3, 1e-3, 4e-4, 3.3e-3] {
+        assert_eq!(fmu.step(t, h), OK);
+        sim.advance(h).unwrap();
+        t += h;
+    }
+    let got = fmu.get(&[theta, omega, q7]).unwrap();
+    assert_eq!(got, [sim.state()[0], sim.state()[1], sim.state()[2 + 6]]);
+    let mut last = 0.0;
+    // SAFETY: a live instance, a valid slot.
+    assert_eq!(
+        unsafe { (fmu.api.get_real_status)(fmu.c, 2, &mut last) },
+        OK
+    );
+    assert_eq!(last, t);
     // The applied torque is the input clamped to tau_max.
     fmu.set(&[tau], &[0.5]);
     assert_eq!(fmu.get1("tau_applied"), 0.0588);
