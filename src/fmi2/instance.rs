@@ -1099,7 +1099,6 @@ fn output_value(ws: &Workspace, f: &crate::model::film::FilmLayout, o: Output) -
 /// Byte serialisation of an [`FmuState`] (little endian, versioned, length-checked).
 pub mod serial {
     use super::*;
-    use crate::model::Integrator;
 
     const MAGIC: &[u8; 8] = b"LAMFIN01";
 
@@ -1207,7 +1206,6 @@ pub mod serial {
         if !r.0.is_empty() {
             return Err(FmiError::error("serialized FMU state has trailing bytes"));
         }
-        let _ = Integrator::ALL;
         Ok(FmuState {
             snapshot: Snapshot {
                 params: sp,
