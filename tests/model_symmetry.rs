@@ -31,6 +31,7 @@ fn mirrored_reference_gives_mirrored_fin_and_film() {
     let n = a.model().film.n;
     let (mut worst_fin, mut worst_film, mut worst_if, mut worst_tp) =
         (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+    let (mut worst_load, mut base_seen) = (0.0f64, 0.0f64);
     for k in 0..1000 {
         let t = k as f64 * 1e-3;
         for (sim, s) in [(&mut a, &servo), (&mut b, &mirrored)] {
@@ -59,6 +60,26 @@ fn mirrored_reference_gives_mirrored_fin_and_film() {
         worst_if = worst_if.max((ia - ib).abs() / ia);
         let dtp = (a.workspace().fin.tau_p + b.workspace().fin.tau_p).abs();
         worst_tp = worst_tp.max(dtp);
+        // Loads on the body: the right base's reaction mirrors the left base's (the cut, and
+        // so the closure reaction, sits in the right chain: a wrong sign shows here), and all
+        // loads sum to the water's force on the film.
+        let (la, lb) = (a.workspace().loads, b.workspace().loads);
+        for (x, y) in [
+            (la.base_right, lb.base_left),
+            (la.base_left, lb.base_right),
+            (la.pivot, lb.pivot),
+            (la.hydro, lb.hydro),
+        ] {
+            worst_load = worst_load.max((x[0] + y[0]).abs()).max((x[1] - y[1]).abs());
+        }
+        for c in 0..2 {
+            let sum = la.pivot[c] + la.base_right[c] + la.base_left[c];
+            assert!(
+                (sum - la.hydro[c]).abs() < 1e-12,
+                "loads do not sum to the water's force"
+            );
+        }
+        base_seen = base_seen.max(la.base_right[0].abs());
         a.advance(1e-3).unwrap();
         b.advance(1e-3).unwrap();
     }
@@ -88,6 +109,15 @@ fn mirrored_reference_gives_mirrored_fin_and_film() {
     assert!(
         worst_tp < 1e-9,
         "contact torques not opposite: {worst_tp:e} N m"
+    );
+    eprintln!("loads: mirror {worst_load:e} N, largest base reaction {base_seen:e} N");
+    assert!(
+        base_seen > 0.05,
+        "the film's bases should carry load ({base_seen:e} N)"
+    );
+    assert!(
+        worst_load < 1e-6 * base_seen,
+        "loads on the body not mirrored: {worst_load:e} N"
     );
 }
 

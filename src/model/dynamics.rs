@@ -93,6 +93,24 @@ pub struct FinResult {
     pub alpha: f64,
 }
 
+/// Forces on the robot's body (the float the fin and the film are mounted on) [N].
+///
+/// The film is massless, so each chain's base carries everything applied to the chain: its
+/// contact and drag forces and the closure reaction at the cut. The fin has no translational
+/// inertia in the model, so its pivot carries the contact force on the fin. Together they sum
+/// to `hydro`, the water's force on the film: everything else is internal.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Loads {
+    /// Hydrodynamic force of the water on the film, summed over the links.
+    pub hydro: V2,
+    /// Force of the fin on the body at the pivot.
+    pub pivot: V2,
+    /// Force of the film on the body at the right base joint R1.
+    pub base_right: V2,
+    /// Force of the film on the body at the left base joint L1.
+    pub base_left: V2,
+}
+
 /// Scratch and per-stage results; reusable, sized once for a layout.
 #[derive(Debug, Clone)]
 pub struct Workspace {
@@ -120,6 +138,8 @@ pub struct Workspace {
     pub drag_force: Vec<f64>,
     /// Stage 6-7: fin results.
     pub fin: FinResult,
+    /// Stage 7: forces on the body.
+    pub loads: Loads,
     /// Stage 8: power flows.
     pub powers: Powers,
 }
@@ -142,6 +162,7 @@ impl Workspace {
             link_speed: vec![0.0; f.links()],
             drag_force: vec![0.0; f.links()],
             fin: FinResult::default(),
+            loads: Loads::default(),
             powers: Powers::default(),
         }
     }
@@ -340,6 +361,29 @@ pub fn derivatives(
         inertia_fluid: i_f,
         inertia_fluid_rate: i_f_rate,
         alpha,
+    };
+
+    // Forces on the body: each chain's base carries the chain's external forces and the
+    // closure reaction at the cut (lambda = -mu: on the right chain's end, its opposite on Ln).
+    let mut on_chain = [[0.0; 2]; 2];
+    let mut hydro = [0.0; 2];
+    for (j, c) in ws.contacts.iter().enumerate() {
+        let side = usize::from(!f.is_right(j));
+        let fj = scale(ws.contact_force[j], c.normal);
+        on_chain[side] = [on_chain[side][0] + fj[0], on_chain[side][1] + fj[1]];
+    }
+    for (link, drag) in ws.links.iter().zip(&ws.drag_force) {
+        let side = usize::from(link.first_joint != 0);
+        let fk = scale(-drag, link.n_out);
+        on_chain[side] = [on_chain[side][0] + fk[0], on_chain[side][1] + fk[1]];
+        hydro = [hydro[0] + fk[0], hydro[1] + fk[1]];
+    }
+    let lambda = [-solver.mu[0], -solver.mu[1]];
+    ws.loads = Loads {
+        hydro,
+        pivot: f_fin,
+        base_right: [on_chain[0][0] + lambda[0], on_chain[0][1] + lambda[1]],
+        base_left: [on_chain[1][0] - lambda[0], on_chain[1][1] - lambda[1]],
     };
 
     // 8. Power flows.

@@ -11,6 +11,6 @@ pub mod rates;
 pub mod state;
 pub mod vec2;
 
-pub use dynamics::{derivatives, stored_energy, Model, ModelError, Powers, Workspace};
+pub use dynamics::{derivatives, stored_energy, Loads, Model, ModelError, Powers, Workspace};
 pub use params::{Integrator, ParamError, Params, GF_CM2, REAL_PARAMS};
 pub use state::State;
