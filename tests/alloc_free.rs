@@ -77,8 +77,14 @@ fn evaluations_and_steps_do_not_allocate() {
                 sim.advance(1e-3).unwrap();
             }
             let n = allocations() - before;
-            assert!(contacts > 0, "{integrator:?}: the run must reach the contacts");
-            assert_eq!(n, 0, "{integrator:?}, m = {refine}: {n} heap allocations in 300 steps");
+            assert!(
+                contacts > 0,
+                "{integrator:?}: the run must reach the contacts"
+            );
+            assert_eq!(
+                n, 0,
+                "{integrator:?}, m = {refine}: {n} heap allocations in 300 steps"
+            );
         }
     }
     // The counter works: a Vec allocates.

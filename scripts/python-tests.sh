@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# The Python tests of the built FMU (fmpy, fmu-manipulation-toolbox), in a venv: ./venv is
+# made and filled from the requirements files if needed. Expects target/fmu/LaminatedFin.fmu
+# (cargo run --release -p fmu-build). Needs only PyPI.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+export LAMFIN_FMU="$PWD/target/fmu/LaminatedFin.fmu"
+PY="${PYTHON:-python3}"
+if [ ! -x venv/bin/python ]; then
+    "$PY" -m venv venv
+fi
+venv/bin/python -m pip install -q --disable-pip-version-check -r tests/python/requirements.txt
+# -rP shows the figures the tests print (ME/CS agreement, FMU vs library).
+PATH="$PWD/venv/bin:$PATH" venv/bin/python -m pytest -rP tests/python
