@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="LaminatedFin" guid="{231ba291-811a-1524-367c-4cd8104e663e}" description="Laminated fin robot: a rigid fin on a motor joint inside a closed loop of 40 massless film links (refinement m = 1), penalty contact, one-sided drag, enclosed-fluid inertia" author="lamfin" version="0.1.0" generationTool="lamfin fmu-build" variableNamingConvention="structured" numberOfEventIndicators="41">
+<fmiModelDescription fmiVersion="2.0" modelName="LaminatedFin" guid="{47227d28-d7cc-22b6-6227-735cb0df8a1d}" description="Laminated fin robot: a rigid fin on a motor joint inside a closed loop of 40 massless film links (refinement m = 1), penalty contact, one-sided drag, enclosed-fluid inertia" author="lamfin" version="0.1.0" generationTool="lamfin fmu-build" variableNamingConvention="structured" numberOfEventIndicators="41">
   <ModelExchange modelIdentifier="LaminatedFin" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="LaminatedFin" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
@@ -703,340 +703,372 @@
       <Real unit="m"/>
     </ScalarVariable>
     <!-- index 166 -->
-    <ScalarVariable name="q[1]" valueReference="165" description="Relative angle of film joint R1 (a state)" causality="local" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="F_hydro_x" valueReference="165" description="Force of the water on the film, summed over the links, x component" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
     </ScalarVariable>
     <!-- index 167 -->
-    <ScalarVariable name="q[2]" valueReference="166" description="Relative angle of film joint R2 (a state)" causality="local" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="F_hydro_y" valueReference="166" description="Force of the water on the film, summed over the links, y component" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
     </ScalarVariable>
     <!-- index 168 -->
-    <ScalarVariable name="q[3]" valueReference="167" description="Relative angle of film joint R3 (a state)" causality="local" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="F_pivot_x" valueReference="167" description="Force of the fin on the body at the pivot, x component" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
     </ScalarVariable>
     <!-- index 169 -->
-    <ScalarVariable name="q[4]" valueReference="168" description="Relative angle of film joint R4 (a state)" causality="local" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="F_pivot_y" valueReference="168" description="Force of the fin on the body at the pivot, y component" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
     </ScalarVariable>
     <!-- index 170 -->
-    <ScalarVariable name="q[5]" valueReference="169" description="Relative angle of film joint R5 (a state)" causality="local" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="F_base_R_x" valueReference="169" description="Force of the film on the body at base joint R1, x component" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
     </ScalarVariable>
     <!-- index 171 -->
-    <ScalarVariable name="q[6]" valueReference="170" description="Relative angle of film joint R6 (a state)" causality="local" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="F_base_R_y" valueReference="170" description="Force of the film on the body at base joint R1, y component" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
     </ScalarVariable>
     <!-- index 172 -->
-    <ScalarVariable name="q[7]" valueReference="171" description="Relative angle of film joint R7 (a state)" causality="local" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="F_base_L_x" valueReference="171" description="Force of the film on the body at base joint L1, x component" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
     </ScalarVariable>
     <!-- index 173 -->
-    <ScalarVariable name="q[8]" valueReference="172" description="Relative angle of film joint R8 (a state)" causality="local" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="F_base_L_y" valueReference="172" description="Force of the film on the body at base joint L1, y component" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
     </ScalarVariable>
     <!-- index 174 -->
-    <ScalarVariable name="q[9]" valueReference="173" description="Relative angle of film joint R9 (a state)" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="q[1]" valueReference="173" description="Relative angle of film joint R1 (a state)" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 175 -->
-    <ScalarVariable name="q[10]" valueReference="174" description="Relative angle of film joint R10 (a state)" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="q[2]" valueReference="174" description="Relative angle of film joint R2 (a state)" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 176 -->
-    <ScalarVariable name="q[11]" valueReference="175" description="Relative angle of film joint R11 (a state)" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="q[3]" valueReference="175" description="Relative angle of film joint R3 (a state)" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 177 -->
-    <ScalarVariable name="q[12]" valueReference="176" description="Relative angle of film joint R12 (a state)" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="q[4]" valueReference="176" description="Relative angle of film joint R4 (a state)" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 178 -->
-    <ScalarVariable name="q[13]" valueReference="177" description="Relative angle of film joint R13 (a state)" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="q[5]" valueReference="177" description="Relative angle of film joint R5 (a state)" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 179 -->
-    <ScalarVariable name="q[14]" valueReference="178" description="Relative angle of film joint R14 (a state)" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="q[6]" valueReference="178" description="Relative angle of film joint R6 (a state)" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 180 -->
-    <ScalarVariable name="q[15]" valueReference="179" description="Relative angle of film joint R15 (a state)" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="q[7]" valueReference="179" description="Relative angle of film joint R7 (a state)" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 181 -->
-    <ScalarVariable name="q[16]" valueReference="180" description="Relative angle of film joint R16 (a state)" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="q[8]" valueReference="180" description="Relative angle of film joint R8 (a state)" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 182 -->
-    <ScalarVariable name="q[17]" valueReference="181" description="Relative angle of film joint R17 (a state)" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="q[9]" valueReference="181" description="Relative angle of film joint R9 (a state)" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 183 -->
-    <ScalarVariable name="q[18]" valueReference="182" description="Relative angle of film joint R18 (a state)" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="q[10]" valueReference="182" description="Relative angle of film joint R10 (a state)" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 184 -->
-    <ScalarVariable name="q[19]" valueReference="183" description="Relative angle of film joint R19 (a state)" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="q[11]" valueReference="183" description="Relative angle of film joint R11 (a state)" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 185 -->
-    <ScalarVariable name="q[20]" valueReference="184" description="Relative angle of film joint R20 (a state)" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="q[12]" valueReference="184" description="Relative angle of film joint R12 (a state)" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 186 -->
-    <ScalarVariable name="q[21]" valueReference="185" description="Relative angle of film joint R21 (a state)" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="q[13]" valueReference="185" description="Relative angle of film joint R13 (a state)" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 187 -->
-    <ScalarVariable name="q[22]" valueReference="186" description="Relative angle of film joint L1 (a state)" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="q[14]" valueReference="186" description="Relative angle of film joint R14 (a state)" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 188 -->
-    <ScalarVariable name="q[23]" valueReference="187" description="Relative angle of film joint L2 (a state)" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="q[15]" valueReference="187" description="Relative angle of film joint R15 (a state)" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 189 -->
-    <ScalarVariable name="q[24]" valueReference="188" description="Relative angle of film joint L3 (a state)" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="q[16]" valueReference="188" description="Relative angle of film joint R16 (a state)" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 190 -->
-    <ScalarVariable name="q[25]" valueReference="189" description="Relative angle of film joint L4 (a state)" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="q[17]" valueReference="189" description="Relative angle of film joint R17 (a state)" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 191 -->
-    <ScalarVariable name="q[26]" valueReference="190" description="Relative angle of film joint L5 (a state)" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="q[18]" valueReference="190" description="Relative angle of film joint R18 (a state)" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 192 -->
-    <ScalarVariable name="q[27]" valueReference="191" description="Relative angle of film joint L6 (a state)" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="q[19]" valueReference="191" description="Relative angle of film joint R19 (a state)" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 193 -->
-    <ScalarVariable name="q[28]" valueReference="192" description="Relative angle of film joint L7 (a state)" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="q[20]" valueReference="192" description="Relative angle of film joint R20 (a state)" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 194 -->
-    <ScalarVariable name="q[29]" valueReference="193" description="Relative angle of film joint L8 (a state)" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="q[21]" valueReference="193" description="Relative angle of film joint R21 (a state)" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 195 -->
-    <ScalarVariable name="q[30]" valueReference="194" description="Relative angle of film joint L9 (a state)" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="q[22]" valueReference="194" description="Relative angle of film joint L1 (a state)" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 196 -->
-    <ScalarVariable name="q[31]" valueReference="195" description="Relative angle of film joint L10 (a state)" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="q[23]" valueReference="195" description="Relative angle of film joint L2 (a state)" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 197 -->
-    <ScalarVariable name="q[32]" valueReference="196" description="Relative angle of film joint L11 (a state)" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="q[24]" valueReference="196" description="Relative angle of film joint L3 (a state)" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 198 -->
-    <ScalarVariable name="q[33]" valueReference="197" description="Relative angle of film joint L12 (a state)" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="q[25]" valueReference="197" description="Relative angle of film joint L4 (a state)" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 199 -->
-    <ScalarVariable name="q[34]" valueReference="198" description="Relative angle of film joint L13 (a state)" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="q[26]" valueReference="198" description="Relative angle of film joint L5 (a state)" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 200 -->
-    <ScalarVariable name="q[35]" valueReference="199" description="Relative angle of film joint L14 (a state)" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="q[27]" valueReference="199" description="Relative angle of film joint L6 (a state)" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 201 -->
-    <ScalarVariable name="q[36]" valueReference="200" description="Relative angle of film joint L15 (a state)" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="q[28]" valueReference="200" description="Relative angle of film joint L7 (a state)" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 202 -->
-    <ScalarVariable name="q[37]" valueReference="201" description="Relative angle of film joint L16 (a state)" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="q[29]" valueReference="201" description="Relative angle of film joint L8 (a state)" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 203 -->
-    <ScalarVariable name="q[38]" valueReference="202" description="Relative angle of film joint L17 (a state)" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="q[30]" valueReference="202" description="Relative angle of film joint L9 (a state)" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 204 -->
-    <ScalarVariable name="q[39]" valueReference="203" description="Relative angle of film joint L18 (a state)" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="q[31]" valueReference="203" description="Relative angle of film joint L10 (a state)" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 205 -->
-    <ScalarVariable name="q[40]" valueReference="204" description="Relative angle of film joint L19 (a state)" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="q[32]" valueReference="204" description="Relative angle of film joint L11 (a state)" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 206 -->
-    <ScalarVariable name="q[41]" valueReference="205" description="Relative angle of film joint L20 (a state)" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="q[33]" valueReference="205" description="Relative angle of film joint L12 (a state)" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 207 -->
-    <ScalarVariable name="der(theta)" valueReference="206" description="Time derivative of theta" causality="local" variability="continuous" initial="calculated">
-      <Real unit="rad/s" derivative="28"/>
+    <ScalarVariable name="q[34]" valueReference="206" description="Relative angle of film joint L13 (a state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 208 -->
-    <ScalarVariable name="der(omega)" valueReference="207" description="Time derivative of omega" causality="local" variability="continuous" initial="calculated">
-      <Real unit="rad/s2" derivative="29"/>
+    <ScalarVariable name="q[35]" valueReference="207" description="Relative angle of film joint L14 (a state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 209 -->
-    <ScalarVariable name="der(q[1])" valueReference="208" description="Time derivative of q[1]" causality="local" variability="continuous" initial="calculated">
-      <Real unit="rad/s" derivative="166"/>
+    <ScalarVariable name="q[36]" valueReference="208" description="Relative angle of film joint L15 (a state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 210 -->
-    <ScalarVariable name="der(q[2])" valueReference="209" description="Time derivative of q[2]" causality="local" variability="continuous" initial="calculated">
-      <Real unit="rad/s" derivative="167"/>
+    <ScalarVariable name="q[37]" valueReference="209" description="Relative angle of film joint L16 (a state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 211 -->
-    <ScalarVariable name="der(q[3])" valueReference="210" description="Time derivative of q[3]" causality="local" variability="continuous" initial="calculated">
-      <Real unit="rad/s" derivative="168"/>
+    <ScalarVariable name="q[38]" valueReference="210" description="Relative angle of film joint L17 (a state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 212 -->
-    <ScalarVariable name="der(q[4])" valueReference="211" description="Time derivative of q[4]" causality="local" variability="continuous" initial="calculated">
-      <Real unit="rad/s" derivative="169"/>
+    <ScalarVariable name="q[39]" valueReference="211" description="Relative angle of film joint L18 (a state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 213 -->
-    <ScalarVariable name="der(q[5])" valueReference="212" description="Time derivative of q[5]" causality="local" variability="continuous" initial="calculated">
-      <Real unit="rad/s" derivative="170"/>
+    <ScalarVariable name="q[40]" valueReference="212" description="Relative angle of film joint L19 (a state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 214 -->
-    <ScalarVariable name="der(q[6])" valueReference="213" description="Time derivative of q[6]" causality="local" variability="continuous" initial="calculated">
-      <Real unit="rad/s" derivative="171"/>
+    <ScalarVariable name="q[41]" valueReference="213" description="Relative angle of film joint L20 (a state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 215 -->
-    <ScalarVariable name="der(q[7])" valueReference="214" description="Time derivative of q[7]" causality="local" variability="continuous" initial="calculated">
-      <Real unit="rad/s" derivative="172"/>
+    <ScalarVariable name="der(theta)" valueReference="214" description="Time derivative of theta" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="28"/>
     </ScalarVariable>
     <!-- index 216 -->
-    <ScalarVariable name="der(q[8])" valueReference="215" description="Time derivative of q[8]" causality="local" variability="continuous" initial="calculated">
-      <Real unit="rad/s" derivative="173"/>
+    <ScalarVariable name="der(omega)" valueReference="215" description="Time derivative of omega" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s2" derivative="29"/>
     </ScalarVariable>
     <!-- index 217 -->
-    <ScalarVariable name="der(q[9])" valueReference="216" description="Time derivative of q[9]" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="der(q[1])" valueReference="216" description="Time derivative of q[1]" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad/s" derivative="174"/>
     </ScalarVariable>
     <!-- index 218 -->
-    <ScalarVariable name="der(q[10])" valueReference="217" description="Time derivative of q[10]" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="der(q[2])" valueReference="217" description="Time derivative of q[2]" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad/s" derivative="175"/>
     </ScalarVariable>
     <!-- index 219 -->
-    <ScalarVariable name="der(q[11])" valueReference="218" description="Time derivative of q[11]" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="der(q[3])" valueReference="218" description="Time derivative of q[3]" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad/s" derivative="176"/>
     </ScalarVariable>
     <!-- index 220 -->
-    <ScalarVariable name="der(q[12])" valueReference="219" description="Time derivative of q[12]" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="der(q[4])" valueReference="219" description="Time derivative of q[4]" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad/s" derivative="177"/>
     </ScalarVariable>
     <!-- index 221 -->
-    <ScalarVariable name="der(q[13])" valueReference="220" description="Time derivative of q[13]" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="der(q[5])" valueReference="220" description="Time derivative of q[5]" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad/s" derivative="178"/>
     </ScalarVariable>
     <!-- index 222 -->
-    <ScalarVariable name="der(q[14])" valueReference="221" description="Time derivative of q[14]" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="der(q[6])" valueReference="221" description="Time derivative of q[6]" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad/s" derivative="179"/>
     </ScalarVariable>
     <!-- index 223 -->
-    <ScalarVariable name="der(q[15])" valueReference="222" description="Time derivative of q[15]" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="der(q[7])" valueReference="222" description="Time derivative of q[7]" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad/s" derivative="180"/>
     </ScalarVariable>
     <!-- index 224 -->
-    <ScalarVariable name="der(q[16])" valueReference="223" description="Time derivative of q[16]" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="der(q[8])" valueReference="223" description="Time derivative of q[8]" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad/s" derivative="181"/>
     </ScalarVariable>
     <!-- index 225 -->
-    <ScalarVariable name="der(q[17])" valueReference="224" description="Time derivative of q[17]" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="der(q[9])" valueReference="224" description="Time derivative of q[9]" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad/s" derivative="182"/>
     </ScalarVariable>
     <!-- index 226 -->
-    <ScalarVariable name="der(q[18])" valueReference="225" description="Time derivative of q[18]" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="der(q[10])" valueReference="225" description="Time derivative of q[10]" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad/s" derivative="183"/>
     </ScalarVariable>
     <!-- index 227 -->
-    <ScalarVariable name="der(q[19])" valueReference="226" description="Time derivative of q[19]" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="der(q[11])" valueReference="226" description="Time derivative of q[11]" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad/s" derivative="184"/>
     </ScalarVariable>
     <!-- index 228 -->
-    <ScalarVariable name="der(q[20])" valueReference="227" description="Time derivative of q[20]" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="der(q[12])" valueReference="227" description="Time derivative of q[12]" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad/s" derivative="185"/>
     </ScalarVariable>
     <!-- index 229 -->
-    <ScalarVariable name="der(q[21])" valueReference="228" description="Time derivative of q[21]" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="der(q[13])" valueReference="228" description="Time derivative of q[13]" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad/s" derivative="186"/>
     </ScalarVariable>
     <!-- index 230 -->
-    <ScalarVariable name="der(q[22])" valueReference="229" description="Time derivative of q[22]" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="der(q[14])" valueReference="229" description="Time derivative of q[14]" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad/s" derivative="187"/>
     </ScalarVariable>
     <!-- index 231 -->
-    <ScalarVariable name="der(q[23])" valueReference="230" description="Time derivative of q[23]" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="der(q[15])" valueReference="230" description="Time derivative of q[15]" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad/s" derivative="188"/>
     </ScalarVariable>
     <!-- index 232 -->
-    <ScalarVariable name="der(q[24])" valueReference="231" description="Time derivative of q[24]" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="der(q[16])" valueReference="231" description="Time derivative of q[16]" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad/s" derivative="189"/>
     </ScalarVariable>
     <!-- index 233 -->
-    <ScalarVariable name="der(q[25])" valueReference="232" description="Time derivative of q[25]" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="der(q[17])" valueReference="232" description="Time derivative of q[17]" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad/s" derivative="190"/>
     </ScalarVariable>
     <!-- index 234 -->
-    <ScalarVariable name="der(q[26])" valueReference="233" description="Time derivative of q[26]" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="der(q[18])" valueReference="233" description="Time derivative of q[18]" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad/s" derivative="191"/>
     </ScalarVariable>
     <!-- index 235 -->
-    <ScalarVariable name="der(q[27])" valueReference="234" description="Time derivative of q[27]" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="der(q[19])" valueReference="234" description="Time derivative of q[19]" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad/s" derivative="192"/>
     </ScalarVariable>
     <!-- index 236 -->
-    <ScalarVariable name="der(q[28])" valueReference="235" description="Time derivative of q[28]" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="der(q[20])" valueReference="235" description="Time derivative of q[20]" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad/s" derivative="193"/>
     </ScalarVariable>
     <!-- index 237 -->
-    <ScalarVariable name="der(q[29])" valueReference="236" description="Time derivative of q[29]" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="der(q[21])" valueReference="236" description="Time derivative of q[21]" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad/s" derivative="194"/>
     </ScalarVariable>
     <!-- index 238 -->
-    <ScalarVariable name="der(q[30])" valueReference="237" description="Time derivative of q[30]" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="der(q[22])" valueReference="237" description="Time derivative of q[22]" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad/s" derivative="195"/>
     </ScalarVariable>
     <!-- index 239 -->
-    <ScalarVariable name="der(q[31])" valueReference="238" description="Time derivative of q[31]" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="der(q[23])" valueReference="238" description="Time derivative of q[23]" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad/s" derivative="196"/>
     </ScalarVariable>
     <!-- index 240 -->
-    <ScalarVariable name="der(q[32])" valueReference="239" description="Time derivative of q[32]" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="der(q[24])" valueReference="239" description="Time derivative of q[24]" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad/s" derivative="197"/>
     </ScalarVariable>
     <!-- index 241 -->
-    <ScalarVariable name="der(q[33])" valueReference="240" description="Time derivative of q[33]" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="der(q[25])" valueReference="240" description="Time derivative of q[25]" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad/s" derivative="198"/>
     </ScalarVariable>
     <!-- index 242 -->
-    <ScalarVariable name="der(q[34])" valueReference="241" description="Time derivative of q[34]" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="der(q[26])" valueReference="241" description="Time derivative of q[26]" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad/s" derivative="199"/>
     </ScalarVariable>
     <!-- index 243 -->
-    <ScalarVariable name="der(q[35])" valueReference="242" description="Time derivative of q[35]" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="der(q[27])" valueReference="242" description="Time derivative of q[27]" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad/s" derivative="200"/>
     </ScalarVariable>
     <!-- index 244 -->
-    <ScalarVariable name="der(q[36])" valueReference="243" description="Time derivative of q[36]" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="der(q[28])" valueReference="243" description="Time derivative of q[28]" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad/s" derivative="201"/>
     </ScalarVariable>
     <!-- index 245 -->
-    <ScalarVariable name="der(q[37])" valueReference="244" description="Time derivative of q[37]" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="der(q[29])" valueReference="244" description="Time derivative of q[29]" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad/s" derivative="202"/>
     </ScalarVariable>
     <!-- index 246 -->
-    <ScalarVariable name="der(q[38])" valueReference="245" description="Time derivative of q[38]" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="der(q[30])" valueReference="245" description="Time derivative of q[30]" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad/s" derivative="203"/>
     </ScalarVariable>
     <!-- index 247 -->
-    <ScalarVariable name="der(q[39])" valueReference="246" description="Time derivative of q[39]" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="der(q[31])" valueReference="246" description="Time derivative of q[31]" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad/s" derivative="204"/>
     </ScalarVariable>
     <!-- index 248 -->
-    <ScalarVariable name="der(q[40])" valueReference="247" description="Time derivative of q[40]" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="der(q[32])" valueReference="247" description="Time derivative of q[32]" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad/s" derivative="205"/>
     </ScalarVariable>
     <!-- index 249 -->
-    <ScalarVariable name="der(q[41])" valueReference="248" description="Time derivative of q[41]" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="der(q[33])" valueReference="248" description="Time derivative of q[33]" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad/s" derivative="206"/>
+    </ScalarVariable>
+    <!-- index 250 -->
+    <ScalarVariable name="der(q[34])" valueReference="249" description="Time derivative of q[34]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="207"/>
+    </ScalarVariable>
+    <!-- index 251 -->
+    <ScalarVariable name="der(q[35])" valueReference="250" description="Time derivative of q[35]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="208"/>
+    </ScalarVariable>
+    <!-- index 252 -->
+    <ScalarVariable name="der(q[36])" valueReference="251" description="Time derivative of q[36]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="209"/>
+    </ScalarVariable>
+    <!-- index 253 -->
+    <ScalarVariable name="der(q[37])" valueReference="252" description="Time derivative of q[37]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="210"/>
+    </ScalarVariable>
+    <!-- index 254 -->
+    <ScalarVariable name="der(q[38])" valueReference="253" description="Time derivative of q[38]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="211"/>
+    </ScalarVariable>
+    <!-- index 255 -->
+    <ScalarVariable name="der(q[39])" valueReference="254" description="Time derivative of q[39]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="212"/>
+    </ScalarVariable>
+    <!-- index 256 -->
+    <ScalarVariable name="der(q[40])" valueReference="255" description="Time derivative of q[40]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="213"/>
+    </ScalarVariable>
+    <!-- index 257 -->
+    <ScalarVariable name="der(q[41])" valueReference="256" description="Time derivative of q[41]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="214"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
@@ -1044,186 +1076,194 @@
       <Unknown index="28" dependencies="28"/>
       <Unknown index="29" dependencies="29"/>
       <Unknown index="30" dependencies="27"/>
-      <Unknown index="31" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="32" dependencies="166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="33" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="34" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="35" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="36" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="37" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="38" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="39" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="40" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="41" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="42" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="43" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="44" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="45" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="46" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="47" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="48" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="49" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="50" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="51" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="52" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="53" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="54" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="55" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="56" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="57" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="58" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="59" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="60" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="61" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="62" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="63" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="64" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="65" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="66" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="67" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="68" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="69" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="70" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="71" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="72" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="73" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="74" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="75" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="31" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="32" dependencies="174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="33" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="34" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="35" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="36" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="37" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="38" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="39" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="40" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="41" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="42" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="43" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="44" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="45" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="46" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="47" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="48" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="49" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="50" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="51" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="52" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="53" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="54" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="55" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="56" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="57" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="58" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="59" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="60" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="61" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="62" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="63" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="64" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="65" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="66" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="67" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="68" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="69" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="70" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="71" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="72" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="73" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="74" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="75" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
       <Unknown index="76" dependencies=""/>
-      <Unknown index="77" dependencies="166"/>
-      <Unknown index="78" dependencies="166 167"/>
-      <Unknown index="79" dependencies="166 167 168"/>
-      <Unknown index="80" dependencies="166 167 168 169"/>
-      <Unknown index="81" dependencies="166 167 168 169 170"/>
-      <Unknown index="82" dependencies="166 167 168 169 170 171"/>
-      <Unknown index="83" dependencies="166 167 168 169 170 171 172"/>
-      <Unknown index="84" dependencies="166 167 168 169 170 171 172 173"/>
-      <Unknown index="85" dependencies="166 167 168 169 170 171 172 173 174"/>
-      <Unknown index="86" dependencies="166 167 168 169 170 171 172 173 174 175"/>
-      <Unknown index="87" dependencies="166 167 168 169 170 171 172 173 174 175 176"/>
-      <Unknown index="88" dependencies="166 167 168 169 170 171 172 173 174 175 176 177"/>
-      <Unknown index="89" dependencies="166 167 168 169 170 171 172 173 174 175 176 177 178"/>
-      <Unknown index="90" dependencies="166 167 168 169 170 171 172 173 174 175 176 177 178 179"/>
-      <Unknown index="91" dependencies="166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
-      <Unknown index="92" dependencies="166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181"/>
-      <Unknown index="93" dependencies="166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182"/>
-      <Unknown index="94" dependencies="166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183"/>
-      <Unknown index="95" dependencies="166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184"/>
-      <Unknown index="96" dependencies="166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185"/>
+      <Unknown index="77" dependencies="174"/>
+      <Unknown index="78" dependencies="174 175"/>
+      <Unknown index="79" dependencies="174 175 176"/>
+      <Unknown index="80" dependencies="174 175 176 177"/>
+      <Unknown index="81" dependencies="174 175 176 177 178"/>
+      <Unknown index="82" dependencies="174 175 176 177 178 179"/>
+      <Unknown index="83" dependencies="174 175 176 177 178 179 180"/>
+      <Unknown index="84" dependencies="174 175 176 177 178 179 180 181"/>
+      <Unknown index="85" dependencies="174 175 176 177 178 179 180 181 182"/>
+      <Unknown index="86" dependencies="174 175 176 177 178 179 180 181 182 183"/>
+      <Unknown index="87" dependencies="174 175 176 177 178 179 180 181 182 183 184"/>
+      <Unknown index="88" dependencies="174 175 176 177 178 179 180 181 182 183 184 185"/>
+      <Unknown index="89" dependencies="174 175 176 177 178 179 180 181 182 183 184 185 186"/>
+      <Unknown index="90" dependencies="174 175 176 177 178 179 180 181 182 183 184 185 186 187"/>
+      <Unknown index="91" dependencies="174 175 176 177 178 179 180 181 182 183 184 185 186 187 188"/>
+      <Unknown index="92" dependencies="174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189"/>
+      <Unknown index="93" dependencies="174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190"/>
+      <Unknown index="94" dependencies="174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191"/>
+      <Unknown index="95" dependencies="174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192"/>
+      <Unknown index="96" dependencies="174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193"/>
       <Unknown index="97" dependencies=""/>
-      <Unknown index="98" dependencies="187"/>
-      <Unknown index="99" dependencies="187 188"/>
-      <Unknown index="100" dependencies="187 188 189"/>
-      <Unknown index="101" dependencies="187 188 189 190"/>
-      <Unknown index="102" dependencies="187 188 189 190 191"/>
-      <Unknown index="103" dependencies="187 188 189 190 191 192"/>
-      <Unknown index="104" dependencies="187 188 189 190 191 192 193"/>
-      <Unknown index="105" dependencies="187 188 189 190 191 192 193 194"/>
-      <Unknown index="106" dependencies="187 188 189 190 191 192 193 194 195"/>
-      <Unknown index="107" dependencies="187 188 189 190 191 192 193 194 195 196"/>
-      <Unknown index="108" dependencies="187 188 189 190 191 192 193 194 195 196 197"/>
-      <Unknown index="109" dependencies="187 188 189 190 191 192 193 194 195 196 197 198"/>
-      <Unknown index="110" dependencies="187 188 189 190 191 192 193 194 195 196 197 198 199"/>
-      <Unknown index="111" dependencies="187 188 189 190 191 192 193 194 195 196 197 198 199 200"/>
-      <Unknown index="112" dependencies="187 188 189 190 191 192 193 194 195 196 197 198 199 200 201"/>
-      <Unknown index="113" dependencies="187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202"/>
-      <Unknown index="114" dependencies="187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203"/>
-      <Unknown index="115" dependencies="187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204"/>
-      <Unknown index="116" dependencies="187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205"/>
+      <Unknown index="98" dependencies="195"/>
+      <Unknown index="99" dependencies="195 196"/>
+      <Unknown index="100" dependencies="195 196 197"/>
+      <Unknown index="101" dependencies="195 196 197 198"/>
+      <Unknown index="102" dependencies="195 196 197 198 199"/>
+      <Unknown index="103" dependencies="195 196 197 198 199 200"/>
+      <Unknown index="104" dependencies="195 196 197 198 199 200 201"/>
+      <Unknown index="105" dependencies="195 196 197 198 199 200 201 202"/>
+      <Unknown index="106" dependencies="195 196 197 198 199 200 201 202 203"/>
+      <Unknown index="107" dependencies="195 196 197 198 199 200 201 202 203 204"/>
+      <Unknown index="108" dependencies="195 196 197 198 199 200 201 202 203 204 205"/>
+      <Unknown index="109" dependencies="195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="110" dependencies="195 196 197 198 199 200 201 202 203 204 205 206 207"/>
+      <Unknown index="111" dependencies="195 196 197 198 199 200 201 202 203 204 205 206 207 208"/>
+      <Unknown index="112" dependencies="195 196 197 198 199 200 201 202 203 204 205 206 207 208 209"/>
+      <Unknown index="113" dependencies="195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210"/>
+      <Unknown index="114" dependencies="195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211"/>
+      <Unknown index="115" dependencies="195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212"/>
+      <Unknown index="116" dependencies="195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213"/>
       <Unknown index="117" dependencies=""/>
-      <Unknown index="118" dependencies="166"/>
-      <Unknown index="119" dependencies="166 167"/>
-      <Unknown index="120" dependencies="166 167 168"/>
-      <Unknown index="121" dependencies="166 167 168 169"/>
-      <Unknown index="122" dependencies="166 167 168 169 170"/>
-      <Unknown index="123" dependencies="166 167 168 169 170 171"/>
-      <Unknown index="124" dependencies="166 167 168 169 170 171 172"/>
-      <Unknown index="125" dependencies="166 167 168 169 170 171 172 173"/>
-      <Unknown index="126" dependencies="166 167 168 169 170 171 172 173 174"/>
-      <Unknown index="127" dependencies="166 167 168 169 170 171 172 173 174 175"/>
-      <Unknown index="128" dependencies="166 167 168 169 170 171 172 173 174 175 176"/>
-      <Unknown index="129" dependencies="166 167 168 169 170 171 172 173 174 175 176 177"/>
-      <Unknown index="130" dependencies="166 167 168 169 170 171 172 173 174 175 176 177 178"/>
-      <Unknown index="131" dependencies="166 167 168 169 170 171 172 173 174 175 176 177 178 179"/>
-      <Unknown index="132" dependencies="166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
-      <Unknown index="133" dependencies="166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181"/>
-      <Unknown index="134" dependencies="166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182"/>
-      <Unknown index="135" dependencies="166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183"/>
-      <Unknown index="136" dependencies="166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184"/>
-      <Unknown index="137" dependencies="166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185"/>
+      <Unknown index="118" dependencies="174"/>
+      <Unknown index="119" dependencies="174 175"/>
+      <Unknown index="120" dependencies="174 175 176"/>
+      <Unknown index="121" dependencies="174 175 176 177"/>
+      <Unknown index="122" dependencies="174 175 176 177 178"/>
+      <Unknown index="123" dependencies="174 175 176 177 178 179"/>
+      <Unknown index="124" dependencies="174 175 176 177 178 179 180"/>
+      <Unknown index="125" dependencies="174 175 176 177 178 179 180 181"/>
+      <Unknown index="126" dependencies="174 175 176 177 178 179 180 181 182"/>
+      <Unknown index="127" dependencies="174 175 176 177 178 179 180 181 182 183"/>
+      <Unknown index="128" dependencies="174 175 176 177 178 179 180 181 182 183 184"/>
+      <Unknown index="129" dependencies="174 175 176 177 178 179 180 181 182 183 184 185"/>
+      <Unknown index="130" dependencies="174 175 176 177 178 179 180 181 182 183 184 185 186"/>
+      <Unknown index="131" dependencies="174 175 176 177 178 179 180 181 182 183 184 185 186 187"/>
+      <Unknown index="132" dependencies="174 175 176 177 178 179 180 181 182 183 184 185 186 187 188"/>
+      <Unknown index="133" dependencies="174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189"/>
+      <Unknown index="134" dependencies="174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190"/>
+      <Unknown index="135" dependencies="174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191"/>
+      <Unknown index="136" dependencies="174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192"/>
+      <Unknown index="137" dependencies="174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193"/>
       <Unknown index="138" dependencies=""/>
-      <Unknown index="139" dependencies="187"/>
-      <Unknown index="140" dependencies="187 188"/>
-      <Unknown index="141" dependencies="187 188 189"/>
-      <Unknown index="142" dependencies="187 188 189 190"/>
-      <Unknown index="143" dependencies="187 188 189 190 191"/>
-      <Unknown index="144" dependencies="187 188 189 190 191 192"/>
-      <Unknown index="145" dependencies="187 188 189 190 191 192 193"/>
-      <Unknown index="146" dependencies="187 188 189 190 191 192 193 194"/>
-      <Unknown index="147" dependencies="187 188 189 190 191 192 193 194 195"/>
-      <Unknown index="148" dependencies="187 188 189 190 191 192 193 194 195 196"/>
-      <Unknown index="149" dependencies="187 188 189 190 191 192 193 194 195 196 197"/>
-      <Unknown index="150" dependencies="187 188 189 190 191 192 193 194 195 196 197 198"/>
-      <Unknown index="151" dependencies="187 188 189 190 191 192 193 194 195 196 197 198 199"/>
-      <Unknown index="152" dependencies="187 188 189 190 191 192 193 194 195 196 197 198 199 200"/>
-      <Unknown index="153" dependencies="187 188 189 190 191 192 193 194 195 196 197 198 199 200 201"/>
-      <Unknown index="154" dependencies="187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202"/>
-      <Unknown index="155" dependencies="187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203"/>
-      <Unknown index="156" dependencies="187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204"/>
-      <Unknown index="157" dependencies="187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205"/>
+      <Unknown index="139" dependencies="195"/>
+      <Unknown index="140" dependencies="195 196"/>
+      <Unknown index="141" dependencies="195 196 197"/>
+      <Unknown index="142" dependencies="195 196 197 198"/>
+      <Unknown index="143" dependencies="195 196 197 198 199"/>
+      <Unknown index="144" dependencies="195 196 197 198 199 200"/>
+      <Unknown index="145" dependencies="195 196 197 198 199 200 201"/>
+      <Unknown index="146" dependencies="195 196 197 198 199 200 201 202"/>
+      <Unknown index="147" dependencies="195 196 197 198 199 200 201 202 203"/>
+      <Unknown index="148" dependencies="195 196 197 198 199 200 201 202 203 204"/>
+      <Unknown index="149" dependencies="195 196 197 198 199 200 201 202 203 204 205"/>
+      <Unknown index="150" dependencies="195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="151" dependencies="195 196 197 198 199 200 201 202 203 204 205 206 207"/>
+      <Unknown index="152" dependencies="195 196 197 198 199 200 201 202 203 204 205 206 207 208"/>
+      <Unknown index="153" dependencies="195 196 197 198 199 200 201 202 203 204 205 206 207 208 209"/>
+      <Unknown index="154" dependencies="195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210"/>
+      <Unknown index="155" dependencies="195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211"/>
+      <Unknown index="156" dependencies="195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212"/>
+      <Unknown index="157" dependencies="195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213"/>
       <Unknown index="158" dependencies="27 29"/>
-      <Unknown index="159" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="160" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="161" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="162" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="163" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="164" dependencies="27 28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="165" dependencies="166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="159" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="160" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="161" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="162" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="163" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="164" dependencies="27 28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="165" dependencies="174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="166" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="167" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="168" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="169" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="170" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="171" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="172" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="173" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
     </Outputs>
     <Derivatives>
-      <Unknown index="207" dependencies="29"/>
-      <Unknown index="208" dependencies="27 28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="209" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="210" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="211" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="212" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="213" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="214" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="215" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="216" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="217" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="218" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="219" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="220" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="221" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="222" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="223" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="224" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="225" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="226" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="227" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="228" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="229" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="230" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="231" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="232" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="233" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="234" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="235" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="236" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="237" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="238" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="239" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="240" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="241" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="242" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="243" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="244" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="245" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="246" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="247" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="248" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
-      <Unknown index="249" dependencies="28 29 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206"/>
+      <Unknown index="215" dependencies="29"/>
+      <Unknown index="216" dependencies="27 28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="217" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="218" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="219" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="220" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="221" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="222" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="223" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="224" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="225" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="226" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="227" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="228" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="229" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="230" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="231" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="232" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="233" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="234" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="235" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="236" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="237" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="238" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="239" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="240" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="241" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="242" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="243" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="244" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="245" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="246" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="247" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="248" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="249" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="250" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="251" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="252" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="253" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="254" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="255" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="256" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
+      <Unknown index="257" dependencies="28 29 174 175 176 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214"/>
     </Derivatives>
     <InitialUnknowns>
       <Unknown index="28"/>
@@ -1448,6 +1488,14 @@
       <Unknown index="247"/>
       <Unknown index="248"/>
       <Unknown index="249"/>
+      <Unknown index="250"/>
+      <Unknown index="251"/>
+      <Unknown index="252"/>
+      <Unknown index="253"/>
+      <Unknown index="254"/>
+      <Unknown index="255"/>
+      <Unknown index="256"/>
+      <Unknown index="257"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1093,6 +1093,10 @@ fn output_value(ws: &Workspace, f: &crate::model::film::FilmLayout, o: Output) -
             all[k.min(POWERS.len() - 1)]
         }
         Output::ClosureResidual => ws.closure_norm,
+        Output::Load(k) => {
+            let l = &ws.loads;
+            [l.hydro, l.pivot, l.base_right, l.base_left][k / 2][k % 2]
+        }
     }
 }
 

@@ -91,6 +91,8 @@ pub enum Output {
     Power(usize),
     /// Loop closure residual [m].
     ClosureResidual,
+    /// Load term k of [`LOADS`]: a force on the body [N].
+    Load(usize),
 }
 
 /// What a variable's value is.
@@ -167,6 +169,18 @@ pub const POWERS: [(&str, &str); 7] = [
         "P_stored_rate",
         "Rate of change of stored energy (kinetic + elastic)",
     ),
+];
+
+/// The forces on the body, in the order of [`Output::Load`]: (name, meaning).
+pub const LOADS: [(&str, &str); 8] = [
+    ("F_hydro_x", "Force of the water on the film, summed over the links, x component"),
+    ("F_hydro_y", "Force of the water on the film, summed over the links, y component"),
+    ("F_pivot_x", "Force of the fin on the body at the pivot, x component"),
+    ("F_pivot_y", "Force of the fin on the body at the pivot, y component"),
+    ("F_base_R_x", "Force of the film on the body at base joint R1, x component"),
+    ("F_base_R_y", "Force of the film on the body at base joint R1, y component"),
+    ("F_base_L_x", "Force of the film on the body at base joint L1, x component"),
+    ("F_base_L_y", "Force of the film on the body at base joint L1, y component"),
 ];
 
 /// The enumeration items of `integrator`, in the order of [`Integrator::ALL`] (values 1, 2, 3).
@@ -370,6 +384,9 @@ impl Table {
             Output::ClosureResidual,
             "m",
         );
+        for (k, (name, desc)) in LOADS.iter().enumerate() {
+            o(name.to_string(), desc.to_string(), Output::Load(k), "N");
+        }
         for j in 0..joints {
             state_vr[2 + j] = t.push(
                 &format!("q[{}]", j + 1),
