@@ -173,14 +173,38 @@ pub const POWERS: [(&str, &str); 7] = [
 
 /// The forces on the body, in the order of [`Output::Load`]: (name, meaning).
 pub const LOADS: [(&str, &str); 8] = [
-    ("F_hydro_x", "Force of the water on the film, summed over the links, x component"),
-    ("F_hydro_y", "Force of the water on the film, summed over the links, y component"),
-    ("F_pivot_x", "Force of the fin on the body at the pivot, x component"),
-    ("F_pivot_y", "Force of the fin on the body at the pivot, y component"),
-    ("F_base_R_x", "Force of the film on the body at base joint R1, x component"),
-    ("F_base_R_y", "Force of the film on the body at base joint R1, y component"),
-    ("F_base_L_x", "Force of the film on the body at base joint L1, x component"),
-    ("F_base_L_y", "Force of the film on the body at base joint L1, y component"),
+    (
+        "F_hydro_x",
+        "Force of the water on the film, summed over the links, x component",
+    ),
+    (
+        "F_hydro_y",
+        "Force of the water on the film, summed over the links, y component",
+    ),
+    (
+        "F_pivot_x",
+        "Force of the fin on the body at the pivot, x component",
+    ),
+    (
+        "F_pivot_y",
+        "Force of the fin on the body at the pivot, y component",
+    ),
+    (
+        "F_base_R_x",
+        "Force of the film on the body at base joint R1, x component",
+    ),
+    (
+        "F_base_R_y",
+        "Force of the film on the body at base joint R1, y component",
+    ),
+    (
+        "F_base_L_x",
+        "Force of the film on the body at base joint L1, x component",
+    ),
+    (
+        "F_base_L_y",
+        "Force of the film on the body at base joint L1, y component",
+    ),
 ];
 
 /// The enumeration items of `integrator`, in the order of [`Integrator::ALL`] (values 1, 2, 3).
