@@ -1,0 +1,150 @@
+"""python -m lamfin_sweep: run a sweep of the laminated fin FMU under the chapter's servo."""
+
+import argparse
+import sys
+import time
+
+from . import plots
+from .cosim import FIGURES
+from .design import Range, grid, latin_hypercube
+from .fmu import FmuError
+from .runner import Sweep, run, write_parquet_table
+
+# The default sweep: film stiffness from the chapter's softest to its stiffest film, four
+# steps a decade (the three films 3.14, 31.4, 314 gf cm^2 among them), at three fin lengths.
+DEFAULT_AXES = {
+    "EI_gfcm2": [3.14, 5.58, 9.93, 17.7, 31.4, 55.8, 99.3, 177.0, 314.0],
+    "fin_length": [0.06, 0.07, 0.08],
+}
+
+EPILOG = """\
+names: the FMU's parameters (EI [N m2], fin_length [m], drag_coefficient, tau_max, ...),
+EI_gfcm2 (EI in gf cm2), and the servo's K_P, K_D, amplitude_deg, frequency [Hz].
+Without --grid or --lhs: the default sweep (EI_gfcm2 3.14..314 in 9 steps x fin_length 0.06,
+0.07, 0.08). A table that already holds some of the cases is resumed (see --fresh).
+"""
+
+
+def _pair(text, what):
+    name, sep, value = text.partition("=")
+    if not sep or not name or not value:
+        raise argparse.ArgumentTypeError(f"{what} wants NAME=..., got {text!r}")
+    return name, value
+
+
+def _grid_axis(text):
+    name, values = _pair(text, "--grid")
+    try:
+        return name, [float(v) for v in values.split(",")]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--grid {name}: values must be numbers, got {values!r}") from None
+
+
+def _range(text):
+    name, spec = _pair(text, "--range")
+    parts = spec.split(":")
+    try:
+        if len(parts) not in (2, 3) or (len(parts) == 3 and parts[2] != "log"):
+            raise ValueError
+        r = Range(float(parts[0]), float(parts[1]), len(parts) == 3)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--range wants NAME=LOW:HIGH or NAME=LOW:HIGH:log, got {text!r}") from None
+    if r.log and r.low <= 0:
+        raise argparse.ArgumentTypeError(f"--range {name}: a log range must be positive")
+    return name, r
+
+
+def _setting(text):
+    name, value = _pair(text, "--set")
+    try:
+        return name, float(value)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--set {name}: value must be a number, got {value!r}") from None
+
+
+def parser():
+    p = argparse.ArgumentParser(prog="python -m lamfin_sweep", description=__doc__, epilog=EPILOG,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--fmu", default="target/fmu/LaminatedFin.fmu", help="the FMU (default: %(default)s)")
+    p.add_argument("--out", default="out/sweep", help="output folder: sweep.csv and the PNGs (default: %(default)s)")
+    design = p.add_argument_group("the cases")
+    design.add_argument("--grid", type=_grid_axis, action="append", default=[], metavar="NAME=V1,V2,...",
+                        help="a grid axis (repeat for more; the first varies slowest)")
+    design.add_argument("--lhs", type=int, metavar="N", help="a Latin hypercube of N cases over the --range's")
+    design.add_argument("--range", type=_range, action="append", default=[], metavar="NAME=LOW:HIGH[:log]",
+                        help="a Latin-hypercube range")
+    design.add_argument("--seed", type=int, default=0, help="the Latin hypercube's seed (default: %(default)s)")
+    design.add_argument("--set", type=_setting, action="append", default=[], metavar="NAME=VALUE",
+                        help="a setting for every case")
+    design.add_argument("--t-end", type=float, default=3.0, help="horizon of each case [s] (default: %(default)s)")
+    design.add_argument("--step", type=float, default=1e-3,
+                        help="servo sample and communication step [s] (default: %(default)s)")
+    where = p.add_argument_group("where the cases run (default: a local Dask cluster, one worker per core)")
+    where.add_argument("--workers", type=int, help="local workers (default: the number of cores)")
+    where.add_argument("--serial", action="store_true", help="run in this process, one case after another")
+    where.add_argument("--scheduler", metavar="ADDRESS", help="an existing Dask scheduler, e.g. tcp://host:8786")
+    where.add_argument("--scheduler-file", metavar="FILE", help="an existing Dask scheduler, by its scheduler file")
+    out = p.add_argument_group("output")
+    out.add_argument("--fresh", action="store_true", help="ignore the rows an earlier run left in the table")
+    out.add_argument("--parquet", action="store_true", help="also write sweep.parquet (needs pyarrow)")
+    out.add_argument("--no-plots", action="store_true", help="write the table only")
+    out.add_argument("--no-progress", action="store_true", help="no progress bar")
+    return p
+
+
+def build_sweep(args):
+    if args.lhs is not None and args.grid:
+        raise ValueError("choose --grid or --lhs, not both")
+    fixed = dict(args.set)
+    if args.lhs is not None:
+        if args.lhs < 1 or not args.range:
+            raise ValueError("--lhs N needs N >= 1 and at least one --range")
+        points = latin_hypercube(dict(args.range), args.lhs, args.seed)
+        return Sweep(points, fixed, args.t_end, args.step)
+    if args.range:
+        raise ValueError("--range belongs to --lhs")
+    axes = dict(args.grid) if args.grid else DEFAULT_AXES
+    return Sweep(grid(axes), fixed, args.t_end, args.step, axes)
+
+
+def summary(outcome, names):
+    """The table in short, for the terminal."""
+    head = [*names, "status", *FIGURES]
+    lines = ["  ".join(f"{h:>14}" for h in head)]
+    for r in outcome.rows:
+        cells = [f"{r[n]:14.6g}" for n in names] + [f"{r['status']:>14}"]
+        cells += [f"{r[f]:14.6g}" for f in FIGURES]
+        lines.append("  ".join(cells))
+    return "\n".join(lines)
+
+
+def main(argv=None):
+    args = parser().parse_args(argv)
+    if sum(map(bool, (args.serial, args.scheduler, args.scheduler_file))) > 1:
+        parser().error("choose one of --serial, --scheduler, --scheduler-file")
+    start = time.perf_counter()
+    try:
+        sweep = build_sweep(args)
+        outcome = run(args.fmu, sweep, args.out, scheduler=args.scheduler, scheduler_file=args.scheduler_file,
+                      workers=args.workers, serial=args.serial, fresh=args.fresh, progress=not args.no_progress)
+    except (FmuError, ValueError, FileNotFoundError) as e:
+        print(f"lamfin_sweep: error: {e}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"lamfin_sweep: interrupted; the finished cases are in {args.out}/sweep.csv, "
+              "and the same command resumes the sweep", file=sys.stderr)
+        return 130
+    elapsed = time.perf_counter() - start
+    swept = sweep.swept_names()
+    if len(outcome.rows) <= 60:
+        print(summary(outcome, swept))
+    print(f"{len(outcome.rows)} case(s): {outcome.ran} run, {outcome.skipped} already done, "
+          f"{outcome.failed} failed; {elapsed:.1f} s")
+    print(f"table: {outcome.table}")
+    if args.parquet:
+        print(f"table: {write_parquet_table(outcome)}")
+    if not args.no_plots and swept:
+        title = f"laminated fin, PD servo, {sweep.t_end:g} s per case, whole cycles after the first"
+        for path in plots.plot_sweep(outcome.rows, swept, sweep.axes is not None, args.out, title):
+            print(f"plot: {path}")
+    return 0

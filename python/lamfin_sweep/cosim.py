@@ -1,0 +1,158 @@
+"""One case: the chapter's PD servo driving the FMU in a Co-Simulation loop, and the
+cycle-averaged figures of the run.
+
+The servo is sampled at every communication point t_k = k * step (1 ms): it reads theta and
+omega, computes tau_A = clamp(K_P (theta_d - theta) - K_D omega, +-tau_max) with
+theta_d = pi/2 - A sin(2 pi f t), sets it, and the FMU holds it over the step. The outputs of
+t_k are read after the torque is set (P_actuator depends on it).
+
+Thrust convention: the body axis is +y, the fin's rest direction (pivot to tail tip), so the
+body swims toward -y and the thrust on it is the water's force on the film along -y:
+thrust = -F_hydro_y.
+"""
+
+import math
+
+import numpy as np
+from fmpy.fmi1 import FMICallException
+
+from .fmu import Instance, unpack
+
+GF_CM2 = 9.80665e-7  # N m^2 per gf cm^2
+
+# Servo settings a case may set, and the chapter's values.
+SERVO_DEFAULTS = {"K_P": 30.0, "K_D": 0.1, "amplitude_deg": 10.0, "frequency": 2.0}
+
+# Names a case may use instead of an FMU parameter: name -> (FMU parameter, factor).
+ALIASES = {"EI_gfcm2": ("EI", GF_CM2)}
+
+FIGURES = {
+    "mean_thrust": "N",
+    "mean_power": "W",
+    "thrust_per_watt": "N/W",
+    "peak_torque": "N.m",
+    "amplitude_deg": "deg",
+    "rms_error_deg": "deg",
+}
+
+
+def split_parameters(params):
+    """(servo settings, FMU parameters) of a case's parameters, aliases resolved."""
+    servo = dict(SERVO_DEFAULTS)
+    fmu = {}
+    for name, value in params.items():
+        if name in SERVO_DEFAULTS:
+            servo[name] = value
+        elif name in ALIASES:
+            target, factor = ALIASES[name]
+            fmu[target] = value * factor
+        else:
+            fmu[name] = value
+    return servo, fmu
+
+
+def check_names(names, variables):
+    """Refuse names that are neither servo settings, aliases nor FMU parameters."""
+    unknown = [n for n in names if n not in SERVO_DEFAULTS and n not in ALIASES and not variables.is_parameter(n)]
+    if unknown:
+        known = sorted(SERVO_DEFAULTS) + sorted(ALIASES) + variables.parameter_names()
+        raise ValueError(f"unknown parameter(s) {', '.join(unknown)}; known: {', '.join(known)}")
+
+
+def window(t_end, frequency, step):
+    """(first, last) sample index of the averaging window: whole cycles after the first."""
+    cycles = math.floor(t_end * frequency + 1e-9)
+    if cycles < 2:
+        raise ValueError(f"t_end = {t_end} s holds {cycles} cycle(s) at {frequency} Hz; the figures need 2 or more")
+    return round(1.0 / (frequency * step)), round(cycles / (frequency * step))
+
+
+def figures(theta, theta_d, tau, power, thrust, first, last):
+    """The cycle-averaged figures of sampled series, over samples first..last-1 (means) and
+    first..last (extremes)."""
+    mean = slice(first, last)
+    ext = slice(first, last + 1)
+    mean_thrust = float(np.mean(thrust[mean]))
+    mean_power = float(np.mean(power[mean]))
+    return {
+        "mean_thrust": mean_thrust,
+        "mean_power": mean_power,
+        "thrust_per_watt": mean_thrust / mean_power if mean_power > 0 else math.nan,
+        "peak_torque": float(np.max(np.abs(tau[ext]))),
+        "amplitude_deg": math.degrees(float(np.max(theta[ext]) - np.min(theta[ext])) / 2),
+        "rms_error_deg": math.degrees(math.sqrt(float(np.mean((theta_d[mean] - theta[mean]) ** 2)))),
+    }
+
+
+def _set_parameters(slave, variables, fmu_params):
+    for name, value in fmu_params.items():
+        vr = [variables.vr(name)]
+        kind = variables.type(name)
+        if kind == "Real":
+            slave.setReal(vr, [float(value)])
+        elif kind in ("Integer", "Enumeration"):
+            if value != int(value):
+                raise ValueError(f"{name} is an integer parameter (got {value})")
+            slave.setInteger(vr, [int(value)])
+        else:
+            slave.setBoolean(vr, [bool(value)])
+
+
+def simulate(unpacked, params, t_end, step, name="case"):
+    """Run one case; returns status ("ok" or "failed"), message, and the figures (NaN when
+    failed)."""
+    servo, fmu_params = split_parameters(params)
+    variables = unpacked.variables
+    first, last = window(t_end, servo["frequency"], step)
+    tau_max = fmu_params.get("tau_max", variables.start("tau_max"))
+    amplitude = math.radians(servo["amplitude_deg"])
+    omega_ref = 2 * math.pi * servo["frequency"]
+    kp, kd = servo["K_P"], servo["K_D"]
+    vr_state = [variables.vr("theta"), variables.vr("omega")]
+    vr_tau = [variables.vr("tau_A")]
+    vr_out = [variables.vr(n) for n in ("tau_applied", "P_actuator", "F_hydro_y")]
+
+    n = last
+    theta = np.empty(n + 1)
+    theta_d = np.empty(n + 1)
+    out = np.empty((n + 1, 3))
+    instance = Instance(unpacked, name)
+    slave = instance.slave
+    try:
+        slave.setupExperiment(startTime=0.0)
+        _set_parameters(slave, variables, fmu_params)
+        slave.enterInitializationMode()
+        slave.exitInitializationMode()
+        for k in range(n + 1):
+            t = k * step
+            th, om = slave.getReal(vr_state)
+            ref = math.pi / 2 - amplitude * math.sin(omega_ref * t)
+            tau = min(max(kp * (ref - th) - kd * om, -tau_max), tau_max)
+            slave.setReal(vr_tau, [tau])
+            theta[k], theta_d[k] = th, ref
+            out[k] = slave.getReal(vr_out)
+            if k < n:
+                slave.doStep(currentCommunicationPoint=t, communicationStepSize=step)
+        slave.terminate()
+    except FMICallException as e:
+        detail = instance.error_text()
+        return failed_result(f"{e} {detail}" if detail else str(e))
+    finally:
+        instance.free()
+    if not (np.all(np.isfinite(theta)) and np.all(np.isfinite(out))):
+        return failed_result("non-finite outputs")
+    row = {"status": "ok", "message": ""}
+    row.update(figures(theta, theta_d, out[:, 0], out[:, 1], -out[:, 2], first, last))
+    return row
+
+
+def failed_result(message):
+    """The result of a case that did not finish: the message on one line, figures NaN."""
+    row = {"status": "failed", "message": " ".join(message.split())}
+    row.update(dict.fromkeys(FIGURES, math.nan))
+    return row
+
+
+def run_case(fmu_file, params, t_end, step, name="case"):
+    """A case on the FMU given as bytes (what a worker receives), unpacked once per process."""
+    return simulate(unpack(fmu_file), params, t_end, step, name)
