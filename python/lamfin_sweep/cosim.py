@@ -31,7 +31,7 @@ FIGURES = {
     "mean_power": "W",
     "thrust_per_watt": "N/W",
     "peak_torque": "N.m",
-    "amplitude_deg": "deg",
+    "achieved_amplitude_deg": "deg",
     "rms_error_deg": "deg",
 }
 
@@ -79,7 +79,7 @@ def figures(theta, theta_d, tau, power, thrust, first, last):
         "mean_power": mean_power,
         "thrust_per_watt": mean_thrust / mean_power if mean_power > 0 else math.nan,
         "peak_torque": float(np.max(np.abs(tau[ext]))),
-        "amplitude_deg": math.degrees(float(np.max(theta[ext]) - np.min(theta[ext])) / 2),
+        "achieved_amplitude_deg": math.degrees(float(np.max(theta[ext]) - np.min(theta[ext])) / 2),
         "rms_error_deg": math.degrees(math.sqrt(float(np.mean((theta_d[mean] - theta[mean]) ** 2)))),
     }
 

@@ -18,7 +18,7 @@ LABELS = {
     "mean_power": "mean actuator power",
     "thrust_per_watt": "thrust per watt",
     "peak_torque": "peak |torque|",
-    "amplitude_deg": "achieved amplitude",
+    "achieved_amplitude_deg": "achieved amplitude",
     "rms_error_deg": "RMS tracking error",
 }
 
@@ -32,8 +32,16 @@ def _log_scale(values):
     return bool(v) and min(v) > 0 and max(v) / min(v) >= 20
 
 
-def _panels(title):
-    fig, axes = plt.subplots(2, 3, figsize=(15, 8.5), layout="constrained")
+def _digits(lo, hi):
+    """Significant digits that tell apart values spread over lo..hi (3 at least)."""
+    big = max(abs(lo), abs(hi))
+    if hi <= lo or big == 0:
+        return 3
+    return max(3, math.ceil(math.log10(big / (hi - lo))) + 2)
+
+
+def _panels(title, width=15):
+    fig, axes = plt.subplots(2, 3, figsize=(width, 8.5), layout="constrained")
     fig.suptitle(title)
     return fig, axes.ravel()
 
@@ -64,15 +72,18 @@ def heatmaps(rows, x, y, title, path):
     """The six figures as heat maps over a grid of x (columns) and y (rows), values printed."""
     xs = sorted({r[x] for r in rows})
     ys = sorted({r[y] for r in rows})
-    fig, axes = _panels(title)
+    fig, axes = _panels(title, width=max(15, 1.6 * len(xs) + 3))
     for ax, figure in zip(axes, FIGURES):
         z = np.full((len(ys), len(xs)), np.nan)
         for r in rows:
             z[ys.index(r[y]), xs.index(r[x])] = r[figure]
         im = ax.imshow(z, origin="lower", aspect="auto", cmap="viridis")
+        lo, hi = np.nanmin(z), np.nanmax(z)
+        fmt = f".{_digits(lo, hi)}g"
         for (i, j), v in np.ndenumerate(z):
             if not math.isnan(v):
-                ax.text(j, i, f"{v:.3g}", ha="center", va="center", fontsize=7, color="w")
+                bright = hi > lo and (v - lo) / (hi - lo) > 0.6
+                ax.text(j, i, f"{v:{fmt}}", ha="center", va="center", fontsize=6.5, color="k" if bright else "w")
         ax.set_xticks(range(len(xs)), [f"{v:g}" for v in xs], rotation=45, fontsize=8)
         ax.set_yticks(range(len(ys)), [f"{v:g}" for v in ys], fontsize=8)
         ax.set_xlabel(x)

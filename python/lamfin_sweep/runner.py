@@ -92,12 +92,14 @@ def run(fmu_path, sweep, out_dir, *, scheduler=None, scheduler_file=None, worker
     variables = inspect(fmu_file)
     names = sweep.parameter_names()
     cosim.check_names(names, variables)
+    header = columns(names)
+    if len(set(header)) < len(header):
+        raise ValueError(f"a parameter name is also a column of the table: {', '.join(names)}")
     for point in sweep.points:
         servo, _ = cosim.split_parameters({**sweep.fixed, **point})
         cosim.window(sweep.t_end, servo["frequency"], sweep.step)
     cases = design.cases(sweep.points, sweep.fixed, sweep.t_end, sweep.step, fmu_file.sha256)
 
-    header = columns(names)
     table = Table(Path(out_dir) / "sweep.csv", header)
     planned = {c.key for c in cases}
     done = {}

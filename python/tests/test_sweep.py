@@ -1,0 +1,121 @@
+"""Sweeps on the built FMU: a LocalCluster of 2 workers gives the table of a serial run, byte
+for byte; refused parameters and blow-ups are failed rows carrying the FMU's message; an
+interrupted sweep resumes without redoing finished cases; an FMU without the needed outputs is
+refused by name."""
+
+import math
+import zipfile
+
+import pytest
+
+from lamfin_sweep import cosim
+from lamfin_sweep.cli import main
+from lamfin_sweep.design import grid
+from lamfin_sweep.fmu import FmuError
+from lamfin_sweep.runner import Sweep, run
+
+
+def by_case(outcome):
+    return {(r["EI_gfcm2"], r["amplitude_deg"]): r for r in outcome.rows}
+
+
+def test_local_cluster_equals_serial_run(fmu_path, small_sweep, tmp_path):
+    serial = run(fmu_path, small_sweep, tmp_path / "serial", serial=True, progress=False)
+    local = run(fmu_path, small_sweep, tmp_path / "local", workers=2, progress=False)
+    assert (local.ran, serial.ran) == (6, 6)
+    assert local.table.read_bytes() == serial.table.read_bytes()
+
+    rows = by_case(serial)
+    for a in (5.0, 10.0):
+        soft, stiff = rows[(3.14, a)], rows[(314.0, a)]
+        assert soft["status"] == stiff["status"] == "ok"
+        for r in (soft, stiff):
+            assert abs(r["achieved_amplitude_deg"] - a) < 0.2  # the model tracks the reference closely
+            assert r["rms_error_deg"] < 1.0
+            assert 0 < r["peak_torque"] <= 0.0588
+            assert r["mean_power"] > 0
+            assert r["thrust_per_watt"] == r["mean_thrust"] / r["mean_power"]
+    print({k: (r["mean_thrust"], r["mean_power"]) for k, r in rows.items()})
+
+
+def test_refused_parameter_is_a_failed_row_with_the_fmu_message(fmu_path, small_sweep, tmp_path):
+    outcome = run(fmu_path, small_sweep, tmp_path, serial=True, progress=False)
+    assert outcome.failed == 2
+    for a in (5.0, 10.0):
+        r = by_case(outcome)[(-3.14, a)]
+        assert r["status"] == "failed"
+        assert "fmi2SetReal failed with status 3 (error)" in r["message"]
+        assert "EI: must be positive" in r["message"]
+        assert all(math.isnan(r[name]) for name in cosim.FIGURES)
+    text = outcome.table.read_text()
+    assert text.count("EI: must be positive") == 2
+
+
+def test_blow_up_is_a_failed_row_and_the_sweep_goes_on(fmu_path, tmp_path):
+    sweep = Sweep(grid({"contact_stiffness": [1e7, 300.0]}), t_end=1.0)
+    outcome = run(fmu_path, sweep, tmp_path, serial=True, progress=False)
+    blown, fine = outcome.rows
+    assert blown["status"] == "failed" and "fmi2DoStep failed" in blown["message"]
+    assert "simulation failed at t =" in blown["message"]
+    assert fine["status"] == "ok"
+
+
+def test_interrupted_sweep_resumes_without_redoing_finished_cases(fmu_path, small_sweep, tmp_path, monkeypatch):
+    reference = run(fmu_path, small_sweep, tmp_path / "reference", serial=True, progress=False)
+
+    calls = []
+    real = cosim.run_case
+
+    def interrupted(*args):
+        calls.append(args[1])
+        if len(calls) == 3:
+            raise KeyboardInterrupt
+        return real(*args)
+
+    monkeypatch.setattr(cosim, "run_case", interrupted)
+    out = tmp_path / "resumed"
+    with pytest.raises(KeyboardInterrupt):
+        run(fmu_path, small_sweep, out, serial=True, progress=False)
+    assert len((out / "sweep.csv").read_text().splitlines()) == 1 + 2  # header, two finished cases
+
+    # A row cut short (a kill during the write) is dropped and run again.
+    with (out / "sweep.csv").open("a") as f:
+        f.write("2,deadbeef,3.14")
+    calls.clear()
+    monkeypatch.setattr(cosim, "run_case", lambda *args: calls.append(args[1]) or real(*args))
+    resumed = run(fmu_path, small_sweep, out, serial=True, progress=False)
+    assert (resumed.skipped, resumed.ran) == (2, 4)
+    assert len(calls) == 4
+    assert resumed.table.read_bytes() == reference.table.read_bytes()
+
+    again = run(fmu_path, small_sweep, out, serial=True, progress=False)
+    assert (again.skipped, again.ran) == (6, 0)
+    fresh = run(fmu_path, small_sweep, out, serial=True, progress=False, fresh=True)
+    assert fresh.ran == 6
+
+
+def test_rows_of_another_sweep_are_not_taken_as_done(fmu_path, small_sweep, tmp_path):
+    run(fmu_path, small_sweep, tmp_path, serial=True, progress=False)
+    longer = Sweep(small_sweep.points, small_sweep.fixed, t_end=1.5)
+    outcome = run(fmu_path, longer, tmp_path, serial=True, progress=False, log=lambda _: None)
+    assert (outcome.skipped, outcome.ran) == (0, 6)
+
+
+def test_fmu_without_a_needed_output_is_refused_by_name(fmu_path, tmp_path, capsys):
+    crippled = tmp_path / "Old.fmu"
+    with zipfile.ZipFile(fmu_path) as src, zipfile.ZipFile(crippled, "w") as dst:
+        for item in src.infolist():
+            data = src.read(item)
+            if item.filename == "modelDescription.xml":
+                data = data.replace(b'name="F_hydro_y"', b'name="F_hydro_y_renamed"')
+            dst.writestr(item, data)
+    with pytest.raises(FmuError, match="no output variable 'F_hydro_y'"):
+        run(crippled, Sweep(grid({"EI_gfcm2": [3.14]}), t_end=1.0), tmp_path / "out", serial=True)
+    assert main(["--fmu", str(crippled), "--serial", "--t-end", "1", "--out", str(tmp_path / "cli")]) == 2
+    assert "no output variable 'F_hydro_y'" in capsys.readouterr().err
+
+
+def test_unknown_parameter_is_refused_before_any_case_runs(fmu_path, tmp_path):
+    with pytest.raises(ValueError, match="unknown parameter.*stiffness_of_film"):
+        run(fmu_path, Sweep(grid({"stiffness_of_film": [1.0]}), t_end=1.0), tmp_path, serial=True)
+    assert not (tmp_path / "sweep.csv").exists()
