@@ -55,8 +55,9 @@ def test_blow_up_is_a_failed_row_and_the_sweep_goes_on(fmu_path, tmp_path):
     sweep = Sweep(grid({"contact_stiffness": [1e7, 300.0]}), t_end=1.0)
     outcome = run(fmu_path, sweep, tmp_path, serial=True, progress=False)
     blown, fine = outcome.rows
-    assert blown["status"] == "failed" and "fmi2DoStep failed" in blown["message"]
-    assert "simulation failed at t =" in blown["message"]
+    assert blown["status"] == "failed"
+    assert blown["message"].startswith("fmi2DoStep failed with status 3 (error). fmi2DoStep: ")  # then the FMU's words
+    assert "t = " in blown["message"]
     assert fine["status"] == "ok"
 
 
