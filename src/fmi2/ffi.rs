@@ -10,11 +10,13 @@
 #![deny(unsafe_op_in_unsafe_fn)]
 
 use super::instance::{
-    serial, Category, FmiError, FmiResult, FmuState, Func, Instance, Kind, Status,
+    resource_dir, serial, Category, FmiError, FmiResult, FmuState, Func, Instance, Kind, Status,
 };
 use super::model_description::own_guid;
+use std::collections::BTreeSet;
 use std::ffi::{c_char, c_int, c_uint, c_void, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::sync::Mutex;
 
 /// fmi2Component.
 pub type fmi2Component = *mut c_void;
@@ -126,14 +128,30 @@ fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
     }
 }
 
-/// The live instance behind `c`, or None for NULL or a pointer without the live tag.
+/// The addresses of the live components and FMU states this library handed out: a pointer
+/// is dereferenced only if it is one of them, so NULL, freed, foreign or twice-freed pointers
+/// are refused without touching their memory.
+static LIVE_COMPONENTS: Mutex<BTreeSet<usize>> = Mutex::new(BTreeSet::new());
+static LIVE_STATES: Mutex<BTreeSet<usize>> = Mutex::new(BTreeSet::new());
+
+fn registry(set: &Mutex<BTreeSet<usize>>) -> std::sync::MutexGuard<'_, BTreeSet<usize>> {
+    // A panic never happens while the lock is held; recover from poisoning all the same.
+    set.lock().unwrap_or_else(|p| p.into_inner())
+}
+
+fn is_live(set: &Mutex<BTreeSet<usize>>, p: *mut c_void) -> bool {
+    !p.is_null() && registry(set).contains(&(p as usize))
+}
+
+/// The live instance behind `c`, or None for NULL or a pointer this library did not hand out
+/// (or already freed).
 fn instance<'a>(c: fmi2Component) -> Option<&'a mut Instance> {
-    if c.is_null() || (c as usize) % std::mem::align_of::<Component>() != 0 {
+    if !is_live(&LIVE_COMPONENTS, c) {
         return None;
     }
-    // SAFETY: non-null and aligned; the importer passes what fmi2Instantiate returned (a live
-    // Box<Component>) and uses it from one thread at a time (FMI 2.0, 2.1.3). The tag check
-    // catches a freed or foreign pointer in the common case.
+    // SAFETY: `c` is a live Box<Component> from fmi2Instantiate (registered there, removed at
+    // fmi2FreeInstance); the importer uses an instance from one thread at a time (FMI 2.0,
+    // 2.1.3). The tag is a second check.
     let comp = unsafe { &mut *(c as *mut Component) };
     if comp.tag == LIVE {
         Some(&mut comp.inst)
@@ -142,9 +160,21 @@ fn instance<'a>(c: fmi2Component) -> Option<&'a mut Instance> {
     }
 }
 
+/// Where a refusal goes when there is no instance, hence no logger: standard error.
+fn complain(message: &str) {
+    use std::io::Write;
+    let _ = writeln!(std::io::stderr(), "LaminatedFin: {message}");
+}
+
 /// Runs `body` as `func` on the instance `c` inside the panic boundary.
 fn run(c: fmi2Component, func: Func, body: impl FnOnce(&mut Instance) -> FmiResult) -> fmi2Status {
     let Some(inst) = instance(c) else {
+        boundary((), || {
+            complain(&format!(
+                "{}: the instance {c:?} is NULL or not a live instance of this FMU (freed?)",
+                func.name()
+            ))
+        });
         return FMI2_ERROR;
     };
     let r = catch_unwind(AssertUnwindSafe(|| inst.call(func, body)));
@@ -223,11 +253,13 @@ unsafe fn string<'a>(s: fmi2String, what: &str) -> FmiResult<&'a str> {
 
 /// The live FMU state behind `s`.
 fn fmu_state<'a>(s: fmi2FMUstate) -> FmiResult<&'a mut StateBox> {
-    if s.is_null() || (s as usize) % std::mem::align_of::<StateBox>() != 0 {
-        return Err(FmiError::error("FMUstate is NULL or not one of this FMU's"));
+    if !is_live(&LIVE_STATES, s) {
+        return Err(FmiError::error(
+            "FMUstate is NULL or not a live FMU state of this FMU (freed?)",
+        ));
     }
-    // SAFETY: non-null and aligned; the importer passes an FMUstate this FMU returned and has
-    // not freed; the tag check catches a foreign or freed pointer in the common case.
+    // SAFETY: a live Box<StateBox> this library allocated (registered at allocation, removed
+    // when freed); the tag is a second check.
     let b = unsafe { &mut *(s as *mut StateBox) };
     if b.tag != LIVE_STATE {
         return Err(FmiError::error("FMUstate is not a live state of this FMU"));
@@ -253,8 +285,10 @@ unsafe fn store_state(slot: *mut fmi2FMUstate, state: FmuState) -> FmiResult {
         tag: LIVE_STATE,
         state,
     });
+    let p = Box::into_raw(b) as fmi2FMUstate;
+    registry(&LIVE_STATES).insert(p as usize);
     // SAFETY: valid for writes (above).
-    unsafe { *slot = Box::into_raw(b) as fmi2FMUstate };
+    unsafe { *slot = p };
     Ok(())
 }
 
@@ -366,9 +400,20 @@ pub extern "C" fn fmi2Instantiate(
                     Category::StatusError.name(),
                     &format!("fmi2Instantiate: {msg}"),
                 );
+            } else {
+                complain(&format!("fmi2Instantiate: {msg}"));
             }
             std::ptr::null_mut()
         };
+        match cb {
+            None => return refuse("functions (fmi2CallbackFunctions) is NULL".into()),
+            Some(cb) if cb.logger.is_none() => {
+                return refuse(
+                    "functions->logger is NULL: FMI 2.0 requires a logger callback".into(),
+                )
+            }
+            Some(_) => {}
+        }
         let name = match name {
             Ok(n) if !n.is_empty() => n.to_string(),
             Ok(_) => return refuse("instanceName is empty".into()),
@@ -398,15 +443,30 @@ pub extern "C" fn fmi2Instantiate(
             None
         } else {
             // SAFETY: non-null, NUL-terminated.
-            unsafe { string(fmuResourceLocation, "fmuResourceLocation") }.ok()
+            match unsafe { string(fmuResourceLocation, "fmuResourceLocation") } {
+                Ok(uri) if resource_dir(uri).is_some() => Some(uri),
+                Ok(uri) => {
+                    return refuse(format!(
+                        "fmuResourceLocation {uri:?} is not a file URI (file:///path/to/resources)"
+                    ))
+                }
+                Err(e) => return refuse(e.message),
+            }
         };
         let log: super::instance::Logger = match logger {
             Some(l) => Box::new(move |s, cat, msg| l.log(s, cat, msg)),
             None => Box::new(|_, _, _| {}),
         };
         match Instance::new(kind, &name, resources, loggingOn != FMI2_FALSE, log) {
-            Ok(inst) => Box::into_raw(Box::new(Component { tag: LIVE, inst })) as fmi2Component,
-            Err(_) => std::ptr::null_mut(),
+            Ok(inst) => {
+                let p = Box::into_raw(Box::new(Component { tag: LIVE, inst })) as fmi2Component;
+                registry(&LIVE_COMPONENTS).insert(p as usize);
+                p
+            }
+            Err(e) => {
+                complain(&format!("fmi2Instantiate: {}", e.message));
+                std::ptr::null_mut()
+            }
         }
     })
 }
@@ -415,11 +475,18 @@ pub extern "C" fn fmi2Instantiate(
 #[no_mangle]
 pub extern "C" fn fmi2FreeInstance(c: fmi2Component) {
     boundary((), || {
-        if instance(c).is_none() {
+        if c.is_null() {
             return;
         }
-        // SAFETY: `c` is a live Box<Component> from fmi2Instantiate (tag checked above); it is
-        // freed once here, and the tag is cleared first so a second call is refused.
+        if instance(c).is_none() {
+            complain(&format!(
+                "fmi2FreeInstance: {c:?} is not a live instance of this FMU (freed twice?)"
+            ));
+            return;
+        }
+        registry(&LIVE_COMPONENTS).remove(&(c as usize));
+        // SAFETY: `c` is a live Box<Component> from fmi2Instantiate (registered, now
+        // unregistered, so a second call is refused); it is freed once here.
         let mut b = unsafe { Box::from_raw(c as *mut Component) };
         b.tag = 0;
         drop(b);
@@ -624,8 +691,9 @@ pub extern "C" fn fmi2FreeFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate
             return Ok(());
         }
         fmu_state(s)?;
-        // SAFETY: a live Box<StateBox> from this FMU (tag checked), freed once: the slot is
-        // cleared and the tag zeroed.
+        registry(&LIVE_STATES).remove(&(s as usize));
+        // SAFETY: a live Box<StateBox> from this FMU (registered, now unregistered so it is
+        // freed once): the slot is cleared and the tag zeroed.
         unsafe {
             let mut b = Box::from_raw(s as *mut StateBox);
             b.tag = 0;

@@ -167,7 +167,7 @@ funcs! {
     CompletedIntegratorStep: ModelExchange, CONT;
     SetTime: ModelExchange, EVENT | CONT;
     SetContinuousStates: ModelExchange, CONT;
-    GetDerivatives: ModelExchange, INIT | EVENT | CONT | TERM | ERR;
+    GetDerivatives: ModelExchange, EVENT | CONT | TERM | ERR;
     GetEventIndicators: ModelExchange, INIT | EVENT | CONT | TERM | ERR;
     GetContinuousStates: ModelExchange, INIT | EVENT | CONT | TERM | ERR;
     GetNominalsOfContinuousStates: ModelExchange, INST | EVENT | CONT | TERM | ERR;
@@ -175,11 +175,11 @@ funcs! {
     GetRealOutputDerivatives: CoSimulation, STEP | FAILED | CANCELED | TERM | ERR;
     DoStep: CoSimulation, STEP;
     CancelStep: CoSimulation, 0;
-    GetStatus: CoSimulation, STEP | FAILED | CANCELED | TERM;
-    GetRealStatus: CoSimulation, STEP | FAILED | CANCELED | TERM;
-    GetIntegerStatus: CoSimulation, STEP | FAILED | CANCELED | TERM;
-    GetBooleanStatus: CoSimulation, STEP | FAILED | CANCELED | TERM;
-    GetStringStatus: CoSimulation, STEP | FAILED | CANCELED | TERM;
+    GetStatus: CoSimulation, STEP | FAILED | TERM;
+    GetRealStatus: CoSimulation, STEP | FAILED | TERM;
+    GetIntegerStatus: CoSimulation, STEP | FAILED | TERM;
+    GetBooleanStatus: CoSimulation, STEP | FAILED | TERM;
+    GetStringStatus: CoSimulation, STEP | FAILED | TERM;
 }
 
 /// The declared log categories.
@@ -234,6 +234,9 @@ pub struct FmuState {
     pub rebuild: bool,
     /// Whether the point was evaluated (restoring evaluates it again, from the same warm start).
     pub evaluated: bool,
+    /// The state-machine state when the state was saved (restored by fmi2SetFMUstate from the
+    /// Error state, the standard's way back after an fmi2Error).
+    pub mode: Mode,
 }
 
 /// Relative tolerance on `currentCommunicationPoint` (importers accumulate it in floating point).
@@ -241,6 +244,12 @@ pub const TIME_DRIFT_TOL: f64 = 1e-9;
 
 /// Step of the central differences of the directional derivatives, per unit of seed.
 pub const DIRECTIONAL_STEP: f64 = 1e-6;
+
+/// Largest film loop closure residual at which Model Exchange still evaluates [m]: a fifth of
+/// a link. The importer's integrator owns the state there and may probe off the manifold (the
+/// Baumgarte term pulls it back), so the bound is far looser than the simulator's own
+/// [`crate::integrate::simulator::CLOSURE_LIMIT`]; beyond it the loop is torn, not drifting.
+pub const ME_CLOSURE_LIMIT: f64 = 1e-3;
 
 /// One FMU instance.
 pub struct Instance {
@@ -262,6 +271,8 @@ pub struct Instance {
     dy: Vec<f64>,
     evaluated: bool,
     pre_warm: Vec<f64>,
+    /// The message of the call that moved the instance to the Error state.
+    last_error: Option<String>,
 }
 
 impl fmt::Debug for Instance {
@@ -336,6 +347,7 @@ impl Instance {
             ws,
             evaluated: false,
             pre_warm: Vec::new(),
+            last_error: None,
         };
         if let Some(uri) = resource_location {
             match resource_dir(uri) {
@@ -419,6 +431,9 @@ impl Instance {
             &format!("{}: {}", func.name(), e.message),
         );
         if e.status >= Status::Error {
+            if self.mode != Mode::Error {
+                self.last_error = Some(format!("{}: {}", func.name(), e.message));
+            }
             self.mode = Mode::Error;
         }
     }
@@ -432,13 +447,19 @@ impl Instance {
         };
         if wrong_kind {
             return Err(FmiError::error(format!(
-                "not available in a {:?} instance",
-                self.kind
+                "not available in a {:?} instance (state {:?})",
+                self.kind, self.mode
             )));
         }
         if func.mask() & self.mode as u32 == 0 {
+            let why = match (&self.last_error, self.mode) {
+                (Some(m), Mode::Error) => format!(
+                    " (the instance is in Error since \"{m}\"; fmi2Reset, fmi2SetFMUstate or fmi2FreeInstance)"
+                ),
+                _ => String::new(),
+            };
             return Err(FmiError::error(format!(
-                "not allowed in state {:?}",
+                "not allowed in state {:?}{why}",
                 self.mode
             )));
         }
@@ -559,6 +580,7 @@ impl Instance {
         self.evaluated = false;
         (self.logging_on, self.categories) = self.logging_at_start;
         self.mode = Mode::Instantiated;
+        self.last_error = None;
         self.log(Category::Events, Status::Ok, "reset");
         Ok(())
     }
@@ -623,7 +645,21 @@ impl Instance {
                     &mut self.dy,
                 )
                 .map_err(|e| fail(&e))?;
+                if self.ws.closure_norm.is_nan() || self.ws.closure_norm > ME_CLOSURE_LIMIT {
+                    return Err(FmiError::error(format!(
+                        "model evaluation failed at t = {t}: film loop closure residual {:e} m exceeds {ME_CLOSURE_LIMIT:e} m (the states are off the closed loop)",
+                        self.ws.closure_norm
+                    )));
+                }
             }
+        }
+        // Never hand out a non-finite number: name the first one instead.
+        if let Some(i) = self.dy.iter().position(|d| !d.is_finite()) {
+            let name = &self.table.vars[self.table.derivative_vr[i] as usize].name;
+            return Err(FmiError::error(format!(
+                "model evaluation failed at t = {t}: {name} = {} is not finite",
+                self.dy[i]
+            )));
         }
         self.evaluated = true;
         Ok(())
@@ -806,6 +842,7 @@ impl Instance {
             params: self.params.clone(),
             rebuild: self.rebuild,
             evaluated: self.evaluated,
+            mode: self.mode,
         })
     }
 
@@ -814,6 +851,22 @@ impl Instance {
         if s.eval_warm.len() != self.ws.film_rates().len() {
             return Err(FmiError::error("FMU state of another film refinement"));
         }
+        let foreign = match s.mode {
+            Mode::EventMode | Mode::ContinuousTimeMode => self.kind != Kind::ModelExchange,
+            Mode::StepComplete | Mode::StepFailed | Mode::StepCanceled => {
+                self.kind != Kind::CoSimulation
+            }
+            _ => false,
+        };
+        if foreign {
+            return Err(FmiError::error(format!(
+                "FMU state saved in state {:?}, not one of a {:?} instance",
+                s.mode, self.kind
+            )));
+        }
+        s.params
+            .validate()
+            .map_err(|e| FmiError::error(format!("FMU state refused: {e}")))?;
         self.sim
             .restore(&s.snapshot)
             .map_err(|e| FmiError::error(e.to_string()))?;
@@ -825,6 +878,11 @@ impl Instance {
         self.params = s.params.clone();
         self.rebuild = s.rebuild;
         self.evaluated = false;
+        // After an fmi2Error, the state saved before it is the way back (FMI 2.0, 2.1.3).
+        if self.mode == Mode::Error && s.mode != Mode::Error {
+            self.mode = s.mode;
+            self.last_error = None;
+        }
         if s.evaluated {
             self.ensure_evaluated()?;
         }
@@ -867,8 +925,9 @@ impl Instance {
     pub fn set_continuous_states(&mut self, x: &[f64]) -> FmiResult {
         self.check_len(x.len(), self.table.n_states(), "nx")?;
         if let Some(i) = x.iter().position(|v| !v.is_finite()) {
+            let name = &self.table.vars[self.table.state_vr[i] as usize].name;
             return Err(FmiError::error(format!(
-                "state {i} = {} is not finite",
+                "x[{i}] ({name}) = {} is not finite",
                 x[i]
             )));
         }
@@ -943,6 +1002,9 @@ impl Instance {
                 )));
             }
         }
+        // The simulator stops at the failing internal step, whose state may be non-finite: keep
+        // the last communication point instead, so that diagnostics never read NaN.
+        let before = self.sim.snapshot();
         self.sim.set_time(t);
         self.evaluated = false;
         match self.sim.advance(h) {
@@ -957,7 +1019,18 @@ impl Instance {
                 Ok(())
             }
             Err(e @ SimError::BadStep { .. }) => Err(FmiError::error(e.to_string())),
-            Err(e) => Err(FmiError::error(format!("simulation failed {e}"))),
+            Err(e) => {
+                let kept = self.sim.restore(&before).is_ok();
+                Err(FmiError::error(format!(
+                    "the simulation cannot go on in the step {t} -> {}: {e}{}",
+                    t + h,
+                    if kept {
+                        format!("; the state stays at t = {}", before.t)
+                    } else {
+                        String::new()
+                    }
+                )))
+            }
         }
     }
 
@@ -1104,7 +1177,19 @@ fn output_value(ws: &Workspace, f: &crate::model::film::FilmLayout, o: Output) -
 pub mod serial {
     use super::*;
 
-    const MAGIC: &[u8; 8] = b"LAMFIN01";
+    const MAGIC: &[u8; 8] = b"LAMFIN02";
+
+    const MODES: [Mode; 9] = [
+        Mode::Instantiated,
+        Mode::InitializationMode,
+        Mode::EventMode,
+        Mode::ContinuousTimeMode,
+        Mode::StepComplete,
+        Mode::StepFailed,
+        Mode::StepCanceled,
+        Mode::Terminated,
+        Mode::Error,
+    ];
 
     /// The state as bytes.
     pub fn to_bytes(s: &FmuState) -> Vec<u8> {
@@ -1128,6 +1213,7 @@ pub mod serial {
         params(&mut b, &s.params);
         b.push(s.rebuild as u8);
         b.push(s.evaluated as u8);
+        b.push(MODES.iter().position(|&m| m == s.mode).unwrap_or(0) as u8);
         for x in [sn.t, sn.input, sn.h_next, sn.closure_max] {
             b.extend_from_slice(&x.to_le_bytes());
         }
@@ -1197,6 +1283,9 @@ pub mod serial {
         let params = r.params()?;
         let rebuild = r.u8()? != 0;
         let evaluated = r.u8()? != 0;
+        let mode = *MODES
+            .get(r.u8()? as usize)
+            .ok_or_else(|| FmiError::error("serialized FMU state: bad state-machine state"))?;
         let (t, input, h_next, closure_max) = (r.f64()?, r.f64()?, r.f64()?, r.f64()?);
         let stats = Stats {
             steps: r.u64()?,
@@ -1210,6 +1299,27 @@ pub mod serial {
         if !r.0.is_empty() {
             return Err(FmiError::error("serialized FMU state has trailing bytes"));
         }
+        // Bytes from outside: nothing non-finite may enter the instance.
+        let scalars = [("t", t), ("input", input), ("h_next", h_next)];
+        if let Some((what, v)) = scalars.iter().find(|(_, v)| !v.is_finite()) {
+            return Err(FmiError::error(format!(
+                "serialized FMU state: {what} = {v} is not finite"
+            )));
+        }
+        for (what, v) in [
+            ("state", &y),
+            ("warm start", &warm),
+            ("warm start", &eval_warm),
+        ] {
+            if let Some(x) = v.iter().find(|x| !x.is_finite()) {
+                return Err(FmiError::error(format!(
+                    "serialized FMU state: a {what} entry {x} is not finite"
+                )));
+            }
+        }
+        sp.validate()
+            .and_then(|()| params.validate())
+            .map_err(|e| FmiError::error(format!("serialized FMU state: {e}")))?;
         Ok(FmuState {
             snapshot: Snapshot {
                 params: sp,
@@ -1225,6 +1335,7 @@ pub mod serial {
             params,
             rebuild,
             evaluated,
+            mode,
         })
     }
 }
