@@ -23,7 +23,7 @@ use std::ffi::c_char;
 
 /// A state of the machine, by the letter used in the table.
 #[derive(Debug, Clone, Copy, PartialEq)]
-enum S {
+enum M {
     /// instantiated
     I,
     /// Initialization Mode
@@ -40,22 +40,22 @@ enum S {
     X,
 }
 
-impl S {
+impl M {
     fn name(self) -> &'static str {
         match self {
-            S::I => "Instantiated",
-            S::N => "InitializationMode",
-            S::E => "EventMode",
-            S::C => "ContinuousTimeMode",
-            S::S => "StepComplete",
-            S::T => "Terminated",
-            S::X => "Error",
+            M::I => "Instantiated",
+            M::N => "InitializationMode",
+            M::E => "EventMode",
+            M::C => "ContinuousTimeMode",
+            M::S => "StepComplete",
+            M::T => "Terminated",
+            M::X => "Error",
         }
     }
 }
 
-const ME_STATES: [S; 6] = [S::I, S::N, S::E, S::C, S::T, S::X];
-const CS_STATES: [S; 5] = [S::I, S::N, S::S, S::T, S::X];
+const ME_STATES: [M; 6] = [M::I, M::N, M::E, M::C, M::T, M::X];
+const CS_STATES: [M; 5] = [M::I, M::N, M::S, M::T, M::X];
 
 /// One row of the standard's tables: the function, the states it may be called in for Model
 /// Exchange (`None`: not a Model Exchange function) and for Co-Simulation, as letters
@@ -140,30 +140,30 @@ const TABLE: &[Row] = &[
     },
 ];
 
-fn letter(s: S) -> char {
+fn letter(s: M) -> char {
     format!("{s:?}").chars().next().unwrap()
 }
 
 /// A fresh instance driven into state `s`.
-fn instance_in(kind: i32, s: S) -> Inst {
+fn instance_in(kind: i32, s: M) -> Inst {
     let i = Inst::new(kind, false);
     match s {
-        S::I => {}
-        S::N => {
+        M::I => {}
+        M::N => {
             assert_eq!(i.setup(), OK);
             assert_eq!(i.enter_init(), OK);
         }
-        S::E | S::S => i.init(),
-        S::C => {
+        M::E | M::S => i.init(),
+        M::C => {
             i.init();
             assert_eq!(i.new_discrete_states(), OK);
             assert_eq!(i.enter_ct(), OK);
         }
-        S::T => {
+        M::T => {
             i.init();
             assert_eq!(i.terminate(), OK);
         }
-        S::X => {
+        M::X => {
             // fmi2ExitInitializationMode is not allowed in instantiated: fmi2Error.
             assert_eq!(i.exit_init(), ERROR);
             i.take_errors();
@@ -285,7 +285,7 @@ fn call(i: &Inst, name: &str, spare: C) -> St {
     }
 }
 
-fn check_kind(kind: i32, states: &[S]) -> usize {
+fn check_kind(kind: i32, states: &[M]) -> usize {
     let helper = Inst::new(kind, false);
     let mut spare: C = std::ptr::null_mut();
     assert_eq!(helper.get_state(&mut spare), OK);
