@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The default design sweep: film stiffness EI from 3.14 to 314 gf cm2 (the chapter's three films
-# and six between) x fin length 0.06, 0.07, 0.08 m, 3 s of the chapter's servo each, on all
+# and six between) x fin length 0.07, 0.08, 0.09 m, 3 s of the chapter's servo each, on all
 # cores. Writes out/sweep/sweep.csv and out/sweep/*.png and prints where they are.
 # Arguments go to the tool: e.g. --scheduler tcp://HOST:8786, or --grid NAME=V1,V2 (see --help).
 set -euo pipefail

@@ -1,6 +1,7 @@
 """python -m lamfin_sweep: run a sweep of the laminated fin FMU under the chapter's servo."""
 
 import argparse
+import importlib.util
 import sys
 import time
 
@@ -11,17 +12,18 @@ from .fmu import FmuError
 from .runner import Sweep, run, write_parquet_table
 
 # The default sweep: film stiffness from the chapter's softest to its stiffest film, four
-# steps a decade (the three films 3.14, 31.4, 314 gf cm^2 among them), at three fin lengths.
+# steps a decade (the three films 3.14, 31.4, 314 gf cm^2 among them), at three fin lengths
+# about the chapter's 80 mm (the film's shape, with its apex at 99 mm, stays the chapter's).
 DEFAULT_AXES = {
     "EI_gfcm2": [3.14, 5.58, 9.93, 17.7, 31.4, 55.8, 99.3, 177.0, 314.0],
-    "fin_length": [0.06, 0.07, 0.08],
+    "fin_length": [0.07, 0.08, 0.09],
 }
 
 EPILOG = """\
 names: the FMU's parameters (EI [N m2], fin_length [m], drag_coefficient, tau_max, ...),
 EI_gfcm2 (EI in gf cm2), and the servo's K_P, K_D, amplitude_deg, frequency [Hz].
-Without --grid or --lhs: the default sweep (EI_gfcm2 3.14..314 in 9 steps x fin_length 0.06,
-0.07, 0.08). A table that already holds some of the cases is resumed (see --fresh).
+Without --grid or --lhs: the default sweep (EI_gfcm2 3.14..314 in 9 steps x fin_length 0.07,
+0.08, 0.09). A table that already holds some of the cases is resumed (see --fresh).
 """
 
 
@@ -122,6 +124,8 @@ def main(argv=None):
     args = parser().parse_args(argv)
     if sum(map(bool, (args.serial, args.scheduler, args.scheduler_file))) > 1:
         parser().error("choose one of --serial, --scheduler, --scheduler-file")
+    if args.parquet and importlib.util.find_spec("pyarrow") is None:
+        parser().error("--parquet needs pyarrow (pip install pyarrow)")
     start = time.perf_counter()
     try:
         sweep = build_sweep(args)

@@ -23,8 +23,19 @@ LABELS = {
 }
 
 
+# Units of the common sweep parameters, for axis labels.
+PARAMETER_UNITS = {
+    "EI_gfcm2": "gf.cm2", "EI": "N.m2", "fin_length": "m", "tau_max": "N.m", "K_P": "N.m/rad",
+    "K_D": "N.m.s/rad", "amplitude_deg": "deg", "frequency": "Hz",
+}
+
+
 def _label(figure):
     return f"{LABELS[figure]} [{FIGURES[figure]}]"
+
+
+def _axis(name):
+    return f"{name} [{PARAMETER_UNITS[name]}]" if name in PARAMETER_UNITS else name
 
 
 def _log_scale(values):
@@ -59,7 +70,7 @@ def lines(rows, x, group, title, path):
             ax.plot(xs, ys, style, ms=4, label=None if g is None else f"{group} = {g:g}")
         if _log_scale([r[x] for r in rows]):
             ax.set_xscale("log")
-        ax.set_xlabel(x)
+        ax.set_xlabel(_axis(x))
         ax.set_ylabel(_label(figure))
         ax.grid(True, alpha=0.3)
     if group:
@@ -86,8 +97,8 @@ def heatmaps(rows, x, y, title, path):
                 ax.text(j, i, f"{v:{fmt}}", ha="center", va="center", fontsize=6.5, color="k" if bright else "w")
         ax.set_xticks(range(len(xs)), [f"{v:g}" for v in xs], rotation=45, fontsize=8)
         ax.set_yticks(range(len(ys)), [f"{v:g}" for v in ys], fontsize=8)
-        ax.set_xlabel(x)
-        ax.set_ylabel(y)
+        ax.set_xlabel(_axis(x))
+        ax.set_ylabel(_axis(y))
         ax.set_title(_label(figure), fontsize=10)
         fig.colorbar(im, ax=ax)
     fig.savefig(path, dpi=110)
