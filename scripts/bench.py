@@ -1,16 +1,27 @@
 #!/usr/bin/env python3
-"""Prints the benchmark table from criterion's results (run `cargo bench --bench model` first;
-`scripts/bench.sh` does both).
+"""Prints the benchmark tables (`scripts/bench.sh` runs criterion first, then this, in the venv
+that has fmpy).
 
-Table 1: one derivative evaluation, one RK-Gill step and 10 s of the chapter's experiment for
-film refinements m = 1..16, as criterion's median, with the ratio to m = 1 and the
-real-time factor (simulated seconds per wall-clock second) of the 10 s run.
+Table 1, from criterion's results: one derivative evaluation, one RK-Gill step and 10 s of the
+chapter's experiment for film refinements m = 1..16 (median, ratio to m = 1, real-time factor).
+
+Table 2, the FMU through fmpy (median of 5 runs each): Co-Simulation with 10 ms communication
+steps and the chapter's servo computed at every step (RK-Gill with 1 ms internal steps, and
+Dormand-Prince with steps up to 10 ms), as real-time factors.
+
+Table 3, Model Exchange through fmpy's CVode (BDF, rtol 1e-6) under a sine torque: wall time,
+derivative evaluations and Jacobians, with CVode's own difference-quotient Jacobian and with
+one built from the FMU's directional derivatives (fmpy's CVode never asks for a Jacobian, so
+a subclass installs one).
 """
 
 import json
+import math
 import os
 import platform
+import statistics
 import sys
+import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CRITERION = os.path.join(ROOT, "target", "criterion")
@@ -73,5 +84,142 @@ def model_table():
     return rows
 
 
+SERVO = dict(kp=30.0, kd=0.1, amplitude=math.pi / 18, frequency=2.0, tau_max=0.0588)
+
+
+def servo_torque(t, theta, omega):
+    s = SERVO
+    ref = math.pi / 2 - s["amplitude"] * math.sin(2 * math.pi * s["frequency"] * t)
+    tau = s["kp"] * (ref - theta) - s["kd"] * omega
+    return max(-s["tau_max"], min(s["tau_max"], tau))
+
+
+def cs_wall(fmu_path, integrator, dt_internal, t_end=10.0, h=0.01):
+    """Wall time of an fmpy FMU2Slave loop: servo at every communication point, then doStep."""
+    from fmpy import extract, read_model_description
+    from fmpy.fmi2 import FMU2Slave
+
+    md = read_model_description(fmu_path)
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    unzipped = extract(fmu_path)
+    fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzipped,
+                    modelIdentifier=md.coSimulation.modelIdentifier, instanceName="bench")
+    fmu.instantiate()
+    fmu.setupExperiment(startTime=0.0)
+    fmu.setInteger([vr["integrator"]], [integrator])
+    fmu.setReal([vr["dt_internal"]], [dt_internal])
+    fmu.enterInitializationMode()
+    fmu.exitInitializationMode()
+    io = [vr["theta"], vr["omega"]]
+    tau_vr = [vr["tau_A"]]
+    steps = round(t_end / h)
+    start = time.perf_counter()
+    for k in range(steps):
+        t = k * h
+        theta, omega = fmu.getReal(io)
+        fmu.setReal(tau_vr, [servo_torque(t, theta, omega)])
+        fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+    wall = time.perf_counter() - start
+    fmu.terminate()
+    fmu.freeInstance()
+    return wall
+
+
+def me_run(fmu_path, use_directional, t_end=1.0):
+    """fmpy's Model Exchange with CVode; returns (wall, derivative evaluations, Jacobians)."""
+    import ctypes
+
+    import numpy as np
+    import fmpy.sundials as sundials
+    from fmpy import extract, read_model_description, simulate_fmu
+    from fmpy.fmi2 import FMU2Model
+    from fmpy.sundials.libraries import sundials_cvode, sundials_sunmatrixdense
+    from fmpy.sundials.nvector_serial import NV_DATA_S
+    from fmpy.sundials.sundials_nvector import N_Vector
+
+    md = read_model_description(fmu_path)
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    states = [d.variable.derivative.valueReference for d in md.derivatives]
+    ders = [d.variable.valueReference for d in md.derivatives]
+    fmu = FMU2Model(guid=md.guid, unzipDirectory=extract(fmu_path),
+                    modelIdentifier=md.modelExchange.modelIdentifier, instanceName="bench-me")
+    fmu.instantiate()
+    counts = {"derivatives": 0, "jacobians": 0}
+    get_derivatives = fmu.getDerivatives
+
+    def counted(dx, nx):
+        counts["derivatives"] += 1
+        return get_derivatives(dx, nx)
+
+    fmu.getDerivatives = counted
+    jac_type = ctypes.CFUNCTYPE(ctypes.c_int, ctypes.c_double, ctypes.c_void_p, ctypes.c_void_p,
+                                ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p,
+                                ctypes.c_void_p, ctypes.c_void_p)
+    sundials_cvode.CVodeSetJacFn.argtypes = [ctypes.c_void_p, jac_type]
+    sundials_sunmatrixdense.SUNDenseMatrix_Data.argtypes = [ctypes.c_void_p]
+    sundials_sunmatrixdense.SUNDenseMatrix_Data.restype = ctypes.POINTER(ctypes.c_double)
+    plain = sundials.CVodeSolver
+
+    class WithJacobian(plain):
+        """CVode with the Jacobian from the FMU's directional derivatives, column by column."""
+
+        def __init__(self, **kwargs):
+            super().__init__(**kwargs)
+            self.jac_ = jac_type(self.jacobian)
+            sundials_cvode.CVodeSetJacFn(self.cvode_mem, self.jac_)
+
+        def jacobian(self, t, y, fy, jac, user_data, tmp1, tmp2, tmp3):
+            counts["jacobians"] += 1
+            self.set_time(t)
+            self.set_x(NV_DATA_S(ctypes.cast(y, N_Vector)), self.nx)
+            data = sundials_sunmatrixdense.SUNDenseMatrix_Data(jac)
+            for j, state in enumerate(states):
+                column = fmu.getDirectionalDerivative(ders, [state], [1.0])
+                for i, value in enumerate(column):
+                    data[j * self.nx + i] = value
+            return 0
+
+    t = np.linspace(0.0, t_end, 1001)
+    signal = np.array(list(zip(t, 0.04 * np.sin(2 * np.pi * 2.0 * t))),
+                      dtype=[("time", np.float64), ("tau_A", np.float64)])
+    sundials.CVodeSolver = WithJacobian if use_directional else plain
+    try:
+        start = time.perf_counter()
+        simulate_fmu(fmu_path, fmi_type="ModelExchange", solver="CVode", stop_time=t_end,
+                     relative_tolerance=1e-6, output_interval=1e-3, input=signal,
+                     output=["theta"], fmu_instance=fmu)
+        wall = time.perf_counter() - start
+    finally:
+        sundials.CVodeSolver = plain
+    fmu.freeInstance()
+    return wall, counts["derivatives"], counts["jacobians"]
+
+
+def fmu_tables(rust_10s_ns):
+    fmu_path = os.path.join(ROOT, "target", "fmu", "LaminatedFin.fmu")
+    if not os.path.exists(fmu_path):
+        sys.exit("no FMU: run `cargo run --release -p fmu-build` first")
+    print()
+    print("FMU Co-Simulation through fmpy (FMU2Slave loop, 10 ms communication steps, servo at each):")
+    print()
+    print("| integrator | internal steps | wall for 10 s (median of 5) | real-time factor | vs the library's 10 s experiment |")
+    print("|---|---|---|---|---|")
+    for name, integrator, dt in [("RK-Gill", 1, 1e-3), ("Dormand-Prince", 3, 1e-2)]:
+        wall = statistics.median(cs_wall(fmu_path, integrator, dt) for _ in range(5))
+        rust = f"{(rust_10s_ns * 1e-9) / wall:.0%}" if rust_10s_ns else "-"
+        limit = "1 ms" if integrator == 1 else "adaptive, <= 10 ms"
+        print(f"| {name} | {limit} | {wall * 1e3:.0f} ms | {10.0 / wall:.0f}x | {rust} |")
+    print()
+    print("FMU Model Exchange through fmpy's CVode (BDF, rtol 1e-6), 1 s under a 0.04 N m, 2 Hz sine torque:")
+    print()
+    print("| Jacobian | wall (median of 3) | derivative evaluations | Jacobians |")
+    print("|---|---|---|---|")
+    for label, directional in [("CVode's difference quotients", False), ("FMU directional derivatives", True)]:
+        runs = [me_run(fmu_path, directional) for _ in range(3)]
+        wall = statistics.median(r[0] for r in runs)
+        print(f"| {label} | {wall * 1e3:.0f} ms | {runs[0][1]} | {runs[0][2] if directional else '-'} |")
+
+
 if __name__ == "__main__":
-    model_table()
+    rows = model_table()
+    fmu_tables(rows[0][3])

@@ -1,6 +1,12 @@
 #!/usr/bin/env bash
-# The benchmarks: criterion (benches/model.rs), then the table (scripts/bench.py).
+# The benchmarks: criterion (benches/model.rs), then the tables (scripts/bench.py) with the
+# FMU through fmpy. Run on a quiet machine: the figures are wall-clock medians.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo bench --bench model
-python3 scripts/bench.py
+cargo run --release -p fmu-build
+if [ ! -x venv/bin/python ]; then
+    "${PYTHON:-python3}" -m venv venv
+fi
+venv/bin/python -m pip install -q --disable-pip-version-check -r tests/python/requirements.txt
+venv/bin/python scripts/bench.py
