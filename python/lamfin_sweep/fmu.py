@@ -2,7 +2,9 @@
 process, its variables checked by name, and instances whose log messages are kept so that a
 failing call can be reported with the FMU's own words."""
 
+import atexit
 import hashlib
+import shutil
 import tempfile
 import zipfile
 from ctypes import byref
@@ -114,6 +116,7 @@ def unpack(fmu_file):
     key = fmu_file.sha256
     if key not in _UNPACKED:
         directory = tempfile.mkdtemp(prefix=f"lamfin-fmu-{key[:12]}-")
+        atexit.register(shutil.rmtree, directory, ignore_errors=True)
         archive = Path(directory) / fmu_file.name
         archive.write_bytes(fmu_file.data)
         with zipfile.ZipFile(archive) as z:
