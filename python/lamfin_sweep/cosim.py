@@ -57,6 +57,9 @@ def check_names(names, variables):
     if unknown:
         known = sorted(SERVO_DEFAULTS) + sorted(ALIASES) + variables.parameter_names()
         raise ValueError(f"unknown parameter(s) {', '.join(unknown)}; known: {', '.join(known)}")
+    for alias, (target, _) in ALIASES.items():
+        if alias in names and target in names:
+            raise ValueError(f"{alias} and {target} name the same parameter; give one of them")
 
 
 def window(t_end, frequency, step):

@@ -119,4 +119,6 @@ def test_fmu_without_a_needed_output_is_refused_by_name(fmu_path, tmp_path, caps
 def test_unknown_parameter_is_refused_before_any_case_runs(fmu_path, tmp_path):
     with pytest.raises(ValueError, match="unknown parameter.*stiffness_of_film"):
         run(fmu_path, Sweep(grid({"stiffness_of_film": [1.0]}), t_end=1.0), tmp_path, serial=True)
+    with pytest.raises(ValueError, match="EI_gfcm2 and EI name the same parameter"):
+        run(fmu_path, Sweep(grid({"EI_gfcm2": [3.14]}), {"EI": 3e-6}, t_end=1.0), tmp_path, serial=True)
     assert not (tmp_path / "sweep.csv").exists()
