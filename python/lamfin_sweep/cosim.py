@@ -93,12 +93,10 @@ def _set_parameters(slave, variables, fmu_params):
         kind = variables.type(name)
         if kind == "Real":
             slave.setReal(vr, [float(value)])
-        elif kind in ("Integer", "Enumeration"):
-            if value != int(value):
-                raise ValueError(f"{name} is an integer parameter (got {value})")
+        elif kind in ("Integer", "Enumeration") and value == int(value):
             slave.setInteger(vr, [int(value)])
         else:
-            slave.setBoolean(vr, [bool(value)])
+            raise ValueError(f"{name} ({kind}) cannot take {value}")
 
 
 def simulate(unpacked, params, t_end, step, name="case"):
@@ -137,6 +135,8 @@ def simulate(unpacked, params, t_end, step, name="case"):
             if k < n:
                 slave.doStep(currentCommunicationPoint=t, communicationStepSize=step)
         slave.terminate()
+    except ValueError as e:
+        return failed_result(str(e))
     except FMICallException as e:
         detail = instance.error_text()
         return failed_result(f"{e} {detail}" if detail else str(e))

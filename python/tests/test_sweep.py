@@ -52,9 +52,10 @@ def test_refused_parameter_is_a_failed_row_with_the_fmu_message(fmu_path, small_
 
 
 def test_blow_up_is_a_failed_row_and_the_sweep_goes_on(fmu_path, tmp_path):
-    sweep = Sweep(grid({"contact_stiffness": [1e7, 300.0]}), t_end=1.0)
+    sweep = Sweep(grid({"contact_stiffness": [1e7, 300.0], "integrator": [1.0, 2.5]}), t_end=1.0)
     outcome = run(fmu_path, sweep, tmp_path, serial=True, progress=False)
-    blown, fine = outcome.rows
+    blown, not_integer, fine, _ = outcome.rows
+    assert not_integer["status"] == "failed" and not_integer["message"] == "integrator (Enumeration) cannot take 2.5"
     assert blown["status"] == "failed"
     assert blown["message"].startswith("fmi2DoStep failed with status 3 (error). fmi2DoStep: ")  # then the FMU's words
     assert "t = " in blown["message"]
