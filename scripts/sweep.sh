@@ -5,7 +5,7 @@
 # Arguments go to the tool: e.g. --scheduler tcp://HOST:8786, or --grid NAME=V1,V2 (see --help).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cargo run --release -q -p fmu-build
+cargo run --release -q -p fmu-build >/dev/null  # its listing of the .fmu; errors still show
 PY="${PYTHON:-python3}"
 if [ ! -x venv/bin/python ]; then
     "$PY" -m venv venv
