@@ -25,6 +25,12 @@ impl ExplicitRk {
         self.tab
     }
 
+    /// Stage derivative `s` of the last step (stage 0 is f at the step's start; for
+    /// Dormand-Prince the last stage is f at the step's end).
+    pub fn stage(&self, s: usize) -> &[f64] {
+        &self.k[s]
+    }
+
     /// One step of size `h` from `(t, y)`: `y_out` gets the solution and, for an embedded
     /// tableau, `err` the error estimate (untouched otherwise). `f(t, y, dy)` is the ODE.
     pub fn step<E>(

@@ -4,6 +4,7 @@
 
 use super::rk::ExplicitRk;
 use super::tableau::{Tableau, DOPRI5, RK4, RK_GILL};
+use crate::model::contact::{contact_geometries, ContactGeom};
 use crate::model::film::{closure_norm, closure_residual, film_kinematics, Kinematics};
 use crate::model::{
     derivatives, Integrator, Model, ModelError, ParamError, Params, State, Workspace,
@@ -140,6 +141,13 @@ pub struct Simulator {
     stats: Stats,
     kin: Kinematics,
     closure_max: f64,
+    // Contact-onset location (Dormand-Prince): depths at the step's ends, an interpolated
+    // state, contact geometry scratch, and the count of located onsets.
+    depth_start: Vec<f64>,
+    depth_end: Vec<f64>,
+    y_interp: Vec<f64>,
+    geo: Vec<ContactGeom>,
+    onsets: u64,
 }
 
 impl Simulator {
@@ -163,7 +171,17 @@ impl Simulator {
             h_next: 0.0,
             stats: Stats::default(),
             closure_max: 0.0,
+            depth_start: Vec::new(),
+            depth_end: Vec::new(),
+            y_interp: Vec::new(),
+            geo: Vec::new(),
+            onsets: 0,
         };
+        let nj = sim.model.film.joints();
+        sim.depth_start = vec![0.0; nj];
+        sim.depth_end = vec![0.0; nj];
+        sim.y_interp = vec![0.0; sim.model.state_len()];
+        sim.geo = vec![ContactGeom::default(); nj];
         sim.h_next = sim.model.params.dt;
         sim.closure_max = sim.closure_now();
         Ok(sim)
@@ -234,6 +252,11 @@ impl Simulator {
         self.stats
     }
 
+    /// Contact onsets the adaptive integrator has located and stepped to.
+    pub fn located_onsets(&self) -> u64 {
+        self.onsets
+    }
+
     /// Largest closure residual seen at a step end so far [m].
     pub fn closure_max(&self) -> f64 {
         self.closure_max
@@ -274,6 +297,79 @@ impl Simulator {
         let f = &self.model.film;
         film_kinematics(f, &self.y[2..ns], &mut self.kin);
         closure_norm(f, &closure_residual(f, &self.kin))
+    }
+
+    /// Penetration of every joint at state `y` into `out`.
+    fn joint_depths(
+        model: &Model,
+        kin: &mut Kinematics,
+        geo: &mut [ContactGeom],
+        y: &[f64],
+        out: &mut [f64],
+    ) {
+        let (f, p) = (&model.film, &model.params);
+        film_kinematics(f, &y[2..model.state_len()], kin);
+        contact_geometries(f, kin, y[0], p.fin_length, p.fin_half_thickness, geo);
+        for (d, g) in out.iter_mut().zip(geo.iter()) {
+            *d = g.depth;
+        }
+    }
+
+    /// If a joint comes into contact during the step just attempted (penetration <= 0 at its
+    /// start, > 0 at its end), the fraction of the step at which the first one does: the
+    /// contact force jumps by B_p dD/dt there. Found by bisection on the cubic Hermite
+    /// interpolant of the step, from the states and derivatives at both ends (the last
+    /// Dormand-Prince stage is f at the end), and returned on the far side of the onset.
+    fn onset_fraction(&mut self, h: f64) -> Option<f64> {
+        let ns = self.model.state_len();
+        let Simulator {
+            model,
+            kin,
+            geo,
+            y,
+            y_new,
+            y_interp,
+            depth_start,
+            depth_end,
+            rk,
+            ..
+        } = self;
+        Self::joint_depths(model, kin, geo, y, depth_start);
+        Self::joint_depths(model, kin, geo, y_new, depth_end);
+        let onset = |d0: f64, d1: f64| d0 <= 0.0 && d1 > 0.0;
+        if !depth_start
+            .iter()
+            .zip(depth_end.iter())
+            .any(|(a, b)| onset(*a, *b))
+        {
+            return None;
+        }
+        let (f0, f1) = (rk.stage(0), rk.stage(rk.tableau().b.len() - 1));
+        let (mut lo, mut hi) = (0.0f64, 1.0f64);
+        for _ in 0..48 {
+            let s = 0.5 * (lo + hi);
+            let (s2, s3) = (s * s, s * s * s);
+            let (h00, h10, h01, h11) = (
+                2.0 * s3 - 3.0 * s2 + 1.0,
+                s3 - 2.0 * s2 + s,
+                3.0 * s2 - 2.0 * s3,
+                s3 - s2,
+            );
+            for i in 0..ns {
+                y_interp[i] = h00 * y[i] + h10 * h * f0[i] + h01 * y_new[i] + h11 * h * f1[i];
+            }
+            Self::joint_depths(model, kin, geo, y_interp, depth_end);
+            let crossed = depth_start
+                .iter()
+                .zip(depth_end.iter())
+                .any(|(a, b)| onset(*a, *b));
+            if crossed {
+                hi = s;
+            } else {
+                lo = s;
+            }
+        }
+        Some(hi)
     }
 
     /// One internal step attempt of size h from the current state into `y_new`/`err`.
@@ -361,7 +457,7 @@ impl Simulator {
         while self.t < t_end {
             let remaining = t_end - self.t;
             let mut h = self.h_next.min(dt);
-            let last = h >= remaining * (1.0 - 1e-12);
+            let mut last = h >= remaining * (1.0 - 1e-12);
             if last {
                 h = remaining;
             }
@@ -369,6 +465,16 @@ impl Simulator {
                 return Err(SimError::StepTooSmall { t: self.t, h });
             }
             self.attempt(h)?;
+            // A contact onset inside the step: step to it instead, so that no step straddles
+            // the force's jump (an onset at the very start is already behind the step).
+            if let Some(sigma) = self.onset_fraction(h) {
+                if sigma < 1.0 && sigma * h > MIN_STEP.max(1e-9 * h) {
+                    h *= sigma;
+                    last = false;
+                    self.onsets += 1;
+                    self.attempt(h)?;
+                }
+            }
             let mut sum = 0.0;
             for i in 0..ns {
                 let sc = atol + rtol * self.y[i].abs().max(self.y_new[i].abs());
