@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
-# The Python tests of the built FMU (fmpy, fmu-manipulation-toolbox), in a venv: ./venv is
-# made and filled from the requirements files if needed. Expects target/fmu/LaminatedFin.fmu
-# (cargo run --release -p fmu-build). Needs only PyPI.
+# The Python tests, in a venv (./venv, made and filled from the requirements files if needed):
+# the built FMU through fmpy and fmu-manipulation-toolbox (tests/python), then the co-design
+# sweep tool (python/tests: a Dask LocalCluster, and a scheduler with two workers as separate
+# processes, all on 127.0.0.1). Expects target/fmu/LaminatedFin.fmu (cargo run --release -p
+# fmu-build). Needs only PyPI.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export LAMFIN_FMU="$PWD/target/fmu/LaminatedFin.fmu"
@@ -9,6 +11,8 @@ PY="${PYTHON:-python3}"
 if [ ! -x venv/bin/python ]; then
     "$PY" -m venv venv
 fi
-venv/bin/python -m pip install -q --disable-pip-version-check -r tests/python/requirements.txt
+venv/bin/python -m pip install -q --disable-pip-version-check \
+    -r tests/python/requirements.txt -r python/requirements.txt
 # -rP shows the figures the tests print (ME/CS agreement, FMU vs library).
 PATH="$PWD/venv/bin:$PATH" venv/bin/python -m pytest -rP tests/python
+PATH="$PWD/venv/bin:$PATH" venv/bin/python -m pytest -q python/tests

@@ -154,7 +154,8 @@ fn build_library(root: &Path, target: &Path, m: usize) -> Result<PathBuf, String
 
 fn write_zip(out: &Path, entries: &[(String, Vec<u8>)]) -> Result<(), String> {
     let err = |e: &dyn std::fmt::Display| format!("{}: {e}", out.display());
-    let tmp = out.with_extension("fmu.tmp");
+    // A name of this process's own: two builds in one tree must not write one temporary file.
+    let tmp = out.with_extension(format!("fmu.{}.tmp", std::process::id()));
     let file = std::fs::File::create(&tmp).map_err(|e| err(&e))?;
     let mut zip = zip::ZipWriter::new(file);
     let opts = zip::write::SimpleFileOptions::default()
