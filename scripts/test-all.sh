@@ -8,4 +8,5 @@ cargo clippy --workspace --all-targets --release -- -D warnings
 # The FMU first: the Rust FMU tests load the .so out of target/fmu/LaminatedFin.fmu.
 cargo run --release -p fmu-build
 cargo test --workspace --release
+bash scripts/memcheck.sh
 bash scripts/python-tests.sh

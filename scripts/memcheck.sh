@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# valgrind memcheck over the FMU's instantiate / simulate / free cycle: a small C driver
+# (tests/memcheck/driver.c) loads binaries/linux64/LaminatedFin.so out of the built .fmu and
+# runs Co-Simulation and Model Exchange instances through steps, FMU states and misuse.
+# Fails on any definitely-lost byte, invalid read or write, or a call returning the wrong
+# status. Installs valgrind from Debian if missing; builds the .fmu if missing.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+if ! command -v valgrind >/dev/null 2>&1; then
+    SUDO=""
+    [ "$(id -u)" -eq 0 ] || SUDO="sudo"
+    $SUDO apt-get update -q
+    $SUDO apt-get install -y -q valgrind
+fi
+FMU="${LAMFIN_FMU:-target/fmu/LaminatedFin.fmu}"
+[ -f "$FMU" ] || cargo run --release -p fmu-build
+OUT=target/memcheck
+mkdir -p "$OUT"
+python3 - "$FMU" "$OUT" <<'PY'
+import sys, zipfile
+with zipfile.ZipFile(sys.argv[1]) as z:
+    open(sys.argv[2] + "/LaminatedFin.so", "wb").write(z.read("binaries/linux64/LaminatedFin.so"))
+    open(sys.argv[2] + "/modelDescription.xml", "wb").write(z.read("modelDescription.xml"))
+PY
+GUID=$(grep -o 'guid="[^"]*"' "$OUT/modelDescription.xml" | head -1 | cut -d'"' -f2)
+NZ=$(grep -o 'numberOfEventIndicators="[0-9]*"' "$OUT/modelDescription.xml" | head -1 | cut -d'"' -f2)
+cc -std=c99 -Wall -Wextra -O1 -g -o "$OUT/driver" tests/memcheck/driver.c -ldl
+valgrind --tool=memcheck --leak-check=full --show-leak-kinds=definite \
+    --errors-for-leak-kinds=definite --error-exitcode=1 \
+    "$OUT/driver" "$PWD/$OUT/LaminatedFin.so" "$GUID" "$NZ" "${LAMFIN_MEMCHECK_CYCLES:-20}" \
+    2>&1 | tee "$OUT/valgrind.log" | grep -v '^LaminatedFin: ' || true
+# tee hides valgrind's exit status: read the verdict from its summary.
+grep -q "ERROR SUMMARY: 0 errors" "$OUT/valgrind.log"
+grep -Eq "definitely lost: 0 bytes|All heap blocks were freed|no leaks are possible" "$OUT/valgrind.log" \
+    || ! grep -q "definitely lost:" "$OUT/valgrind.log"
+grep -q "driver: .* 0 failures" "$OUT/valgrind.log"
+echo "memcheck: clean"
