@@ -245,7 +245,10 @@ impl Run {
                 } else {
                     Mode::Step
                 };
-                if next.reference.is_some() {
+                // Each value valid alone, the set maybe not (the fin thicker than the base).
+                if next.params.validate().is_err() {
+                    want = Some(ERROR);
+                } else if next.reference.is_some() {
                     let mut s = Simulator::new(next.params.clone(), t.refine).unwrap();
                     s.set_time(next.start);
                     s.set_input(next.input);
@@ -302,7 +305,10 @@ impl Run {
                             let info = &REAL_PARAMS[k];
                             if settable && info.check_value(*x).is_ok() {
                                 (info.set)(&mut next.params, *x);
-                                if !matches!(m, Mode::Instantiated | Mode::Init) {
+                                let setup = matches!(m, Mode::Instantiated | Mode::Init);
+                                if !setup && next.params.validate().is_err() {
+                                    want = Some(ERROR);
+                                } else if !setup {
                                     if let Some((s, e)) = &mut next.reference {
                                         s.set_params(next.params.clone()).unwrap();
                                         *e = false;
@@ -329,7 +335,14 @@ impl Run {
                 let bad = vrs
                     .iter()
                     .any(|&v| t.get(v).is_none_or(|v| v.ty != Type::Real));
-                if bad {
+                let simulated = vrs.iter().any(|&v| {
+                    matches!(
+                        t.vars[v as usize].role,
+                        Role::State(_) | Role::Output(_) | Role::Derivative(_)
+                    )
+                });
+                if bad || (simulated && m == Mode::Init && next.params.validate().is_err()) {
+                    // (Reading a simulated value builds the simulator: refused parameters.)
                     want = Some(ERROR);
                 } else if let Ok(values) = &r {
                     if let Some(v) = values.iter().find(|v| !v.is_finite()) {
@@ -400,6 +413,7 @@ impl Run {
                 got = i.set_state(self.slots[*k].0);
                 match &self.slots[*k].1 {
                     None => want = Some(ERROR),
+                    Some(saved) if saved.params.validate().is_err() => want = Some(ERROR),
                     Some(saved) => {
                         let keep = next.mode;
                         next = saved.clone();
