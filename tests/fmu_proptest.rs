@@ -8,7 +8,7 @@
 //! `Simulator` stepped alongside (FMU states are clones of it), Model Exchange derivatives
 //! against `derivatives` evaluated directly.
 //!
-//! `LAMFIN_PROPTEST_CASES` sets the number of sequences per interface (default 2000).
+//! `LAMFIN_PROPTEST_CASES` sets the number of sequences per interface (default 5000).
 
 mod fmu_common;
 
@@ -336,10 +336,12 @@ impl Run {
                     .iter()
                     .any(|&v| t.get(v).is_none_or(|v| v.ty != Type::Real));
                 let simulated = vrs.iter().any(|&v| {
-                    matches!(
-                        t.vars[v as usize].role,
-                        Role::State(_) | Role::Output(_) | Role::Derivative(_)
-                    )
+                    t.get(v).is_some_and(|v| {
+                        matches!(
+                            v.role,
+                            Role::State(_) | Role::Output(_) | Role::Derivative(_)
+                        )
+                    })
                 });
                 if bad || (simulated && m == Mode::Init && next.params.validate().is_err()) {
                     // (Reading a simulated value builds the simulator: refused parameters.)
@@ -527,7 +529,7 @@ fn cases() -> u32 {
     std::env::var("LAMFIN_PROPTEST_CASES")
         .ok()
         .and_then(|s| s.parse().ok())
-        .unwrap_or(2000)
+        .unwrap_or(5000)
 }
 
 fn sequences(kind: i32) {
