@@ -1,7 +1,15 @@
 #!/usr/bin/env bash
-# The main job: build the FMU (target/fmu/LaminatedFin.fmu) and run the chapter's experiment
-# (PD servo, 10 deg at 2 Hz, RK-Gill 1 ms, 3 s) for the chapter's three films.
+# The main job: build the FMU (target/fmu/LaminatedFin.fmu), print the library's table of the
+# chapter's experiment (lamfin run --all-films), then run the same experiment through the FMU
+# with fmpy (examples/paper_experiment.py): the chapter's Figures 9-11, an animation of one
+# cycle and the table, in out/paper/. Python packages go to a venv in ./venv (made if missing).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo run --release -p fmu-build
 cargo run --release --bin lamfin -- run --all-films
+if [ ! -x venv/bin/python ]; then
+    "${PYTHON:-python3}" -m venv venv
+fi
+venv/bin/python -m pip install -q --disable-pip-version-check \
+    -r tests/python/requirements.txt -r python/requirements.txt
+venv/bin/python examples/paper_experiment.py

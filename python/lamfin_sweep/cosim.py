@@ -99,24 +99,33 @@ def _set_parameters(slave, variables, fmu_params):
             raise ValueError(f"{name} ({kind}) cannot take {value}")
 
 
-def simulate(unpacked, params, t_end, step, name="case"):
-    """Run one case; returns status ("ok" or "failed"), message, and the figures (NaN when
-    failed)."""
+class CaseError(Exception):
+    """An FMU call failed during a case; the message carries the FMU's log."""
+
+
+def servo_run(unpacked, params, t_end, step, record, name="case"):
+    """The chapter's servo driving the FMU for t_end seconds in steps of `step`.
+
+    Returns the series sampled at every communication point t_k = k * step, k = 0..n: "t",
+    "theta", "theta_d" (the reference), "tau_A" (the servo's command), "saturated" (the PD
+    torque at or beyond the limit) and every output named in `record`, read after the torque
+    is set. Raises ValueError (a parameter the FMU cannot take) or CaseError (the FMU
+    refused a call, with the FMU's own words).
+    """
     servo, fmu_params = split_parameters(params)
     variables = unpacked.variables
-    first, last = window(t_end, servo["frequency"], step)
     tau_max = fmu_params.get("tau_max", variables.start("tau_max"))
     amplitude = math.radians(servo["amplitude_deg"])
     omega_ref = 2 * math.pi * servo["frequency"]
     kp, kd = servo["K_P"], servo["K_D"]
     vr_state = [variables.vr("theta"), variables.vr("omega")]
     vr_tau = [variables.vr("tau_A")]
-    vr_out = [variables.vr(n) for n in ("tau_applied", "P_actuator", "F_hydro_y")]
+    vr_out = [variables.vr(n) for n in record]
 
-    n = last
-    theta = np.empty(n + 1)
-    theta_d = np.empty(n + 1)
-    out = np.empty((n + 1, 3))
+    n = round(t_end / step)
+    series = {key: np.empty(n + 1) for key in ("t", "theta", "theta_d", "tau_A")}
+    series["saturated"] = np.zeros(n + 1, dtype=bool)
+    out = np.empty((n + 1, len(record)))
     instance = Instance(unpacked, name)
     slave = instance.slave
     try:
@@ -128,24 +137,40 @@ def simulate(unpacked, params, t_end, step, name="case"):
             t = k * step
             th, om = slave.getReal(vr_state)
             ref = math.pi / 2 - amplitude * math.sin(omega_ref * t)
-            tau = min(max(kp * (ref - th) - kd * om, -tau_max), tau_max)
+            pd = kp * (ref - th) - kd * om
+            tau = min(max(pd, -tau_max), tau_max)
             slave.setReal(vr_tau, [tau])
-            theta[k], theta_d[k] = th, ref
-            out[k] = slave.getReal(vr_out)
+            series["t"][k], series["theta"][k], series["theta_d"][k] = t, th, ref
+            series["tau_A"][k], series["saturated"][k] = tau, abs(pd) >= tau_max
+            if vr_out:
+                out[k] = slave.getReal(vr_out)
             if k < n:
                 slave.doStep(currentCommunicationPoint=t, communicationStepSize=step)
         slave.terminate()
-    except ValueError as e:
-        return failed_result(str(e))
     except FMICallException as e:
         detail = instance.error_text()
-        return failed_result(f"{e} {detail}" if detail else str(e))
+        raise CaseError(f"{e} {detail}" if detail else str(e)) from e
     finally:
         instance.free()
-    if not (np.all(np.isfinite(theta)) and np.all(np.isfinite(out))):
+    for i, name_out in enumerate(record):
+        series[name_out] = out[:, i]
+    return series
+
+
+def simulate(unpacked, params, t_end, step, name="case"):
+    """Run one case; returns status ("ok" or "failed"), message, and the figures (NaN when
+    failed)."""
+    servo, _ = split_parameters(params)
+    first, last = window(t_end, servo["frequency"], step)
+    record = ("tau_applied", "P_actuator", "F_hydro_y")
+    try:
+        s = servo_run(unpacked, params, last * step, step, record, name)
+    except (ValueError, CaseError) as e:
+        return failed_result(str(e))
+    if not all(np.all(np.isfinite(s[k])) for k in ("theta",) + record):
         return failed_result("non-finite outputs")
     row = {"status": "ok", "message": ""}
-    row.update(figures(theta, theta_d, out[:, 0], out[:, 1], -out[:, 2], first, last))
+    row.update(figures(s["theta"], s["theta_d"], s["tau_applied"], s["P_actuator"], -s["F_hydro_y"], first, last))
     return row
 
 
