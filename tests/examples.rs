@@ -1,0 +1,163 @@
+//! The examples run on a short horizon (0.75 s: the figures' window from 0.5 s holds half a
+//! cycle), and the numbers they print are the library's own `Experiment::chapter` figures.
+//! `fmi_importer` needs the built FMU (`cargo run --release -p fmu-build`, or `LAMFIN_FMU`).
+
+use lamfin::experiment::{Experiment, Summary, CHAPTER_FILMS_GFCM2};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+const T_END: f64 = 0.75;
+/// The examples print 6 decimals: half a unit of the last one, and a little more.
+const PRINTED: f64 = 6e-7;
+
+fn chapter(ei_gfcm2: f64) -> Summary {
+    let mut exp = Experiment::chapter(ei_gfcm2);
+    exp.t_end = T_END;
+    exp.run().expect("the chapter's experiment runs").summary
+}
+
+/// The example's binary, built by `cargo test` next to this test's (target/<profile>/examples/).
+fn example(name: &str) -> PathBuf {
+    let exe = std::env::current_exe().unwrap();
+    let profile_dir = exe.parent().and_then(Path::parent).unwrap();
+    let bin = profile_dir.join("examples").join(name);
+    if !bin.is_file() {
+        let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+        let release = profile_dir.file_name().is_some_and(|d| d == "release");
+        let mut c = Command::new(cargo);
+        c.args(["build", "--example", name]);
+        if release {
+            c.arg("--release");
+        }
+        assert!(
+            c.status().unwrap().success(),
+            "cargo build --example {name}"
+        );
+    }
+    bin
+}
+
+fn run(name: &str, args: &[&str]) -> String {
+    let out = Command::new(example(name))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args(args)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8(out.stdout).unwrap();
+    assert!(
+        out.status.success(),
+        "{name} failed: {}\n{stdout}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    stdout
+}
+
+fn close(name: &str, got: f64, want: f64, tol: f64) {
+    assert!(
+        (got - want).abs() <= tol,
+        "{name}: printed {got}, the library's figure is {want}"
+    );
+}
+
+/// `key = value` lines of the importer's output.
+fn value(out: &str, key: &str) -> f64 {
+    out.lines()
+        .find_map(|l| {
+            let (k, v) = l.split_once('=')?;
+            (k.trim() == key).then(|| v.trim().trim_end_matches('%').trim().parse().unwrap())
+        })
+        .unwrap_or_else(|| panic!("no line {key} = ... in\n{out}"))
+}
+
+#[test]
+fn library_example_prints_the_chapters_figures_for_three_films() {
+    let out = run("library", &["--t-end", &T_END.to_string()]);
+    let rows: Vec<Vec<f64>> = out
+        .lines()
+        .filter(|l| l.starts_with("| ") && !l.starts_with("| EI"))
+        .map(|l| {
+            l.trim_matches('|')
+                .split('|')
+                .map(|c| c.trim().parse::<f64>().unwrap())
+                .collect()
+        })
+        .collect();
+    assert_eq!(rows.len(), 3, "three films in\n{out}");
+    for (row, ei) in rows.iter().zip(CHAPTER_FILMS_GFCM2) {
+        let s = chapter(ei);
+        assert_eq!(row[0], ei);
+        close("max", row[1], s.amplitude_max_deg, PRINTED);
+        close("min", row[2], s.amplitude_min_deg, PRINTED);
+        close("rms", row[3], s.rms_tracking_error_deg, PRINTED);
+        close("saturated", row[4], 100.0 * s.saturation_fraction, 0.06);
+        close("peak force", row[5], s.peak_contact_force, PRINTED);
+        close(
+            "I_F min",
+            row[6],
+            s.inertia_fluid_min,
+            1e-6 * s.inertia_fluid_min,
+        );
+        close(
+            "I_F max",
+            row[7],
+            s.inertia_fluid_max,
+            1e-6 * s.inertia_fluid_max,
+        );
+    }
+}
+
+#[test]
+fn fmi_importer_example_reproduces_the_library_through_the_fmu() {
+    let fmu = std::env::var("LAMFIN_FMU").unwrap_or_else(|_| {
+        concat!(env!("CARGO_MANIFEST_DIR"), "/target/fmu/LaminatedFin.fmu").into()
+    });
+    assert!(
+        Path::new(&fmu).is_file(),
+        "{fmu} missing: cargo run --release -p fmu-build"
+    );
+    for ei in [CHAPTER_FILMS_GFCM2[0], CHAPTER_FILMS_GFCM2[2]] {
+        let out = run(
+            "fmi_importer",
+            &[
+                "--fmu",
+                &fmu,
+                "--t-end",
+                &T_END.to_string(),
+                "--ei-gfcm2",
+                &ei.to_string(),
+            ],
+        );
+        // The FMU's CS loop at 1 ms is the library's experiment bit for bit: only printing rounds.
+        let s = chapter(ei);
+        close(
+            "max",
+            value(&out, "amplitude_max_deg"),
+            s.amplitude_max_deg,
+            PRINTED,
+        );
+        close(
+            "min",
+            value(&out, "amplitude_min_deg"),
+            s.amplitude_min_deg,
+            PRINTED,
+        );
+        close(
+            "rms",
+            value(&out, "rms_error_deg"),
+            s.rms_tracking_error_deg,
+            PRINTED,
+        );
+        close(
+            "saturated",
+            value(&out, "saturated"),
+            100.0 * s.saturation_fraction,
+            0.06,
+        );
+        close(
+            "I_F max",
+            value(&out, "I_F_max_kgm2"),
+            s.inertia_fluid_max,
+            1e-6 * s.inertia_fluid_max,
+        );
+    }
+}
