@@ -5,7 +5,7 @@
 
 use clap::{Parser, Subcommand};
 use lamfin::experiment::{Experiment, Run, Summary, CHAPTER_FILMS_GFCM2};
-use lamfin::model::{Integrator, Params, GF_CM2};
+use lamfin::model::{Integrator, Params, Powers, GF_CM2};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -185,15 +185,14 @@ fn print_table(rows: &[(Summary, f64)]) {
 
 fn write_csv(path: &Path, run: &Run) -> std::io::Result<()> {
     let mut w = std::io::BufWriter::new(std::fs::File::create(path)?);
+    let powers: Vec<String> = Powers::NAMES.iter().map(|n| format!("P_{n}")).collect();
     writeln!(
         w,
-        "t,theta,omega,theta_d,tau_A,tau_p,I_F,P_actuator,P_joint_damping,P_contact_damping,P_drag,P_inertia_change,P_closure,P_stored_rate"
+        "t,theta,omega,theta_d,tau_A,tau_p,I_F,{}",
+        powers.join(",")
     )?;
     for s in &run.samples {
-        let p = &s.powers;
-        writeln!(
-            w,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+        let mut line = [
             s.t,
             s.theta,
             s.omega,
@@ -201,14 +200,14 @@ fn write_csv(path: &Path, run: &Run) -> std::io::Result<()> {
             s.tau_a,
             s.tau_p,
             s.inertia_fluid,
-            p.actuator,
-            p.joint_damping,
-            p.contact_damping,
-            p.drag,
-            p.inertia_change,
-            p.closure,
-            p.stored_rate
-        )?;
+        ]
+        .iter()
+        .chain(s.powers.terms().iter())
+        .map(|v| v.to_string())
+        .collect::<Vec<_>>()
+        .join(",");
+        line.push('\n');
+        w.write_all(line.as_bytes())?;
     }
     w.flush()
 }

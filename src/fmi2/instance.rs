@@ -1152,19 +1152,7 @@ fn output_value(ws: &Workspace, f: &crate::model::film::FilmLayout, o: Output) -
         Output::ContactForce(j) => ws.contact_force[j],
         Output::JointX(j) => ws.kin.joint(f, j)[0],
         Output::JointY(j) => ws.kin.joint(f, j)[1],
-        Output::Power(k) => {
-            let p = &ws.powers;
-            let all = [
-                p.actuator,
-                p.joint_damping,
-                p.contact_damping,
-                p.drag,
-                p.inertia_change,
-                p.closure,
-                p.stored_rate,
-            ];
-            all[k.min(POWERS.len() - 1)]
-        }
+        Output::Power(k) => ws.powers.terms()[k.min(POWERS.len() - 1)],
         Output::ClosureResidual => ws.closure_norm,
         Output::Load(k) => {
             let l = &ws.loads;

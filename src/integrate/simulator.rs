@@ -391,15 +391,8 @@ impl Simulator {
         let mut f = |_t: f64, yy: &[f64], dy: &mut [f64]| -> Result<(), ModelError> {
             stats.evaluations += 1;
             derivatives(model, &yy[..ns], input, ws, &mut dy[..ns])?;
-            let p = &ws.powers;
-            dy[ns..].copy_from_slice(&[
-                p.actuator,
-                p.joint_damping,
-                p.contact_damping,
-                p.drag,
-                p.inertia_change,
-                p.closure,
-            ]);
+            // The integrated terms: all but the stored energy's rate.
+            dy[ns..].copy_from_slice(&ws.powers.terms()[..N_ENERGY]);
             Ok(())
         };
         rk.step(&mut f, *t, y, h, y_new, err)

@@ -76,6 +76,32 @@ pub struct Powers {
     pub stored_rate: f64,
 }
 
+impl Powers {
+    /// Names of the terms, in the order of [`Powers::terms`].
+    pub const NAMES: [&'static str; 7] = [
+        "actuator",
+        "joint_damping",
+        "contact_damping",
+        "drag",
+        "inertia_change",
+        "closure",
+        "stored_rate",
+    ];
+
+    /// The terms in a fixed order (see [`Powers::NAMES`]) [W].
+    pub fn terms(&self) -> [f64; 7] {
+        [
+            self.actuator,
+            self.joint_damping,
+            self.contact_damping,
+            self.drag,
+            self.inertia_change,
+            self.closure,
+            self.stored_rate,
+        ]
+    }
+}
+
 /// Results of the fin stage.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct FinResult {
