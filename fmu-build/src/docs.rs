@@ -51,6 +51,8 @@ pub fn index_html(t: &Table) -> String {
 <h1>{id}: the laminated fin robot (FMI 2.0, Model Exchange and Co-Simulation)</h1>
 
 <h2>What the model is</h2>
+<p><img src="model.png" width="256" height="256" style="float:right;margin:0 0 1em 1em"
+alt="The fin (orange) on its pivot inside the film loop (blue) at rest, top view"></p>
 <p>A rigid fin (an 80 mm plate, 2 mm thick) pivots on a motor joint at the origin inside a
 closed loop of plastic film: {links} massless links of {l_mm} mm joined by {joints} passive
 elastic revolute joints (right chain R1..R{nr} first, then L1..L{n}; film refinement m = {m}).

@@ -8,10 +8,12 @@
 //!    its GUID);
 //! 3. writes `target/fmu/LaminatedFin.fmu` (`LaminatedFin_m<m>.fmu` for m > 1): the binary as
 //!    `binaries/linux64/LaminatedFin.so`, modelDescription.xml, a generated
-//!    `documentation/index.html`, and `resources/` with the chapter's three films as parameter
+//!    `documentation/index.html` with its picture `documentation/model.png`, the icon `model.png`
+//!    (the fin and film at rest), and `resources/` with the chapter's three films as parameter
 //!    JSON files.
 
 mod docs;
+mod icon;
 
 use lamfin::experiment::CHAPTER_FILMS_GFCM2;
 use lamfin::fmi2::model_description::render;
@@ -104,6 +106,10 @@ fn try_main() -> Result<(), String> {
             docs::index_html(&table).into_bytes(),
         ),
     ];
+    // The icon importers show, at the root, and the same picture for the documentation page.
+    let png = icon::model_png(m)?;
+    entries.push(("documentation/model.png".into(), png.clone()));
+    entries.push(("model.png".into(), png));
     for ei in CHAPTER_FILMS_GFCM2 {
         entries.push((
             format!("resources/film_EI_{ei}_gfcm2.json"),
