@@ -7,10 +7,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 if ! command -v valgrind >/dev/null 2>&1; then
-    SUDO=""
-    [ "$(id -u)" -eq 0 ] || SUDO="sudo"
-    $SUDO apt-get update -q
-    $SUDO apt-get install -y -q valgrind
+    apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq valgrind
 fi
 FMU="${LAMFIN_FMU:-target/fmu/LaminatedFin.fmu}"
 [ -f "$FMU" ] || cargo run --release -p fmu-build

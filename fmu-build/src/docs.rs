@@ -98,6 +98,29 @@ model (an independent reading of the chapter) tracks the servo's &plusmn;10 deg 
 rolls over the tip cap for about 0.1 s of each stroke and the link behind it crosses the plate.</li>
 </ul>
 
+<h2>Errors and how to recover</h2>
+<ul>
+<li>Every call is checked against the FMI 2.0 state machine; a call not allowed in the current
+state returns fmi2Error and logs (category logStatusError) the function and the state. After an
+fmi2Error only what the standard allows then is accepted (fmi2Reset, fmi2SetFMUstate with a state
+saved before the error, getters for diagnostics, fmi2FreeInstance); a refused call there repeats
+the message of the error that led to it.</li>
+<li>Refused with a message: NULL arrays with a count, unknown value references or ones of
+another type, setting an output, a fixed parameter after initialisation or a parameter in
+continuous-time mode, NaN or infinite values (by variable name), values out of range (at the
+call; sets of values that only fail together, at fmi2ExitInitializationMode), a
+currentCommunicationPoint more than 1e-9 (relative) from the FMU's time, a step that is not
+positive or goes past stopTime, FMU states that are not this FMU's live ones or whose bytes do
+not parse. fmi2Instantiate returns NULL for a wrong GUID, an unknown fmuType, no logger or a
+resource location that is not a file URI.</li>
+<li>A simulation that cannot go on (non-finite state, film loop closure beyond its bound, the
+rate solve's Newton iteration failing, the adaptive step under its minimum) makes fmi2DoStep
+return fmi2Error with the time and the cause in the log; the instance keeps the state of the last
+communication point (outputs stay finite). In Model Exchange fmi2GetDerivatives refuses likewise
+(also for states off the closed loop by more than 1 mm); no call ever returns a NaN.</li>
+<li>Instances are independent: several may run on several threads at once.</li>
+</ul>
+
 <h2>Resources</h2>
 <p><code>resources/film_EI_&lt;EI&gt;_gfcm2.json</code>: the chapter's three films (EI = 3.14, 31.4 and
 314 gf cm&sup2;) as the physics library's parameter files; set the FMU's parameters from them.</p>
