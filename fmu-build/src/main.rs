@@ -10,8 +10,11 @@
 //!    `binaries/linux64/LaminatedFin.so`, modelDescription.xml, a generated
 //!    `documentation/index.html` with its picture `documentation/model.png`, the icon `model.png`
 //!    (the fin and film at rest), and `resources/` with the chapter's three films as parameter
-//!    JSON files.
+//!    JSON files;
+//! 4. writes the FMI Cross-Check reference next to it: `LaminatedFin_in.csv` (a torque input),
+//!    `LaminatedFin_ref.csv` (the library's CS-style run) and `LaminatedFin_ref.opt`.
 
+mod crosscheck;
 mod docs;
 mod icon;
 
@@ -127,6 +130,37 @@ fn try_main() -> Result<(), String> {
     );
     for (name, data) in &entries {
         println!("  {:>9} bytes  {name}", data.len());
+    }
+    write_cross_check(&out, m)?;
+    Ok(())
+}
+
+/// The FMI Cross-Check reference files next to the FMU: `<stem>_in.csv`, `_ref.csv`, `_ref.opt`.
+fn write_cross_check(fmu: &Path, m: usize) -> Result<(), String> {
+    let stem = fmu
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .ok_or(format!("{}: no file name", fmu.display()))?;
+    let files = crosscheck::reference(m)?;
+    println!(
+        "fmu-build: cross-check reference (FMU defaults, CS at {} s, {} to {} s, RelTol {}):",
+        crosscheck::STEP_SIZE,
+        crosscheck::START_TIME,
+        crosscheck::STOP_TIME,
+        crosscheck::REL_TOL
+    );
+    for (suffix, text) in [
+        ("_in.csv", &files.input_csv),
+        ("_ref.csv", &files.ref_csv),
+        ("_ref.opt", &files.ref_opt),
+    ] {
+        let path = fmu.with_file_name(format!("{stem}{suffix}"));
+        // As for the .fmu: a temporary of this process's own, then a rename.
+        let tmp = fmu.with_file_name(format!("{stem}{suffix}.{}.tmp", std::process::id()));
+        std::fs::write(&tmp, text)
+            .and_then(|()| std::fs::rename(&tmp, &path))
+            .map_err(|e| format!("{}: {e}", path.display()))?;
+        println!("  {:>9} bytes  {}", text.len(), path.display());
     }
     Ok(())
 }
