@@ -410,6 +410,20 @@ fn non_finite_and_out_of_range_values_are_refused_with_the_reason() {
         ],
     );
     assert_eq!(i.reset(), OK);
+    // A rest angle far from Eq. 18's: in range alone, but the film's loop cannot close.
+    let rest = i.t.by_name("rest_r1").unwrap().start.unwrap();
+    assert_eq!(i.setup(), OK);
+    assert_eq!(i.enter_init(), OK);
+    assert_eq!(i.set1("rest_r1", 1.85 * rest), OK);
+    refused(
+        &i,
+        i.exit_init(),
+        &[
+            "fmi2ExitInitializationMode",
+            "initial film shape that does not close",
+        ],
+    );
+    assert_eq!(i.reset(), OK);
     // Time arguments.
     // SAFETY: a live instance.
     unsafe {

@@ -8,7 +8,9 @@
 //! `Simulator` stepped alongside (FMU states are clones of it), Model Exchange derivatives
 //! against `derivatives` evaluated directly.
 //!
-//! `LAMFIN_PROPTEST_CASES` sets the number of sequences per interface (default 5000).
+//! `LAMFIN_PROPTEST_CASES` sets the number of sequences per interface (default 5000),
+//! `LAMFIN_PROPTEST_SEED` the seed they are drawn from (default: a fixed one, so CI is
+//! repeatable).
 
 mod fmu_common;
 
@@ -17,7 +19,7 @@ use lamfin::fmi2::variables::{Causality, Role, Type, Variability};
 use lamfin::integrate::Simulator;
 use lamfin::model::{derivatives, Params, REAL_PARAMS};
 use proptest::prelude::*;
-use proptest::test_runner::{Config, TestRunner};
+use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Mode {
@@ -246,7 +248,7 @@ impl Run {
                     Mode::Step
                 };
                 // Each value valid alone, the set maybe not (the fin thicker than the base).
-                if next.params.validate().is_err() {
+                if !buildable(&next.params) {
                     want = Some(ERROR);
                 } else if next.reference.is_some() {
                     let mut s = Simulator::new(next.params.clone(), t.refine).unwrap();
@@ -343,10 +345,13 @@ impl Run {
                         )
                     })
                 });
-                if bad || (simulated && m == Mode::Init && next.params.validate().is_err()) {
+                if bad || (simulated && m == Mode::Init && !buildable(&next.params)) {
                     // (Reading a simulated value builds the simulator: refused parameters.)
                     want = Some(ERROR);
-                } else if let Ok(values) = &r {
+                } else if simulated && m == Mode::Error {
+                    want = None; // diagnostics only, as for fmi2GetDerivatives
+                }
+                if let (Ok(values), false) = (&r, bad) {
                     if let Some(v) = values.iter().find(|v| !v.is_finite()) {
                         return fail(format!("GetReal handed out {v}"));
                     }
@@ -467,6 +472,16 @@ impl Run {
                     Ok(_) => OK,
                     Err(s) => *s,
                 };
+                if m == Mode::Error {
+                    // Diagnostics only (FMI 2.0): the point may not evaluate (parameters still
+                    // pending from setup, say); either way never a NaN.
+                    want = None;
+                }
+                if let Ok(dx) = &r {
+                    if let Some(v) = dx.iter().find(|v| !v.is_finite()) {
+                        return fail(format!("GetDerivatives handed out {v}"));
+                    }
+                }
                 if let (Ok(dx), Some(_)) = (&r, &next.reference) {
                     // The reference: the library's derivatives at the point, cold-started.
                     let s = Simulator::new(next.params.clone(), t.refine).unwrap();
@@ -525,6 +540,14 @@ impl Run {
     }
 }
 
+/// Whether the instance accepts `p` to build its simulator: each value in range, the set
+/// consistent, and the initial film shape closing (FMU documentation, "Errors").
+fn buildable(p: &Params) -> bool {
+    p.validate().is_ok()
+        && Simulator::new(p.clone(), lamfin::fmi2::variables::table().refine)
+            .is_ok_and(|s| s.closure_max() <= lamfin::integrate::simulator::CLOSURE_LIMIT)
+}
+
 fn cases() -> u32 {
     std::env::var("LAMFIN_PROPTEST_CASES")
         .ok()
@@ -536,11 +559,23 @@ fn sequences(kind: i32) {
     let t = lamfin::fmi2::variables::table();
     let nvars = t.vars.len() as u32;
     let nx = t.n_states();
-    let mut runner = TestRunner::new(Config {
-        cases: cases(),
-        failure_persistence: None,
-        ..Config::default()
-    });
+    // A fixed seed, so that CI runs the same sequences every time; LAMFIN_PROPTEST_SEED
+    // draws others.
+    let seed: u64 = std::env::var("LAMFIN_PROPTEST_SEED")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(20_261_212);
+    let mut bytes = [0u8; 32];
+    bytes[..8].copy_from_slice(&seed.to_le_bytes());
+    bytes[8..12].copy_from_slice(&kind.to_le_bytes());
+    let mut runner = TestRunner::new_with_rng(
+        Config {
+            cases: cases(),
+            failure_persistence: None,
+            ..Config::default()
+        },
+        TestRng::from_seed(RngAlgorithm::ChaCha, &bytes),
+    );
     // Sequences start from the beginning of a simulation half the time, to reach the
     // stepping states often.
     let prefix = prop_oneof![

@@ -11,7 +11,7 @@ use super::variables::{
     integrator_from_value, integrator_value, param_fmi_name, table, Causality, Output, Role, Table,
     Type, Variability, POWERS,
 };
-use crate::integrate::simulator::Snapshot;
+use crate::integrate::simulator::{Snapshot, CLOSURE_LIMIT};
 use crate::integrate::{SimError, Simulator, Stats};
 use crate::model::{derivatives, Params, Workspace, REAL_PARAMS};
 use std::fmt;
@@ -598,6 +598,14 @@ impl Instance {
         let input = self.sim.input();
         let sim = Simulator::new(self.params.clone(), self.table.refine)
             .map_err(|e| FmiError::error(e.to_string()))?;
+        // Each shape parameter may be valid alone and the loop still not close (a rest angle
+        // far from Eq. 18's): refuse here rather than step a torn film.
+        let residual = sim.closure_max();
+        if residual.is_nan() || residual > CLOSURE_LIMIT {
+            return Err(FmiError::error(format!(
+                "the parameters give an initial film shape that does not close: loop closure residual {residual:e} m exceeds {CLOSURE_LIMIT:e} m (rest_* angles, link_length, base_half_width)"
+            )));
+        }
         self.sim = sim;
         self.sim.set_time(self.start_time);
         self.sim.set_input(input);
