@@ -107,3 +107,35 @@ fn a_blow_up_is_reported_not_returned_as_nan() {
     let e = s.advance(1e-3).unwrap_err();
     assert!(e.to_string().contains("not finite"), "{e}");
 }
+
+#[test]
+fn a_failed_step_leaves_the_last_good_state() {
+    // 50 ms steps into the contacts: every stage evaluates, but the step's result is off the
+    // closure manifold; the check must refuse it before it replaces the state.
+    let params = Params {
+        dt: 0.05,
+        ..Params::default()
+    };
+    let mut s = Simulator::new(params, 1).unwrap();
+    s.set_input(0.0588);
+    let mut last_good = (s.time(), s.state().to_vec());
+    let err = loop {
+        match s.advance(0.05) {
+            Ok(()) => last_good = (s.time(), s.state().to_vec()),
+            Err(e) => break e,
+        }
+        assert!(s.time() < 2.0, "the long steps should have failed");
+    };
+    eprintln!("failed as expected: {err}");
+    assert!(matches!(err, SimError::ClosureDrift { .. }), "{err}");
+    assert!(
+        s.state().iter().all(|v| v.is_finite()),
+        "a non-finite state was kept"
+    );
+    assert_eq!(s.time(), last_good.0);
+    assert_eq!(
+        s.state(),
+        &last_good.1[..],
+        "the refused state replaced the last good one"
+    );
+}

@@ -401,20 +401,25 @@ impl Simulator {
 
     /// Accepts `y_new` as the state at `t_new`, checking it.
     fn accept(&mut self, t_new: f64) -> Result<(), SimError> {
-        std::mem::swap(&mut self.y, &mut self.y_new);
-        self.t = t_new;
-        self.stats.steps += 1;
-        if let Some(index) = self.y.iter().position(|v| !v.is_finite()) {
+        // Check the new state before it replaces the current one: on failure the simulator
+        // stays at the last good step.
+        if let Some(index) = self.y_new.iter().position(|v| !v.is_finite()) {
             return Err(SimError::Model {
                 t: t_new,
                 cause: ModelError::NonFiniteState { index },
             });
         }
-        let residual = self.closure_now();
-        self.closure_max = self.closure_max.max(residual);
+        let ns = self.model.state_len();
+        let f = &self.model.film;
+        film_kinematics(f, &self.y_new[2..ns], &mut self.kin);
+        let residual = closure_norm(f, &closure_residual(f, &self.kin));
         if residual > CLOSURE_LIMIT {
             return Err(SimError::ClosureDrift { t: t_new, residual });
         }
+        std::mem::swap(&mut self.y, &mut self.y_new);
+        self.t = t_new;
+        self.stats.steps += 1;
+        self.closure_max = self.closure_max.max(residual);
         Ok(())
     }
 
