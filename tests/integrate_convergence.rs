@@ -97,8 +97,9 @@ fn methods_converge_to_one_solution_through_the_first_stroke() {
 #[test]
 fn adaptive_method_locates_contact_onsets() {
     // Dormand-Prince steps to each contact onset instead of straddling the force's jump, so
-    // a loose tolerance already matches a tight one. Measured: 6.1e-8 rad between rtol 1e-5
-    // and 1e-9 with onsets located; 6.9e-7 rad against a fine fixed-step run without.
+    // a loose tolerance already matches a tight one. Measured: 2.8e-7 rad between rtol 1e-5
+    // and 1e-9 with onsets located (6.1e-8 with the plate-and-round-cap law, whose corner
+    // joints did not reach the stiffer far-side caps).
     let t = 0.3;
     let loose = Experiment {
         params: Params {
@@ -118,7 +119,7 @@ fn adaptive_method_locates_contact_onsets() {
     let (d, _) = max_diff(&loose.run().unwrap(), &tight);
     eprintln!("DOPRI5 rtol 1e-5 vs 1e-9 with onsets located: {d:e} rad; {} onsets in 0.1 s of full torque", sim.located_onsets());
     assert!(
-        d < 2e-7,
+        d < 6e-7,
         "loose and tight adaptive solutions differ by {d:e} rad"
     );
 }

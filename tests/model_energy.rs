@@ -34,17 +34,28 @@ fn run(dt: f64) -> (f64, f64) {
 #[test]
 fn integrated_energy_balance_closes_to_the_integrators_accuracy() {
     // The penalty force jumps by B_p dD/dt at contact onset, so the right-hand side is
-    // discontinuous there and the global order falls from RK-Gill's 4 to about 2. Hence:
-    // the residual at 1 ms must be small against the actuator work, and quartering the step
-    // must shrink it at least 16-fold (order >= 2). Measured: 5.0e-5 relative at 1 ms,
-    // 56x smaller at 0.25 ms.
+    // discontinuous there and the global order falls from RK-Gill's 4 to about 2. On the
+    // far-side caps of the stadium the contact is up to four times stiffer (|n| up to 2),
+    // and the tip-corner joints spend about a sixth of the run there: with K_p/B_p =
+    // 3000 /s, 1 ms is then near RK-Gill's stability edge (h lambda up to 3 against 2.8),
+    // and the 1 ms residual is pre-asymptotic. Hence: at 1 ms the residual stays under
+    // 1e-3 of the actuator work, at 0.5 ms under 1e-4, and quartering the step from 1 ms
+    // shrinks it at least 16-fold (order >= 2). Measured: 3.6e-4, 1.6e-5 and 3.6e-7
+    // relative at 1, 0.5 and 0.25 ms (the plate-and-round-cap law gave 5.0e-5 at 1 ms).
     let (work, r1) = run(1e-3);
+    let (_, r2) = run(5e-4);
     let (_, r4) = run(2.5e-4);
-    eprintln!("W_A = {work:e} J, residual {r1:e} J at 1 ms, {r4:e} J at 0.25 ms");
+    eprintln!(
+        "W_A = {work:e} J, residual {r1:e} J at 1 ms, {r2:e} J at 0.5 ms, {r4:e} J at 0.25 ms"
+    );
     assert!(work > 0.01, "the actuator must do work ({work})");
     assert!(
-        r1.abs() < 1e-4 * work,
+        r1.abs() < 1e-3 * work,
         "residual {r1:e} J of {work:e} J at 1 ms"
+    );
+    assert!(
+        r2.abs() < 1e-4 * work,
+        "residual {r2:e} J of {work:e} J at 0.5 ms"
     );
     assert!(
         r4.abs() * 16.0 < r1.abs(),

@@ -58,7 +58,7 @@ fn check_rate_equations(m: &Model, y: &[f64], tau: f64) -> (usize, usize) {
     let u = &dy[2..];
     // Forces on the physical points: contact F n at joints, drag -f n_out at midpoints.
     let force: Vec<[f64; 2]> = (0..nj)
-        .map(|j| scale(ws.contact_force[j], ws.contacts[j].normal))
+        .map(|j| scale(ws.contact_fn[j], ws.contacts[j].normal))
         .chain((0..f.links()).map(|k| scale(-ws.drag_force[k], ws.links[k].n_out)))
         .collect();
     let n_contacts = ws.contact_force.iter().filter(|&&v| v > 0.0).count();

@@ -1,66 +1,142 @@
 //! Penalty contact between the fin and the film joints only (Eqs. 2, 10, 11).
 //!
-//! The fin is the plate `0 <= s <= L_fin`, `|t| <= h`, with a round tip cap of radius h.
-//! Each joint belongs to one side (right chain: sigma = -1, left chain: +1); on the plate the
-//! penetration is side-aware, `D = h - sigma t`, so a joint can never tunnel through.
+//! The fin is a side-aware stadium: the plate `0 <= s <= L_fin` with round ends of radius h
+//! at the tip (centre `L_fin e`) and at the pivot (centre 0). Each joint belongs to one side
+//! (right chain: sigma = -1, left chain: +1) and is measured in the fin's frame by `s = p.e`
+//! along the fin and `v = sigma p.nn` across it, toward its own side. The penetration D is C1
+//! in p everywhere:
+//! - plate: `D = h - v`, for either sign of v, so a joint that sinks past the mid-plane is
+//!   still pushed back to its own side and never tunnels through;
+//! - end caps, with `u >= 0` the distance past the end along the axis and `r = |(u, v)|`:
+//!   `D = h - r` on the own side (`v >= 0`, the round cap), `D = h - (u^2 - v^2) / r` on the
+//!   far side (`v < 0`; in polar form `h - r cos 2a`), which meets the plate law with its
+//!   gradient at `u = 0` and the round cap with its gradient at `v = 0`.
+//!
+//! The joint takes `F = fn n` with `n = -grad_p D` (unit except on the far-side caps) and
+//! `fn = max(0, K_p D + B_p dD/dt)` where `D > 0`; the fin takes `-F` at the joint's position.
+//! D depends on p only through the fin's frame, so `dD/dt = -n . v_joint + omega (p x n)_z`.
 
 use super::film::{FilmLayout, Kinematics};
-use super::vec2::{cross, dot, norm, scale, sub, unit, V2};
+use super::vec2::{cross, dot, unit, V2};
 
 /// The contact geometry of one joint at one configuration.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct ContactGeom {
-    /// Penetration D [m]; positive in contact. Also the joint's event indicator (continuous
-    /// except where a joint on the wrong side of the plate enters its band, i.e. tunnels).
+    /// Penetration D [m]; positive in contact. C1 in the joint's position and the fin's
+    /// angle, so it is also the joint's event indicator: every sign change is an onset or a
+    /// release.
     pub depth: f64,
-    /// Unit contact normal: the direction the force pushes the joint (out of the fin).
+    /// `n = -grad_p D`: the direction the force pushes the joint, scaled by the force per
+    /// unit of `fn` (unit on the plate and the own-side caps, of length 1 to 2 on the
+    /// far-side caps) [1].
     pub normal: V2,
-    /// The point of the fin's axis the joint is measured from (s e on the plate, the tip on
-    /// the cap) [m]; the fin's material velocity there enters dD/dt.
-    pub fin_point: V2,
+    /// `dn/dp`, the Jacobian of the normal in the joint's position (minus the Hessian of D;
+    /// symmetric) [1/m]: what an exact linearisation of the contact force needs.
+    pub normal_jacobian: [[f64; 2]; 2],
 }
 
-/// Penetration and normal of a joint at `p`, side sign `sigma`, fin at angle `theta`.
+/// D and its first and second derivatives in the fin-frame coordinates (s, v).
+struct Local {
+    d: f64,
+    d_s: f64,
+    d_v: f64,
+    d_ss: f64,
+    d_sv: f64,
+    d_vv: f64,
+}
+
+/// The stadium's penetration in fin-frame coordinates: `s` along the fin from the pivot, `v`
+/// across it toward the joint's own side.
+fn stadium(s: f64, v: f64, fin_length: f64, h: f64) -> Local {
+    // Past the tip, u = s - L grows with s (du/ds = +1); behind the pivot u = -s (du/ds = -1).
+    let (u, du_ds) = if s > fin_length {
+        (s - fin_length, 1.0)
+    } else if s < 0.0 {
+        (-s, -1.0)
+    } else {
+        return Local {
+            d: h - v,
+            d_s: 0.0,
+            d_v: -1.0,
+            d_ss: 0.0,
+            d_sv: 0.0,
+            d_vv: 0.0,
+        };
+    };
+    let r = u.hypot(v);
+    // g(u, v) with D = h - g, and g's derivatives in (u, v).
+    let (g, g_u, g_v, g_uu, g_uv, g_vv) = if v >= 0.0 {
+        if r == 0.0 {
+            // The cap's centre on the mid-plane: take the plate's normal (a single point).
+            return Local {
+                d: h,
+                d_s: 0.0,
+                d_v: -1.0,
+                d_ss: 0.0,
+                d_sv: 0.0,
+                d_vv: 0.0,
+            };
+        }
+        // Own side: the round cap, g = r.
+        let r3 = r * r * r;
+        (r, u / r, v / r, v * v / r3, -u * v / r3, u * u / r3)
+    } else {
+        // Far side (v < 0, so r > 0): g = (u^2 - v^2) / r = r cos 2a.
+        let (u2, v2) = (u * u, v * v);
+        let r3 = r * r * r;
+        let r5 = r3 * r * r;
+        (
+            (u2 - v2) / r,
+            u * (u2 + 3.0 * v2) / r3,
+            -v * (3.0 * u2 + v2) / r3,
+            3.0 * v2 * (v2 - u2) / r5,
+            3.0 * u * v * (u2 - v2) / r5,
+            3.0 * u2 * (v2 - u2) / r5,
+        )
+    };
+    Local {
+        d: h - g,
+        d_s: -du_ds * g_u,
+        d_v: -g_v,
+        d_ss: -g_uu,
+        d_sv: -du_ds * g_uv,
+        d_vv: -g_vv,
+    }
+}
+
+/// Penetration, normal and normal Jacobian of a joint at `p`, side sign `sigma`, fin at
+/// angle `theta`.
 pub fn contact_geometry(p: V2, sigma: f64, theta: f64, fin_length: f64, h: f64) -> ContactGeom {
     contact_geometry_along(p, sigma, unit(theta), fin_length, h)
 }
 
 /// As [`contact_geometry`], with the fin's unit vector `e = (cos theta, sin theta)` given.
 fn contact_geometry_along(p: V2, sigma: f64, e: V2, fin_length: f64, h: f64) -> ContactGeom {
-    let nn = [-e[1], e[0]];
-    let s = dot(p, e);
-    let t = dot(p, nn);
-    if s < 0.0 {
-        // Behind the pivot: no contact. The indicator stays continuous at s = 0 for a joint
-        // outside the plate's band, and changes sign where a joint in the band crosses s = 0.
-        let plate = h - sigma * t;
-        return ContactGeom {
-            depth: plate.min(s),
-            normal: scale(sigma, nn),
-            fin_point: [0.0, 0.0],
-        };
+    // Unit vectors of s and v in the plane: grad s = e, grad v = w = sigma nn.
+    let w = [-sigma * e[1], sigma * e[0]];
+    let loc = stadium(dot(p, e), dot(p, w), fin_length, h);
+    let normal = [
+        -(loc.d_s * e[0] + loc.d_v * w[0]),
+        -(loc.d_s * e[1] + loc.d_v * w[1]),
+    ];
+    // -Hess_p D = -(D_ss e e^T + D_sv (e w^T + w e^T) + D_vv w w^T).
+    let jac = |a: usize, b: usize| {
+        -(loc.d_ss * e[a] * e[b] + loc.d_sv * (e[a] * w[b] + w[a] * e[b]) + loc.d_vv * w[a] * w[b])
+    };
+    let off = jac(0, 1);
+    ContactGeom {
+        depth: loc.d,
+        normal,
+        normal_jacobian: [[jac(0, 0), off], [off, jac(1, 1)]],
     }
-    if s <= fin_length {
-        ContactGeom {
-            depth: h - sigma * t,
-            normal: scale(sigma, nn),
-            fin_point: scale(s, e),
-        }
+}
+
+/// Side sign of film joint `j`: -1 for the right chain, +1 for the left.
+pub fn side_sign(f: &FilmLayout, j: usize) -> f64 {
+    if f.is_right(j) {
+        -1.0
     } else {
-        let tip = scale(fin_length, e);
-        let r = sub(p, tip);
-        let dist = norm(r);
-        // At the exact tip centre the radial direction is undefined: push along the side normal.
-        let normal = if dist > 0.0 {
-            scale(1.0 / dist, r)
-        } else {
-            scale(sigma, nn)
-        };
-        ContactGeom {
-            depth: h - dist,
-            normal,
-            fin_point: tip,
-        }
+        1.0
     }
 }
 
@@ -75,23 +151,52 @@ pub fn contact_geometries(
 ) {
     let e = unit(theta);
     for (j, g) in out.iter_mut().enumerate() {
-        let sigma = if f.is_right(j) { -1.0 } else { 1.0 };
-        *g = contact_geometry_along(kin.joint(f, j), sigma, e, fin_length, h);
+        *g = contact_geometry_along(kin.joint(f, j), side_sign(f, j), e, fin_length, h);
     }
 }
 
-/// The penetration rate's part from the fin's motion, `n . (omega z x c)` [m/s per rad/s of
-/// omega]: dD/dt = -n . v_joint + omega * fin_rate_factor.
-pub fn fin_rate_factor(g: &ContactGeom) -> f64 {
-    cross(g.fin_point, g.normal)
+/// `dD/dtheta = (p x n)_z` for a joint at `p` [m/rad]: the penetration rate's part from the
+/// fin's motion (dD/dt = -n . v_joint + omega (p x n)_z), and minus the fin's torque about
+/// the pivot per unit of normal force.
+pub fn fin_rate_factor(p: V2, g: &ContactGeom) -> f64 {
+    cross(p, g.normal)
 }
 
-/// Normal force magnitude of the penalty law, `max(0, kp D + bp dD/dt)` where D > 0 [N].
-pub fn normal_force(kp: f64, bp: f64, depth: f64, depth_rate: f64) -> f64 {
-    if depth > 0.0 {
-        (kp * depth + bp * depth_rate).max(0.0)
-    } else {
-        0.0
+/// The penalty law of one fin-joint contact: `fn = max(0, K_p D + B_p dD/dt)` where D > 0.
+/// The physics (the rate solve) and the tests call these, and nothing else defines the law.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Penalty {
+    /// Penalty stiffness K_p [N/m].
+    pub kp: f64,
+    /// Penalty damping B_p [N s/m] (positive).
+    pub bp: f64,
+}
+
+impl Penalty {
+    /// Normal force `fn` at penetration `depth` and penetration rate `rate` [N]; zero out of
+    /// contact (D <= 0) and where the damper would pull (the law clips at zero).
+    pub fn force(&self, depth: f64, rate: f64) -> f64 {
+        if depth > 0.0 {
+            (self.kp * depth + self.bp * rate).max(0.0)
+        } else {
+            0.0
+        }
+    }
+
+    /// `d fn / d(dD/dt)`: B_p where the force is positive, else 0 [N s/m].
+    pub fn slope(&self, depth: f64, rate: f64) -> f64 {
+        if self.force(depth, rate) > 0.0 {
+            self.bp
+        } else {
+            0.0
+        }
+    }
+
+    /// The rate potential `fn^2 / (2 B_p)`, whose derivative in the rate is `fn` [W]: the
+    /// contact's term of the convex function the film rates minimise.
+    pub fn potential(&self, depth: f64, rate: f64) -> f64 {
+        let f = self.force(depth, rate);
+        f * f / (2.0 * self.bp)
     }
 }
 
@@ -121,11 +226,29 @@ mod tests {
     }
 
     #[test]
-    fn no_contact_behind_pivot_or_far_away() {
+    fn far_away_joints_do_not_touch() {
         let (l, h) = (0.08, 0.001);
-        assert!(contact_geometry([0.0005, -0.001], -1.0, FRAC_PI_2, l, h).depth < 0.0);
+        // Behind the pivot, beside the plate, beyond the tip on the own side.
+        assert!(contact_geometry([0.0005, -0.0015], -1.0, FRAC_PI_2, l, h).depth < 0.0);
         assert!(contact_geometry([0.006, 0.05], -1.0, FRAC_PI_2, l, h).depth < 0.0);
         assert!(contact_geometry([0.0, 0.0815], -1.0, FRAC_PI_2, l, h).depth < 0.0);
         assert!(contact_geometry([0.0, 0.0805], -1.0, FRAC_PI_2, l, h).depth > 0.0);
+        // The pivot's round end touches like the tip's.
+        assert!(contact_geometry([0.0, -0.0005], -1.0, FRAC_PI_2, l, h).depth > 0.0);
+    }
+
+    #[test]
+    fn penalty_law() {
+        let p = Penalty { kp: 300.0, bp: 0.1 };
+        assert_eq!(p.force(1e-3, 0.0), 0.3);
+        assert_eq!(p.force(1e-3, 1.0), 0.3 + 0.1);
+        assert_eq!(p.force(1e-3, -4.0), 0.0);
+        assert_eq!(p.force(-1e-3, 5.0), 0.0);
+        assert_eq!(p.force(0.0, 5.0), 0.0);
+        assert_eq!(p.slope(1e-3, 0.0), 0.1);
+        assert_eq!(p.slope(1e-3, -4.0), 0.0);
+        assert_eq!(p.slope(-1e-3, 1.0), 0.0);
+        assert!((p.potential(1e-3, 1.0) - 0.4 * 0.4 / 0.2).abs() < 1e-15);
+        assert_eq!(p.potential(1e-3, -4.0), 0.0);
     }
 }

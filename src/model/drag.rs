@@ -58,3 +58,18 @@ pub fn drag_force(c: f64, v_perp: f64) -> f64 {
         0.0
     }
 }
+
+/// `d drag_force / d v_perp` [N s/m]: continuous, zero for inward motion.
+pub fn drag_slope(c: f64, v_perp: f64) -> f64 {
+    if v_perp > 0.0 {
+        2.0 * c * v_perp
+    } else {
+        0.0
+    }
+}
+
+/// The rate potential `c/3 max(0, v_perp)^3`, whose derivative is [`drag_force`] [W]: the
+/// drag's term of the convex function the film rates minimise.
+pub fn drag_potential(c: f64, v_perp: f64) -> f64 {
+    drag_force(c, v_perp) * v_perp / 3.0
+}

@@ -7,7 +7,7 @@
 //!
 //! Each stage's results stay in the [`Workspace`] so that they can be read as outputs.
 
-use super::contact::{contact_geometries, fin_rate_factor, ContactGeom};
+use super::contact::{contact_geometries, fin_rate_factor, ContactGeom, Penalty};
 use super::drag::{drag_force, drag_links, DragLink};
 use super::film::{
     closure_jacobian, closure_norm, closure_residual, film_kinematics, FilmLayout, Kinematics,
@@ -17,7 +17,7 @@ use super::fluid::fluid_inertia;
 use super::params::Params;
 use super::rates::{RateError, RateSolver, Row, RowKind};
 use super::state::State;
-use super::vec2::{cross, rot90, scale, sub, V2};
+use super::vec2::{cross, norm, rot90, scale, sub, V2};
 use std::fmt;
 
 /// Parameters and the film layout derived from them: everything fixed during an evaluation.
@@ -154,7 +154,10 @@ pub struct Workspace {
     pub solver: RateSolver,
     /// Stage 5: velocity of every joint [m/s].
     pub vel: Vec<V2>,
-    /// Stage 5: normal contact force at every joint [N].
+    /// Stage 5: the penalty law's normal force `fn` at every joint (the joint takes
+    /// `fn n`, with the contact normal n of [`ContactGeom`]) [N].
+    pub contact_fn: Vec<f64>,
+    /// Stage 5: magnitude of the contact force on every joint, `fn |n|` [N].
     pub contact_force: Vec<f64>,
     /// Stage 5: penetration rate at every joint (0 where D <= 0) [m/s].
     pub depth_rate: Vec<f64>,
@@ -183,6 +186,7 @@ impl Workspace {
             links: vec![DragLink::default(); f.links()],
             solver: RateSolver::new(nj, f.n + 1, f.links() + nj),
             vel: vec![[0.0; 2]; nj],
+            contact_fn: vec![0.0; nj],
             contact_force: vec![0.0; nj],
             depth_rate: vec![0.0; nj],
             link_speed: vec![0.0; f.links()],
@@ -299,7 +303,7 @@ pub fn derivatives(
     // 4. The rate problem: elastic torques, drag rows, contact rows.
     solver.b = f.b;
     solver.drag_c = f.drag_c;
-    solver.bp = f.bp;
+    solver.penalty = Penalty { kp: f.kp, bp: f.bp };
     for (j, (kappa, (qj, rest))) in solver
         .kappa
         .iter_mut()
@@ -323,21 +327,22 @@ pub fn derivatives(
             last: Some(link.last_joint),
             psi: row_features(link.mid, link.n_out, 1.0),
             offset: 0.0,
-            kpd: 0.0,
+            depth: 0.0,
         });
     }
     for (j, c) in ws.contacts.iter().enumerate() {
         if c.depth <= 0.0 {
             continue;
         }
-        // dD/dt = -n . v_joint + omega cross(c, n); the joint moves with the joints before it.
+        // dD/dt = -n . v_joint + omega (p x n); the joint moves with the joints before it.
         let first = if f.is_right(j) { 0 } else { n + 1 };
+        let pj = ws.kin.joint(f, j);
         solver.push_row(Row {
             kind: RowKind::Contact,
             last: (j > first).then(|| j - 1),
-            psi: row_features(ws.kin.joint(f, j), c.normal, -1.0),
-            offset: omega * fin_rate_factor(c),
-            kpd: f.kp * c.depth,
+            psi: row_features(pj, c.normal, -1.0),
+            offset: omega * fin_rate_factor(pj, c),
+            depth: c.depth,
         });
     }
     solver.solve().map_err(ModelError::Rates)?;
@@ -351,6 +356,7 @@ pub fn derivatives(
         ws.link_speed[k] = solver.value[k];
         ws.drag_force[k] = drag_force(f.drag_c, solver.value[k]);
     }
+    ws.contact_fn.fill(0.0);
     ws.contact_force.fill(0.0);
     ws.depth_rate.fill(0.0);
     let mut r = n_links;
@@ -364,12 +370,16 @@ pub fn derivatives(
         }
         let (force, rate) = (solver.force[r], solver.value[r]);
         r += 1;
-        ws.contact_force[j] = force;
+        ws.contact_fn[j] = force;
+        ws.contact_force[j] = force * norm(c.normal);
         ws.depth_rate[j] = rate;
-        // The fin takes the reaction -F n at the joint's position (same line of action).
-        let on_fin = scale(-force, c.normal);
-        f_fin = [f_fin[0] + on_fin[0], f_fin[1] + on_fin[1]];
-        tau_p += cross(ws.kin.joint(f, j), on_fin);
+        // The fin takes the reaction -fn n at the joint's position (same line of action).
+        let pj = ws.kin.joint(f, j);
+        f_fin = [
+            f_fin[0] - force * c.normal[0],
+            f_fin[1] - force * c.normal[1],
+        ];
+        tau_p -= force * fin_rate_factor(pj, c);
         contact_diss += (force - f.kp * c.depth) * rate;
         contact_stored_rate += f.kp * c.depth * rate;
     }
@@ -395,7 +405,7 @@ pub fn derivatives(
     let mut hydro = [0.0; 2];
     for (j, c) in ws.contacts.iter().enumerate() {
         let side = usize::from(!f.is_right(j));
-        let fj = scale(ws.contact_force[j], c.normal);
+        let fj = scale(ws.contact_fn[j], c.normal);
         on_chain[side] = [on_chain[side][0] + fj[0], on_chain[side][1] + fj[1]];
     }
     for (link, drag) in ws.links.iter().zip(&ws.drag_force) {

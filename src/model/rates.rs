@@ -18,6 +18,8 @@
 //! system is solved once per Newton iteration. The dense Cholesky of the same Hessian is kept
 //! as the oracle (`RateSolver::dense`).
 
+use super::contact::Penalty;
+use super::drag::{drag_force, drag_potential, drag_slope};
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 use std::fmt;
 
@@ -42,8 +44,8 @@ pub struct Row {
     pub psi: [f64; 3],
     /// Constant part of the row's value (the fin's share of dD/dt; 0 for drag) [m/s].
     pub offset: f64,
-    /// K_p D for a contact row (0 for drag) [N].
-    pub kpd: f64,
+    /// Penetration D of a contact row (0 for drag) [m].
+    pub depth: f64,
 }
 
 /// The rate solve failed.
@@ -86,6 +88,10 @@ impl std::error::Error for RateError {}
 pub const MAX_ITERATIONS: usize = 60;
 /// Newton stops after a full step no larger than this, relative to (1 + max |u|).
 pub const STEP_TOL: f64 = 1e-10;
+/// Newton also stops when its decrement is at most this fraction of the sum of its terms'
+/// magnitudes: below it the decrement is rounding noise (a few hundred ulps of a sum of some
+/// hundred terms), and no further step can measurably lower Phi.
+pub const ROUNDING_LEVEL: f64 = 1e3 * f64::EPSILON;
 
 type M3 = [[f64; 3]; 3];
 
@@ -112,8 +118,8 @@ pub struct RateSolver {
     pub b: f64,
     /// Drag factor c [kg/m].
     pub drag_c: f64,
-    /// Contact damping B_p [N s/m].
-    pub bp: f64,
+    /// The contact rows' penalty law.
+    pub penalty: Penalty,
     /// Elastic joint torques K tan(Dtheta/2) [N m].
     pub kappa: Vec<f64>,
     /// Joint features `phi_j = (1, P_jx, P_jy)` from the joint positions.
@@ -140,9 +146,11 @@ pub struct RateSolver {
     weight: Vec<f64>,
     dz: Vec<f64>,
     grad: DVector<f64>,
+    grad_abs: Vec<f64>,
     du: DVector<f64>,
     prefix: Vec<[f64; 3]>,
     bucket: Vec<[f64; 3]>,
+    bucket_abs: Vec<[f64; 3]>,
     link_q: Vec<M3>,
     art_u: Vec<[f64; 3]>,
     art_inv_d: Vec<f64>,
@@ -162,7 +170,7 @@ impl RateSolver {
             dense: false,
             b: 0.0,
             drag_c: 0.0,
-            bp: 0.0,
+            penalty: Penalty { kp: 0.0, bp: 1.0 },
             kappa: vec![0.0; nj],
             phi: vec![[0.0; 3]; nj],
             g: vec![0.0; 3 * nj],
@@ -177,9 +185,11 @@ impl RateSolver {
             weight: vec![0.0; max_rows],
             dz: vec![0.0; max_rows],
             grad: DVector::zeros(nj),
+            grad_abs: vec![0.0; nj],
             du: DVector::zeros(nj),
             prefix: vec![[0.0; 3]; nj],
             bucket: vec![[0.0; 3]; nj],
+            bucket_abs: vec![[0.0; 3]; nj],
             link_q: vec![[[0.0; 3]; 3]; nj],
             art_u: vec![[0.0; 3]; nj],
             art_inv_d: vec![0.0; nj],
@@ -250,31 +260,39 @@ impl RateSolver {
         }
     }
 
+    /// Phi at the rates `v` (the function the solution minimises; for tests: the solution
+    /// must be the smallest value among the rates that satisfy the closure).
+    pub fn objective(&mut self, v: &DVector<f64>) -> f64 {
+        self.row_values(v, true);
+        let mut phi = 0.5 * self.b * v.dot(v)
+            + self
+                .kappa
+                .iter()
+                .zip(v.iter())
+                .map(|(a, b)| a * b)
+                .sum::<f64>();
+        for (r, row) in self.rows.iter().enumerate() {
+            phi += self.row_energy(row, self.dz[r] + row.offset);
+        }
+        phi
+    }
+
     /// Value of the non-quadratic part of Phi for a row value `z` (offset included).
     fn row_energy(&self, row: &Row, z: f64) -> f64 {
         match row.kind {
-            RowKind::Drag => {
-                let zp = z.max(0.0);
-                self.drag_c / 3.0 * zp * zp * zp
-            }
-            RowKind::Contact => {
-                let f = (row.kpd + self.bp * z).max(0.0);
-                f * f / (2.0 * self.bp)
-            }
+            RowKind::Drag => drag_potential(self.drag_c, z),
+            RowKind::Contact => self.penalty.potential(row.depth, z),
         }
     }
 
     /// Force of a row at value `z`, and its Hessian weight (d force / d z).
     fn row_force(&self, row: &Row, z: f64) -> (f64, f64) {
         match row.kind {
-            RowKind::Drag => {
-                let zp = z.max(0.0);
-                (self.drag_c * zp * zp, 2.0 * self.drag_c * zp)
-            }
-            RowKind::Contact => {
-                let f = (row.kpd + self.bp * z).max(0.0);
-                (f, if f > 0.0 { self.bp } else { 0.0 })
-            }
+            RowKind::Drag => (drag_force(self.drag_c, z), drag_slope(self.drag_c, z)),
+            RowKind::Contact => (
+                self.penalty.force(row.depth, z),
+                self.penalty.slope(row.depth, z),
+            ),
         }
     }
 
@@ -458,56 +476,29 @@ impl RateSolver {
     }
 
     /// Solves for the rates. On success `u`, `mu`, `value` and `force` hold the solution.
+    ///
+    /// Newton on the KKT system from a feasible start. Each iteration's direction is a
+    /// descent direction of the strictly convex Phi on the closure's null space; the step
+    /// along it is a line search on the directional derivative `Phi'(t)` (monotone, and free
+    /// of the cancellation that makes differences of Phi useless near the solution), which
+    /// stops at the line's minimiser or the full step. The iteration stops when the Newton
+    /// step is negligible, or when the Newton decrement `-grad . du` is at the rounding level
+    /// of its own terms: nothing measurable is left to gain, whether at a round-off floor or
+    /// with the active set cycling at a kink of max(0, .). It fails only on a non-finite
+    /// number, a singular closure, or a decrement still above that level after
+    /// [`MAX_ITERATIONS`] (never seen: the tests probe for it).
     pub fn solve(&mut self) -> Result<(), RateError> {
         let nj = self.nj;
-        let nr = self.rows.len();
         if !self.u.iter().all(|v| v.is_finite()) {
             self.u.fill(0.0);
         }
         self.make_feasible()?;
+        let mut last_step = 0.0;
         for it in 1..=MAX_ITERATIONS {
             self.iterations = it;
             self.total_iterations += 1;
-            // Row values, forces and Hessian weights at u; Phi and its gradient.
-            let u = std::mem::replace(&mut self.u, DVector::zeros(0));
-            self.row_values(&u, false);
-            self.u = u;
-            let uu = self.u.dot(&self.u);
-            let ku: f64 = self
-                .kappa
-                .iter()
-                .zip(self.u.iter())
-                .map(|(a, b)| a * b)
-                .sum();
-            let mut phi = 0.5 * self.b * uu + ku;
-            for b in self.bucket.iter_mut() {
-                *b = [0.0; 3];
-            }
-            for r in 0..nr {
-                let row = self.rows[r];
-                let z = self.value[r] + row.offset;
-                self.value[r] = z;
-                phi += self.row_energy(&row, z);
-                let (f, w) = self.row_force(&row, z);
-                self.force[r] = f;
-                self.weight[r] = w;
-                if let Some(k) = row.last {
-                    let bk = &mut self.bucket[k];
-                    for (c, p) in bk.iter_mut().zip(&row.psi) {
-                        *c += f * p;
-                    }
-                }
-            }
-            // grad_j = b u_j + kappa_j + phi_j . (sum of f psi over rows reaching j).
-            for range in [0..self.split, self.split..self.nj] {
-                let mut t = [0.0; 3];
-                for j in range.rev() {
-                    let bj = &self.bucket[j];
-                    t = [t[0] + bj[0], t[1] + bj[1], t[2] + bj[2]];
-                    self.grad[j] = self.b * self.u[j] + self.kappa[j] + dot3(&self.phi[j], &t);
-                }
-            }
-            if !phi.is_finite() || !self.grad.iter().all(|g| g.is_finite()) {
+            self.gradient();
+            if !self.grad.iter().all(|g| g.is_finite()) {
                 return Err(RateError::NonFinite);
             }
             // Newton direction on the constraint's null space:
@@ -542,43 +533,23 @@ impl RateSolver {
             if !step.is_finite() {
                 return Err(RateError::NonFinite);
             }
+            last_step = step;
             let scale = 1.0 + self.u.amax();
-            if step <= STEP_TOL * scale {
+            // The Newton decrement -grad . du (= du^T H du >= 0), and the rounding level of
+            // its terms: each grad_j is a sum of terms of size grad_abs_j, and G du = 0 holds
+            // to rounding, so the reaction G^T mu enters at its own size.
+            let (mut slope, mut slope_abs) = (0.0, 0.0);
+            for j in 0..nj {
+                let gtmu = (0..3).map(|i| self.g[i * nj + j] * self.mu[i]).sum::<f64>();
+                slope += self.grad[j] * self.du[j];
+                slope_abs += (self.grad_abs[j] + gtmu.abs()) * self.du[j].abs();
+            }
+            if step <= STEP_TOL * scale || -slope <= ROUNDING_LEVEL * slope_abs {
                 self.u += &self.du;
                 self.finish();
                 return Ok(());
             }
-            // Backtracking line search on Phi along du.
-            let slope = self.grad.dot(&self.du);
-            let udu = self.u.dot(&self.du);
-            let dudu = self.du.dot(&self.du);
-            let kdu: f64 = self
-                .kappa
-                .iter()
-                .zip(self.du.iter())
-                .map(|(a, b)| a * b)
-                .sum();
-            let du = std::mem::replace(&mut self.du, DVector::zeros(0));
-            self.row_values(&du, true);
-            self.du = du;
-            let mut t = 1.0;
-            loop {
-                let mut phi_t = 0.5 * self.b * (uu + 2.0 * t * udu + t * t * dudu) + ku + t * kdu;
-                for r in 0..nr {
-                    phi_t += self.row_energy(&self.rows[r], self.value[r] + t * self.dz[r]);
-                }
-                // The slack absorbs rounding in Phi once the decrease is at machine precision.
-                if phi_t <= phi + 1e-4 * t * slope + 1e-15 * phi.abs() {
-                    break;
-                }
-                t *= 0.5;
-                if t < 1e-12 {
-                    return Err(RateError::NotConverged {
-                        iterations: it,
-                        step,
-                    });
-                }
-            }
+            let t = self.line_search(slope);
             self.u.axpy(t, &self.du, 1.0);
             if t == 1.0 && step <= 1e3 * STEP_TOL * scale && !self.activity_changed() {
                 // Quadratic convergence: the next step would be far below the tolerance.
@@ -588,8 +559,116 @@ impl RateSolver {
         }
         Err(RateError::NotConverged {
             iterations: MAX_ITERATIONS,
-            step: self.du.amax(),
+            step: last_step,
         })
+    }
+
+    /// Row values, forces and Hessian weights at `u`, and the gradient of Phi into `grad`
+    /// with the rounding scale of each entry (the sum of its terms' magnitudes) in `grad_abs`.
+    fn gradient(&mut self) {
+        let u = std::mem::replace(&mut self.u, DVector::zeros(0));
+        self.row_values(&u, false);
+        self.u = u;
+        for (b, a) in self.bucket.iter_mut().zip(self.bucket_abs.iter_mut()) {
+            *b = [0.0; 3];
+            *a = [0.0; 3];
+        }
+        for r in 0..self.rows.len() {
+            let row = self.rows[r];
+            let z = self.value[r] + row.offset;
+            self.value[r] = z;
+            let (f, w) = self.row_force(&row, z);
+            self.force[r] = f;
+            self.weight[r] = w;
+            if let Some(k) = row.last {
+                let (bk, ak) = (&mut self.bucket[k], &mut self.bucket_abs[k]);
+                for c in 0..3 {
+                    bk[c] += f * row.psi[c];
+                    ak[c] += (f * row.psi[c]).abs();
+                }
+            }
+        }
+        // grad_j = b u_j + kappa_j + phi_j . (sum of f psi over rows reaching j).
+        for range in [0..self.split, self.split..self.nj] {
+            let (mut t, mut ta) = ([0.0; 3], [0.0; 3]);
+            for j in range.rev() {
+                let (bj, aj) = (&self.bucket[j], &self.bucket_abs[j]);
+                for c in 0..3 {
+                    t[c] += bj[c];
+                    ta[c] += aj[c];
+                }
+                let p = &self.phi[j];
+                self.grad[j] = self.b * self.u[j] + self.kappa[j] + dot3(p, &t);
+                self.grad_abs[j] = (self.b * self.u[j]).abs()
+                    + self.kappa[j].abs()
+                    + p[0].abs() * ta[0]
+                    + p[1].abs() * ta[1]
+                    + p[2].abs() * ta[2];
+            }
+        }
+    }
+
+    /// `Phi'(t)` along `du` from `u`: `b u.du + t b du.du + kappa.du + sum_r f_r(z_r + t dz_r)
+    /// dz_r`, with the row values `value` at u and their rates `dz` along du.
+    fn line_slope(&self, t: f64, base: f64, dudu: f64) -> f64 {
+        let mut d = base + t * self.b * dudu;
+        for (r, row) in self.rows.iter().enumerate() {
+            let dz = self.dz[r];
+            if dz != 0.0 {
+                d += self.row_force(row, self.value[r] + t * dz).0 * dz;
+            }
+        }
+        d
+    }
+
+    /// The step along `du` (`slope = Phi'(0) < 0`): the full step where Phi still descends
+    /// there, else the line's minimiser in (0, 1), bracketed by regula falsi (Illinois) on
+    /// the monotone `Phi'` and taken from the descending side.
+    fn line_search(&mut self, slope: f64) -> f64 {
+        let du = std::mem::replace(&mut self.du, DVector::zeros(0));
+        self.row_values(&du, true);
+        self.du = du;
+        let base = self.b * self.u.dot(&self.du)
+            + self
+                .kappa
+                .iter()
+                .zip(self.du.iter())
+                .map(|(a, b)| a * b)
+                .sum::<f64>();
+        let dudu = self.du.dot(&self.du);
+        let d1 = self.line_slope(1.0, base, dudu);
+        if d1 <= 0.0 {
+            return 1.0;
+        }
+        let (mut lo, mut dlo, mut hi, mut dhi) = (0.0, slope, 1.0, d1);
+        let mut side = 0i8;
+        for _ in 0..60 {
+            let t = (lo * dhi - hi * dlo) / (dhi - dlo);
+            let t = if t > lo && t < hi { t } else { 0.5 * (lo + hi) };
+            let d = self.line_slope(t, base, dudu);
+            if d <= 0.0 {
+                (lo, dlo) = (t, d);
+                if side == -1 {
+                    dhi *= 0.5;
+                }
+                side = -1;
+                // Close enough to the minimiser: at most half the initial descent rate left.
+                if d >= 0.5 * slope {
+                    break;
+                }
+            } else {
+                (hi, dhi) = (t, d);
+                if side == 1 {
+                    dlo *= 0.5;
+                }
+                side = 1;
+            }
+            if hi - lo <= 1e-12 * hi {
+                break;
+            }
+        }
+        // Never a null step: lo > 0 unless Phi' rose from the start, then the bracket's floor.
+        lo.max(1e-12)
     }
 
     /// True if a full step along du switches a row between its smooth pieces (drag on/off,
@@ -600,7 +679,8 @@ impl RateSolver {
             match row.kind {
                 RowKind::Drag => (z0 > 0.0) != (z1 > 0.0),
                 RowKind::Contact => {
-                    (row.kpd + self.bp * z0 > 0.0) != (row.kpd + self.bp * z1 > 0.0)
+                    (self.penalty.force(row.depth, z0) > 0.0)
+                        != (self.penalty.force(row.depth, z1) > 0.0)
                 }
             }
         })
