@@ -1,0 +1,250 @@
+//! Regression: the film's rate solve reported false failures, "did not converge in 60 Newton
+//! iterations (last step 4e-10 rad/s)", on states that CVode probed in Model Exchange and
+//! at t = 10.188 s of a 40 s Co-Simulation run of the chapter's experiment (EI 314 gf cm^2,
+//! 80 mm fin). The cause was the Armijo test on differences of Phi, which cancel to rounding
+//! near the solution, so the line search could not accept a step that was already noise.
+//!
+//! Here the solve meets adversarial states: random perturbations off the closure manifold,
+//! states on every contact and drag kink (bisected to the last bit), and the states a
+//! solver's difference quotients probe (steps of 1e-8 relative). Every solve must succeed,
+//! from a cold start and from a warm one, agree with the dense oracle, and be the minimiser
+//! of Phi among the rates that satisfy the closure.
+
+use lamfin::experiment::Experiment;
+use lamfin::integrate::Simulator;
+use lamfin::model::rates::RowKind;
+use lamfin::model::{derivatives, Model, Params, Workspace};
+use lamfin::servo::Servo;
+use nalgebra::DVector;
+
+/// States of the chapter's experiment every `every` ms over `t_end`, with the torque held.
+fn trajectory(params: Params, t_end: f64, every: usize) -> (Model, Vec<(Vec<f64>, f64)>) {
+    let servo = Servo::default();
+    let mut sim = Simulator::new(params, 1).unwrap();
+    let mut out = Vec::new();
+    for k in 0..(t_end / 1e-3).round() as usize {
+        let t = k as f64 * 1e-3;
+        sim.set_time(t);
+        let tau = servo.torque(t, sim.state()[0], sim.state()[1]);
+        sim.set_input(tau);
+        if k % every == 0 {
+            out.push((sim.state().to_vec(), tau));
+        }
+        sim.advance(1e-3).unwrap();
+    }
+    (sim.model().clone(), out)
+}
+
+/// A small deterministic generator (xorshift), uniform in [-1, 1).
+struct Rng(u64);
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+    }
+}
+
+/// Solves at (y, tau) cold, warm (from `warm`) and with the dense oracle; checks they agree
+/// and that the solution minimises Phi on the closure's null space. Returns the iterations.
+fn solve_checked(m: &Model, y: &[f64], tau: f64, warm: Option<&[f64]>, what: &str) -> usize {
+    let mut dy = vec![0.0; y.len()];
+    let mut cold = Workspace::new(m);
+    derivatives(m, y, tau, &mut cold, &mut dy)
+        .unwrap_or_else(|e| panic!("{what}: cold solve failed: {e}"));
+    let iterations = cold.solver.iterations;
+    let u = cold.solver.u.clone();
+    let mut ws = Workspace::new(m);
+    if let Some(w) = warm {
+        ws.solver.u.as_mut_slice().copy_from_slice(w);
+        derivatives(m, y, tau, &mut ws, &mut dy)
+            .unwrap_or_else(|e| panic!("{what}: warm solve failed: {e}"));
+        let d = (&ws.solver.u - &u).amax();
+        assert!(
+            d <= 1e-9 * (1.0 + u.amax()),
+            "{what}: warm and cold differ by {d:e}"
+        );
+    }
+    let mut dense = Workspace::new(m);
+    dense.solver.dense = true;
+    derivatives(m, y, tau, &mut dense, &mut dy)
+        .unwrap_or_else(|e| panic!("{what}: dense solve failed: {e}"));
+    let d = (&dense.solver.u - &u).amax();
+    assert!(
+        d <= 1e-9 * (1.0 + u.amax()),
+        "{what}: dense and O(n) differ by {d:e}"
+    );
+    // Optimality: Phi does not decrease along directions that keep G u fixed.
+    let s = &mut cold.solver;
+    let nj = s.joints();
+    let phi0 = s.objective(&u);
+    let mut rng = Rng(0x9e37_79b9_7f4a_7c15 ^ nj as u64);
+    for _ in 0..4 {
+        let mut d = DVector::from_fn(nj, |_, _| rng.next());
+        // Project onto the null space of G (twice, to clean the first pass's rounding).
+        let gm = nalgebra::DMatrix::from_row_slice(3, nj, &s.g);
+        for _ in 0..2 {
+            let y3 = (&gm * gm.transpose()).lu().solve(&(&gm * &d)).unwrap();
+            d -= gm.transpose() * y3;
+        }
+        let eps = 1e-4 * (1.0 + u.amax()) / d.amax();
+        for sign in [-1.0, 1.0] {
+            let phi = s.objective(&(&u + &d * (sign * eps)));
+            assert!(
+                phi >= phi0 - 1e-12 * phi0.abs().max(1e-12),
+                "{what}: Phi drops from {phi0:e} to {phi:e} along a feasible direction"
+            );
+        }
+    }
+    iterations
+}
+
+#[test]
+fn perturbations_off_the_closure_manifold_solve() {
+    let (m, states) = trajectory(Params::with_ei_gfcm2(31.4), 1.0, 25);
+    let mut rng = Rng(7);
+    let mut worst = 0;
+    for (y, tau) in &states {
+        for sigma in [1e-8, 1e-6, 1e-4, 1e-3] {
+            let mut yp = y.clone();
+            for v in yp[2..].iter_mut() {
+                *v += sigma * rng.next();
+            }
+            yp[1] += 10.0 * sigma * rng.next() / 1e-3;
+            worst = worst.max(solve_checked(&m, &yp, *tau, None, "perturbed"));
+        }
+    }
+    eprintln!("perturbed states: at most {worst} Newton iterations");
+}
+
+/// The fin angle at which `indicator` changes sign between `a` and `b`, to the last bit.
+fn bisect(mut a: f64, mut b: f64, indicator: impl Fn(f64) -> f64) -> (f64, f64) {
+    let fa = indicator(a);
+    for _ in 0..200 {
+        let c = 0.5 * (a + b);
+        if c == a || c == b {
+            break;
+        }
+        if (indicator(c) > 0.0) == (fa > 0.0) {
+            a = c;
+        } else {
+            b = c;
+        }
+    }
+    (a, b)
+}
+
+#[test]
+fn states_on_contact_and_drag_kinks_solve() {
+    let (m, states) = trajectory(Params::with_ei_gfcm2(31.4), 1.0, 20);
+    let (mut onsets, mut kinks) = (0, 0);
+    for (y, tau) in &states {
+        let mut ws = Workspace::new(&m);
+        let mut dy = vec![0.0; y.len()];
+        derivatives(&m, y, *tau, &mut ws, &mut dy).unwrap();
+        let base = ws.clone();
+        // Contact onsets: move theta until a joint near the fin touches exactly.
+        for j in 0..m.film.joints() {
+            let d0 = base.contacts[j].depth;
+            if d0.abs() > 3e-4 {
+                continue;
+            }
+            let depth_at = |th: f64| {
+                let mut yy = y.clone();
+                yy[0] = th;
+                let mut w = Workspace::new(&m);
+                let mut d = vec![0.0; y.len()];
+                derivatives(&m, &yy, *tau, &mut w, &mut d).unwrap();
+                w.contacts[j].depth
+            };
+            // Bracket the onset within 0.02 rad on either side.
+            for dir in [-1.0, 1.0] {
+                let far = y[0] + dir * 0.02;
+                if (depth_at(far) > 0.0) == (d0 > 0.0) {
+                    continue;
+                }
+                let (a, b) = bisect(y[0], far, depth_at);
+                for th in [a, b] {
+                    let mut yy = y.clone();
+                    yy[0] = th;
+                    solve_checked(&m, &yy, *tau, Some(base.film_rates()), "contact onset");
+                    onsets += 1;
+                }
+            }
+        }
+        // Force clipping and drag switching: move omega until a row's force changes sign.
+        let rows = base.solver.rows.clone();
+        for (r, row) in rows.iter().enumerate() {
+            let indicator = |om: f64| {
+                let mut yy = y.clone();
+                yy[1] = om;
+                let mut w = Workspace::new(&m);
+                let mut d = vec![0.0; y.len()];
+                derivatives(&m, &yy, *tau, &mut w, &mut d).unwrap();
+                // The same row, if it is still there (contacts depend on theta only).
+                match row.kind {
+                    RowKind::Drag => w.solver.value[r],
+                    RowKind::Contact => w.solver.force[r] - 1e-300,
+                }
+            };
+            let v0 = indicator(y[1]);
+            for dir in [-1.0, 1.0] {
+                let far = y[1] + dir * 2.0;
+                if (indicator(far) > 0.0) == (v0 > 0.0) {
+                    continue;
+                }
+                let (a, b) = bisect(y[1], far, indicator);
+                for om in [a, b] {
+                    let mut yy = y.clone();
+                    yy[1] = om;
+                    solve_checked(&m, &yy, *tau, Some(base.film_rates()), "row kink");
+                    kinks += 1;
+                }
+            }
+        }
+    }
+    eprintln!("states solved: {onsets} on contact onsets, {kinks} on row kinks");
+    assert!(
+        onsets > 20 && kinks > 20,
+        "too few kinks found: {onsets}, {kinks}"
+    );
+}
+
+#[test]
+fn difference_quotient_probes_solve() {
+    // What CVode's difference-quotient Jacobian does: every state moved by 1e-8 relative.
+    let (m, states) = trajectory(Params::with_ei_gfcm2(31.4), 1.0, 100);
+    let mut worst = 0;
+    for (y, tau) in &states {
+        for i in 0..y.len() {
+            for sign in [-1.0, 1.0] {
+                let mut yy = y.clone();
+                yy[i] += sign * 1e-8 * y[i].abs().max(1e-6);
+                worst = worst.max(solve_checked(&m, &yy, *tau, None, "probe"));
+            }
+        }
+    }
+    eprintln!("difference-quotient probes: at most {worst} Newton iterations");
+}
+
+#[test]
+fn long_run_of_the_stiffest_film_finishes() {
+    // The sweep's failing case: EI 314 gf cm^2, 80 mm fin, which stopped at t = 10.188 s.
+    let run = Experiment {
+        t_end: 12.0,
+        ..Experiment::chapter(314.0)
+    }
+    .run()
+    .unwrap();
+    let s = &run.summary;
+    eprintln!(
+        "EI 314, 12 s: amplitude {:+.3} / {:+.3} deg, closure {:e} m",
+        s.amplitude_max_deg, s.amplitude_min_deg, s.closure_max
+    );
+    assert!(
+        s.amplitude_max_deg > 9.5 && s.amplitude_min_deg < -9.5,
+        "{s:?}"
+    );
+    assert!(s.closure_max < 1e-8, "{s:?}");
+}
