@@ -99,12 +99,25 @@ def cs_wall(fmu_path, integrator, dt_internal, t_end=10.0, h=0.01):
     from fmpy import extract, read_model_description
     from fmpy.fmi2 import FMU2Slave
 
+    from fmpy.fmi2 import defaultCallbacks, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
+    from fmpy.logging import addLoggerProxy
+    from ctypes import byref
+
     md = read_model_description(fmu_path)
     vr = {v.name: v.valueReference for v in md.modelVariables}
     unzipped = extract(fmu_path)
     fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzipped,
                     modelIdentifier=md.coSimulation.modelIdentifier, instanceName="bench")
-    fmu.instantiate()
+    # The FMU logs its internal integration statistics at fmi2Terminate (category logEvents).
+    messages = []
+    callbacks = fmi2CallbackFunctions()
+    callbacks.logger = fmi2CallbackLoggerTYPE(
+        lambda env, name, status, category, message: messages.append(message.decode()))
+    callbacks.allocateMemory = defaultCallbacks.allocateMemory
+    callbacks.freeMemory = defaultCallbacks.freeMemory
+    addLoggerProxy(byref(callbacks))
+    fmu.instantiate(callbacks=callbacks, loggingOn=True)
+    fmu.setDebugLogging(True, ["logEvents"])
     fmu.setupExperiment(startTime=0.0)
     fmu.setInteger([vr["integrator"]], [integrator])
     fmu.setReal([vr["dt_internal"]], [dt_internal])
@@ -122,7 +135,9 @@ def cs_wall(fmu_path, integrator, dt_internal, t_end=10.0, h=0.01):
     wall = time.perf_counter() - start
     fmu.terminate()
     fmu.freeInstance()
-    return wall
+    stats = next((m.split("internal integration: ", 1)[1] for m in messages
+                  if "internal integration: " in m), "-")
+    return wall, stats
 
 
 def me_run(fmu_path, use_directional, t_end=1.0):
@@ -202,13 +217,14 @@ def fmu_tables(rust_10s_ns):
     print()
     print("FMU Co-Simulation through fmpy (FMU2Slave loop, 10 ms communication steps, servo at each):")
     print()
-    print("| integrator | internal steps | wall for 10 s (median of 5) | real-time factor | vs the library's 10 s experiment |")
-    print("|---|---|---|---|---|")
+    print("| integrator | internal steps | wall for 10 s (median of 5) | real-time factor | vs the library's 10 s experiment | the FMU's count |")
+    print("|---|---|---|---|---|---|")
     for name, integrator, dt in [("RK-Gill", 1, 1e-3), ("Dormand-Prince", 3, 1e-2)]:
-        wall = statistics.median(cs_wall(fmu_path, integrator, dt) for _ in range(5))
+        runs = [cs_wall(fmu_path, integrator, dt) for _ in range(5)]
+        wall = statistics.median(r[0] for r in runs)
         rust = f"{(rust_10s_ns * 1e-9) / wall:.0%}" if rust_10s_ns else "-"
         limit = "1 ms" if integrator == 1 else "adaptive, <= 10 ms"
-        print(f"| {name} | {limit} | {wall * 1e3:.0f} ms | {10.0 / wall:.0f}x | {rust} |")
+        print(f"| {name} | {limit} | {wall * 1e3:.0f} ms | {10.0 / wall:.0f}x | {rust} | {runs[0][1]} |")
     print()
     print("FMU Model Exchange through fmpy's CVode (BDF, rtol 1e-6), 1 s under a 0.04 N m, 2 Hz sine torque:")
     print()

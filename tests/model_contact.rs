@@ -225,11 +225,12 @@ fn the_three_laws_on_their_pieces() {
         let g = geom(theta, sigma, at(theta, sigma, L + u, -v));
         let (c2, s2) = ((u * u - v * v) / 25e-8, 2.0 * u * -v / 25e-8);
         assert!((g.normal[0].hypot(g.normal[1]) - (c2 * c2 + 4.0 * s2 * s2).sqrt()).abs() < 1e-12);
-        // At the cap's centre on the mid-plane, the plate's law and normal.
+        // At the tip's centre on the mid-plane (wherever rounding puts it), D = h and the
+        // normal points to the own side or along the fin: it never pulls the joint across.
         let c = geom(theta, sigma, at(theta, sigma, L, 0.0));
         close(c.depth, H);
         let w = at(theta, sigma, 0.0, 1.0);
-        assert!((c.normal[0] - w[0]).abs() < 1e-12 && (c.normal[1] - w[1]).abs() < 1e-12);
+        assert!(c.normal[0] * w[0] + c.normal[1] * w[1] >= -1e-12, "{c:?}");
     }
 }
 

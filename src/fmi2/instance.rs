@@ -560,11 +560,21 @@ impl Instance {
     /// fmi2Terminate.
     pub fn terminate(&mut self) -> FmiResult {
         self.mode = Mode::Terminated;
-        self.log(
-            Category::Events,
-            Status::Ok,
-            &format!("terminated at t = {}", self.sim.time()),
-        );
+        let message = match self.kind {
+            Kind::CoSimulation => {
+                let st = self.sim.stats();
+                format!(
+                    "terminated at t = {}; internal integration: {} steps, {} rejected, {} evaluations, {} contact onsets located",
+                    self.sim.time(),
+                    st.steps,
+                    st.rejected,
+                    st.evaluations,
+                    self.sim.located_onsets()
+                )
+            }
+            Kind::ModelExchange => format!("terminated at t = {}", self.sim.time()),
+        };
+        self.log(Category::Events, Status::Ok, &message);
         Ok(())
     }
 

@@ -63,20 +63,10 @@ fn stadium(s: f64, v: f64, fin_length: f64, h: f64) -> Local {
             d_vv: 0.0,
         };
     };
+    // u > 0 strictly here (s > L implies s - L > 0 in floating point), so r > 0.
     let r = u.hypot(v);
     // g(u, v) with D = h - g, and g's derivatives in (u, v).
     let (g, g_u, g_v, g_uu, g_uv, g_vv) = if v >= 0.0 {
-        if r == 0.0 {
-            // The cap's centre on the mid-plane: take the plate's normal (a single point).
-            return Local {
-                d: h,
-                d_s: 0.0,
-                d_v: -1.0,
-                d_ss: 0.0,
-                d_sv: 0.0,
-                d_vv: 0.0,
-            };
-        }
         // Own side: the round cap, g = r.
         let r3 = r * r * r;
         (r, u / r, v / r, v * v / r3, -u * v / r3, u * u / r3)
