@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="LaminatedFin" guid="{47227d28-d7cc-22b6-6227-735cb0df8a1d}" description="Laminated fin robot: a rigid fin on a motor joint inside a closed loop of 40 massless film links (refinement m = 1), penalty contact, one-sided drag, enclosed-fluid inertia" author="lamfin" version="0.1.0" generationTool="lamfin fmu-build" variableNamingConvention="structured" numberOfEventIndicators="41">
+<fmiModelDescription fmiVersion="2.0" modelName="LaminatedFin" guid="{382cf5ae-1f3c-3765-6de5-3010ec4b124c}" description="Laminated fin robot: a rigid fin on a motor joint inside a closed loop of 40 massless film links (refinement m = 1), penalty contact, one-sided drag, enclosed-fluid inertia" author="lamfin" version="0.1.0" generationTool="lamfin fmu-build" variableNamingConvention="structured" numberOfEventIndicators="41">
   <ModelExchange modelIdentifier="LaminatedFin" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="LaminatedFin" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
@@ -179,167 +179,167 @@
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 35 -->
-    <ScalarVariable name="f_contact[1]" valueReference="34" description="Normal contact force at film joint R1" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_contact[1]" valueReference="34" description="Magnitude of the contact force on film joint R1" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 36 -->
-    <ScalarVariable name="f_contact[2]" valueReference="35" description="Normal contact force at film joint R2" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_contact[2]" valueReference="35" description="Magnitude of the contact force on film joint R2" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 37 -->
-    <ScalarVariable name="f_contact[3]" valueReference="36" description="Normal contact force at film joint R3" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_contact[3]" valueReference="36" description="Magnitude of the contact force on film joint R3" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 38 -->
-    <ScalarVariable name="f_contact[4]" valueReference="37" description="Normal contact force at film joint R4" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_contact[4]" valueReference="37" description="Magnitude of the contact force on film joint R4" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 39 -->
-    <ScalarVariable name="f_contact[5]" valueReference="38" description="Normal contact force at film joint R5" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_contact[5]" valueReference="38" description="Magnitude of the contact force on film joint R5" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 40 -->
-    <ScalarVariable name="f_contact[6]" valueReference="39" description="Normal contact force at film joint R6" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_contact[6]" valueReference="39" description="Magnitude of the contact force on film joint R6" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 41 -->
-    <ScalarVariable name="f_contact[7]" valueReference="40" description="Normal contact force at film joint R7" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_contact[7]" valueReference="40" description="Magnitude of the contact force on film joint R7" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 42 -->
-    <ScalarVariable name="f_contact[8]" valueReference="41" description="Normal contact force at film joint R8" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_contact[8]" valueReference="41" description="Magnitude of the contact force on film joint R8" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 43 -->
-    <ScalarVariable name="f_contact[9]" valueReference="42" description="Normal contact force at film joint R9" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_contact[9]" valueReference="42" description="Magnitude of the contact force on film joint R9" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 44 -->
-    <ScalarVariable name="f_contact[10]" valueReference="43" description="Normal contact force at film joint R10" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_contact[10]" valueReference="43" description="Magnitude of the contact force on film joint R10" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 45 -->
-    <ScalarVariable name="f_contact[11]" valueReference="44" description="Normal contact force at film joint R11" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_contact[11]" valueReference="44" description="Magnitude of the contact force on film joint R11" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 46 -->
-    <ScalarVariable name="f_contact[12]" valueReference="45" description="Normal contact force at film joint R12" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_contact[12]" valueReference="45" description="Magnitude of the contact force on film joint R12" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 47 -->
-    <ScalarVariable name="f_contact[13]" valueReference="46" description="Normal contact force at film joint R13" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_contact[13]" valueReference="46" description="Magnitude of the contact force on film joint R13" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 48 -->
-    <ScalarVariable name="f_contact[14]" valueReference="47" description="Normal contact force at film joint R14" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_contact[14]" valueReference="47" description="Magnitude of the contact force on film joint R14" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 49 -->
-    <ScalarVariable name="f_contact[15]" valueReference="48" description="Normal contact force at film joint R15" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_contact[15]" valueReference="48" description="Magnitude of the contact force on film joint R15" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 50 -->
-    <ScalarVariable name="f_contact[16]" valueReference="49" description="Normal contact force at film joint R16" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_contact[16]" valueReference="49" description="Magnitude of the contact force on film joint R16" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 51 -->
-    <ScalarVariable name="f_contact[17]" valueReference="50" description="Normal contact force at film joint R17" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_contact[17]" valueReference="50" description="Magnitude of the contact force on film joint R17" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 52 -->
-    <ScalarVariable name="f_contact[18]" valueReference="51" description="Normal contact force at film joint R18" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_contact[18]" valueReference="51" description="Magnitude of the contact force on film joint R18" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 53 -->
-    <ScalarVariable name="f_contact[19]" valueReference="52" description="Normal contact force at film joint R19" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_contact[19]" valueReference="52" description="Magnitude of the contact force on film joint R19" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 54 -->
-    <ScalarVariable name="f_contact[20]" valueReference="53" description="Normal contact force at film joint R20" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_contact[20]" valueReference="53" description="Magnitude of the contact force on film joint R20" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 55 -->
-    <ScalarVariable name="f_contact[21]" valueReference="54" description="Normal contact force at film joint R21" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_contact[21]" valueReference="54" description="Magnitude of the contact force on film joint R21" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 56 -->
-    <ScalarVariable name="f_contact[22]" valueReference="55" description="Normal contact force at film joint L1" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_contact[22]" valueReference="55" description="Magnitude of the contact force on film joint L1" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 57 -->
-    <ScalarVariable name="f_contact[23]" valueReference="56" description="Normal contact force at film joint L2" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_contact[23]" valueReference="56" description="Magnitude of the contact force on film joint L2" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 58 -->
-    <ScalarVariable name="f_contact[24]" valueReference="57" description="Normal contact force at film joint L3" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_contact[24]" valueReference="57" description="Magnitude of the contact force on film joint L3" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 59 -->
-    <ScalarVariable name="f_contact[25]" valueReference="58" description="Normal contact force at film joint L4" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_contact[25]" valueReference="58" description="Magnitude of the contact force on film joint L4" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 60 -->
-    <ScalarVariable name="f_contact[26]" valueReference="59" description="Normal contact force at film joint L5" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_contact[26]" valueReference="59" description="Magnitude of the contact force on film joint L5" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 61 -->
-    <ScalarVariable name="f_contact[27]" valueReference="60" description="Normal contact force at film joint L6" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_contact[27]" valueReference="60" description="Magnitude of the contact force on film joint L6" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 62 -->
-    <ScalarVariable name="f_contact[28]" valueReference="61" description="Normal contact force at film joint L7" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_contact[28]" valueReference="61" description="Magnitude of the contact force on film joint L7" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 63 -->
-    <ScalarVariable name="f_contact[29]" valueReference="62" description="Normal contact force at film joint L8" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_contact[29]" valueReference="62" description="Magnitude of the contact force on film joint L8" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 64 -->
-    <ScalarVariable name="f_contact[30]" valueReference="63" description="Normal contact force at film joint L9" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_contact[30]" valueReference="63" description="Magnitude of the contact force on film joint L9" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 65 -->
-    <ScalarVariable name="f_contact[31]" valueReference="64" description="Normal contact force at film joint L10" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_contact[31]" valueReference="64" description="Magnitude of the contact force on film joint L10" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 66 -->
-    <ScalarVariable name="f_contact[32]" valueReference="65" description="Normal contact force at film joint L11" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_contact[32]" valueReference="65" description="Magnitude of the contact force on film joint L11" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 67 -->
-    <ScalarVariable name="f_contact[33]" valueReference="66" description="Normal contact force at film joint L12" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_contact[33]" valueReference="66" description="Magnitude of the contact force on film joint L12" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 68 -->
-    <ScalarVariable name="f_contact[34]" valueReference="67" description="Normal contact force at film joint L13" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_contact[34]" valueReference="67" description="Magnitude of the contact force on film joint L13" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 69 -->
-    <ScalarVariable name="f_contact[35]" valueReference="68" description="Normal contact force at film joint L14" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_contact[35]" valueReference="68" description="Magnitude of the contact force on film joint L14" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 70 -->
-    <ScalarVariable name="f_contact[36]" valueReference="69" description="Normal contact force at film joint L15" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_contact[36]" valueReference="69" description="Magnitude of the contact force on film joint L15" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 71 -->
-    <ScalarVariable name="f_contact[37]" valueReference="70" description="Normal contact force at film joint L16" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_contact[37]" valueReference="70" description="Magnitude of the contact force on film joint L16" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 72 -->
-    <ScalarVariable name="f_contact[38]" valueReference="71" description="Normal contact force at film joint L17" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_contact[38]" valueReference="71" description="Magnitude of the contact force on film joint L17" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 73 -->
-    <ScalarVariable name="f_contact[39]" valueReference="72" description="Normal contact force at film joint L18" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_contact[39]" valueReference="72" description="Magnitude of the contact force on film joint L18" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 74 -->
-    <ScalarVariable name="f_contact[40]" valueReference="73" description="Normal contact force at film joint L19" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_contact[40]" valueReference="73" description="Magnitude of the contact force on film joint L19" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 75 -->
-    <ScalarVariable name="f_contact[41]" valueReference="74" description="Normal contact force at film joint L20" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_contact[41]" valueReference="74" description="Magnitude of the contact force on film joint L20" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 76 -->

@@ -71,9 +71,11 @@ G the 3 x {joints} loop-closure Jacobian and g its residual (Baumgarte gain beta
 <li>The rates solve a convex problem (Newton on its KKT system), so drag and contact damping,
 which depend on the rates they shape, are consistent: the solve happens inside
 fmi2GetDerivatives, the importer sees no algebraic loop.</li>
-<li>Contact at each joint: penetration D into the plate (|t| &lt;= h, side-aware) or its round tip
-cap; normal force max(0, K_p D + B_p dD/dt). The penetrations are the {joints} event
-indicators (the force jumps by B_p dD/dt at onset).</li>
+<li>Contact at each joint: penetration D into the fin, a side-aware stadium (the plate with round
+ends of radius h at the tip and the pivot; a joint past the mid-plane is still pushed back to its
+own side, and D is C1 across the plate's ends); force fn n with n = -grad D and
+fn = max(0, K_p D + B_p dD/dt); f_contact reports fn |n|. The penetrations are the {joints}
+event indicators (D is continuous; the force jumps by B_p dD/dt at onset).</li>
 <li>Drag on each link moving outward: f = 1/2 C_d rho_w S v|v|, zero when moving toward the fin.</li>
 <li>Fluid inertia I_F = sum rho d A_k |c_k|&sup2; over the film's slices (dI_F/dt neglected in the fin
 equation, as in the chapter; its power is the output P_inertia_change).</li>

@@ -81,7 +81,7 @@ pub enum Output {
     ForceX,
     /// Total contact force on the fin, y [N].
     ForceY,
-    /// Normal contact force at film joint j (0-based, right chain first) [N].
+    /// Magnitude of the contact force on film joint j (0-based, right chain first), fn |n| [N].
     ContactForce(usize),
     /// x of film joint j [m].
     JointX(usize),
@@ -378,7 +378,10 @@ impl Table {
         for j in 0..joints {
             o(
                 format!("f_contact[{}]", j + 1),
-                format!("Normal contact force at film joint {}", joint_label(n, j)),
+                format!(
+                    "Magnitude of the contact force on film joint {}",
+                    joint_label(n, j)
+                ),
                 Output::ContactForce(j),
                 "N",
             );
