@@ -64,6 +64,82 @@ pub fn fluid_inertia(
     (density * depth * i, density * depth * id)
 }
 
+/// Directional derivatives of [`area_moment`]'s `(A |c|^2, d/dt A |c|^2)` when the vertices
+/// move by `dp` and their velocities by `dv` (forward mode, by hand).
+fn area_moment_tangent(p: &[V2], v: &[V2], dp: &[V2], dv: &[V2]) -> (f64, f64) {
+    let m = p.len();
+    let (mut a, mut ad, mut da, mut dad) = (0.0, 0.0, 0.0, 0.0);
+    let (mut s, mut sd, mut ds, mut dsd) = ([0.0; 2], [0.0; 2], [0.0; 2], [0.0; 2]);
+    for i in 0..m {
+        let j = (i + 1) % m;
+        let w = cross(p[i], p[j]);
+        let wd = cross(v[i], p[j]) + cross(p[i], v[j]);
+        let dw = cross(dp[i], p[j]) + cross(p[i], dp[j]);
+        let dwd = cross(dv[i], p[j]) + cross(v[i], dp[j]) + cross(dp[i], v[j]) + cross(p[i], dv[j]);
+        a += 0.5 * w;
+        ad += 0.5 * wd;
+        da += 0.5 * dw;
+        dad += 0.5 * dwd;
+        let (ps, vs) = (add(p[i], p[j]), add(v[i], v[j]));
+        let (dps, dvs) = (add(dp[i], dp[j]), add(dv[i], dv[j]));
+        for c in 0..2 {
+            s[c] += ps[c] * w;
+            sd[c] += vs[c] * w + ps[c] * wd;
+            ds[c] += dps[c] * w + ps[c] * dw;
+            dsd[c] += dvs[c] * w + vs[c] * dw + dps[c] * wd + ps[c] * dwd;
+        }
+    }
+    if a.abs() < 1e-30 {
+        return (0.0, 0.0);
+    }
+    // m = |S|^2 / (36 A); md = N / (36 A^2) with N = 2 S.Sd A - |S|^2 Ad.
+    let (s2, ssd) = (dot(s, s), dot(s, sd));
+    let (ds2, dssd) = (2.0 * dot(s, ds), dot(ds, sd) + dot(s, dsd));
+    let num = 2.0 * ssd * a - s2 * ad;
+    let dnum = 2.0 * dssd * a + 2.0 * ssd * da - ds2 * ad - s2 * dad;
+    (
+        (ds2 * a - s2 * da) / (36.0 * a * a),
+        dnum / (36.0 * a * a) - 2.0 * num * da / (36.0 * a * a * a),
+    )
+}
+
+/// Directional derivatives of [`fluid_inertia`]'s `(I_F, dI_F/dt)` when the joints move by
+/// `dpos` and their velocities by `dvel` (both film indexing) [kg m^2, kg m^2/s].
+pub fn fluid_inertia_tangent(
+    f: &FilmLayout,
+    kin: &Kinematics,
+    vel: &[V2],
+    dpos: &[V2],
+    dvel: &[V2],
+    density: f64,
+    depth: f64,
+) -> (f64, f64) {
+    let n = f.n;
+    let (r, l) = (|k: usize| k, |k: usize| n + 1 + k);
+    let (mut i, mut id) = (0.0, 0.0);
+    let mut slice = |idx: &[usize], p: &[V2]| {
+        let mut v = [[0.0; 2]; 4];
+        let mut dp = [[0.0; 2]; 4];
+        let mut dv = [[0.0; 2]; 4];
+        for (c, &j) in idx.iter().enumerate() {
+            v[c] = vel[j];
+            dp[c] = dpos[j];
+            dv[c] = dvel[j];
+        }
+        let m = idx.len();
+        let (a, b) = area_moment_tangent(p, &v[..m], &dp[..m], &dv[..m]);
+        i += a;
+        id += b;
+    };
+    for k in 0..n - 1 {
+        let p = [kin.right[k], kin.right[k + 1], kin.left[k + 1], kin.left[k]];
+        slice(&[r(k), r(k + 1), l(k + 1), l(k)], &p);
+    }
+    let p = [kin.right[n - 1], kin.right[n], kin.left[n - 1]];
+    slice(&[r(n - 1), r(n), l(n - 1)], &p);
+    (density * depth * i, density * depth * id)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

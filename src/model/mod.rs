@@ -9,8 +9,10 @@ pub mod fluid;
 pub mod params;
 pub mod rates;
 pub mod state;
+pub mod tangent;
 pub mod vec2;
 
 pub use dynamics::{derivatives, stored_energy, Loads, Model, ModelError, Powers, Workspace};
 pub use params::{Integrator, ParamError, Params, GF_CM2, REAL_PARAMS};
 pub use state::State;
+pub use tangent::{tangent, Tangent};

@@ -686,6 +686,62 @@ impl RateSolver {
         })
     }
 
+    /// Prepares [`RateSolver::solve_tangent`] after a successful [`RateSolver::solve`]: sets
+    /// every row's Hessian weight to its force's slope at the solution (where a contact force
+    /// is exactly zero the slope is zero, the one-sided choice Newton's own weights make) and
+    /// factors the Hessian `H = b I + sum_r w_r a_r a_r^T` at the solution. O(n + rows).
+    pub fn prepare_tangent(&mut self) -> Result<(), RateError> {
+        for r in 0..self.rows.len() {
+            let row = self.rows[r];
+            self.weight[r] = self.row_force(&row, self.value[r]).1;
+        }
+        self.factor()
+    }
+
+    /// Hessian weight `d force / d value` of row `r` at the solution, as set by
+    /// [`RateSolver::prepare_tangent`] [N s/m].
+    pub fn weight(&self, r: usize) -> f64 {
+        self.weight[r]
+    }
+
+    /// Solves the KKT system at the solution, `H du + G^T dmu = -r1`, `G du = -r2`, with the
+    /// factorisation of [`RateSolver::prepare_tangent`]: `r1` (one entry per joint) is
+    /// replaced by `du`, and `dmu` is returned. This is the linearisation of the rate
+    /// equations: with `r1`, `r2` the derivatives of `grad Phi + G^T mu` and `G u - rhs` in the
+    /// problem's data at fixed `(u, mu)`, `(du, dmu)` are the derivatives of the solution
+    /// (implicit function theorem). O(n).
+    pub fn solve_tangent(&mut self, r1: &mut [f64], r2: [f64; 3]) -> Result<[f64; 3], RateError> {
+        let nj = self.nj;
+        for j in 0..nj {
+            self.rhs4[j] = [r1[j], self.g[j], self.g[nj + j], self.g[2 * nj + j]];
+        }
+        self.solve4();
+        // rhs4[j] = [(H^-1 r1)_j, (H^-1 G^T)_j0, _j1, _j2]; S dmu = r2 - G H^-1 r1.
+        let mut s = Matrix3::zeros();
+        let mut b = Vector3::zeros();
+        for i in 0..3 {
+            let gi = &self.g[i * nj..(i + 1) * nj];
+            let mut acc = [0.0; 4];
+            for (gij, x) in gi.iter().zip(&self.rhs4) {
+                for c in 0..4 {
+                    acc[c] += gij * x[c];
+                }
+            }
+            b[i] = r2[i] - acc[0];
+            for k in 0..3 {
+                s[(i, k)] = acc[1 + k];
+            }
+        }
+        let dmu = s.lu().solve(&b).ok_or(RateError::SingularClosure)?;
+        for (d, x) in r1.iter_mut().zip(&self.rhs4) {
+            *d = -x[0] - x[1] * dmu[0] - x[2] * dmu[1] - x[3] * dmu[2];
+        }
+        if !r1.iter().all(|v| v.is_finite()) {
+            return Err(RateError::NonFinite);
+        }
+        Ok([dmu[0], dmu[1], dmu[2]])
+    }
+
     /// Row values and forces at the final u.
     fn finish(&mut self) {
         let u = std::mem::replace(&mut self.u, DVector::zeros(0));
