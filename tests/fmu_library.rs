@@ -3,11 +3,11 @@
 //! only the C functions are called. Model Exchange with our own integration loop over
 //! fmi2GetDerivatives and Co-Simulation with fmi2DoStep both match the physics library run
 //! directly; the state machine refuses wrong calls; FMU states roll back exactly; directional
-//! derivatives match analytic entries and Richardson-extrapolated finite differences.
+//! derivatives (exact) match analytic entries and Richardson-extrapolated finite differences.
 //!
 //! Set `LAMFIN_FMU` to test another .fmu; otherwise fmu-build is run first.
 
-use lamfin::fmi2::variables::{table, Table};
+use lamfin::fmi2::variables::{table, Output, Role, Table};
 use lamfin::integrate::Simulator;
 use lamfin::model::{Integrator, Params};
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
@@ -1003,54 +1003,73 @@ fn directional_derivatives_match_analytic_entries_and_richardson_differences() {
     }
     let _ = before;
 
-    // Every state column against Richardson-extrapolated central differences through
-    // fmi2SetContinuousStates / fmi2GetDerivatives.
-    let outputs: Vec<u32> = ["tau_p", "F_contact_x", "I_F", "x_joint[10]", "P_drag"]
+    // Every column (each state and the input) of the exact directional derivatives against
+    // Richardson-extrapolated central differences through fmi2SetContinuousStates /
+    // fmi2SetReal / fmi2GetDerivatives / fmi2GetReal: R = (4 D(h/2) - D(h)) / 3 with
+    // D(h) = (F(x + h e) - F(x - h e)) / (2 h), h = 1e-5 (rad, rad/s, N m), error O(h^4).
+    // Unknowns: every state derivative and every output but the closure residual's size
+    // (|g| is not differentiable at g = 0, where the film is kept). The state is away from
+    // kinks (no contact onset, clip or drag switch within h: else the bound would not hold).
+    let outputs: Vec<u32> = t
+        .vars
         .iter()
-        .map(|n| fmu.vr(n))
+        .filter(|v| matches!(v.role, Role::Output(o) if o != Output::ClosureResidual))
+        .map(|v| v.vr)
         .collect();
+    assert!(outputs.len() > 100, "{}", outputs.len());
     let mut unknowns = der.clone();
     unknowns.extend(&outputs);
-    let eval = |y: &[f64]| -> Vec<f64> {
+    let tau0 = 0.03;
+    let eval = |y: &[f64], tau_a: f64| -> Vec<f64> {
         assert_eq!(fmu.set_states(y), OK);
+        assert_eq!(fmu.set1("tau_A", tau_a), OK);
         let mut v = fmu.derivatives();
         v.extend(fmu.get(&outputs).unwrap());
         v
     };
     let mut worst: f64 = 0.0;
-    for (col, &svr) in t.state_vr.iter().enumerate() {
-        if col > 2 && col % 5 != 0 && col != ns - 1 {
-            continue; // a spread of film columns keeps the test quick
-        }
+    let mut columns = t.state_vr.clone();
+    columns.push(tau);
+    for (col, &kvr) in columns.iter().enumerate() {
         fmu.set_states(&x);
-        let dd = fmu.directional(&unknowns, &[svr], &[1.0]);
-        let cd = |h: f64| -> Vec<f64> {
+        fmu.set1("tau_A", tau0);
+        let dd = fmu.directional(&unknowns, &[kvr], &[1.0]);
+        let shifted = |s: f64| -> (Vec<f64>, f64) {
             let mut p = x.clone();
-            p[col] += h;
-            let fp = eval(&p);
-            p[col] -= 2.0 * h;
-            let fm = eval(&p);
+            if col < ns {
+                p[col] += s;
+                (p, tau0)
+            } else {
+                (p, tau0 + s)
+            }
+        };
+        let cd = |h: f64| -> Vec<f64> {
+            let (pp, tp) = shifted(h);
+            let fp = eval(&pp, tp);
+            let (pm, tm) = shifted(-h);
+            let fm = eval(&pm, tm);
             fp.iter()
                 .zip(&fm)
                 .map(|(a, b)| (a - b) / (2.0 * h))
                 .collect()
         };
-        let (d1, d2) = (cd(4e-5), cd(2e-5));
+        let (d1, d2) = (cd(1e-5), cd(5e-6));
         for k in 0..unknowns.len() {
             let rich = (4.0 * d2[k] - d1[k]) / 3.0;
             let scale = 1.0 + rich.abs().max(dd[k].abs());
             let err = (dd[k] - rich).abs() / scale;
             worst = worst.max(err);
             assert!(
-                err < 1e-4,
+                err < 1e-7,
                 "d {} / d {}: FMU {} vs Richardson {rich}",
                 t.vars[unknowns[k] as usize].name,
-                t.vars[svr as usize].name,
+                t.vars[kvr as usize].name,
                 dd[k]
             );
         }
     }
     println!("directional derivatives vs Richardson differences: worst scaled error {worst:e}");
+    fmu.set1("tau_A", tau0);
     // A combined seed is the sum of the columns.
     fmu.set_states(&x);
     let a = fmu.directional(&der, &[theta], &[1.0]);
@@ -1058,7 +1077,7 @@ fn directional_derivatives_match_analytic_entries_and_richardson_differences() {
     let ab = fmu.directional(&der, &[theta, omega], &[1.0, 1.0]);
     for k in 0..ns {
         assert!(
-            (ab[k] - a[k] - b[k]).abs() < 1e-5 * (1.0 + ab[k].abs()),
+            (ab[k] - a[k] - b[k]).abs() < 1e-12 * (1.0 + ab[k].abs()),
             "{k}"
         );
     }

@@ -13,7 +13,7 @@ use super::variables::{
 };
 use crate::integrate::simulator::{Snapshot, CLOSURE_LIMIT};
 use crate::integrate::{SimError, Simulator, Stats};
-use crate::model::{derivatives, Params, Workspace, REAL_PARAMS};
+use crate::model::{derivatives, tangent, Params, Tangent, Workspace, REAL_PARAMS};
 use std::fmt;
 use std::path::PathBuf;
 
@@ -242,9 +242,6 @@ pub struct FmuState {
 /// Relative tolerance on `currentCommunicationPoint` (importers accumulate it in floating point).
 pub const TIME_DRIFT_TOL: f64 = 1e-9;
 
-/// Step of the central differences of the directional derivatives, per unit of seed.
-pub const DIRECTIONAL_STEP: f64 = 1e-6;
-
 /// Largest film loop closure residual at which Model Exchange still evaluates [m]: a fifth of
 /// a link. The importer's integrator owns the state there and may probe off the manifold (the
 /// Baumgarte term pulls it back), so the bound is far looser than the simulator's own
@@ -271,6 +268,8 @@ pub struct Instance {
     dy: Vec<f64>,
     evaluated: bool,
     pre_warm: Vec<f64>,
+    /// Scratch of the directional derivatives (sized on first use).
+    tangent: Option<Tangent>,
     /// The message of the call that moved the instance to the Error state.
     last_error: Option<String>,
 }
@@ -347,6 +346,7 @@ impl Instance {
             ws,
             evaluated: false,
             pre_warm: Vec::new(),
+            tangent: None,
             last_error: None,
         };
         if let Some(uri) = resource_location {
@@ -1052,48 +1052,14 @@ impl Instance {
         self.sim.stats()
     }
 
-    /// Evaluates the unknowns at the current point with the knowns moved by `eps * dv`, on a
-    /// copy of the workspace.
-    fn evaluate_shifted(
-        &self,
-        knowns: &[&super::variables::Variable],
-        dv: &[f64],
-        eps: f64,
-        unknowns: &[&super::variables::Variable],
-        out: &mut [f64],
-    ) -> FmiResult {
-        let mut y = self.sim.state().to_vec();
-        let mut tau = self.sim.input();
-        for (v, d) in knowns.iter().zip(dv) {
-            match v.role {
-                Role::State(i) => y[i] += eps * d,
-                Role::Input => tau += eps * d,
-                _ => unreachable!("checked"),
-            }
-        }
-        let mut ws = self.ws.clone();
-        if self.kind == Kind::ModelExchange {
-            ws.solver.u.fill(0.0); // as ensure_evaluated: a pure function of the point
-        }
-        let mut dy = vec![0.0; y.len()];
-        derivatives(self.sim.model(), &y, tau, &mut ws, &mut dy)
-            .map_err(|e| FmiError::error(format!("model evaluation failed: {e}")))?;
-        let f = &self.sim.model().film;
-        for (o, v) in out.iter_mut().zip(unknowns) {
-            *o = match v.role {
-                Role::Derivative(i) => dy[i],
-                Role::State(i) => y[i],
-                Role::Output(which) => output_value(&ws, f, which),
-                _ => unreachable!("checked"),
-            };
-        }
-        Ok(())
-    }
-
     /// fmi2GetDirectionalDerivative: d unknowns / d knowns . dv, for unknowns among the
-    /// outputs and state derivatives and knowns among the states and the input, by central
-    /// differences on a copy of the workspace (the film's rate solve is a Newton iteration, so
-    /// there is no closed form; the instance's own warm start is never touched).
+    /// outputs and state derivatives and knowns among the states and the input, exact: the
+    /// forward-mode tangent of the evaluation at the current point ([`tangent`]), whose film
+    /// rates come from one more KKT solve with the rate solver's factorisation at the
+    /// solution (implicit function theorem), O(n) per seed. Model Exchange linearises at its
+    /// cold-start evaluation, Co-Simulation at the evaluation of the instance's workspace.
+    /// The instance's results and warm start are never changed (only the rate solver's
+    /// scratch is).
     pub fn directional_derivative(
         &mut self,
         unknown_vrs: &[u32],
@@ -1137,15 +1103,60 @@ impl Instance {
             out.fill(0.0);
             return Ok(());
         }
-        let eps = DIRECTIONAL_STEP / scale;
-        let mut plus = vec![0.0; unknowns.len()];
-        let mut minus = vec![0.0; unknowns.len()];
-        self.evaluate_shifted(&knowns, dv, eps, &unknowns, &mut plus)?;
-        self.evaluate_shifted(&knowns, dv, -eps, &unknowns, &mut minus)?;
-        for k in 0..unknowns.len() {
-            out[k] = (plus[k] - minus[k]) / (2.0 * eps);
+        let model = self.sim.model();
+        let mut dir = vec![0.0; model.state_len()];
+        let mut dtau = 0.0;
+        for (v, d) in knowns.iter().zip(dv) {
+            match v.role {
+                Role::State(i) => dir[i] += d,
+                Role::Input => dtau += d,
+                _ => unreachable!("checked"),
+            }
+        }
+        let t = match &mut self.tangent {
+            Some(t) if t.fits(model) => t,
+            slot => slot.insert(Tangent::new(model)),
+        };
+        tangent(
+            model,
+            self.sim.state(),
+            self.sim.input(),
+            &mut self.ws,
+            &dir,
+            dtau,
+            t,
+        )
+        .map_err(|e| FmiError::error(format!("model evaluation failed: {e}")))?;
+        let f = &model.film;
+        for (o, v) in out.iter_mut().zip(&unknowns) {
+            *o = match v.role {
+                Role::Derivative(i) => t.dy[i],
+                Role::State(i) => dir[i],
+                Role::Output(which) => output_tangent(t, f, which),
+                _ => unreachable!("checked"),
+            };
         }
         Ok(())
+    }
+}
+
+/// The directional derivative of an output (see [`output_value`]) in a tangent.
+fn output_tangent(t: &Tangent, f: &crate::model::film::FilmLayout, o: Output) -> f64 {
+    match o {
+        Output::TauApplied => t.fin.tau_applied,
+        Output::TauP => t.fin.tau_p,
+        Output::InertiaFluid => t.fin.inertia_fluid,
+        Output::ForceX => t.fin.contact_force[0],
+        Output::ForceY => t.fin.contact_force[1],
+        Output::ContactForce(j) => t.contact_force[j],
+        Output::JointX(j) => t.kin.joint(f, j)[0],
+        Output::JointY(j) => t.kin.joint(f, j)[1],
+        Output::Power(k) => t.powers.terms()[k.min(POWERS.len() - 1)],
+        Output::ClosureResidual => t.closure_norm,
+        Output::Load(k) => {
+            let l = &t.loads;
+            [l.hydro, l.pivot, l.base_right, l.base_left][k / 2][k % 2]
+        }
     }
 }
 
