@@ -160,8 +160,15 @@ def me_run(fmu_path, use_directional, t_end=1.0):
     sundials_sunmatrixdense.SUNDenseMatrix_Data.restype = ctypes.POINTER(ctypes.c_double)
     plain = sundials.CVodeSolver
 
+    real_p = ctypes.POINTER(ctypes.c_double)
+    unknown_refs = (ctypes.c_uint * len(ders))(*ders)
+    known_refs = [(ctypes.c_uint * 1)(s) for s in states]
+    seed = (ctypes.c_double * 1)(1.0)
+
     class WithJacobian(plain):
-        """CVode with the Jacobian from the FMU's directional derivatives, column by column."""
+        """CVode with the Jacobian from the FMU's directional derivatives, column by column
+        (one fmi2GetDirectionalDerivative per state, written straight into CVode's column-major
+        dense matrix)."""
 
         def __init__(self, **kwargs):
             super().__init__(**kwargs)
@@ -172,11 +179,11 @@ def me_run(fmu_path, use_directional, t_end=1.0):
             counts["jacobians"] += 1
             self.set_time(t)
             self.set_x(NV_DATA_S(ctypes.cast(y, N_Vector)), self.nx)
-            data = sundials_sunmatrixdense.SUNDenseMatrix_Data(jac)
-            for j, state in enumerate(states):
-                column = fmu.getDirectionalDerivative(ders, [state], [1.0])
-                for i, value in enumerate(column):
-                    data[j * self.nx + i] = value
+            base = ctypes.cast(sundials_sunmatrixdense.SUNDenseMatrix_Data(jac), ctypes.c_void_p).value
+            for j, known in enumerate(known_refs):
+                column = ctypes.cast(base + 8 * j * self.nx, real_p)
+                fmu.fmi2GetDirectionalDerivative(fmu.component, unknown_refs, self.nx, known, 1,
+                                                 seed, column)
             return 0
 
     t = np.linspace(0.0, t_end, 1001)

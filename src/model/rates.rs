@@ -143,6 +143,8 @@ pub struct RateSolver {
     /// Newton iterations of every solve since construction.
     pub total_iterations: u64,
     // scratch
+    /// The factorisation is the one of [`RateSolver::prepare_tangent`] at the solution.
+    tangent_ready: bool,
     weight: Vec<f64>,
     dz: Vec<f64>,
     grad: DVector<f64>,
@@ -182,6 +184,7 @@ impl RateSolver {
             force: vec![0.0; max_rows],
             iterations: 0,
             total_iterations: 0,
+            tangent_ready: false,
             weight: vec![0.0; max_rows],
             dz: vec![0.0; max_rows],
             grad: DVector::zeros(nj),
@@ -323,6 +326,7 @@ impl RateSolver {
 
     /// Factors the Hessian `b I + sum_r weight_r a_r a_r^T`.
     fn factor(&mut self) -> Result<(), RateError> {
+        self.tangent_ready = false;
         if self.dense {
             return self.factor_dense();
         }
@@ -489,6 +493,7 @@ impl RateSolver {
     /// [`MAX_ITERATIONS`] (never seen: the tests probe for it).
     pub fn solve(&mut self) -> Result<(), RateError> {
         let nj = self.nj;
+        self.tangent_ready = false;
         if !self.u.iter().all(|v| v.is_finite()) {
             self.u.fill(0.0);
         }
@@ -689,13 +694,20 @@ impl RateSolver {
     /// Prepares [`RateSolver::solve_tangent`] after a successful [`RateSolver::solve`]: sets
     /// every row's Hessian weight to its force's slope at the solution (where a contact force
     /// is exactly zero the slope is zero, the one-sided choice Newton's own weights make) and
-    /// factors the Hessian `H = b I + sum_r w_r a_r a_r^T` at the solution. O(n + rows).
+    /// factors the Hessian `H = b I + sum_r w_r a_r a_r^T` at the solution. O(n + rows), and
+    /// free when called again before the next factorisation (any solve): every direction of a
+    /// Jacobian shares it.
     pub fn prepare_tangent(&mut self) -> Result<(), RateError> {
+        if self.tangent_ready {
+            return Ok(());
+        }
         for r in 0..self.rows.len() {
             let row = self.rows[r];
             self.weight[r] = self.row_force(&row, self.value[r]).1;
         }
-        self.factor()
+        self.factor()?;
+        self.tangent_ready = true;
+        Ok(())
     }
 
     /// Hessian weight `d force / d value` of row `r` at the solution, as set by
