@@ -724,8 +724,9 @@ impl RateSolver {
     /// (implicit function theorem). O(n).
     pub fn solve_tangent(&mut self, r1: &mut [f64], r2: [f64; 3]) -> Result<[f64; 3], RateError> {
         let nj = self.nj;
-        for j in 0..nj {
-            self.rhs4[j] = [r1[j], self.g[j], self.g[nj + j], self.g[2 * nj + j]];
+        assert_eq!(r1.len(), nj, "one tangent residual per joint");
+        for (j, (x, &v)) in self.rhs4.iter_mut().zip(r1.iter()).enumerate() {
+            *x = [v, self.g[j], self.g[nj + j], self.g[2 * nj + j]];
         }
         self.solve4();
         // rhs4[j] = [(H^-1 r1)_j, (H^-1 G^T)_j0, _j1, _j2]; S dmu = r2 - G H^-1 r1.

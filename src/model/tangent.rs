@@ -346,9 +346,10 @@ pub fn tangent(
         let dforce = solver.weight(r) * data + ddepth;
         if let Some(k) = row.last {
             let force = solver.force[r];
-            for c in 0..3 {
-                t.bucket_a[k][c] += dforce * row.psi[c] + force * dpsi[c];
-                t.bucket_b[k][c] += force * row.psi[c];
+            let (ba, bb) = (&mut t.bucket_a[k], &mut t.bucket_b[k]);
+            for (c, (&ps, &dps)) in row.psi.iter().zip(&dpsi).enumerate() {
+                ba[c] += dforce * ps + force * dps;
+                bb[c] += force * ps;
             }
         }
     }
