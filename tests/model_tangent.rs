@@ -230,3 +230,44 @@ fn tangent_matches_richardson_differences_along_the_chapter_experiment() {
         assert!(worst < 1e-6, "EI {ei}: {worst:e} at {at}");
     }
 }
+
+#[test]
+fn tangent_with_the_dense_oracle_agrees_and_leaves_the_results_alone() {
+    let (m, states) = experiment_states(Params::default(), 0.6, 0.2);
+    let mut t = Tangent::new(&m);
+    let mut t_dense = Tangent::new(&m);
+    for (y, tau) in &states {
+        let (mut ws, dy) = eval(&m, y, *tau);
+        let mut ws_dense = ws.clone();
+        ws_dense.solver.dense = true;
+        let before = groups!(&ws, dy);
+        // A mixed direction: every state entry and the input at once.
+        let dir: Vec<f64> = (0..y.len())
+            .map(|i| ((i * 7 % 11) as f64 - 5.0) * 0.1)
+            .collect();
+        tangent(&m, y, *tau, &mut ws, &dir, 0.3, &mut t).unwrap();
+        tangent(&m, y, *tau, &mut ws_dense, &dir, 0.3, &mut t_dense).unwrap();
+        for ((name, a), (_, b)) in groups!(&t, t.dy).iter().zip(&groups!(&t_dense, t_dense.dy)) {
+            let size = a.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+            for (x, z) in a.iter().zip(b) {
+                assert!(
+                    (x - z).abs() <= 1e-10 * (1.0 + size),
+                    "{name}: O(n) {x} vs dense {z}"
+                );
+            }
+        }
+        // The evaluation's results are untouched, and the tangent is linear in the direction.
+        assert_eq!(groups!(&ws, dy), before);
+        let first = groups!(&t, t.dy);
+        let half: Vec<f64> = dir.iter().map(|d| 0.5 * d).collect();
+        tangent(&m, y, *tau, &mut ws, &half, 0.15, &mut t).unwrap();
+        for ((name, a), (_, b)) in first.iter().zip(&groups!(&t, t.dy)) {
+            for (x, z) in a.iter().zip(b) {
+                assert!(
+                    (0.5 * x - z).abs() <= 1e-14 * (1.0 + x.abs()),
+                    "{name}: {x} {z}"
+                );
+            }
+        }
+    }
+}
