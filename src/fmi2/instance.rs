@@ -1054,7 +1054,7 @@ impl Instance {
 
     /// fmi2GetDirectionalDerivative: d unknowns / d knowns . dv, for unknowns among the
     /// outputs and state derivatives and knowns among the states and the input, exact: the
-    /// forward-mode tangent of the evaluation at the current point ([`tangent`]), whose film
+    /// forward-mode tangent of the evaluation at the current point ([`tangent()`]), whose film
     /// rates come from one more KKT solve with the rate solver's factorisation at the
     /// solution (implicit function theorem), O(n) per seed. Model Exchange linearises at its
     /// cold-start evaluation, Co-Simulation at the evaluation of the instance's workspace.
