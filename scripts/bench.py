@@ -12,7 +12,7 @@ Dormand-Prince with steps up to 10 ms), as real-time factors.
 Table 3, Model Exchange through fmpy's CVode (BDF, rtol 1e-6) under a sine torque: wall time,
 derivative evaluations and Jacobians, with CVode's own difference-quotient Jacobian and with
 one built from the FMU's directional derivatives (fmpy's CVode never asks for a Jacobian, so
-a subclass installs one).
+a subclass installs one). `scripts/bench.py --me-only` prints Table 3 alone (the FMU built).
 """
 
 import json
@@ -202,31 +202,47 @@ def me_run(fmu_path, use_directional, t_end=1.0):
     return wall, counts["derivatives"], counts["jacobians"]
 
 
-def fmu_tables(rust_10s_ns):
-    fmu_path = os.path.join(ROOT, "target", "fmu", "LaminatedFin.fmu")
-    if not os.path.exists(fmu_path):
+def built_fmu():
+    path = os.path.join(ROOT, "target", "fmu", "LaminatedFin.fmu")
+    if not os.path.exists(path):
         sys.exit("no FMU: run `cargo run --release -p fmu-build` first")
+    return path
+
+
+def fmu_tables(rust_10s_ns):
+    cs_table(built_fmu(), rust_10s_ns)
+    me_table(built_fmu())
+
+
+def cs_table(path, rust_10s_ns):
     print()
     print("FMU Co-Simulation through fmpy (FMU2Slave loop, 10 ms communication steps, servo at each):")
     print()
     print("| integrator | internal steps | wall for 10 s (median of 5) | real-time factor | vs the library's 10 s experiment |")
     print("|---|---|---|---|---|")
     for name, integrator, dt in [("RK-Gill", 1, 1e-3), ("Dormand-Prince", 3, 1e-2)]:
-        wall = statistics.median(cs_wall(fmu_path, integrator, dt) for _ in range(5))
+        wall = statistics.median(cs_wall(path, integrator, dt) for _ in range(5))
         rust = f"{(rust_10s_ns * 1e-9) / wall:.0%}" if rust_10s_ns else "-"
         limit = "1 ms" if integrator == 1 else "adaptive, <= 10 ms"
         print(f"| {name} | {limit} | {wall * 1e3:.0f} ms | {10.0 / wall:.0f}x | {rust} |")
+
+
+def me_table(path):
     print()
     print("FMU Model Exchange through fmpy's CVode (BDF, rtol 1e-6), 1 s under a 0.04 N m, 2 Hz sine torque:")
     print()
-    print("| Jacobian | wall (median of 3) | derivative evaluations | Jacobians |")
+    print("| Jacobian | wall (median of 5) | derivative evaluations | Jacobians |")
     print("|---|---|---|---|")
-    for label, directional in [("CVode's difference quotients", False), ("FMU directional derivatives", True)]:
-        runs = [me_run(fmu_path, directional) for _ in range(3)]
+    for label, directional in [("CVode's difference quotients", False),
+                               ("FMU's exact directional derivatives", True)]:
+        runs = [me_run(path, directional) for _ in range(5)]
         wall = statistics.median(r[0] for r in runs)
         print(f"| {label} | {wall * 1e3:.0f} ms | {runs[0][1]} | {runs[0][2] if directional else '-'} |")
 
 
 if __name__ == "__main__":
-    rows = model_table()
-    fmu_tables(rows[0][3])
+    if "--me-only" in sys.argv[1:]:
+        me_table(built_fmu())  # Table 3 alone: needs the FMU, not criterion's results
+    else:
+        rows = model_table()
+        fmu_tables(rows[0][3])
