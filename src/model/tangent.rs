@@ -213,6 +213,7 @@ pub fn tangent(
     let n = f.n;
     let nj = f.joints();
     let n_links = ws.links.len();
+    assert_eq!(dir.len(), y.len(), "one direction entry per state entry");
     let st = State::view(y);
     let (theta_dir, omega, omega_dir) = (dir[0], st.omega(), dir[1]);
     let dq = &dir[2..];
