@@ -12,7 +12,7 @@ Dormand-Prince with steps up to 10 ms), as real-time factors.
 Table 3, Model Exchange through fmpy's CVode (BDF, rtol 1e-6) under a sine torque: wall time,
 derivative evaluations and Jacobians, with CVode's own difference-quotient Jacobian and with
 one built from the FMU's directional derivatives (fmpy's CVode never asks for a Jacobian, so
-a subclass installs one).
+a subclass installs one). `scripts/bench.py --me-only` prints Table 3 alone (the FMU built).
 """
 
 import json
@@ -175,8 +175,15 @@ def me_run(fmu_path, use_directional, t_end=1.0):
     sundials_sunmatrixdense.SUNDenseMatrix_Data.restype = ctypes.POINTER(ctypes.c_double)
     plain = sundials.CVodeSolver
 
+    real_p = ctypes.POINTER(ctypes.c_double)
+    unknown_refs = (ctypes.c_uint * len(ders))(*ders)
+    known_refs = [(ctypes.c_uint * 1)(s) for s in states]
+    seed = (ctypes.c_double * 1)(1.0)
+
     class WithJacobian(plain):
-        """CVode with the Jacobian from the FMU's directional derivatives, column by column."""
+        """CVode with the Jacobian from the FMU's directional derivatives, column by column
+        (one fmi2GetDirectionalDerivative per state, written straight into CVode's column-major
+        dense matrix)."""
 
         def __init__(self, **kwargs):
             super().__init__(**kwargs)
@@ -187,11 +194,11 @@ def me_run(fmu_path, use_directional, t_end=1.0):
             counts["jacobians"] += 1
             self.set_time(t)
             self.set_x(NV_DATA_S(ctypes.cast(y, N_Vector)), self.nx)
-            data = sundials_sunmatrixdense.SUNDenseMatrix_Data(jac)
-            for j, state in enumerate(states):
-                column = fmu.getDirectionalDerivative(ders, [state], [1.0])
-                for i, value in enumerate(column):
-                    data[j * self.nx + i] = value
+            base = ctypes.cast(sundials_sunmatrixdense.SUNDenseMatrix_Data(jac), ctypes.c_void_p).value
+            for j, known in enumerate(known_refs):
+                column = ctypes.cast(base + 8 * j * self.nx, real_p)
+                fmu.fmi2GetDirectionalDerivative(fmu.component, unknown_refs, self.nx, known, 1,
+                                                 seed, column)
             return 0
 
     t = np.linspace(0.0, t_end, 1001)
@@ -210,32 +217,50 @@ def me_run(fmu_path, use_directional, t_end=1.0):
     return wall, counts["derivatives"], counts["jacobians"]
 
 
-def fmu_tables(rust_10s_ns):
-    fmu_path = os.path.join(ROOT, "target", "fmu", "LaminatedFin.fmu")
-    if not os.path.exists(fmu_path):
+def built_fmu():
+    path = os.path.join(ROOT, "target", "fmu", "LaminatedFin.fmu")
+    if not os.path.exists(path):
         sys.exit("no FMU: run `cargo run --release -p fmu-build` first")
+    return path
+
+
+def fmu_tables(rust_10s_ns):
+    cs_table(built_fmu(), rust_10s_ns)
+    me_table(built_fmu())
+
+
+def cs_table(path, rust_10s_ns):
     print()
     print("FMU Co-Simulation through fmpy (FMU2Slave loop, 10 ms communication steps, servo at each):")
     print()
     print("| integrator | internal steps | wall for 10 s (median of 5) | real-time factor | vs the library's 10 s experiment | the FMU's count |")
     print("|---|---|---|---|---|---|")
     for name, integrator, dt in [("RK-Gill", 1, 1e-3), ("Dormand-Prince", 3, 1e-2)]:
-        runs = [cs_wall(fmu_path, integrator, dt) for _ in range(5)]
+        runs = [cs_wall(path, integrator, dt) for _ in range(5)]
         wall = statistics.median(r[0] for r in runs)
         rust = f"{(rust_10s_ns * 1e-9) / wall:.0%}" if rust_10s_ns else "-"
         limit = "1 ms" if integrator == 1 else "adaptive, <= 10 ms"
         print(f"| {name} | {limit} | {wall * 1e3:.0f} ms | {10.0 / wall:.0f}x | {rust} | {runs[0][1]} |")
+
+
+def me_table(path):
     print()
     print("FMU Model Exchange through fmpy's CVode (BDF, rtol 1e-6), 1 s under a 0.04 N m, 2 Hz sine torque:")
     print()
-    print("| Jacobian | wall (median of 3) | derivative evaluations | Jacobians |")
+    print("| Jacobian | wall (median of 5) | derivative evaluations | Jacobians |")
     print("|---|---|---|---|")
-    for label, directional in [("CVode's difference quotients", False), ("FMU directional derivatives", True)]:
-        runs = [me_run(fmu_path, directional) for _ in range(3)]
+    for label, directional in [("CVode's difference quotients", False),
+                               ("FMU's exact directional derivatives", True)]:
+        runs = [me_run(path, directional) for _ in range(5)]
         wall = statistics.median(r[0] for r in runs)
         print(f"| {label} | {wall * 1e3:.0f} ms | {runs[0][1]} | {runs[0][2] if directional else '-'} |")
 
 
 if __name__ == "__main__":
-    rows = model_table()
-    fmu_tables(rows[0][3])
+    if "--me-only" in sys.argv[1:]:
+        me_table(built_fmu())  # Table 3 alone: needs the FMU, not criterion's results
+    elif "--fmu-only" in sys.argv[1:]:
+        fmu_tables(None)  # Tables 2 and 3: the FMU through fmpy, without criterion's results
+    else:
+        rows = model_table()
+        fmu_tables(rows[0][3])

@@ -143,6 +143,8 @@ pub struct RateSolver {
     /// Newton iterations of every solve since construction.
     pub total_iterations: u64,
     // scratch
+    /// The factorisation is the one of [`RateSolver::prepare_tangent`] at the solution.
+    tangent_ready: bool,
     weight: Vec<f64>,
     dz: Vec<f64>,
     grad: DVector<f64>,
@@ -182,6 +184,7 @@ impl RateSolver {
             force: vec![0.0; max_rows],
             iterations: 0,
             total_iterations: 0,
+            tangent_ready: false,
             weight: vec![0.0; max_rows],
             dz: vec![0.0; max_rows],
             grad: DVector::zeros(nj),
@@ -323,6 +326,7 @@ impl RateSolver {
 
     /// Factors the Hessian `b I + sum_r weight_r a_r a_r^T`.
     fn factor(&mut self) -> Result<(), RateError> {
+        self.tangent_ready = false;
         if self.dense {
             return self.factor_dense();
         }
@@ -489,6 +493,7 @@ impl RateSolver {
     /// [`MAX_ITERATIONS`] (never seen: the tests probe for it).
     pub fn solve(&mut self) -> Result<(), RateError> {
         let nj = self.nj;
+        self.tangent_ready = false;
         if !self.u.iter().all(|v| v.is_finite()) {
             self.u.fill(0.0);
         }
@@ -684,6 +689,70 @@ impl RateSolver {
                 }
             }
         })
+    }
+
+    /// Prepares [`RateSolver::solve_tangent`] after a successful [`RateSolver::solve`]: sets
+    /// every row's Hessian weight to its force's slope at the solution (where a contact force
+    /// is exactly zero the slope is zero, the one-sided choice Newton's own weights make) and
+    /// factors the Hessian `H = b I + sum_r w_r a_r a_r^T` at the solution. O(n + rows), and
+    /// free when called again before the next factorisation (any solve): every direction of a
+    /// Jacobian shares it.
+    pub fn prepare_tangent(&mut self) -> Result<(), RateError> {
+        if self.tangent_ready {
+            return Ok(());
+        }
+        for r in 0..self.rows.len() {
+            let row = self.rows[r];
+            self.weight[r] = self.row_force(&row, self.value[r]).1;
+        }
+        self.factor()?;
+        self.tangent_ready = true;
+        Ok(())
+    }
+
+    /// Hessian weight `d force / d value` of row `r` at the solution, as set by
+    /// [`RateSolver::prepare_tangent`] [N s/m].
+    pub fn weight(&self, r: usize) -> f64 {
+        self.weight[r]
+    }
+
+    /// Solves the KKT system at the solution, `H du + G^T dmu = -r1`, `G du = -r2`, with the
+    /// factorisation of [`RateSolver::prepare_tangent`]: `r1` (one entry per joint) is
+    /// replaced by `du`, and `dmu` is returned. This is the linearisation of the rate
+    /// equations: with `r1`, `r2` the derivatives of `grad Phi + G^T mu` and `G u - rhs` in the
+    /// problem's data at fixed `(u, mu)`, `(du, dmu)` are the derivatives of the solution
+    /// (implicit function theorem). O(n).
+    pub fn solve_tangent(&mut self, r1: &mut [f64], r2: [f64; 3]) -> Result<[f64; 3], RateError> {
+        let nj = self.nj;
+        assert_eq!(r1.len(), nj, "one tangent residual per joint");
+        for (j, (x, &v)) in self.rhs4.iter_mut().zip(r1.iter()).enumerate() {
+            *x = [v, self.g[j], self.g[nj + j], self.g[2 * nj + j]];
+        }
+        self.solve4();
+        // rhs4[j] = [(H^-1 r1)_j, (H^-1 G^T)_j0, _j1, _j2]; S dmu = r2 - G H^-1 r1.
+        let mut s = Matrix3::zeros();
+        let mut b = Vector3::zeros();
+        for i in 0..3 {
+            let gi = &self.g[i * nj..(i + 1) * nj];
+            let mut acc = [0.0; 4];
+            for (gij, x) in gi.iter().zip(&self.rhs4) {
+                for c in 0..4 {
+                    acc[c] += gij * x[c];
+                }
+            }
+            b[i] = r2[i] - acc[0];
+            for k in 0..3 {
+                s[(i, k)] = acc[1 + k];
+            }
+        }
+        let dmu = s.lu().solve(&b).ok_or(RateError::SingularClosure)?;
+        for (d, x) in r1.iter_mut().zip(&self.rhs4) {
+            *d = -x[0] - x[1] * dmu[0] - x[2] * dmu[1] - x[3] * dmu[2];
+        }
+        if !r1.iter().all(|v| v.is_finite()) {
+            return Err(RateError::NonFinite);
+        }
+        Ok([dmu[0], dmu[1], dmu[2]])
     }
 
     /// Row values and forces at the final u.
