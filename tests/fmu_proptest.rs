@@ -15,8 +15,13 @@
 mod fmu_common;
 
 use fmu_common::*;
+use lamfin::fmi2::instance::{ME_CLOSURE_LIMIT, ME_EVENT_CLOSURE};
 use lamfin::fmi2::variables::{Causality, Role, Type, Variability};
 use lamfin::integrate::Simulator;
+use lamfin::model::film::{
+    closure_norm, closure_residual, film_kinematics, project_closure, FilmLayout, Kinematics,
+};
+use lamfin::model::state::PROJECTION_TOL;
 use lamfin::model::{derivatives, Params, REAL_PARAMS};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
@@ -447,7 +452,23 @@ impl Run {
                 got = i.enter_event();
                 next.mode = Mode::Event;
             }
-            Op::NewDiscrete => got = i.new_discrete_states(),
+            Op::NewDiscrete => {
+                got = i.new_discrete_states();
+                if ok_here {
+                    // Event mode projects the film if its loop closure drifted past the event
+                    // threshold (the model follows with the library's projection), and refuses
+                    // a torn loop. Without a reference the states are not known exactly.
+                    match (&next.reference, closure_of(&next.params, &next.x)) {
+                        (None, _) => want = None,
+                        (Some(_), r) if !(r <= ME_CLOSURE_LIMIT) => want = Some(ERROR),
+                        (Some(_), r) if r > ME_EVENT_CLOSURE => {
+                            let f = FilmLayout::new(&next.params, t.refine);
+                            project_closure(&f, &mut next.x[2..], PROJECTION_TOL);
+                        }
+                        _ => {}
+                    }
+                }
+            }
             Op::EnterContinuous => {
                 got = i.enter_ct();
                 next.mode = Mode::Continuous;
@@ -504,8 +525,22 @@ impl Run {
                 let (mut a, mut b) = (7, 7);
                 // SAFETY: two valid flags.
                 got = unsafe { (i.api.completed_step)(i.c, 1, &mut a, &mut b) };
-                if got == OK && (a != 0 || b != 0) {
-                    return fail("CompletedIntegratorStep asked for an event".into());
+                // An event exactly when the loop closure drifted past the event threshold;
+                // fmi2Error for a torn loop; never termination.
+                let r = closure_of(&next.params, &next.x);
+                if ok_here && next.reference.is_some() {
+                    if !(r <= ME_CLOSURE_LIMIT) {
+                        want = Some(ERROR);
+                    } else if got == OK && (a != 0) != (r > ME_EVENT_CLOSURE) {
+                        return fail(format!(
+                            "CompletedIntegratorStep: enterEventMode = {a} at closure residual {r:e} m"
+                        ));
+                    }
+                } else if ok_here {
+                    want = None;
+                }
+                if got == OK && b != 0 {
+                    return fail("CompletedIntegratorStep asked for termination".into());
                 }
             }
         }
@@ -542,6 +577,14 @@ impl Run {
 
 /// Whether the instance accepts `p` to build its simulator: each value in range, the set
 /// consistent, and the initial film shape closing (FMU documentation, "Errors").
+/// The film loop closure residual of the ME states `x` under parameters `p` [m].
+fn closure_of(p: &Params, x: &[f64]) -> f64 {
+    let f = FilmLayout::new(p, lamfin::fmi2::variables::table().refine);
+    let mut kin = Kinematics::new(&f);
+    film_kinematics(&f, &x[2..], &mut kin);
+    closure_norm(&f, &closure_residual(&f, &kin))
+}
+
 fn buildable(p: &Params) -> bool {
     p.validate().is_ok()
         && Simulator::new(p.clone(), lamfin::fmi2::variables::table().refine)

@@ -826,7 +826,8 @@ pub extern "C" fn fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2Status {
     })
 }
 
-/// fmi2CompletedIntegratorStep: never asks for an event or for termination.
+/// fmi2CompletedIntegratorStep: asks for an event when the film loop closure has drifted past
+/// [`super::instance::ME_EVENT_CLOSURE`] (event mode then projects it); never for termination.
 #[no_mangle]
 pub extern "C" fn fmi2CompletedIntegratorStep(
     c: fmi2Component,
@@ -834,10 +835,17 @@ pub extern "C" fn fmi2CompletedIntegratorStep(
     enterEventMode: *mut fmi2Boolean,
     terminateSimulation: *mut fmi2Boolean,
 ) -> fmi2Status {
-    run(c, Func::CompletedIntegratorStep, |_| {
-        // SAFETY: the importer's two flags (checked for NULL inside).
+    run(c, Func::CompletedIntegratorStep, |inst| {
+        if enterEventMode.is_null() {
+            return Err(FmiError::error("enterEventMode is NULL"));
+        }
+        if terminateSimulation.is_null() {
+            return Err(FmiError::error("terminateSimulation is NULL"));
+        }
+        let event = inst.completed_integrator_step()?;
+        // SAFETY: the importer's two flags (checked for NULL above and inside).
         unsafe {
-            write(enterEventMode, FMI2_FALSE, "enterEventMode")?;
+            write(enterEventMode, boolean(event), "enterEventMode")?;
             write(terminateSimulation, FMI2_FALSE, "terminateSimulation")
         }
     })

@@ -13,6 +13,10 @@ use super::variables::{
 };
 use crate::integrate::simulator::{Snapshot, CLOSURE_LIMIT};
 use crate::integrate::{SimError, Simulator, Stats};
+use crate::model::film::{
+    closure_norm, closure_residual, film_kinematics, project_closure, Kinematics,
+};
+use crate::model::state::PROJECTION_TOL;
 use crate::model::{derivatives, Params, Workspace, REAL_PARAMS};
 use std::fmt;
 use std::path::PathBuf;
@@ -250,6 +254,21 @@ pub const DIRECTIONAL_STEP: f64 = 1e-6;
 /// Baumgarte term pulls it back), so the bound is far looser than the simulator's own
 /// [`crate::integrate::simulator::CLOSURE_LIMIT`]; beyond it the loop is torn, not drifting.
 pub const ME_CLOSURE_LIMIT: f64 = 1e-3;
+
+/// Film loop closure residual past which fmi2CompletedIntegratorStep asks the importer for an
+/// event, in which fmi2NewDiscreteStates projects the film back onto the closure manifold [m]:
+/// a tenth of Co-Simulation's failure threshold
+/// [`crate::integrate::simulator::CLOSURE_LIMIT`] (1e-5 m). Model Exchange thereby holds its
+/// accepted states to the same closure as Co-Simulation with a margin of ten: the importer's
+/// integrator error in the film angles (its atol on them, of order 1e-6 rad, times a link of
+/// 5 mm is ~5e-9 m per step) and the Baumgarte term (closure_gain, 20/s) normally keep the
+/// residual far below it, so a well-tolerated run rarely meets an event, while a loose one is
+/// pulled back long before the loop measurably tears (1e-6 m is 2e-4 of a link).
+pub const ME_EVENT_CLOSURE: f64 = 1e-6;
+
+/// Largest closure residual a projection in event mode may leave [m] (the projection iterates to
+/// [`crate::model::state::PROJECTION_TOL`]; this leaves it a decade of rounding).
+pub const ME_PROJECTION_ACCEPT: f64 = 1e-12;
 
 /// One FMU instance.
 pub struct Instance {
@@ -908,10 +927,87 @@ impl Instance {
         Ok(())
     }
 
-    /// ME: fmi2NewDiscreteStates. The model has no discrete states: contact onset only
-    /// changes the force law, nothing to iterate.
+    /// The film loop closure residual of the current state [m] (kinematics only, on a scratch
+    /// [`Kinematics`]: the workspace and its warm start are not touched).
+    fn state_closure(&self) -> f64 {
+        let f = &self.sim.model().film;
+        let mut kin = Kinematics::new(f);
+        film_kinematics(f, &self.sim.state()[2..], &mut kin);
+        closure_norm(f, &closure_residual(f, &kin))
+    }
+
+    /// The closure residual of the current state, refused (with the cause) if the loop is torn
+    /// beyond recovery: not finite, or past [`ME_CLOSURE_LIMIT`].
+    fn recoverable_closure(&self) -> FmiResult<f64> {
+        let residual = self.state_closure();
+        if residual.is_finite() && residual <= ME_CLOSURE_LIMIT {
+            return Ok(residual);
+        }
+        Err(FmiError::error(format!(
+            "at t = {}: film loop closure residual {residual:e} m exceeds {ME_CLOSURE_LIMIT:e} m: the loop is torn beyond projection (the importer's integrator left the closed loop; reduce its step or tolerance)",
+            self.sim.time()
+        )))
+    }
+
+    /// ME: fmi2CompletedIntegratorStep: `Ok(true)` (enterEventMode) when the film loop closure
+    /// residual exceeds [`ME_EVENT_CLOSURE`]; fmi2Error past [`ME_CLOSURE_LIMIT`]. Never asks
+    /// for termination.
+    pub fn completed_integrator_step(&mut self) -> FmiResult<bool> {
+        self.ensure_sim()?;
+        let residual = self.recoverable_closure()?;
+        let event = residual > ME_EVENT_CLOSURE;
+        if event {
+            self.log(
+                Category::Events,
+                Status::Ok,
+                &format!(
+                    "at t = {}: film loop closure residual {residual:e} m exceeds {ME_EVENT_CLOSURE:e} m: event requested (projection)",
+                    self.sim.time()
+                ),
+            );
+        }
+        Ok(event)
+    }
+
+    /// ME: fmi2NewDiscreteStates. The model has no discrete states (contact onset only changes
+    /// the force law, nothing to iterate); but if the film loop closure residual exceeds
+    /// [`ME_EVENT_CLOSURE`], the film angles are projected onto the closure manifold
+    /// ([`project_closure`], minimal-norm) and valuesOfContinuousStatesChanged is set. A loop
+    /// torn past [`ME_CLOSURE_LIMIT`] or a projection that does not reach
+    /// [`ME_PROJECTION_ACCEPT`] is fmi2Error, the state left as it was.
     pub fn new_discrete_states(&mut self) -> FmiResult<EventInfo> {
-        Ok(EventInfo::default())
+        self.ensure_sim()?;
+        let before = self.recoverable_closure()?;
+        if before <= ME_EVENT_CLOSURE {
+            return Ok(EventInfo::default());
+        }
+        let t = self.sim.time();
+        let mut y = self.sim.state().to_vec();
+        let after = project_closure(&self.sim.model().film, &mut y[2..], PROJECTION_TOL);
+        let finite = y.iter().all(|v| v.is_finite());
+        if !finite || after.is_nan() || after > ME_PROJECTION_ACCEPT {
+            return Err(FmiError::error(format!(
+                "at t = {t}: the projection of the film onto the closed loop failed (closure residual {before:e} m -> {after:e} m, accepted at most {ME_PROJECTION_ACCEPT:e} m{}); the state is left as it was",
+                if finite { "" } else { ", non-finite angles" }
+            )));
+        }
+        let moved = y
+            .iter()
+            .zip(self.sim.state())
+            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        self.sim.set_state(&y);
+        self.evaluated = false;
+        self.log(
+            Category::Events,
+            Status::Ok,
+            &format!(
+                "at t = {t}: film projected onto the closed loop: closure residual {before:e} m -> {after:e} m (largest angle change {moved:e} rad)"
+            ),
+        );
+        Ok(EventInfo {
+            values_changed: moved > 0.0,
+            ..EventInfo::default()
+        })
     }
 
     /// ME: fmi2EnterContinuousTimeMode.

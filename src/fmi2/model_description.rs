@@ -138,7 +138,7 @@ fn render_template(table: &Table) -> String {
     );
     let _ = writeln!(
         w,
-        r#"  <ModelExchange modelIdentifier="{MODEL_IDENTIFIER}" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" {caps}/>"#
+        r#"  <ModelExchange modelIdentifier="{MODEL_IDENTIFIER}" needsExecutionTool="false" completedIntegratorStepNotNeeded="false" canBeInstantiatedOnlyOncePerProcess="false" {caps}/>"#
     );
     let _ = writeln!(
         w,
