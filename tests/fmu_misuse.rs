@@ -572,7 +572,8 @@ fn a_simulation_that_cannot_go_on_is_an_error_with_time_and_cause_never_nan() {
         i.init();
         assert_eq!(i.step(0.0, 1e-3), OK, "usable after fmi2Reset");
     }
-    // Model Exchange: a state vector off the closed loop.
+    // Model Exchange: a state vector off the closed loop. It evaluates (an implicit
+    // integrator's trial point may be anywhere), finite; accepting it is refused.
     let me = Inst::new(ME, false);
     me.init();
     assert_eq!(me.new_discrete_states(), OK);
@@ -580,16 +581,22 @@ fn a_simulation_that_cannot_go_on_is_an_error_with_time_and_cause_never_nan() {
     let mut x = me.states().unwrap();
     x[5] += 0.5;
     assert_eq!(me.set_states(&x), OK);
-    let got = me.derivatives();
-    assert_eq!(got, Err(ERROR));
+    let dx = me.derivatives().expect("a finite trial point evaluates");
+    assert!(dx.iter().all(|v| v.is_finite()));
+    let (mut enter, mut term) = (0, 0);
+    // SAFETY: a live instance and two valid flags.
+    let got = unsafe { (me.api.completed_step)(me.c, 1, &mut enter, &mut term) };
+    assert_eq!(got, ERROR);
     let m = me.last_error().unwrap();
     assert!(
-        m.starts_with("fmi2GetDerivatives") && m.contains("at t = 0") && m.contains("closure"),
+        m.starts_with("fmi2CompletedIntegratorStep")
+            && m.contains("at t = 0")
+            && m.contains("closure"),
         "{m}"
     );
     eprintln!("refused: {m}");
-    // Reading outputs in Error evaluates the same point again: refused, never NaN.
-    assert_eq!(me.get1("tau_p"), Err(ERROR));
+    // Reading outputs in Error: finite.
+    assert!(me.get1("tau_p").is_ok_and(f64::is_finite));
 }
 
 #[test]

@@ -249,10 +249,13 @@ pub const TIME_DRIFT_TOL: f64 = 1e-9;
 /// Step of the central differences of the directional derivatives, per unit of seed.
 pub const DIRECTIONAL_STEP: f64 = 1e-6;
 
-/// Largest film loop closure residual at which Model Exchange still evaluates [m]: a fifth of
-/// a link. The importer's integrator owns the state there and may probe off the manifold (the
-/// Baumgarte term pulls it back), so the bound is far looser than the simulator's own
-/// [`crate::integrate::simulator::CLOSURE_LIMIT`]; beyond it the loop is torn, not drifting.
+/// Largest film loop closure residual of a state a Model Exchange importer may accept [m]: a
+/// fifth of a link. fmi2CompletedIntegratorStep and fmi2NewDiscreteStates refuse a state past
+/// it (fmi2Error): the loop is torn there, not drifting, and projecting it would be a jump, not
+/// a correction. It bounds accepted states only: fmi2GetDerivatives evaluates any finite state,
+/// because an implicit integrator's Newton iterates are no states of the trajectory and stray
+/// further (CVode's reached 6e-3 m through a contact onset before it cut its step; refusing
+/// them with fmi2Error killed runs that CVode recovers when they evaluate).
 pub const ME_CLOSURE_LIMIT: f64 = 1e-3;
 
 /// Film loop closure residual past which fmi2CompletedIntegratorStep asks the importer for an
@@ -672,10 +675,11 @@ impl Instance {
                     &mut self.dy,
                 )
                 .map_err(|e| fail(&e))?;
-                if self.ws.closure_norm.is_nan() || self.ws.closure_norm > ME_CLOSURE_LIMIT {
+                // Any finite closure evaluates (see ME_CLOSURE_LIMIT: accepted states are
+                // checked in fmi2CompletedIntegratorStep, trial points are the importer's).
+                if self.ws.closure_norm.is_nan() {
                     return Err(FmiError::error(format!(
-                        "model evaluation failed at t = {t}: film loop closure residual {:e} m exceeds {ME_CLOSURE_LIMIT:e} m (the states are off the closed loop)",
-                        self.ws.closure_norm
+                        "model evaluation failed at t = {t}: film loop closure residual is NaN"
                     )));
                 }
             }
