@@ -647,6 +647,23 @@ impl Instance {
         if self.evaluated {
             return Ok(());
         }
+        match self.evaluate_point() {
+            // Model Exchange: the point may be an integrator's trial point (a Newton iterate
+            // far from the trajectory): fmi2Discard, the standard's "retry with a smaller
+            // step" (FMI 2.0, 2.1.3); the instance stays usable. Accepted states are checked
+            // by fmi2CompletedIntegratorStep.
+            Err(mut e) if self.kind == Kind::ModelExchange && e.status == Status::Error => {
+                e.status = Status::Discard;
+                e.message
+                    .push_str(" (fmi2Discard: evaluate again after a smaller step)");
+                Err(e)
+            }
+            r => r,
+        }
+    }
+
+    /// The evaluation of [`Self::ensure_evaluated`], its failures as fmi2Error.
+    fn evaluate_point(&mut self) -> FmiResult {
         let t = self.sim.time();
         let fail = |e: &dyn fmt::Display| {
             FmiError::error(format!("model evaluation failed at t = {t}: {e}"))
