@@ -78,7 +78,14 @@ indicators (the force jumps by B_p dD/dt at onset).</li>
 <li>Fluid inertia I_F = sum rho d A_k |c_k|&sup2; over the film's slices (dI_F/dt neglected in the fin
 equation, as in the chapter; its power is the output P_inertia_change).</li>
 </ul>
-<p>Model Exchange states: theta, omega and the {joints} film joint angles q[i]. Co-Simulation
+<p>Model Exchange states: theta, omega and the {joints} film joint angles q[i]. The importer must
+call fmi2CompletedIntegratorStep (completedIntegratorStepNotNeeded = false): when the film's loop
+closure residual of the accepted state exceeds 1e-6 m (a tenth of Co-Simulation's failure
+threshold, 1e-5 m) it asks for an event, and fmi2NewDiscreteStates projects the film angles onto
+the closure manifold (the minimal-norm correction, to 1e-12 m) and reports
+valuesOfContinuousStatesChanged. A state torn past 1e-3 m is refused (fmi2Error, the cause in
+the log); fmi2GetDerivatives evaluates any finite state (an implicit integrator's trial points).
+Co-Simulation
 integrates them internally with <code>integrator</code> (RK-Gill, the chapter's method, RK4, or
 adaptive Dormand-Prince with rtol/atol) in steps of at most dt_internal, landing exactly on each
 communication point.</p>
@@ -116,8 +123,13 @@ resource location that is not a file URI.</li>
 <li>A simulation that cannot go on (non-finite state, film loop closure beyond its bound, the
 rate solve's Newton iteration failing, the adaptive step under its minimum) makes fmi2DoStep
 return fmi2Error with the time and the cause in the log; the instance keeps the state of the last
-communication point (outputs stay finite). In Model Exchange fmi2GetDerivatives refuses likewise
-(also for states off the closed loop by more than 1 mm); no call ever returns a NaN.</li>
+communication point (outputs stay finite). In Model Exchange a point that does not evaluate (the
+rate solve failing, a film joint folded, a non-finite number) makes fmi2GetDerivatives (and the
+getters that evaluate) return fmi2Discard with the cause: the standard's "evaluate again after a
+smaller step", for an implicit integrator's trial points; the instance stays usable. An
+accepted state off the closed loop by more than 1 mm, or a projection that does not converge,
+is fmi2Error from fmi2CompletedIntegratorStep or fmi2NewDiscreteStates; no call ever returns a
+NaN.</li>
 <li>Instances are independent: several may run on several threads at once.</li>
 </ul>
 
