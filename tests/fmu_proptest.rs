@@ -460,7 +460,7 @@ impl Run {
                     // a torn loop. Without a reference the states are not known exactly.
                     match (&next.reference, closure_of(&next.params, &next.x)) {
                         (None, _) => want = None,
-                        (Some(_), r) if !(r <= ME_CLOSURE_LIMIT) => want = Some(ERROR),
+                        (Some(_), r) if r.is_nan() || r > ME_CLOSURE_LIMIT => want = Some(ERROR),
                         (Some(_), r) if r > ME_EVENT_CLOSURE => {
                             let f = FilmLayout::new(&next.params, t.refine);
                             project_closure(&f, &mut next.x[2..], PROJECTION_TOL);
@@ -529,7 +529,7 @@ impl Run {
                 // fmi2Error for a torn loop; never termination.
                 let r = closure_of(&next.params, &next.x);
                 if ok_here && next.reference.is_some() {
-                    if !(r <= ME_CLOSURE_LIMIT) {
+                    if r.is_nan() || r > ME_CLOSURE_LIMIT {
                         want = Some(ERROR);
                     } else if got == OK && (a != 0) != (r > ME_EVENT_CLOSURE) {
                         return fail(format!(
