@@ -57,6 +57,7 @@ def lib(fmu_dir):
     so.fmi2DeSerializeFMUstate.argtypes = [c_void_p, c_char_p, c_size_t, POINTER(c_void_p)]
     so.fmi2GetRealStatus.argtypes = [c_void_p, c_int, POINTER(c_double)]
     so.fmi2SetTime.argtypes = [c_void_p, c_double]
+    so.fmi2CompletedIntegratorStep.argtypes = [c_void_p, c_int, POINTER(c_int), POINTER(c_int)]
     return so
 
 
@@ -263,8 +264,14 @@ def test_a_blow_up_is_an_error_with_time_and_cause_never_nan(make):
     assert me.lib.fmi2GetContinuousStates(me.c, x, me.nx) == OK
     x[5] += 0.5
     assert me.lib.fmi2SetContinuousStates(me.c, x, me.nx) == OK
+    # A state off the closed loop evaluates (an implicit integrator's trial point may be
+    # anywhere), finite; accepting it is refused.
     dx = (c_double * me.nx)()
-    me.refused(me.lib.fmi2GetDerivatives(me.c, dx, me.nx), "fmi2GetDerivatives", "at t = 0", "closure")
+    assert me.lib.fmi2GetDerivatives(me.c, dx, me.nx) == OK
+    assert all(math.isfinite(v) for v in dx)
+    enter, term = c_int(0), c_int(0)
+    me.refused(me.lib.fmi2CompletedIntegratorStep(me.c, 1, byref(enter), byref(term)),
+               "fmi2CompletedIntegratorStep", "at t = 0", "closure", "torn")
     x[5] = math.nan
     assert me.lib.fmi2Reset(me.c) == OK
     me.init()
