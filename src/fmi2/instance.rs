@@ -261,12 +261,13 @@ pub const ME_CLOSURE_LIMIT: f64 = 1e-3;
 /// Film loop closure residual past which fmi2CompletedIntegratorStep asks the importer for an
 /// event, in which fmi2NewDiscreteStates projects the film back onto the closure manifold [m]:
 /// a tenth of Co-Simulation's failure threshold
-/// [`crate::integrate::simulator::CLOSURE_LIMIT`] (1e-5 m). Model Exchange thereby holds its
-/// accepted states to the same closure as Co-Simulation with a margin of ten: the importer's
-/// integrator error in the film angles (its atol on them, of order 1e-6 rad, times a link of
-/// 5 mm is ~5e-9 m per step) and the Baumgarte term (closure_gain, 20/s) normally keep the
-/// residual far below it, so a well-tolerated run rarely meets an event, while a loose one is
-/// pulled back long before the loop measurably tears (1e-6 m is 2e-4 of a link).
+/// [`crate::integrate::simulator::CLOSURE_LIMIT`] (1e-5 m), so that every state a Model
+/// Exchange importer accepts is as closed as Co-Simulation guarantees, with a margin of ten for
+/// the drift within the step that crosses it. The Baumgarte term (closure_gain, 20/s) keeps the
+/// drift of a well-tolerated integrator far below it, so events are rare: fmpy's CVode on the
+/// cross-check input held to 3 s meets 3 at rtol 1e-5, 1 at 1e-6 and none at 1e-8 (its accepted
+/// residuals otherwise stay under 9e-7 m), while explicit Euler at 1 ms through the contacts
+/// meets one every 7 ms. 1e-6 m is 2e-4 of a link: the projection's jump is invisible.
 pub const ME_EVENT_CLOSURE: f64 = 1e-6;
 
 /// Largest closure residual a projection in event mode may leave [m] (the projection iterates to
