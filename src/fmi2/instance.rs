@@ -13,6 +13,10 @@ use super::variables::{
 };
 use crate::integrate::simulator::{Snapshot, CLOSURE_LIMIT};
 use crate::integrate::{SimError, Simulator, Stats};
+use crate::model::film::{
+    closure_norm, closure_residual, film_kinematics, project_closure, Kinematics,
+};
+use crate::model::state::PROJECTION_TOL;
 use crate::model::{derivatives, tangent, Params, Tangent, Workspace, REAL_PARAMS};
 use std::fmt;
 use std::path::PathBuf;
@@ -242,11 +246,30 @@ pub struct FmuState {
 /// Relative tolerance on `currentCommunicationPoint` (importers accumulate it in floating point).
 pub const TIME_DRIFT_TOL: f64 = 1e-9;
 
-/// Largest film loop closure residual at which Model Exchange still evaluates [m]: a fifth of
-/// a link. The importer's integrator owns the state there and may probe off the manifold (the
-/// Baumgarte term pulls it back), so the bound is far looser than the simulator's own
-/// [`crate::integrate::simulator::CLOSURE_LIMIT`]; beyond it the loop is torn, not drifting.
+/// Largest film loop closure residual of a state a Model Exchange importer may accept [m]: a
+/// fifth of a link. fmi2CompletedIntegratorStep and fmi2NewDiscreteStates refuse a state past
+/// it (fmi2Error): the loop is torn there, not drifting, and projecting it would be a jump, not
+/// a correction. It bounds accepted states only: fmi2GetDerivatives evaluates any finite state,
+/// because an implicit integrator's Newton iterates are no states of the trajectory and stray
+/// further (CVode's reached 6e-3 m through a contact onset before it cut its step; refusing
+/// them with fmi2Error killed runs that CVode recovers when they evaluate).
 pub const ME_CLOSURE_LIMIT: f64 = 1e-3;
+
+/// Film loop closure residual past which fmi2CompletedIntegratorStep asks the importer for an
+/// event, in which fmi2NewDiscreteStates projects the film back onto the closure manifold [m]:
+/// a tenth of Co-Simulation's failure threshold
+/// [`crate::integrate::simulator::CLOSURE_LIMIT`] (1e-5 m), so that every state a Model
+/// Exchange importer accepts is as closed as Co-Simulation guarantees, with a margin of ten for
+/// the drift within the step that crosses it. The Baumgarte term (closure_gain, 20/s) keeps the
+/// drift of a well-tolerated integrator far below it, so events are rare: fmpy's CVode on the
+/// cross-check input held to 3 s meets 3 at rtol 1e-5, 1 at 1e-6 and none at 1e-8 (its accepted
+/// residuals otherwise stay under 9e-7 m), while explicit Euler at 1 ms through the contacts
+/// meets one every 7 ms. 1e-6 m is 2e-4 of a link: the projection's jump is invisible.
+pub const ME_EVENT_CLOSURE: f64 = 1e-6;
+
+/// Largest closure residual a projection in event mode may leave [m] (the projection iterates to
+/// [`crate::model::state::PROJECTION_TOL`]; this leaves it a decade of rounding).
+pub const ME_PROJECTION_ACCEPT: f64 = 1e-12;
 
 /// One FMU instance.
 pub struct Instance {
@@ -635,6 +658,23 @@ impl Instance {
         if self.evaluated {
             return Ok(());
         }
+        match self.evaluate_point() {
+            // Model Exchange: the point may be an integrator's trial point (a Newton iterate
+            // far from the trajectory): fmi2Discard, the standard's "retry with a smaller
+            // step" (FMI 2.0, 2.1.3); the instance stays usable. Accepted states are checked
+            // by fmi2CompletedIntegratorStep.
+            Err(mut e) if self.kind == Kind::ModelExchange && e.status == Status::Error => {
+                e.status = Status::Discard;
+                e.message
+                    .push_str(" (fmi2Discard: evaluate again after a smaller step)");
+                Err(e)
+            }
+            r => r,
+        }
+    }
+
+    /// The evaluation of [`Self::ensure_evaluated`], its failures as fmi2Error.
+    fn evaluate_point(&mut self) -> FmiResult {
         let t = self.sim.time();
         let fail = |e: &dyn fmt::Display| {
             FmiError::error(format!("model evaluation failed at t = {t}: {e}"))
@@ -663,10 +703,11 @@ impl Instance {
                     &mut self.dy,
                 )
                 .map_err(|e| fail(&e))?;
-                if self.ws.closure_norm.is_nan() || self.ws.closure_norm > ME_CLOSURE_LIMIT {
+                // Any finite closure evaluates (see ME_CLOSURE_LIMIT: accepted states are
+                // checked in fmi2CompletedIntegratorStep, trial points are the importer's).
+                if self.ws.closure_norm.is_nan() {
                     return Err(FmiError::error(format!(
-                        "model evaluation failed at t = {t}: film loop closure residual {:e} m exceeds {ME_CLOSURE_LIMIT:e} m (the states are off the closed loop)",
-                        self.ws.closure_norm
+                        "model evaluation failed at t = {t}: film loop closure residual is NaN"
                     )));
                 }
             }
@@ -918,10 +959,87 @@ impl Instance {
         Ok(())
     }
 
-    /// ME: fmi2NewDiscreteStates. The model has no discrete states: contact onset only
-    /// changes the force law, nothing to iterate.
+    /// The film loop closure residual of the current state [m] (kinematics only, on a scratch
+    /// [`Kinematics`]: the workspace and its warm start are not touched).
+    fn state_closure(&self) -> f64 {
+        let f = &self.sim.model().film;
+        let mut kin = Kinematics::new(f);
+        film_kinematics(f, &self.sim.state()[2..], &mut kin);
+        closure_norm(f, &closure_residual(f, &kin))
+    }
+
+    /// The closure residual of the current state, refused (with the cause) if the loop is torn
+    /// beyond recovery: not finite, or past [`ME_CLOSURE_LIMIT`].
+    fn recoverable_closure(&self) -> FmiResult<f64> {
+        let residual = self.state_closure();
+        if residual.is_finite() && residual <= ME_CLOSURE_LIMIT {
+            return Ok(residual);
+        }
+        Err(FmiError::error(format!(
+            "at t = {}: film loop closure residual {residual:e} m exceeds {ME_CLOSURE_LIMIT:e} m: the loop is torn beyond projection (the importer's integrator left the closed loop; reduce its step or tolerance)",
+            self.sim.time()
+        )))
+    }
+
+    /// ME: fmi2CompletedIntegratorStep: `Ok(true)` (enterEventMode) when the film loop closure
+    /// residual exceeds [`ME_EVENT_CLOSURE`]; fmi2Error past [`ME_CLOSURE_LIMIT`]. Never asks
+    /// for termination.
+    pub fn completed_integrator_step(&mut self) -> FmiResult<bool> {
+        self.ensure_sim()?;
+        let residual = self.recoverable_closure()?;
+        let event = residual > ME_EVENT_CLOSURE;
+        if event {
+            self.log(
+                Category::Events,
+                Status::Ok,
+                &format!(
+                    "at t = {}: film loop closure residual {residual:e} m exceeds {ME_EVENT_CLOSURE:e} m: event requested (projection)",
+                    self.sim.time()
+                ),
+            );
+        }
+        Ok(event)
+    }
+
+    /// ME: fmi2NewDiscreteStates. The model has no discrete states (contact onset only changes
+    /// the force law, nothing to iterate); but if the film loop closure residual exceeds
+    /// [`ME_EVENT_CLOSURE`], the film angles are projected onto the closure manifold
+    /// ([`project_closure`], minimal-norm) and valuesOfContinuousStatesChanged is set. A loop
+    /// torn past [`ME_CLOSURE_LIMIT`] or a projection that does not reach
+    /// [`ME_PROJECTION_ACCEPT`] is fmi2Error, the state left as it was.
     pub fn new_discrete_states(&mut self) -> FmiResult<EventInfo> {
-        Ok(EventInfo::default())
+        self.ensure_sim()?;
+        let before = self.recoverable_closure()?;
+        if before <= ME_EVENT_CLOSURE {
+            return Ok(EventInfo::default());
+        }
+        let t = self.sim.time();
+        let mut y = self.sim.state().to_vec();
+        let after = project_closure(&self.sim.model().film, &mut y[2..], PROJECTION_TOL);
+        let finite = y.iter().all(|v| v.is_finite());
+        if !finite || after.is_nan() || after > ME_PROJECTION_ACCEPT {
+            return Err(FmiError::error(format!(
+                "at t = {t}: the projection of the film onto the closed loop failed (closure residual {before:e} m -> {after:e} m, accepted at most {ME_PROJECTION_ACCEPT:e} m{}); the state is left as it was",
+                if finite { "" } else { ", non-finite angles" }
+            )));
+        }
+        let moved = y
+            .iter()
+            .zip(self.sim.state())
+            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        self.sim.set_state(&y);
+        self.evaluated = false;
+        self.log(
+            Category::Events,
+            Status::Ok,
+            &format!(
+                "at t = {t}: film projected onto the closed loop: closure residual {before:e} m -> {after:e} m (largest angle change {moved:e} rad)"
+            ),
+        );
+        Ok(EventInfo {
+            values_changed: moved > 0.0,
+            ..EventInfo::default()
+        })
     }
 
     /// ME: fmi2EnterContinuousTimeMode.
