@@ -97,11 +97,16 @@ def test_model_exchange_and_co_simulation_agree(cs, cs_fine, me):
               f"max |d theta| = {d[0]:.3e} rad, max |d omega| = {d[1]:.3e} rad/s, "
               f"max |d I_F|/I_F = {d[2]:.3e}, max |d tau_p| = {d[3]:.3e} N.m "
               f"(theta range {np.ptp(run['theta']):.3f} rad)")
+    # At 1 ms RK-Gill's own error dominates: the tip-corner joints on the stadium's far-side
+    # caps make the contact up to four times stiffer, near the step's stability edge
+    # (measured: 2.0e-5 rad, 7.2e-4 rad/s, 7.6e-5 of I_F, 4.7e-4 N m). At 0.1 ms the two
+    # interfaces agree to CVode's tolerance (measured: 8.9e-7 rad, 2.0e-5 rad/s, 1.3e-6 of
+    # I_F, 1.4e-5 N m), and every figure shrinks with the step.
     d = differences(cs, me)
-    assert d[0] < 2e-5 and d[1] < 1e-3 and d[2] < 5e-5 and d[3] < 1e-3
+    assert d[0] < 4e-5 and d[1] < 2e-3 and d[2] < 2e-4 and d[3] < 1e-3
     fine = differences(cs_fine, me)
-    # A finer internal step brings Co-Simulation closer to CVode.
-    assert fine[0] < d[0] and fine[0] < 2e-6
+    assert fine[0] < 2e-6 and fine[1] < 1e-4 and fine[2] < 5e-6 and fine[3] < 1e-4
+    assert all(f < c for f, c in zip(fine, d))
 
 
 @pytest.mark.parametrize("ei", [3.14, 31.4, 314.0])
