@@ -73,3 +73,41 @@ pub fn drag_slope(c: f64, v_perp: f64) -> f64 {
 pub fn drag_potential(c: f64, v_perp: f64) -> f64 {
     drag_force(c, v_perp) * v_perp / 3.0
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::film::film_kinematics;
+    use crate::model::{Model, Params, State};
+
+    #[test]
+    fn each_link_is_moved_by_its_chain_from_the_base() {
+        let m = Model::new(Params::default(), 1).unwrap();
+        let f = &m.film;
+        let y = State::initial(&m).y;
+        let mut kin = Kinematics::new(f);
+        film_kinematics(f, &y[2..], &mut kin);
+        let mut links = vec![DragLink::default(); f.links()];
+        drag_links(f, &kin, &mut links);
+        for (k, link) in links.iter().enumerate() {
+            let first = if k <= f.n { 0 } else { f.n + 1 };
+            assert_eq!((link.first_joint, link.last_joint), (first, k), "link {k}");
+            // The outward normal is a unit vector across the link.
+            let len = link.n_out[0].hypot(link.n_out[1]);
+            assert!((len - 1.0).abs() < 1e-12, "link {k}: |n_out| = {len}");
+        }
+        // Low on the loop the right chain's links face +x, the left chain's -x.
+        assert!(links[1].n_out[0] > 0.9 && links[f.n + 2].n_out[0] < -0.9);
+    }
+
+    #[test]
+    fn drag_resists_outward_motion_only() {
+        let c = 0.325;
+        assert_eq!(drag_force(c, 2.0), c * 4.0);
+        assert_eq!(drag_force(c, -2.0), 0.0);
+        assert_eq!(drag_slope(c, 2.0), 4.0 * c);
+        assert_eq!(drag_slope(c, -2.0), 0.0);
+        assert!((drag_potential(c, 2.0) - c * 8.0 / 3.0).abs() < 1e-15);
+        assert_eq!(drag_potential(c, -2.0), 0.0);
+    }
+}
