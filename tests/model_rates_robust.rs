@@ -89,11 +89,13 @@ fn solve_checked(m: &Model, y: &[f64], tau: f64, warm: Option<&[f64]>, what: &st
             d -= gm.transpose() * y3;
         }
         let eps = 1e-4 * (1.0 + u.amax()) / d.amax();
+        // Strict convexity: Phi rises by at least b |step|^2 / 2 (the quadratic term alone).
+        let rise = 0.5 * s.b * eps * eps * d.dot(&d);
         for sign in [-1.0, 1.0] {
             let phi = s.objective(&(&u + &d * (sign * eps)));
             assert!(
-                phi >= phi0 - 1e-12 * phi0.abs().max(1e-12),
-                "{what}: Phi drops from {phi0:e} to {phi:e} along a feasible direction"
+                phi - phi0 >= 0.5 * rise,
+                "{what}: Phi goes from {phi0:e} to {phi:e} along a feasible direction (at least {rise:e} up expected)"
             );
         }
     }
@@ -247,4 +249,28 @@ fn long_run_of_the_stiffest_film_finishes() {
         "{s:?}"
     );
     assert!(s.closure_max < 1e-8, "{s:?}");
+}
+
+#[test]
+fn a_warm_start_at_the_solution_takes_one_iteration_and_a_bad_one_is_reset() {
+    let (m, states) = trajectory(Params::with_ei_gfcm2(31.4), 0.5, 100);
+    for (y, tau) in &states {
+        let mut ws = Workspace::new(&m);
+        let mut dy = vec![0.0; y.len()];
+        derivatives(&m, y, *tau, &mut ws, &mut dy).unwrap();
+        let (cold, u) = (ws.solver.iterations, ws.solver.u.clone());
+        assert_eq!(ws.solver.total_iterations, cold as u64);
+        derivatives(&m, y, *tau, &mut ws, &mut dy).unwrap();
+        assert_eq!(
+            ws.solver.iterations, 1,
+            "warm start at the solution (cold: {cold})"
+        );
+        assert_eq!(ws.solver.total_iterations, cold as u64 + 1);
+        assert!((&ws.solver.u - &u).amax() <= 1e-12 * (1.0 + u.amax()));
+        // A non-finite warm start is dropped for a cold one: the same solution.
+        ws.solver.u[3] = f64::NAN;
+        derivatives(&m, y, *tau, &mut ws, &mut dy).unwrap();
+        assert_eq!(ws.solver.iterations, cold);
+        assert!((&ws.solver.u - &u).amax() <= 1e-12 * (1.0 + u.amax()));
+    }
 }
