@@ -768,3 +768,46 @@ impl RateSolver {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A pre-stressed film: elastic torques of 1e12 N m that the closure reaction balances
+    /// exactly (kappa = G^T c), so the rates are zero. Each gradient entry is then the sum of
+    /// terms of 1e12 that cancel, its rounding is about 1e-4, and the Newton step never gets
+    /// under the step tolerance (1e-10 rad/s at u = 0): only the rounding-level test of the
+    /// Newton decrement ends the iteration, and the solution is still exact to that rounding.
+    #[test]
+    fn a_round_off_floor_is_convergence_not_failure() {
+        let (nj, split) = (7, 4);
+        let mut s = RateSolver::new(nj, split, 0);
+        s.b = 1.0;
+        let c = [1e12, -3e12, 2e12];
+        for j in 0..nj {
+            let x = j as f64;
+            s.phi[j] = [1.0, 0.01 * x, 0.02 * (x * 0.7).sin()];
+            s.g[j] = 1.0 + 0.3 * x;
+            s.g[nj + j] = (0.9 * x).cos();
+            s.g[2 * nj + j] = 0.1 * x * x - 0.5;
+        }
+        for j in 0..nj {
+            s.kappa[j] = (0..3).map(|i| s.g[i * nj + j] * c[i]).sum();
+        }
+        s.solve().expect("a round-off floor is convergence");
+        assert!(s.iterations < 10, "{} iterations", s.iterations);
+        // Rates zero to the rounding of the gradient over b.
+        let kmax = s.kappa.iter().fold(0.0f64, |m, k| m.max(k.abs()));
+        let floor = 1e3 * f64::EPSILON * kmax / s.b;
+        assert!(s.u.amax() < floor, "u = {} (floor {floor:e})", s.u);
+        assert!(s.u.amax() > STEP_TOL, "not at a floor: u = {}", s.u);
+        // The multipliers balance the torques: mu = -c to rounding.
+        for i in 0..3 {
+            assert!(
+                (s.mu[i] + c[i]).abs() < 1e-9 * c[i].abs(),
+                "mu = {:?}",
+                s.mu
+            );
+        }
+    }
+}
