@@ -148,11 +148,9 @@ pub struct RateSolver {
     weight: Vec<f64>,
     dz: Vec<f64>,
     grad: DVector<f64>,
-    grad_abs: Vec<f64>,
     du: DVector<f64>,
     prefix: Vec<[f64; 3]>,
     bucket: Vec<[f64; 3]>,
-    bucket_abs: Vec<[f64; 3]>,
     link_q: Vec<M3>,
     art_u: Vec<[f64; 3]>,
     art_inv_d: Vec<f64>,
@@ -188,11 +186,9 @@ impl RateSolver {
             weight: vec![0.0; max_rows],
             dz: vec![0.0; max_rows],
             grad: DVector::zeros(nj),
-            grad_abs: vec![0.0; nj],
             du: DVector::zeros(nj),
             prefix: vec![[0.0; 3]; nj],
             bucket: vec![[0.0; 3]; nj],
-            bucket_abs: vec![[0.0; 3]; nj],
             link_q: vec![[[0.0; 3]; 3]; nj],
             art_u: vec![[0.0; 3]; nj],
             art_inv_d: vec![0.0; nj],
@@ -541,13 +537,16 @@ impl RateSolver {
             last_step = step;
             let scale = 1.0 + self.u.amax();
             // The Newton decrement -grad . du (= du^T H du >= 0), and the rounding level of
-            // its terms: each grad_j is a sum of terms of size grad_abs_j, and G du = 0 holds
-            // to rounding, so the reaction G^T mu enters at its own size.
+            // its terms. Near the solution grad_j = b u_j + kappa_j + (contact and drag) is
+            // balanced by the closure reaction -(G^T mu)_j, so the magnitudes of b u_j,
+            // kappa_j and (G^T mu)_j measure the terms whose rounding grad_j carries (G du = 0
+            // holds to rounding too, which brings G^T mu in at its own size).
             let (mut slope, mut slope_abs) = (0.0, 0.0);
             for j in 0..nj {
                 let gtmu = (0..3).map(|i| self.g[i * nj + j] * self.mu[i]).sum::<f64>();
+                let terms = (self.b * self.u[j]).abs() + self.kappa[j].abs() + gtmu.abs();
                 slope += self.grad[j] * self.du[j];
-                slope_abs += (self.grad_abs[j] + gtmu.abs()) * self.du[j].abs();
+                slope_abs += terms * self.du[j].abs();
             }
             if step <= STEP_TOL * scale || -slope <= ROUNDING_LEVEL * slope_abs {
                 self.u += &self.du;
@@ -568,15 +567,13 @@ impl RateSolver {
         })
     }
 
-    /// Row values, forces and Hessian weights at `u`, and the gradient of Phi into `grad`
-    /// with the rounding scale of each entry (the sum of its terms' magnitudes) in `grad_abs`.
+    /// Row values, forces and Hessian weights at `u`, and the gradient of Phi into `grad`.
     fn gradient(&mut self) {
         let u = std::mem::replace(&mut self.u, DVector::zeros(0));
         self.row_values(&u, false);
         self.u = u;
-        for (b, a) in self.bucket.iter_mut().zip(self.bucket_abs.iter_mut()) {
+        for b in self.bucket.iter_mut() {
             *b = [0.0; 3];
-            *a = [0.0; 3];
         }
         for r in 0..self.rows.len() {
             let row = self.rows[r];
@@ -586,29 +583,18 @@ impl RateSolver {
             self.force[r] = f;
             self.weight[r] = w;
             if let Some(k) = row.last {
-                let (bk, ak) = (&mut self.bucket[k], &mut self.bucket_abs[k]);
-                for c in 0..3 {
-                    bk[c] += f * row.psi[c];
-                    ak[c] += (f * row.psi[c]).abs();
+                for (c, p) in self.bucket[k].iter_mut().zip(&row.psi) {
+                    *c += f * p;
                 }
             }
         }
         // grad_j = b u_j + kappa_j + phi_j . (sum of f psi over rows reaching j).
         for range in [0..self.split, self.split..self.nj] {
-            let (mut t, mut ta) = ([0.0; 3], [0.0; 3]);
+            let mut t = [0.0; 3];
             for j in range.rev() {
-                let (bj, aj) = (&self.bucket[j], &self.bucket_abs[j]);
-                for c in 0..3 {
-                    t[c] += bj[c];
-                    ta[c] += aj[c];
-                }
-                let p = &self.phi[j];
-                self.grad[j] = self.b * self.u[j] + self.kappa[j] + dot3(p, &t);
-                self.grad_abs[j] = (self.b * self.u[j]).abs()
-                    + self.kappa[j].abs()
-                    + p[0].abs() * ta[0]
-                    + p[1].abs() * ta[1]
-                    + p[2].abs() * ta[2];
+                let bj = &self.bucket[j];
+                t = [t[0] + bj[0], t[1] + bj[1], t[2] + bj[2]];
+                self.grad[j] = self.b * self.u[j] + self.kappa[j] + dot3(&self.phi[j], &t);
             }
         }
     }
