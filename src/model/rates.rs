@@ -796,4 +796,100 @@ mod tests {
             );
         }
     }
+
+    /// A small rate problem with drag and contact rows on both chains.
+    fn problem() -> RateSolver {
+        let (nj, split) = (7, 4);
+        let mut s = RateSolver::new(nj, split, 6);
+        s.b = 0.004;
+        s.drag_c = 0.3;
+        s.penalty = Penalty { kp: 300.0, bp: 0.1 };
+        for j in 0..nj {
+            let x = j as f64;
+            s.phi[j] = [1.0, 0.01 * x, 0.02 * (x * 0.7).sin()];
+            s.kappa[j] = 1e-3 * (1.3 * x).cos();
+        }
+        let rows = [
+            (RowKind::Drag, 2, [0.03, -0.4, 0.9], 0.0, 0.0),
+            (RowKind::Drag, 5, [-0.02, 0.8, 0.5], 0.0, 0.0),
+            (RowKind::Contact, 3, [0.05, 0.6, -0.8], 0.02, 4e-4),
+            (RowKind::Contact, 6, [-0.04, -0.9, 0.3], -0.01, 2e-4),
+        ];
+        for (kind, last, psi, offset, depth) in rows {
+            s.push_row(Row {
+                kind,
+                last: Some(last),
+                psi,
+                offset,
+                depth,
+            });
+        }
+        s
+    }
+
+    /// `Phi'(t)` along a direction is the derivative of `Phi(u + t du)`, and the line search
+    /// stops at the line's minimiser (or at the full step while Phi still descends there).
+    #[test]
+    fn line_search_finds_the_minimum_of_phi_along_the_direction() {
+        let mut s = problem();
+        let nj = s.joints();
+        let mut steps = Vec::new();
+        for (case, scale) in [0.1, 1.0, 30.0].into_iter().enumerate() {
+            s.u = DVector::from_fn(nj, |j, _| 0.3 * ((j + case) as f64).sin());
+            s.du = DVector::from_fn(nj, |j, _| scale * (0.5 - 0.2 * j as f64));
+            s.gradient();
+            let slope = s.grad.dot(&s.du);
+            let dir = if slope > 0.0 { -1.0 } else { 1.0 };
+            s.du *= dir;
+            let slope = dir * slope;
+            let du = s.du.clone();
+            let u = s.u.clone();
+            let phi_at = |s: &mut RateSolver, t: f64| s.objective(&(&u + &du * t));
+            let t = s.line_search(slope);
+            // line_search left the row rates along du in dz; Phi' at t from them.
+            let base = s.b * u.dot(&du)
+                + s.kappa
+                    .iter()
+                    .zip(du.iter())
+                    .map(|(a, b)| a * b)
+                    .sum::<f64>();
+            let dudu = du.dot(&du);
+            // (objective() reuses the scratch that line_slope reads: slopes first.)
+            let ts = [0.0, 0.3 * t, t, 0.5 + 0.5 * t];
+            let exact: Vec<f64> = ts.iter().map(|&tt| s.line_slope(tt, base, dudu)).collect();
+            let d = exact[2];
+            for (tt, exact) in ts.into_iter().zip(exact) {
+                let h = 1e-6;
+                let fd = (phi_at(&mut s, tt + h) - phi_at(&mut s, tt - h)) / (2.0 * h);
+                assert!(
+                    (fd - exact).abs() <= 1e-6 * (1e-3 + exact.abs()),
+                    "case {case}, t = {tt}: Phi' = {exact:e}, differences {fd:e}"
+                );
+            }
+            assert!(t > 0.0 && t <= 1.0, "case {case}: t = {t}");
+            if t < 1.0 {
+                // At the line's minimiser: at most half the initial descent rate left, and
+                // not past it.
+                assert!(
+                    d <= 0.0 && d >= 0.5 * slope,
+                    "case {case}: Phi'({t}) = {d:e} of {slope:e}"
+                );
+            } else {
+                assert!(
+                    d <= 0.0,
+                    "case {case}: full step past the minimum, Phi'(1) = {d:e}"
+                );
+            }
+            assert!(
+                phi_at(&mut s, t) < phi_at(&mut s, 0.0),
+                "case {case}: no decrease"
+            );
+            steps.push(t);
+        }
+        // Both ends of the search: a full step and a minimiser inside the step.
+        assert!(
+            steps.contains(&1.0) && steps.iter().any(|&t| t < 1.0),
+            "{steps:?}"
+        );
+    }
 }
