@@ -788,12 +788,8 @@ mod tests {
         assert!(s.u.amax() < floor, "u = {} (floor {floor:e})", s.u);
         assert!(s.u.amax() > STEP_TOL, "not at a floor: u = {}", s.u);
         // The multipliers balance the torques: mu = -c to rounding.
-        for i in 0..3 {
-            assert!(
-                (s.mu[i] + c[i]).abs() < 1e-9 * c[i].abs(),
-                "mu = {:?}",
-                s.mu
-            );
+        for (m, c) in s.mu.iter().zip(&c) {
+            assert!((m + c).abs() < 1e-9 * c.abs(), "mu = {:?}", s.mu);
         }
     }
 
