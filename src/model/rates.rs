@@ -613,8 +613,8 @@ impl RateSolver {
     }
 
     /// The step along `du` (`slope = Phi'(0) < 0`): the full step where Phi still descends
-    /// there, else the line's minimiser in (0, 1), bracketed by regula falsi (Illinois) on
-    /// the monotone `Phi'` and taken from the descending side.
+    /// there, else the line's minimiser in (0, 1), bisected on the monotone `Phi'` and taken
+    /// from the descending side. (Most Newton steps are full; the bisection is rare.)
     fn line_search(&mut self, slope: f64) -> f64 {
         let du = std::mem::replace(&mut self.du, DVector::zeros(0));
         self.row_values(&du, true);
@@ -627,35 +627,21 @@ impl RateSolver {
                 .map(|(a, b)| a * b)
                 .sum::<f64>();
         let dudu = self.du.dot(&self.du);
-        let d1 = self.line_slope(1.0, base, dudu);
-        if d1 <= 0.0 {
+        if self.line_slope(1.0, base, dudu) <= 0.0 {
             return 1.0;
         }
-        let (mut lo, mut dlo, mut hi, mut dhi) = (0.0, slope, 1.0, d1);
-        let mut side = 0i8;
+        // Phi'(lo) < 0 < Phi'(hi): bisect until Phi'(lo) has lost half the initial descent.
+        let (mut lo, mut hi) = (0.0, 1.0);
         for _ in 0..60 {
-            let t = (lo * dhi - hi * dlo) / (dhi - dlo);
-            let t = if t > lo && t < hi { t } else { 0.5 * (lo + hi) };
+            let t = 0.5 * (lo + hi);
             let d = self.line_slope(t, base, dudu);
-            if d <= 0.0 {
-                (lo, dlo) = (t, d);
-                if side == -1 {
-                    dhi *= 0.5;
-                }
-                side = -1;
-                // Close enough to the minimiser: at most half the initial descent rate left.
+            if d > 0.0 {
+                hi = t;
+            } else {
+                lo = t;
                 if d >= 0.5 * slope {
                     break;
                 }
-            } else {
-                (hi, dhi) = (t, d);
-                if side == 1 {
-                    dlo *= 0.5;
-                }
-                side = 1;
-            }
-            if hi - lo <= 1e-12 * hi {
-                break;
             }
         }
         // Never a null step: lo > 0 unless Phi' rose from the start, then the bracket's floor.
