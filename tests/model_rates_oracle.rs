@@ -1,27 +1,10 @@
 //! The O(n) chain recursion of the rate solve against the dense Cholesky oracle: the same
 //! rates to 1e-10 relative, at states with contacts and drag, for refinements 1 to 8.
 
-use lamfin::integrate::Simulator;
-use lamfin::model::{derivatives, Model, Params, Workspace};
-use lamfin::servo::Servo;
+mod model_common;
 
-/// States of the chapter's experiment every `every` ms.
-fn states(refine: usize, t_end: f64, every: usize) -> (Model, Vec<(Vec<f64>, f64)>) {
-    let servo = Servo::default();
-    let mut sim = Simulator::new(Params::default(), refine).unwrap();
-    let mut out = Vec::new();
-    for k in 0..(t_end / 1e-3).round() as usize {
-        let t = k as f64 * 1e-3;
-        sim.set_time(t);
-        let tau = servo.torque(t, sim.state()[0], sim.state()[1]);
-        sim.set_input(tau);
-        if k % every == 0 {
-            out.push((sim.state().to_vec(), tau));
-        }
-        sim.advance(1e-3).unwrap();
-    }
-    (sim.model().clone(), out)
-}
+use lamfin::model::{derivatives, Model, Params, Workspace};
+use model_common::servo_states;
 
 fn solve(m: &Model, y: &[f64], tau: f64, dense: bool) -> (Vec<f64>, usize) {
     let mut ws = Workspace::new(m);
@@ -35,7 +18,7 @@ fn solve(m: &Model, y: &[f64], tau: f64, dense: bool) -> (Vec<f64>, usize) {
 #[test]
 fn chain_recursion_matches_dense_oracle() {
     for (refine, every) in [(1, 7), (2, 13), (4, 29), (8, 61)] {
-        let (m, states) = states(refine, 0.7, every);
+        let (m, states) = servo_states(Params::default(), refine, 0.7, every);
         let mut with_contact = 0;
         for (y, tau) in &states {
             let (fast, nc) = solve(&m, y, *tau, false);
@@ -64,7 +47,7 @@ fn chain_recursion_matches_dense_oracle() {
 #[test]
 fn linear_solve_matches_dense_oracle() {
     for (refine, every) in [(1, 3), (2, 13), (8, 61)] {
-        let (m, states) = states(refine, 0.6, every);
+        let (m, states) = servo_states(Params::default(), refine, 0.6, every);
         for (y, tau) in &states {
             let mut ws = Workspace::new(&m);
             let mut dy = vec![0.0; y.len()];

@@ -11,29 +11,12 @@
 //! of Phi among the rates that satisfy the closure.
 
 use lamfin::experiment::Experiment;
-use lamfin::integrate::Simulator;
+mod model_common;
+
 use lamfin::model::rates::RowKind;
 use lamfin::model::{derivatives, Model, Params, Workspace};
-use lamfin::servo::Servo;
+use model_common::servo_states;
 use nalgebra::DVector;
-
-/// States of the chapter's experiment every `every` ms over `t_end`, with the torque held.
-fn trajectory(params: Params, t_end: f64, every: usize) -> (Model, Vec<(Vec<f64>, f64)>) {
-    let servo = Servo::default();
-    let mut sim = Simulator::new(params, 1).unwrap();
-    let mut out = Vec::new();
-    for k in 0..(t_end / 1e-3).round() as usize {
-        let t = k as f64 * 1e-3;
-        sim.set_time(t);
-        let tau = servo.torque(t, sim.state()[0], sim.state()[1]);
-        sim.set_input(tau);
-        if k % every == 0 {
-            out.push((sim.state().to_vec(), tau));
-        }
-        sim.advance(1e-3).unwrap();
-    }
-    (sim.model().clone(), out)
-}
 
 /// A small deterministic generator (xorshift), uniform in [-1, 1).
 struct Rng(u64);
@@ -104,7 +87,7 @@ fn solve_checked(m: &Model, y: &[f64], tau: f64, warm: Option<&[f64]>, what: &st
 
 #[test]
 fn perturbations_off_the_closure_manifold_solve() {
-    let (m, states) = trajectory(Params::with_ei_gfcm2(31.4), 1.0, 25);
+    let (m, states) = servo_states(Params::with_ei_gfcm2(31.4), 1, 1.0, 25);
     let mut rng = Rng(7);
     let mut worst = 0;
     for (y, tau) in &states {
@@ -139,7 +122,7 @@ fn bisect(mut a: f64, mut b: f64, indicator: impl Fn(f64) -> f64) -> (f64, f64) 
 
 #[test]
 fn states_on_contact_and_drag_kinks_solve() {
-    let (m, states) = trajectory(Params::with_ei_gfcm2(31.4), 1.0, 20);
+    let (m, states) = servo_states(Params::with_ei_gfcm2(31.4), 1, 1.0, 20);
     let (mut onsets, mut kinks) = (0, 0);
     for (y, tau) in &states {
         let mut ws = Workspace::new(&m);
@@ -216,7 +199,7 @@ fn states_on_contact_and_drag_kinks_solve() {
 #[test]
 fn difference_quotient_probes_solve() {
     // What CVode's difference-quotient Jacobian does: every state moved by 1e-8 relative.
-    let (m, states) = trajectory(Params::with_ei_gfcm2(31.4), 1.0, 100);
+    let (m, states) = servo_states(Params::with_ei_gfcm2(31.4), 1, 1.0, 100);
     let mut worst = 0;
     for (y, tau) in &states {
         for i in 0..y.len() {
@@ -253,7 +236,7 @@ fn long_run_of_the_stiffest_film_finishes() {
 
 #[test]
 fn a_warm_start_at_the_solution_takes_one_iteration_and_a_bad_one_is_reset() {
-    let (m, states) = trajectory(Params::with_ei_gfcm2(31.4), 0.5, 100);
+    let (m, states) = servo_states(Params::with_ei_gfcm2(31.4), 1, 0.5, 100);
     for (y, tau) in &states {
         let mut ws = Workspace::new(&m);
         let mut dy = vec![0.0; y.len()];

@@ -13,31 +13,20 @@
 //! The error of a quantity is normwise over its group (e.g. all film rates), relative to the
 //! group's size.
 
-use lamfin::integrate::Simulator;
+mod model_common;
+
 use lamfin::model::contact::side_sign;
 use lamfin::model::params::PROTOTYPE_EI_GFCM2;
 use lamfin::model::vec2::{dot, unit};
 use lamfin::model::{derivatives, tangent, Model, Params, Tangent, Workspace};
-use lamfin::servo::Servo;
+use model_common::servo_states;
 
-/// States of the chapter's experiment every `every` seconds up to `t_end`, with the torque.
+/// States of the chapter's experiment every `every` seconds up to `t_end` (not t = 0), with
+/// the torque.
 fn experiment_states(params: Params, t_end: f64, every: f64) -> (Model, Vec<(Vec<f64>, f64)>) {
-    let servo = Servo::default();
-    let mut sim = Simulator::new(params, 1).unwrap();
-    let steps = (t_end / 1e-3).round() as usize;
-    let stride = (every / 1e-3).round() as usize;
-    let mut out = Vec::new();
-    for k in 0..steps {
-        let t = k as f64 * 1e-3;
-        sim.set_time(t);
-        let tau = servo.torque(t, sim.state()[0], sim.state()[1]);
-        sim.set_input(tau);
-        if k > 0 && k % stride == 0 {
-            out.push((sim.state().to_vec(), tau));
-        }
-        sim.advance(1e-3).unwrap();
-    }
-    (sim.model().clone(), out)
+    let (m, mut states) = servo_states(params, 1, t_end, (every / 1e-3).round() as usize);
+    states.remove(0);
+    (m, states)
 }
 
 /// Evaluates from a cold start.

@@ -505,31 +505,11 @@ impl RateSolver {
             // Newton direction on the constraint's null space:
             // H du + G^T mu = -grad, G du = 0.
             self.factor()?;
-            for j in 0..nj {
-                self.rhs4[j] = [self.grad[j], self.g[j], self.g[nj + j], self.g[2 * nj + j]];
-            }
-            self.solve4();
-            // rhs4[j] = [(H^-1 grad)_j, (H^-1 G^T)_j0, _j1, _j2]
-            let mut s = Matrix3::zeros();
-            let mut gy = Vector3::zeros();
-            for i in 0..3 {
-                let gi = &self.g[i * nj..(i + 1) * nj];
-                let mut acc = [0.0; 4];
-                for (gij, x) in gi.iter().zip(&self.rhs4) {
-                    for c in 0..4 {
-                        acc[c] += gij * x[c];
-                    }
-                }
-                gy[i] = acc[0];
-                for k in 0..3 {
-                    s[(i, k)] = acc[1 + k];
-                }
-            }
-            let mu = s.lu().solve(&(-gy)).ok_or(RateError::SingularClosure)?;
-            for (d, x) in self.du.iter_mut().zip(&self.rhs4) {
-                *d = -x[0] - x[1] * mu[0] - x[2] * mu[1] - x[3] * mu[2];
-            }
-            self.mu = [mu[0], mu[1], mu[2]];
+            let mut du = std::mem::replace(&mut self.du, DVector::zeros(0));
+            du.copy_from(&self.grad);
+            let mu = self.solve_kkt(du.as_mut_slice(), [0.0; 3]);
+            self.du = du;
+            self.mu = mu?;
             let step = self.du.amax();
             if !step.is_finite() {
                 return Err(RateError::NonFinite);
@@ -695,13 +675,25 @@ impl RateSolver {
     /// problem's data at fixed `(u, mu)`, `(du, dmu)` are the derivatives of the solution
     /// (implicit function theorem). O(n).
     pub fn solve_tangent(&mut self, r1: &mut [f64], r2: [f64; 3]) -> Result<[f64; 3], RateError> {
+        assert_eq!(r1.len(), self.nj, "one tangent residual per joint");
+        let dmu = self.solve_kkt(r1, r2)?;
+        if !r1.iter().all(|v| v.is_finite()) {
+            return Err(RateError::NonFinite);
+        }
+        Ok(dmu)
+    }
+
+    /// Solves `H x + G^T y = -r1`, `G x = -r2` with the current factorisation of H: `r1` (one
+    /// entry per joint) is replaced by x, and y is returned. One solve of four right-hand
+    /// sides (r1 and the three closure columns), then the 3x3 Schur complement
+    /// `S y = r2 - G H^-1 r1` with `S = G H^-1 G^T`.
+    fn solve_kkt(&mut self, r1: &mut [f64], r2: [f64; 3]) -> Result<[f64; 3], RateError> {
         let nj = self.nj;
-        assert_eq!(r1.len(), nj, "one tangent residual per joint");
         for (j, (x, &v)) in self.rhs4.iter_mut().zip(r1.iter()).enumerate() {
             *x = [v, self.g[j], self.g[nj + j], self.g[2 * nj + j]];
         }
         self.solve4();
-        // rhs4[j] = [(H^-1 r1)_j, (H^-1 G^T)_j0, _j1, _j2]; S dmu = r2 - G H^-1 r1.
+        // rhs4[j] = [(H^-1 r1)_j, (H^-1 G^T)_j0, _j1, _j2]
         let mut s = Matrix3::zeros();
         let mut b = Vector3::zeros();
         for i in 0..3 {
@@ -717,14 +709,11 @@ impl RateSolver {
                 s[(i, k)] = acc[1 + k];
             }
         }
-        let dmu = s.lu().solve(&b).ok_or(RateError::SingularClosure)?;
+        let y = s.lu().solve(&b).ok_or(RateError::SingularClosure)?;
         for (d, x) in r1.iter_mut().zip(&self.rhs4) {
-            *d = -x[0] - x[1] * dmu[0] - x[2] * dmu[1] - x[3] * dmu[2];
+            *d = -x[0] - x[1] * y[0] - x[2] * y[1] - x[3] * y[2];
         }
-        if !r1.iter().all(|v| v.is_finite()) {
-            return Err(RateError::NonFinite);
-        }
-        Ok([dmu[0], dmu[1], dmu[2]])
+        Ok([y[0], y[1], y[2]])
     }
 
     /// Row values and forces at the final u.
