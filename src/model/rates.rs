@@ -88,10 +88,11 @@ impl std::error::Error for RateError {}
 pub const MAX_ITERATIONS: usize = 60;
 /// Newton stops after a full step no larger than this, relative to (1 + max |u|).
 pub const STEP_TOL: f64 = 1e-10;
-/// Newton also stops when its decrement is at most this fraction of the sum of its terms'
-/// magnitudes: below it the decrement is rounding noise (a few hundred ulps of a sum of some
-/// hundred terms), and no further step can measurably lower Phi.
-pub const ROUNDING_LEVEL: f64 = 1e3 * f64::EPSILON;
+/// Newton also stops when its decrement computed as `-grad . du` and as `du^T H du` differ by
+/// more than this fraction of the latter: the two agree to rounding for any step that is not
+/// itself rounding noise, so a disagreement is a round-off floor (the gradient's terms cancel
+/// to rounding and so does the step), where no further step can improve the rates.
+pub const DECREMENT_AGREEMENT: f64 = 0.5;
 
 type M3 = [[f64; 3]; 3];
 
@@ -481,12 +482,13 @@ impl RateSolver {
     /// descent direction of the strictly convex Phi on the closure's null space; the step
     /// along it is a line search on the directional derivative `Phi'(t)` (monotone, and free
     /// of the cancellation that makes differences of Phi useless near the solution), which
-    /// stops at the line's minimiser or the full step. The iteration stops when the Newton
-    /// step is negligible, or when the Newton decrement `-grad . du` is at the rounding level
-    /// of its own terms: nothing measurable is left to gain, whether at a round-off floor or
-    /// with the active set cycling at a kink of max(0, .). It fails only on a non-finite
-    /// number, a singular closure, or a decrement still above that level after
-    /// [`MAX_ITERATIONS`] (never seen: the tests probe for it).
+    /// stops at the line's minimiser or the full step; at a kink of max(0, .), where the
+    /// active set would cycle under full steps, it stops at the kink's side of the minimum.
+    /// The iteration stops when the Newton step is negligible, or when the Newton decrement
+    /// computed as `-grad . du` disagrees with `du^T H du`: the step is then rounding noise (a
+    /// round-off floor), and nothing measurable is left to gain. It fails only on a
+    /// non-finite number, a singular closure, or [`MAX_ITERATIONS`] without either (never
+    /// seen: the tests probe for it).
     pub fn solve(&mut self) -> Result<(), RateError> {
         let nj = self.nj;
         self.tangent_ready = false;
@@ -516,19 +518,22 @@ impl RateSolver {
             }
             last_step = step;
             let scale = 1.0 + self.u.amax();
-            // The Newton decrement -grad . du (= du^T H du >= 0), and the rounding level of
-            // its terms. Near the solution grad_j = b u_j + kappa_j + (contact and drag) is
-            // balanced by the closure reaction -(G^T mu)_j, so the magnitudes of b u_j,
-            // kappa_j and (G^T mu)_j measure the terms whose rounding grad_j carries (G du = 0
-            // holds to rounding too, which brings G^T mu in at its own size).
-            let (mut slope, mut slope_abs) = (0.0, 0.0);
-            for j in 0..nj {
-                let gtmu = (0..3).map(|i| self.g[i * nj + j] * self.mu[i]).sum::<f64>();
-                let terms = (self.b * self.u[j]).abs() + self.kappa[j].abs() + gtmu.abs();
-                slope += self.grad[j] * self.du[j];
-                slope_abs += terms * self.du[j].abs();
-            }
-            if step <= STEP_TOL * scale || -slope <= ROUNDING_LEVEL * slope_abs {
+            // The Newton decrement two ways: -grad . du, and du^T H du = b |du|^2 +
+            // sum_r w_r (a_r . du)^2 (a sum of squares, free of cancellation). They are equal
+            // in exact arithmetic (G du = 0); where they are not, du is rounding noise.
+            let du = std::mem::replace(&mut self.du, DVector::zeros(0));
+            self.row_values(&du, true);
+            self.du = du;
+            let slope = self.grad.dot(&self.du);
+            let dhd = self.b * self.du.dot(&self.du)
+                + self
+                    .weight
+                    .iter()
+                    .zip(&self.dz)
+                    .take(self.rows.len())
+                    .map(|(w, z)| w * z * z)
+                    .sum::<f64>();
+            if step <= STEP_TOL * scale || (slope + dhd).abs() > DECREMENT_AGREEMENT * dhd {
                 self.u += &self.du;
                 self.finish();
                 return Ok(());
@@ -592,13 +597,11 @@ impl RateSolver {
         d
     }
 
-    /// The step along `du` (`slope = Phi'(0) < 0`): the full step where Phi still descends
+    /// The step along `du` (`slope = Phi'(0) < 0`; the row rates along du in `dz`): the full
+    /// step where Phi still descends
     /// there, else the line's minimiser in (0, 1), bisected on the monotone `Phi'` and taken
     /// from the descending side. (Most Newton steps are full; the bisection is rare.)
     fn line_search(&mut self, slope: f64) -> f64 {
-        let du = std::mem::replace(&mut self.du, DVector::zeros(0));
-        self.row_values(&du, true);
-        self.du = du;
         let base = self.b * self.u.dot(&self.du)
             + self
                 .kappa
@@ -736,36 +739,78 @@ mod tests {
 
     /// A pre-stressed film: elastic torques of 1e12 N m that the closure reaction balances
     /// exactly (kappa = G^T c), so the rates are zero. Each gradient entry is then the sum of
-    /// terms of 1e12 that cancel, its rounding is about 1e-4, and the Newton step never gets
-    /// under the step tolerance (1e-10 rad/s at u = 0): only the rounding-level test of the
-    /// Newton decrement ends the iteration, and the solution is still exact to that rounding.
+    /// terms of 1e12 that cancel, its rounding is about 1e-4, and the Newton step, rounding
+    /// noise of about 1e-3 rad/s, never gets under the step tolerance (1e-10 rad/s at u = 0):
+    /// only the disagreement of the two decrements ends the iteration. With some stresses the
+    /// noise step even points uphill (`grad . du > 0`); with the others it points downhill, but
+    /// by far more than `du^T H du`.
     #[test]
     fn a_round_off_floor_is_convergence_not_failure() {
         let (nj, split) = (7, 4);
-        let mut s = RateSolver::new(nj, split, 0);
+        for c in [
+            [1e12, -3e12, 2e12],
+            [1.3e12, -2.9e12, 2e12],
+            [2e12, 1e12, -1e12],
+            [0.9e12, 0.4e12, 1.7e12],
+        ] {
+            let mut s = RateSolver::new(nj, split, 0);
+            s.b = 1.0;
+            for j in 0..nj {
+                let x = j as f64;
+                s.phi[j] = [1.0, 0.01 * x, 0.02 * (x * 0.7).sin()];
+                s.g[j] = 1.0 + 0.3 * x;
+                s.g[nj + j] = (0.9 * x).cos();
+                s.g[2 * nj + j] = 0.1 * x * x - 0.5;
+            }
+            for j in 0..nj {
+                s.kappa[j] = (0..3).map(|i| s.g[i * nj + j] * c[i]).sum();
+            }
+            s.solve().expect("a round-off floor is convergence");
+            assert_eq!(s.iterations, 1, "c = {c:?}");
+            // Rates zero to the rounding of the gradient over b.
+            let kmax = s.kappa.iter().fold(0.0f64, |m, k| m.max(k.abs()));
+            let floor = 1e3 * f64::EPSILON * kmax / s.b;
+            assert!(s.u.amax() < floor, "u = {} (floor {floor:e})", s.u);
+            assert!(s.u.amax() > STEP_TOL, "not at a floor: u = {}", s.u);
+            // The multipliers balance the torques: mu = -c to rounding.
+            for (m, c) in s.mu.iter().zip(&c) {
+                assert!((m + c).abs() < 1e-9 * c.abs(), "mu = {:?}", s.mu);
+            }
+        }
+    }
+
+    /// The same floor from a contact force of 1e12 N that the closure reaction balances (the
+    /// closure's first row is the contact row itself): the elastic torques are zero, and the
+    /// size of the terms the gradient cancels shows only in the reaction `G^T mu`.
+    #[test]
+    fn a_round_off_floor_from_a_balanced_contact_force_is_convergence() {
+        let (nj, split) = (7, 4);
+        let mut s = RateSolver::new(nj, split, 1);
         s.b = 1.0;
-        let c = [1e12, -3e12, 2e12];
+        s.penalty = Penalty { kp: 1e15, bp: 1.0 };
         for j in 0..nj {
             let x = j as f64;
             s.phi[j] = [1.0, 0.01 * x, 0.02 * (x * 0.7).sin()];
-            s.g[j] = 1.0 + 0.3 * x;
+        }
+        let row = Row {
+            kind: RowKind::Contact,
+            last: Some(2),
+            psi: [0.05, 0.6, -0.8],
+            offset: 0.0,
+            depth: 1e-3,
+        };
+        s.push_row(row);
+        for j in 0..nj {
+            let x = j as f64;
+            s.g[j] = s.row_entry(0, j);
             s.g[nj + j] = (0.9 * x).cos();
             s.g[2 * nj + j] = 0.1 * x * x - 0.5;
         }
-        for j in 0..nj {
-            s.kappa[j] = (0..3).map(|i| s.g[i * nj + j] * c[i]).sum();
-        }
         s.solve().expect("a round-off floor is convergence");
-        assert!(s.iterations < 10, "{} iterations", s.iterations);
-        // Rates zero to the rounding of the gradient over b.
-        let kmax = s.kappa.iter().fold(0.0f64, |m, k| m.max(k.abs()));
-        let floor = 1e3 * f64::EPSILON * kmax / s.b;
-        assert!(s.u.amax() < floor, "u = {} (floor {floor:e})", s.u);
-        assert!(s.u.amax() > STEP_TOL, "not at a floor: u = {}", s.u);
-        // The multipliers balance the torques: mu = -c to rounding.
-        for (m, c) in s.mu.iter().zip(&c) {
-            assert!((m + c).abs() < 1e-9 * c.abs(), "mu = {:?}", s.mu);
-        }
+        assert_eq!(s.iterations, 1);
+        let f = s.penalty.force(row.depth, 0.0);
+        assert!((s.mu[0] + f).abs() < 1e-9 * f, "mu = {:?}", s.mu);
+        assert!(s.u.amax() < 1e3 * f64::EPSILON * f, "u = {}", s.u);
     }
 
     /// A small rate problem with drag and contact rows on both chains.
@@ -816,6 +861,7 @@ mod tests {
             let du = s.du.clone();
             let u = s.u.clone();
             let phi_at = |s: &mut RateSolver, t: f64| s.objective(&(&u + &du * t));
+            s.row_values(&du, true);
             let t = s.line_search(slope);
             // line_search left the row rates along du in dz; Phi' at t from them.
             let base = s.b * u.dot(&du)
