@@ -101,6 +101,9 @@ fn perturbations_off_the_closure_manifold_solve() {
         }
     }
     eprintln!("perturbed states: at most {worst} Newton iterations");
+    // Measured: 5. Newton with the line search at the line's minimum converges fast; a
+    // line search that stopped short (bisection to half the descent rate) took 31.
+    assert!(worst <= 10, "{worst} Newton iterations");
 }
 
 /// The fin angle at which `indicator` changes sign between `a` and `b`, to the last bit.
@@ -123,7 +126,7 @@ fn bisect(mut a: f64, mut b: f64, indicator: impl Fn(f64) -> f64) -> (f64, f64) 
 #[test]
 fn states_on_contact_and_drag_kinks_solve() {
     let (m, states) = servo_states(Params::with_ei_gfcm2(31.4), 1, 1.0, 20);
-    let (mut onsets, mut kinks) = (0, 0);
+    let (mut onsets, mut kinks, mut worst) = (0, 0, 0);
     for (y, tau) in &states {
         let mut ws = Workspace::new(&m);
         let mut dy = vec![0.0; y.len()];
@@ -153,7 +156,8 @@ fn states_on_contact_and_drag_kinks_solve() {
                 for th in [a, b] {
                     let mut yy = y.clone();
                     yy[0] = th;
-                    solve_checked(&m, &yy, *tau, Some(base.film_rates()), "contact onset");
+                    let it = solve_checked(&m, &yy, *tau, Some(base.film_rates()), "contact onset");
+                    worst = worst.max(it);
                     onsets += 1;
                 }
             }
@@ -183,13 +187,15 @@ fn states_on_contact_and_drag_kinks_solve() {
                 for om in [a, b] {
                     let mut yy = y.clone();
                     yy[1] = om;
-                    solve_checked(&m, &yy, *tau, Some(base.film_rates()), "row kink");
+                    let it = solve_checked(&m, &yy, *tau, Some(base.film_rates()), "row kink");
+                    worst = worst.max(it);
                     kinks += 1;
                 }
             }
         }
     }
-    eprintln!("states solved: {onsets} on contact onsets, {kinks} on row kinks");
+    eprintln!("states solved: {onsets} on contact onsets, {kinks} on row kinks, at most {worst} Newton iterations");
+    assert!(worst <= 10, "{worst} Newton iterations");
     assert!(
         onsets > 20 && kinks > 20,
         "too few kinks found: {onsets}, {kinks}"
@@ -211,6 +217,7 @@ fn difference_quotient_probes_solve() {
         }
     }
     eprintln!("difference-quotient probes: at most {worst} Newton iterations");
+    assert!(worst <= 10, "{worst} Newton iterations (measured: 6)");
 }
 
 #[test]

@@ -490,7 +490,6 @@ impl RateSolver {
     /// non-finite number, a singular closure, or [`MAX_ITERATIONS`] without either (never
     /// seen: the tests probe for it).
     pub fn solve(&mut self) -> Result<(), RateError> {
-        let nj = self.nj;
         self.tangent_ready = false;
         if !self.u.iter().all(|v| v.is_finite()) {
             self.u.fill(0.0);
@@ -598,9 +597,10 @@ impl RateSolver {
     }
 
     /// The step along `du` (`slope = Phi'(0) < 0`; the row rates along du in `dz`): the full
-    /// step where Phi still descends
-    /// there, else the line's minimiser in (0, 1), bisected on the monotone `Phi'` and taken
-    /// from the descending side. (Most Newton steps are full; the bisection is rare.)
+    /// step where Phi still descends there, else the line's minimiser in (0, 1), bracketed by
+    /// regula falsi (Illinois) on the monotone `Phi'` and taken from the descending side. (A
+    /// plain bisection stops at the first point with half the descent left, often mid-way to
+    /// a minimiser near the full step, and took up to 31 Newton iterations where this takes 6.)
     fn line_search(&mut self, slope: f64) -> f64 {
         let base = self.b * self.u.dot(&self.du)
             + self
@@ -610,21 +610,35 @@ impl RateSolver {
                 .map(|(a, b)| a * b)
                 .sum::<f64>();
         let dudu = self.du.dot(&self.du);
-        if self.line_slope(1.0, base, dudu) <= 0.0 {
+        let d1 = self.line_slope(1.0, base, dudu);
+        if d1 <= 0.0 {
             return 1.0;
         }
-        // Phi'(lo) < 0 < Phi'(hi): bisect until Phi'(lo) has lost half the initial descent.
-        let (mut lo, mut hi) = (0.0, 1.0);
+        let (mut lo, mut dlo, mut hi, mut dhi) = (0.0, slope, 1.0, d1);
+        let mut side = 0i8;
         for _ in 0..60 {
-            let t = 0.5 * (lo + hi);
+            let t = (lo * dhi - hi * dlo) / (dhi - dlo);
+            let t = if t > lo && t < hi { t } else { 0.5 * (lo + hi) };
             let d = self.line_slope(t, base, dudu);
-            if d > 0.0 {
-                hi = t;
-            } else {
-                lo = t;
+            if d <= 0.0 {
+                (lo, dlo) = (t, d);
+                if side == -1 {
+                    dhi *= 0.5;
+                }
+                side = -1;
+                // Close enough to the minimiser: at most half the initial descent rate left.
                 if d >= 0.5 * slope {
                     break;
                 }
+            } else {
+                (hi, dhi) = (t, d);
+                if side == 1 {
+                    dlo *= 0.5;
+                }
+                side = 1;
+            }
+            if hi - lo <= 1e-12 * hi {
+                break;
             }
         }
         // Never a null step: lo > 0 unless Phi' rose from the start, then the bracket's floor.
