@@ -13,8 +13,11 @@
 use lamfin::experiment::Experiment;
 mod model_common;
 
+use lamfin::integrate::Simulator;
+use lamfin::model::params::PROTOTYPE_EI_GFCM2;
 use lamfin::model::rates::RowKind;
 use lamfin::model::{derivatives, Model, Params, Workspace};
+use lamfin::servo::Servo;
 use model_common::servo_states;
 use nalgebra::DVector;
 
@@ -262,5 +265,29 @@ fn a_warm_start_at_the_solution_takes_one_iteration_and_a_bad_one_is_reset() {
         derivatives(&m, y, *tau, &mut ws, &mut dy).unwrap();
         assert_eq!(ws.solver.iterations, cold);
         assert!((&ws.solver.u - &u).amax() <= 1e-12 * (1.0 + u.amax()));
+    }
+}
+
+#[test]
+fn warm_started_newton_takes_about_two_iterations_per_evaluation() {
+    // Along the chapter's run the warm start is the previous stage's rates: about two
+    // iterations per evaluation (measured: 2.03 at 3.14 gf cm^2, 2.48 at 314), the second
+    // ending on a step that is rounding noise. A solve that iterates on past that shows here.
+    for ei in [PROTOTYPE_EI_GFCM2, 314.0] {
+        let servo = Servo::default();
+        let mut sim = Simulator::new(Params::with_ei_gfcm2(ei), 1).unwrap();
+        for k in 0..1000 {
+            let t = k as f64 * 1e-3;
+            sim.set_time(t);
+            sim.set_input(servo.torque(t, sim.state()[0], sim.state()[1]));
+            sim.advance(1e-3).unwrap();
+        }
+        let per_eval =
+            sim.workspace().solver.total_iterations as f64 / sim.stats().evaluations as f64;
+        eprintln!("EI {ei}: {per_eval:.3} Newton iterations per evaluation");
+        assert!(
+            per_eval < 2.6,
+            "EI {ei}: {per_eval} iterations per evaluation"
+        );
     }
 }

@@ -539,11 +539,6 @@ impl RateSolver {
             }
             let t = self.line_search(slope);
             self.u.axpy(t, &self.du, 1.0);
-            if t == 1.0 && step <= 1e3 * STEP_TOL * scale && !self.activity_changed() {
-                // Quadratic convergence: the next step would be far below the tolerance.
-                self.finish();
-                return Ok(());
-            }
         }
         Err(RateError::NotConverged {
             iterations: MAX_ITERATIONS,
@@ -643,21 +638,6 @@ impl RateSolver {
         }
         // Never a null step: lo > 0 unless Phi' rose from the start, then the bracket's floor.
         lo.max(1e-12)
-    }
-
-    /// True if a full step along du switches a row between its smooth pieces (drag on/off,
-    /// contact force clipped or not), where Newton's local model was not the function's.
-    fn activity_changed(&self) -> bool {
-        self.rows.iter().enumerate().any(|(r, row)| {
-            let (z0, z1) = (self.value[r], self.value[r] + self.dz[r]);
-            match row.kind {
-                RowKind::Drag => (z0 > 0.0) != (z1 > 0.0),
-                RowKind::Contact => {
-                    (self.penalty.force(row.depth, z0) > 0.0)
-                        != (self.penalty.force(row.depth, z1) > 0.0)
-                }
-            }
-        })
     }
 
     /// Prepares [`RateSolver::solve_tangent`] after a successful [`RateSolver::solve`]: sets
