@@ -903,4 +903,40 @@ mod tests {
             "{steps:?}"
         );
     }
+
+    /// A contact that switches on early along the step and is stiff after it: Phi' jumps
+    /// from -1 to about +950 at t = 0.05, so the first secant point (t ~ 0.001) is still
+    /// steep and the bracket must close on the minimiser near t = 0.0509.
+    #[test]
+    fn line_search_closes_the_bracket_on_a_stiff_kink() {
+        let mut s = RateSolver::new(2, 1, 1);
+        s.b = 1.0;
+        s.penalty = Penalty {
+            kp: 1.0,
+            bp: 1000.0,
+        };
+        s.phi = vec![[1.0, 0.0, 0.0]; 2];
+        s.kappa = vec![-1.0, 0.0];
+        let depth = 1e-3;
+        s.push_row(Row {
+            kind: RowKind::Contact,
+            last: Some(0),
+            psi: [1.0, 0.0, 0.0],
+            // The force kp D + bp z turns on at z = offset + t = -kp D / bp, i.e. t = 0.05.
+            offset: -depth / 1000.0 - 0.05,
+            depth,
+        });
+        s.u = DVector::zeros(2);
+        s.du = DVector::from_vec(vec![1.0, 0.0]);
+        s.gradient();
+        let slope = s.grad.dot(&s.du);
+        assert_eq!(slope, -1.0);
+        let du = s.du.clone();
+        s.row_values(&du, true);
+        let t = s.line_search(slope);
+        // Phi'(t) = -1 + t + 1000 (t - 0.05) + ...: zero at t = 51/1001.
+        let d = -1.0 + t + s.penalty.force(depth, t + s.rows[0].offset);
+        assert!(d <= 0.0 && d >= 0.5 * slope, "t = {t}: Phi' = {d}");
+        assert!((t - 51.0 / 1001.0).abs() < 5e-4, "t = {t}");
+    }
 }
