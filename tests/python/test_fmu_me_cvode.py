@@ -18,6 +18,7 @@ import math
 import time
 from pathlib import Path
 
+import fmpy.sundials
 import numpy as np
 import pytest
 from fmpy import read_csv, read_model_description, simulate_fmu
@@ -140,8 +141,12 @@ OPEN_LOOP_THETA_TOL = {None: 0.05, 1e-6: 0.01, 1e-8: 0.01}
 
 @pytest.mark.parametrize("rtol", RTOLS, ids=rtol_id)
 @pytest.mark.parametrize("kind", ["crosscheck", "sine", "sine_steps"])
-def test_open_loop_cvode_runs_to_3s(fmu_path, fmu_dir, kind, rtol):
+def test_open_loop_cvode_runs_to_3s(fmu_path, fmu_dir, kind, rtol, monkeypatch):
     md, fmu = model(fmu_path, fmu_dir, f"me-{kind}")
+    # simulate_fmu's CVode, with the right-hand side passing an fmi2Discard on to CVode as a
+    # recoverable failure (fmpy's own callback cannot; see RetryingCVode). With the held
+    # cross-check torque the fin turns far enough that a Newton iterate may fold a joint.
+    monkeypatch.setattr(fmpy.sundials, "CVodeSolver", RetryingCVode)
     t0 = time.perf_counter()
     try:
         r = simulate_fmu(fmu_path, fmi_type="ModelExchange", solver="CVode", relative_tolerance=rtol,
