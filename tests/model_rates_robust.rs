@@ -126,6 +126,26 @@ fn bisect(mut a: f64, mut b: f64, indicator: impl Fn(f64) -> f64) -> (f64, f64) 
     (a, b)
 }
 
+/// The states on both sides (to the last bit) of every sign change of `indicator` as state
+/// entry `i` moves by up to `span` either way from `y`.
+fn states_across(y: &[f64], i: usize, span: f64, indicator: impl Fn(f64) -> f64) -> Vec<Vec<f64>> {
+    let v0 = indicator(y[i]);
+    let mut out = Vec::new();
+    for dir in [-1.0, 1.0] {
+        let far = y[i] + dir * span;
+        if (indicator(far) > 0.0) == (v0 > 0.0) {
+            continue;
+        }
+        let (a, b) = bisect(y[i], far, &indicator);
+        for x in [a, b] {
+            let mut yy = y.to_vec();
+            yy[i] = x;
+            out.push(yy);
+        }
+    }
+    out
+}
+
 #[test]
 fn states_on_contact_and_drag_kinks_solve() {
     let (m, states) = servo_states(Params::with_ei_gfcm2(31.4), 1, 1.0, 20);
@@ -150,19 +170,10 @@ fn states_on_contact_and_drag_kinks_solve() {
                 w.contacts[j].depth
             };
             // Bracket the onset within 0.02 rad on either side.
-            for dir in [-1.0, 1.0] {
-                let far = y[0] + dir * 0.02;
-                if (depth_at(far) > 0.0) == (d0 > 0.0) {
-                    continue;
-                }
-                let (a, b) = bisect(y[0], far, depth_at);
-                for th in [a, b] {
-                    let mut yy = y.clone();
-                    yy[0] = th;
-                    let it = solve_checked(&m, &yy, *tau, Some(base.film_rates()), "contact onset");
-                    worst = worst.max(it);
-                    onsets += 1;
-                }
+            for yy in states_across(y, 0, 0.02, depth_at) {
+                let it = solve_checked(&m, &yy, *tau, Some(base.film_rates()), "contact onset");
+                worst = worst.max(it);
+                onsets += 1;
             }
         }
         // Force clipping and drag switching: move omega until a row's force changes sign.
@@ -180,20 +191,10 @@ fn states_on_contact_and_drag_kinks_solve() {
                     RowKind::Contact => w.solver.force[r] - 1e-300,
                 }
             };
-            let v0 = indicator(y[1]);
-            for dir in [-1.0, 1.0] {
-                let far = y[1] + dir * 2.0;
-                if (indicator(far) > 0.0) == (v0 > 0.0) {
-                    continue;
-                }
-                let (a, b) = bisect(y[1], far, indicator);
-                for om in [a, b] {
-                    let mut yy = y.clone();
-                    yy[1] = om;
-                    let it = solve_checked(&m, &yy, *tau, Some(base.film_rates()), "row kink");
-                    worst = worst.max(it);
-                    kinks += 1;
-                }
+            for yy in states_across(y, 1, 2.0, indicator) {
+                let it = solve_checked(&m, &yy, *tau, Some(base.film_rates()), "row kink");
+                worst = worst.max(it);
+                kinks += 1;
             }
         }
     }
