@@ -1,6 +1,6 @@
 //! The laminated fin robot: a rigid fin on a motor joint inside a closed loop of massless film
 //! links with passive elastic joints, pushed through penalty contacts, with one-sided drag on
-//! the film and the enclosed fluid's inertia on the fin (see `MODEL.md` of the project).
+//! the film and the enclosed fluid's inertia on the fin (`docs/model.md` states the model).
 //!
 //! - [`model`]: the physics (parameters, state, the stages, derivatives).
 //! - [`integrate`]: RK-Gill, RK4 and Dormand-Prince, and the [`integrate::Simulator`].

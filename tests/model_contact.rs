@@ -235,7 +235,7 @@ fn the_three_laws_on_their_pieces() {
 }
 
 /// D and its gradient are continuous across s = L and s = 0, on both sides of the
-/// mid-plane, and across v = 0 on the caps: the law MODEL.md's first version lacked.
+/// mid-plane, and across v = 0 on the caps: the law's first version lacked (docs/model.md).
 #[test]
 fn penetration_is_c1_across_the_ends_of_the_plate_and_the_mid_plane() {
     let eps = 1e-12;

@@ -35,7 +35,7 @@ fn rest_shape_closes_after_projection_and_moves_little() {
             .zip(&m.film.rest)
             .map(|(a, b)| (a - b).abs())
             .fold(0.0, f64::max);
-        // MODEL.md: the minimal-norm correction moves no angle by more than 1e-3 deg.
+        // docs/model.md: the minimal-norm correction moves no angle by more than 1e-3 deg.
         assert!(
             moved.to_degrees() < 1e-3,
             "m = {refine}: moved {} deg",
@@ -52,7 +52,7 @@ fn unprojected_rest_shape_misses_by_micrometres_and_errata_base_by_centimetres()
     let g = closure_residual(&m.film, &kin);
     let miss = (g[0] * g[0] + g[1] * g[1]).sqrt();
     assert!(miss > 1e-7 && miss < 5e-5, "miss {miss:e}");
-    // Table 1's base at +-1 mm does not close: MODEL.md's erratum.
+    // Table 1's base at +-1 mm does not close: the erratum of docs/model.md.
     let p = Params {
         base_half_width: 0.001,
         fin_half_thickness: 0.0005,

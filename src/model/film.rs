@@ -254,7 +254,7 @@ mod tests {
         let mut kin = Kinematics::new(&f);
         film_kinematics(&f, &f.rest, &mut kin);
         let g = closure_residual(&f, &kin);
-        // MODEL.md: with a = 0.01 the design closes to about 10 micrometres.
+        // docs/model.md: with a = 0.01 the design closes to about 10 micrometres.
         assert!(closure_norm(&f, &g) < 5e-5, "g = {g:?}");
         let apex = kin.right[f.n];
         assert!(

@@ -1,10 +1,10 @@
 #!/usr/bin/env python3
-"""Renders the README's interface and parameter tables from modelDescription.xml (which is
-itself rendered from the one variable table in src/fmi2/variables.rs), between the README's
+"""Renders the interface and parameter tables of docs/fmu.md from modelDescription.xml (which
+is itself rendered from the one variable table in src/fmi2/variables.rs), between the page's
 `<!-- interface-table -->` and `<!-- parameter-table -->` markers.
 
-    python3 scripts/readme_tables.py          # rewrite the tables in README.md
-    python3 scripts/readme_tables.py --check  # exit 1 if README.md is stale
+    python3 scripts/doc_tables.py          # rewrite the tables in docs/fmu.md
+    python3 scripts/doc_tables.py --check  # exit 1 if docs/fmu.md is stale
 
 Arrays in the structured naming (`f_contact[1]` .. `f_contact[41]`) are one row each. Uses only
 the standard library, so it runs before any venv exists.
@@ -16,7 +16,7 @@ import xml.etree.ElementTree as ET
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-README = ROOT / "README.md"
+PAGE = ROOT / "docs" / "fmu.md"
 XML = ROOT / "modelDescription" / "modelDescription.xml"
 
 
@@ -102,19 +102,19 @@ def render(text):
     for marker, table in (("interface-table", interface_table(vars_)), ("parameter-table", parameter_table(vars_))):
         pattern = re.compile(rf"(<!-- {marker} -->\n)(?:.*?\n)?(<!-- /{marker} -->)", re.S)
         if not pattern.search(text):
-            sys.exit(f"README.md has no <!-- {marker} --> ... <!-- /{marker} --> block")
+            sys.exit(f"docs/fmu.md has no <!-- {marker} --> ... <!-- /{marker} --> block")
         text = pattern.sub(lambda m: m.group(1) + table + "\n" + m.group(2), text)
     return text
 
 
 def main():
-    text = README.read_text()
+    text = PAGE.read_text()
     new = render(text)
     if "--check" in sys.argv[1:]:
         if new != text:
-            sys.exit("README.md's tables are stale: run python3 scripts/readme_tables.py")
+            sys.exit("docs/fmu.md's tables are stale: run python3 scripts/doc_tables.py")
         return
-    README.write_text(new)
+    PAGE.write_text(new)
 
 
 if __name__ == "__main__":
