@@ -6,9 +6,11 @@ The FMU (target/fmu/LaminatedFin.fmu) runs in an fmpy Co-Simulation loop at 1 ms
 chapter's PD servo computed at every communication point (lamfin_sweep.cosim.servo_run, the
 loop the design sweeps use). Writes, into --out (out/paper):
 
-  fig10_tracking.png   desired and actual fin angle against time, one panel per film
+  fig10_tracking.png   desired and actual fin angle against time, and below them the tracking
+                       error (actual - desired), for each film
   fig11_torque.png     actuator torque against time, with the limits
-  fig9_film.png        the film outline and the fin at eight instants of the last cycle
+  fig9_film.png        the film outline and the fin at eight instants of the last cycle,
+                       coloured by time (colour bar)
   cycle.gif            the softest film through the last cycle
   figures.csv          amplitude, tracking error, saturation, peak contact force, I_F range
 
@@ -103,56 +105,88 @@ def last_cycle(s, frequency=2.0):
     return np.nonzero((t >= start * period - 1e-12) & (t <= (start + 1) * period + 1e-12))[0]
 
 
+X_LABEL = "x, across the fin at rest [mm]"
+Y_LABEL = "y, along the fin at rest [mm]"
+
+
+def film_title(ei):
+    return f"film flexural rigidity EI = {ei:g} gf cm²"
+
+
 def plot_tracking(runs, path):
-    fig, axes = plt.subplots(len(runs), 1, figsize=(8, 2.4 * len(runs)), sharex=True)
-    for ax, (ei, s) in zip(axes, runs):
-        ax.plot(s["t"], np.degrees(s["theta_d"]), "--", color="0.4", label="desired")
-        ax.plot(s["t"], np.degrees(s["theta"]), color="C0", label="fin")
+    """Per film, the desired and the actual fin angle, and below it the tracking error."""
+    fig, axes = plt.subplots(2 * len(runs), 1, figsize=(8, 3.4 * len(runs)), sharex=True, layout="constrained",
+                             gridspec_kw={"height_ratios": [2, 1] * len(runs)})
+    for (ei, s), ax, ax_err in zip(runs, axes[0::2], axes[1::2]):
+        rms = figures(ei, s)["rms_tracking_error_deg"]
+        ax.plot(s["t"], np.degrees(s["theta_d"]), "--", color="0.4", label=r"desired angle $\theta_\mathrm{d}$")
+        ax.plot(s["t"], np.degrees(s["theta"]), color="C0", label=r"actual angle $\theta$")
         ax.set_ylabel("fin angle [deg]")
-        ax.set_title(f"EI = {ei:g} gf cm$^2$", fontsize=10)
+        ax.set_title(f"{film_title(ei)}: RMS tracking error {rms:.3f} deg over t ≥ {WINDOW_START:g} s", fontsize=10)
         ax.grid(alpha=0.3)
-    axes[0].legend(loc="upper right", fontsize=8)
-    axes[-1].set_xlabel("time [s]")
+        ax_err.axhline(0.0, color="0.4", lw=0.8, ls="--")
+        ax_err.plot(s["t"], np.degrees(s["theta"] - s["theta_d"]), color="C3", lw=1, label=r"tracking error $\theta - \theta_\mathrm{d}$ (actual $-$ desired)")
+        ax_err.set_ylabel("error [deg]")
+        ax_err.grid(alpha=0.3)
+    for ax in axes:
+        ax.ticklabel_format(useOffset=False)
+    axes[-1].set_xlabel("time t [s]")
+    handles = axes[0].get_legend_handles_labels()[0] + axes[1].get_legend_handles_labels()[0]
+    fig.legend(handles, [h.get_label() for h in handles], loc="outside lower center", ncols=3, fontsize=9)
     fig.suptitle("Fig. 10: tracking of the desired fin angle (PD servo, 1 ms)")
-    fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
 
 
 def plot_torque(runs, tau_max, path):
-    fig, axes = plt.subplots(len(runs), 1, figsize=(8, 2.4 * len(runs)), sharex=True)
+    fig, axes = plt.subplots(len(runs), 1, figsize=(8, 2.4 * len(runs) + 0.4), sharex=True, layout="constrained")
     for ax, (ei, s) in zip(axes, runs):
-        ax.plot(s["t"], s["tau_A"], color="C3", lw=0.8)
+        ax.plot(s["t"], s["tau_A"], color="C3", lw=0.8, label=r"actuator torque $\tau_\mathrm{A}$")
         for limit in (-tau_max, tau_max):
-            ax.axhline(limit, color="0.3", ls=":", lw=1)
-        ax.set_ylabel("torque [N m]")
-        ax.set_title(f"EI = {ei:g} gf cm$^2$ (limits ±{tau_max} N m)", fontsize=10)
+            ax.axhline(limit, color="0.3", ls=":", lw=1, label=f"torque limits ±{tau_max:g} N m")
+        ax.set_ylabel(r"torque $\tau_\mathrm{A}$ [N m]")
+        ax.set_title(film_title(ei), fontsize=10)
         ax.grid(alpha=0.3)
-    axes[-1].set_xlabel("time [s]")
+        ax.ticklabel_format(useOffset=False)
+    axes[-1].set_xlabel("time t [s]")
+    handles = axes[0].get_legend_handles_labels()[0][:2]
+    fig.legend(handles, [h.get_label() for h in handles], loc="outside lower center", ncols=2, fontsize=9)
     fig.suptitle("Fig. 11: actuator torque")
-    fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
 
 
 def plot_film(runs, path):
-    fig, axes = plt.subplots(1, len(runs), figsize=(4 * len(runs), 6), sharey=True)
+    """Per film, the film's outline (lines) and the fin (bars) at eight instants of the last
+    cycle, 1/8 cycle apart, coloured by time (the colour bar)."""
+    fig, axes = plt.subplots(1, len(runs), figsize=(3.5 * len(runs) + 1.5, 6), sharey=True, layout="constrained")
+    t = runs[0][1]["t"]
+    cycle = last_cycle(runs[0][1])
+    picks = cycle[np.linspace(0, len(cycle) - 1, 8, endpoint=False).astype(int)]
+    colors = plt.cm.viridis(np.linspace(0, 1, len(picks)))
     for ax, (ei, s) in zip(axes, runs):
-        cycle = last_cycle(s)
-        picks = cycle[np.linspace(0, len(cycle) - 1, 8, endpoint=False).astype(int)]
-        colors = plt.cm.viridis(np.linspace(0, 1, len(picks)))
+        assert np.array_equal(s["t"], t), "the films share their sampling times"
         for k, c in zip(picks, colors):
             x, y = outline(s, k)
             ax.plot(x * 1e3, y * 1e3, color=c, lw=1)
             ax.fill(*(fin(s["theta"][k]) * 1e3).T, color=c, alpha=0.6)
         ax.set_aspect("equal")
         ax.set_xlim(-25, 25)
-        ax.set_xlabel("x [mm]")
-        ax.set_title(f"EI = {ei:g} gf cm$^2$, t = {s['t'][cycle[0]]:.1f}..{s['t'][cycle[-1]]:.1f} s", fontsize=10)
+        ax.set_xlabel(X_LABEL)
+        ax.set_title(film_title(ei), fontsize=10)
         ax.grid(alpha=0.3)
-    axes[0].set_ylabel("y [mm]")
-    fig.suptitle("Fig. 9: film and fin at eight instants of the last cycle")
-    fig.tight_layout()
+    axes[0].set_ylabel(Y_LABEL)
+    # A discrete colour bar: one band per instant, labelled with its time.
+    times = t[picks]
+    eighth = (t[cycle[-1]] - t[cycle[0]]) / 8
+    half = 0.5 * eighth
+    bounds = np.append(times - half, times[-1] + half)
+    mappable = matplotlib.cm.ScalarMappable(matplotlib.colors.BoundaryNorm(bounds, len(picks)),
+                                            matplotlib.colors.ListedColormap(colors))
+    bar = fig.colorbar(mappable, ax=axes, ticks=times, shrink=0.8, aspect=30)
+    bar.ax.set_yticklabels([f"{v:.3f}" for v in times])
+    bar.set_label(f"time t of the instant [s]; {1e3 * eighth:g} ms (1/8 cycle) apart")
+    fig.suptitle(f"Fig. 9: film and fin at eight instants of the last cycle, t = {t[cycle[0]]:.1f} to {t[cycle[-1]]:.1f} s")
     fig.savefig(path, dpi=110)
     plt.close(fig)
 
@@ -163,8 +197,8 @@ def animate(ei, s, path):
     ax.set_aspect("equal")
     ax.set_xlim(-25, 25)
     ax.set_ylim(-5, 105)
-    ax.set_xlabel("x [mm]")
-    ax.set_ylabel("y [mm]")
+    ax.set_xlabel(X_LABEL)
+    ax.set_ylabel(Y_LABEL)
     (film_line,) = ax.plot([], [], color="C0", lw=1.5)
     (fin_patch,) = ax.fill([0], [0], color="C3", alpha=0.8)
     label = ax.text(0.03, 0.97, "", transform=ax.transAxes, va="top", fontsize=8)
