@@ -31,6 +31,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.animation import FuncAnimation, PillowWriter  # noqa: E402
+from matplotlib.cm import ScalarMappable  # noqa: E402
+from matplotlib.colors import BoundaryNorm, ListedColormap  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "python"))
@@ -125,7 +127,8 @@ def plot_tracking(runs, path):
         ax.set_title(f"{film_title(ei)}: RMS tracking error {rms:.3f} deg over t ≥ {WINDOW_START:g} s", fontsize=10)
         ax.grid(alpha=0.3)
         ax_err.axhline(0.0, color="0.4", lw=0.8, ls="--")
-        ax_err.plot(s["t"], np.degrees(s["theta"] - s["theta_d"]), color="C3", lw=1, label=r"tracking error $\theta - \theta_\mathrm{d}$ (actual $-$ desired)")
+        ax_err.plot(s["t"], np.degrees(s["theta"] - s["theta_d"]), color="C3", lw=1,
+                    label=r"tracking error $\theta - \theta_\mathrm{d}$ (actual $-$ desired)")
         ax_err.set_ylabel("error [deg]")
         ax_err.grid(alpha=0.3)
     for ax in axes:
@@ -181,12 +184,12 @@ def plot_film(runs, path):
     eighth = (t[cycle[-1]] - t[cycle[0]]) / 8
     half = 0.5 * eighth
     bounds = np.append(times - half, times[-1] + half)
-    mappable = matplotlib.cm.ScalarMappable(matplotlib.colors.BoundaryNorm(bounds, len(picks)),
-                                            matplotlib.colors.ListedColormap(colors))
+    mappable = ScalarMappable(BoundaryNorm(bounds, len(picks)), ListedColormap(colors))
     bar = fig.colorbar(mappable, ax=axes, ticks=times, shrink=0.8, aspect=30)
     bar.ax.set_yticklabels([f"{v:.3f}" for v in times])
     bar.set_label(f"time t of the instant [s]; {1e3 * eighth:g} ms (1/8 cycle) apart")
-    fig.suptitle(f"Fig. 9: film and fin at eight instants of the last cycle, t = {t[cycle[0]]:.1f} to {t[cycle[-1]]:.1f} s")
+    span = f"t = {t[cycle[0]]:.1f} to {t[cycle[-1]]:.1f} s"
+    fig.suptitle(f"Fig. 9: film and fin at eight instants of the last cycle, {span}")
     fig.savefig(path, dpi=110)
     plt.close(fig)
 
