@@ -7,7 +7,8 @@
 //!
 //! Set `LAMFIN_FMU` to test another .fmu; otherwise fmu-build is run first.
 
-use lamfin::fmi2::variables::{table, Output, Role, Table};
+use lamfin::fmi2::refinement::{parse_resource_json, RESOURCE_FILE};
+use lamfin::fmi2::variables::{Output, Role, Table};
 use lamfin::integrate::Simulator;
 use lamfin::model::{Integrator, Params};
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
@@ -101,16 +102,27 @@ macro_rules! api {
         struct Api {
             lib: &'static libloading::Library,
             guid: CString,
+            /// `file://` URI of the unpacked `resources/`.
+            resources: String,
+            /// The table of the FMU's refinement (from its `resources/refinement.json`).
+            table: &'static Table,
             $( $field: unsafe extern "C" fn($($arg),*) $(-> $ret)?, )*
         }
         impl Api {
-            fn load(lib: &'static libloading::Library, guid: CString) -> Api {
+            fn load(
+                lib: &'static libloading::Library,
+                guid: CString,
+                resources: String,
+                table: &'static Table,
+            ) -> Api {
                 // SAFETY: the symbols are the FMU's exported C functions with these signatures
                 // (fmi2Functions.h); the library is leaked, so the pointers stay valid.
                 unsafe {
                     Api {
                         lib,
                         guid,
+                        resources,
+                        table,
                         $( $field: *lib
                             .get::<unsafe extern "C" fn($($arg),*) $(-> $ret)?>(concat!($sym, "\0").as_bytes())
                             .unwrap_or_else(|e| panic!("{}: {e}", $sym)), )*
@@ -195,7 +207,22 @@ fn api() -> &'static Api {
             .expect("guid attribute")
             .to_string();
         let dir = std::env::temp_dir().join(format!("lamfin-fmu-test-{}", std::process::id()));
-        std::fs::create_dir_all(dir.join("resources")).unwrap();
+        let resources = dir.join("resources");
+        std::fs::create_dir_all(&resources).unwrap();
+        for k in 0..zip.len() {
+            let mut f = zip.by_index(k).unwrap();
+            if let Some(rel) = f.name().strip_prefix("resources/").map(str::to_string) {
+                if !rel.is_empty() && !f.is_dir() {
+                    let mut data = Vec::new();
+                    f.read_to_end(&mut data).unwrap();
+                    std::fs::write(resources.join(rel), data).unwrap();
+                }
+            }
+        }
+        let text = std::fs::read_to_string(resources.join(RESOURCE_FILE))
+            .expect("resources/refinement.json in the .fmu");
+        let m = parse_resource_json(&text).expect("refinement.json parses");
+        let table: &'static Table = Box::leak(Box::new(Table::new(m)));
         let so = dir.join("LaminatedFin.so");
         let mut bytes = Vec::new();
         zip.by_name("binaries/linux64/LaminatedFin.so")
@@ -205,8 +232,18 @@ fn api() -> &'static Api {
         std::fs::write(&so, bytes).unwrap();
         // SAFETY: loading the FMU's library runs no initialisers beyond Rust's std.
         let lib = unsafe { libloading::Library::new(&so) }.expect("load LaminatedFin.so");
-        Api::load(Box::leak(Box::new(lib)), CString::new(guid).unwrap())
+        Api::load(
+            Box::leak(Box::new(lib)),
+            CString::new(guid).unwrap(),
+            format!("file://{}", resources.display()),
+            table,
+        )
     })
+}
+
+/// The variable table of the FMU under test.
+fn table() -> &'static Table {
+    api().table
 }
 
 #[derive(Debug, Clone)]
@@ -248,8 +285,9 @@ struct Inst {
 }
 
 impl Inst {
+    /// An instance given the unpacked resources, as an importer would.
     fn new(kind: c_int, logging_on: bool) -> Inst {
-        Self::with(kind, logging_on, None, None).expect("instantiate")
+        Self::with(kind, logging_on, Some(&api().resources), None).expect("instantiate")
     }
 
     fn with(
@@ -290,7 +328,7 @@ impl Inst {
             c,
             logs,
             _callbacks: callbacks,
-            t: table(),
+            t: api.table,
         })
     }
 
@@ -768,20 +806,29 @@ fn instantiation_checks_guid_and_takes_resources_with_or_without_slash() {
     let dir = std::env::temp_dir()
         .join(format!("lamfin-fmu-test-{}", std::process::id()))
         .join("resources");
-    std::fs::create_dir_all(&dir).unwrap();
+    // The loader unpacked the FMU's resources (refinement.json among them) there.
+    assert_eq!(api().resources, format!("file://{}", dir.display()));
+    let file = dir.join(RESOURCE_FILE);
     for uri in [
         format!("file://{}", dir.display()),
         format!("file://{}/", dir.display()),
         format!("file:{}/", dir.display()),
+        format!("file://localhost{}", dir.display()),
+        // %-escapes are decoded ("-" is %2D).
+        format!("file://{}", dir.display().to_string().replace('-', "%2D")),
     ] {
         let i = Inst::with(CS, true, Some(&uri), None).unwrap();
         let logs = i.logs.lock().unwrap();
-        assert!(
-            logs.iter().any(|l| l
-                .message
-                .contains(&format!("resources in {}", dir.display()))),
-            "{uri}: {logs:?}"
-        );
+        for piece in [
+            format!("resources in {}", dir.display()),
+            format!("refinement m = 1 (from {})", file.display()),
+        ] {
+            assert!(
+                logs.iter().any(|l| l.message.contains(&piece)),
+                "{uri}: {piece}: {logs:?}"
+            );
+        }
+        assert!(logs.iter().all(|l| l.status == OK), "{uri}: {logs:?}");
     }
     let logs = Inst::with(
         CS,

@@ -103,7 +103,7 @@ fn instantiation_refuses_bad_arguments_with_a_message() {
     };
     has(
         instantiate(CS, name, Some("{not-this-one}"), None, true, true),
-        "fmuGUID {not-this-one} does not match",
+        "fmuGUID {not-this-one} is the GUID of no refinement",
     );
     has(
         instantiate(7, name, None, None, true, true),

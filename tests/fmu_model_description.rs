@@ -3,8 +3,9 @@
 //! fmpy's validation does not check: unique value references, the GUID the binary expects,
 //! and the number of event indicators.
 
-use lamfin::fmi2::model_description::{own_guid, render};
-use lamfin::fmi2::variables::{table, Table};
+use lamfin::fmi2::model_description::{guid, render};
+use lamfin::fmi2::refinement::{refinement_of_guid, table};
+use lamfin::fmi2::variables::Table;
 use lamfin::integrate::Simulator;
 use lamfin::model::Params;
 use std::collections::HashSet;
@@ -42,39 +43,47 @@ fn committed_model_description_is_not_stale() {
 
 #[test]
 fn value_references_are_unique() {
-    let xml = render(table());
+    let xml = render(table(1).unwrap());
     let vrs = attrs(&xml, "valueReference");
     let unique: HashSet<&str> = vrs.iter().copied().collect();
     assert_eq!(vrs.len(), unique.len(), "duplicate value references");
-    assert_eq!(vrs.len(), table().vars.len());
+    assert_eq!(vrs.len(), table(1).unwrap().vars.len());
     let names = attrs(&xml, "name");
-    assert_eq!(xml.matches("<ScalarVariable ").count(), table().vars.len());
+    assert_eq!(
+        xml.matches("<ScalarVariable ").count(),
+        table(1).unwrap().vars.len()
+    );
     assert!(names.contains(&"f_contact[41]") && names.contains(&"der(q[41])"));
 }
 
 #[test]
 fn guid_of_the_xml_is_the_one_the_binary_checks() {
-    let xml = render(table());
-    assert_eq!(attrs(&xml, "guid"), [own_guid()]);
+    for m in [1, 2, 7] {
+        let t = table(m).unwrap();
+        let xml = render(t);
+        assert_eq!(attrs(&xml, "guid"), [guid(t)]);
+        // The binary identifies the refinement of the XML's GUID, and only that one.
+        assert_eq!(refinement_of_guid(&guid(t)), Some(m));
+    }
     // A different interface has a different GUID.
-    assert_ne!(attrs(&render(&Table::new(2)), "guid")[0], own_guid());
+    assert_ne!(guid(table(1).unwrap()), guid(table(2).unwrap()));
 }
 
 #[test]
 fn number_of_event_indicators_is_the_number_of_film_joints() {
-    let xml = render(table());
+    let xml = render(table(1).unwrap());
     let n: usize = attrs(&xml, "numberOfEventIndicators")[0].parse().unwrap();
     let mut sim = Simulator::new(Params::default(), 1).unwrap();
     assert_eq!(n, sim.evaluate().unwrap().contacts.len());
     assert_eq!(n, 41);
-    assert_eq!(table().n_event_indicators(), n);
+    assert_eq!(table(1).unwrap().n_event_indicators(), n);
     let m2 = render(&Table::new(2));
     assert_eq!(attrs(&m2, "numberOfEventIndicators"), ["81"]);
 }
 
 #[test]
 fn derivatives_point_at_states_and_every_unit_is_defined() {
-    let t = table();
+    let t = table(1).unwrap();
     let xml = render(t);
     let derivs = attrs(&xml, "derivative");
     assert_eq!(derivs.len(), t.n_states());

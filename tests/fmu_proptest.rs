@@ -116,7 +116,7 @@ fn op(kind: i32, n_vars: u32, nx: usize) -> impl Strategy<Value = Op> {
         )
             .prop_map(|(k, f)| Op::SetParam(k, f)),
         4 => prop::collection::vec(vr2, 0..4).prop_map(Op::GetReal),
-        3 => Just(Op::GetReal(lamfin::fmi2::variables::table().state_vr.clone())),
+        3 => Just(Op::GetReal(table().state_vr.clone())),
         1 => Just(Op::GetRealNull),
         3 * cs => (
             prop_oneof![12 => Just(0.0), 2 => -1.0..1.0f64, 1 => Just(1e-6), 1 => Just(0.1)],
@@ -155,8 +155,7 @@ struct Model {
 
 impl Model {
     fn new(kind: i32) -> Model {
-        let sim =
-            Simulator::new(Params::default(), lamfin::fmi2::variables::table().refine).unwrap();
+        let sim = Simulator::new(Params::default(), table().refine).unwrap();
         Model {
             kind,
             mode: Mode::Instantiated,
@@ -579,7 +578,7 @@ impl Run {
 /// consistent, and the initial film shape closing (FMU documentation, "Errors").
 /// The film loop closure residual of the ME states `x` under parameters `p` [m].
 fn closure_of(p: &Params, x: &[f64]) -> f64 {
-    let f = FilmLayout::new(p, lamfin::fmi2::variables::table().refine);
+    let f = FilmLayout::new(p, table().refine);
     let mut kin = Kinematics::new(&f);
     film_kinematics(&f, &x[2..], &mut kin);
     closure_norm(&f, &closure_residual(&f, &kin))
@@ -587,7 +586,7 @@ fn closure_of(p: &Params, x: &[f64]) -> f64 {
 
 fn buildable(p: &Params) -> bool {
     p.validate().is_ok()
-        && Simulator::new(p.clone(), lamfin::fmi2::variables::table().refine)
+        && Simulator::new(p.clone(), table().refine)
             .is_ok_and(|s| s.closure_max() <= lamfin::integrate::simulator::CLOSURE_LIMIT)
 }
 
@@ -599,7 +598,7 @@ fn cases() -> u32 {
 }
 
 fn sequences(kind: i32) {
-    let t = lamfin::fmi2::variables::table();
+    let t = table();
     let nvars = t.vars.len() as u32;
     let nx = t.n_states();
     // A fixed seed, so that CI runs the same sequences every time; LAMFIN_PROPTEST_SEED

@@ -2,15 +2,16 @@
 //!
 //! `cargo run --release -p fmu-build [-- --refine m --out PATH]`
 //!
-//! 1. builds the cdylib in release for film refinement m (`LAMFIN_REFINE`; m > 1 in its own
-//!    target directory, so the default build is never overwritten);
-//! 2. renders modelDescription.xml from the variable table (the same code the library uses for
-//!    its GUID);
+//! 1. builds the cdylib in release: one build for every m, so the FMUs of all refinements
+//!    carry byte-identical binaries and building another m compiles nothing;
+//! 2. renders modelDescription.xml from the variable table of m (the same code the library
+//!    uses for its GUID);
 //! 3. writes `target/fmu/LaminatedFin.fmu` (`LaminatedFin_m<m>.fmu` for m > 1): the binary as
 //!    `binaries/linux64/LaminatedFin.so`, modelDescription.xml, a generated
 //!    `documentation/index.html` with its picture `documentation/model.png`, the icon `model.png`
-//!    (the fin and film at rest), and `resources/` with the chapter's three films as parameter
-//!    JSON files;
+//!    (the fin and film at rest), and `resources/` with `refinement.json` (`{"refine": m}`: the
+//!    library reads m from it at fmi2Instantiate and checks it against the GUID, see
+//!    `lamfin::fmi2::refinement`) and the chapter's three films as parameter JSON files;
 //! 4. writes the FMI Cross-Check reference next to it: `LaminatedFin_in.csv` (a torque input),
 //!    `LaminatedFin_ref.csv` (the library's CS-style run) and `LaminatedFin_ref.opt`.
 
@@ -20,6 +21,7 @@ mod icon;
 
 use lamfin::experiment::CHAPTER_FILMS_GFCM2;
 use lamfin::fmi2::model_description::render;
+use lamfin::fmi2::refinement::{resource_json, MAX_REFINE, RESOURCE_FILE};
 use lamfin::fmi2::variables::{Table, MODEL_IDENTIFIER};
 use lamfin::model::Params;
 use std::io::Write;
@@ -60,8 +62,10 @@ fn parse_args() -> Result<Options, String> {
                 o.refine = v
                     .parse()
                     .ok()
-                    .filter(|&m: &usize| (1..=50).contains(&m))
-                    .ok_or(format!("--refine {v}: must be an integer from 1 to 50"))?;
+                    .filter(|&m: &usize| (1..=MAX_REFINE).contains(&m))
+                    .ok_or(format!(
+                        "--refine {v}: must be an integer from 1 to {MAX_REFINE}"
+                    ))?;
             }
             "--out" => o.out = Some(args.next().ok_or("--out needs a path")?.into()),
             "-h" | "--help" => {
@@ -81,12 +85,7 @@ fn try_main() -> Result<(), String> {
         .ok_or("no workspace root")?
         .to_path_buf();
     let m = opts.refine;
-    let target = if m == 1 {
-        root.join("target")
-    } else {
-        root.join("target").join(format!("refine-m{m}"))
-    };
-    let lib = build_library(&root, &target, m)?;
+    let lib = build_library(&root, &root.join("target"))?;
     let table = Table::new(m);
     let xml = render(&table);
     let out = opts.out.unwrap_or_else(|| {
@@ -113,6 +112,10 @@ fn try_main() -> Result<(), String> {
     let png = icon::model_png(m)?;
     entries.push(("documentation/model.png".into(), png.clone()));
     entries.push(("model.png".into(), png));
+    entries.push((
+        format!("resources/{RESOURCE_FILE}"),
+        resource_json(m).into_bytes(),
+    ));
     for ei in CHAPTER_FILMS_GFCM2 {
         entries.push((
             format!("resources/film_EI_{ei}_gfcm2.json"),
@@ -165,8 +168,8 @@ fn write_cross_check(fmu: &Path, m: usize) -> Result<(), String> {
     Ok(())
 }
 
-/// Builds the cdylib in release for refinement m and returns the path of the .so.
-fn build_library(root: &Path, target: &Path, m: usize) -> Result<PathBuf, String> {
+/// Builds the cdylib in release (the same for every refinement) and returns the path of the .so.
+fn build_library(root: &Path, target: &Path) -> Result<PathBuf, String> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let status = Command::new(&cargo)
         .current_dir(root)
@@ -179,7 +182,6 @@ fn build_library(root: &Path, target: &Path, m: usize) -> Result<PathBuf, String
             "--target-dir",
         ])
         .arg(target)
-        .env("LAMFIN_REFINE", m.to_string())
         .status()
         .map_err(|e| format!("cannot run {cargo}: {e}"))?;
     if !status.success() {

@@ -10,9 +10,9 @@
 #![deny(unsafe_op_in_unsafe_fn)]
 
 use super::instance::{
-    resource_dir, serial, Category, FmiError, FmiResult, FmuState, Func, Instance, Kind, Status,
+    serial, Category, FmiError, FmiResult, FmuState, Func, Instance, Kind, Status,
 };
-use super::model_description::own_guid;
+use super::refinement::resolve;
 use std::collections::BTreeSet;
 use std::ffi::{c_char, c_int, c_uint, c_void, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -366,7 +366,8 @@ pub extern "C" fn fmi2SetDebugLogging(
     })
 }
 
-/// fmi2Instantiate: both kinds; NULL on a bad argument or a GUID of another build.
+/// fmi2Instantiate: both kinds; NULL on a bad argument, a GUID of another build, or resources
+/// whose refinement is not the GUID's.
 #[no_mangle]
 pub extern "C" fn fmi2Instantiate(
     instanceName: fmi2String,
@@ -429,35 +430,29 @@ pub extern "C" fn fmi2Instantiate(
             }
         };
         // SAFETY: a non-null fmuGUID is NUL-terminated.
-        match unsafe { string(fmuGUID, "fmuGUID") } {
-            Ok(g) if g == own_guid() => {}
-            Ok(g) => {
-                return refuse(format!(
-                    "fmuGUID {g} does not match this binary's {} (modelDescription.xml of another build?)",
-                    own_guid()
-                ))
-            }
+        let guid = match unsafe { string(fmuGUID, "fmuGUID") } {
+            Ok(g) => g,
             Err(e) => return refuse(e.message),
-        }
-        let resources = if fmuResourceLocation.is_null() {
+        };
+        let location = if fmuResourceLocation.is_null() {
             None
         } else {
             // SAFETY: non-null, NUL-terminated.
             match unsafe { string(fmuResourceLocation, "fmuResourceLocation") } {
-                Ok(uri) if resource_dir(uri).is_some() => Some(uri),
-                Ok(uri) => {
-                    return refuse(format!(
-                        "fmuResourceLocation {uri:?} is not a file URI (file:///path/to/resources)"
-                    ))
-                }
+                Ok(uri) => Some(uri),
                 Err(e) => return refuse(e.message),
             }
+        };
+        // The refinement m: resources/refinement.json, checked against the GUID.
+        let resolved = match resolve(guid, location) {
+            Ok(r) => r,
+            Err(msg) => return refuse(msg),
         };
         let log: super::instance::Logger = match logger {
             Some(l) => Box::new(move |s, cat, msg| l.log(s, cat, msg)),
             None => Box::new(|_, _, _| {}),
         };
-        match Instance::new(kind, &name, resources, loggingOn != FMI2_FALSE, log) {
+        match Instance::new(kind, &name, resolved, loggingOn != FMI2_FALSE, log) {
             Ok(inst) => {
                 let p = Box::into_raw(Box::new(Component { tag: LIVE, inst })) as fmi2Component;
                 registry(&LIVE_COMPONENTS).insert(p as usize);

@@ -7,9 +7,10 @@
 //! trajectory, and a restored FMU state reproduces the same numbers bit for bit.
 
 use super::model_description::LOG_CATEGORIES;
+use super::refinement::Resolved;
 use super::variables::{
-    integrator_from_value, integrator_value, param_fmi_name, table, Causality, Output, Role, Table,
-    Type, Variability, POWERS,
+    integrator_from_value, integrator_value, param_fmi_name, Causality, Output, Role, Table, Type,
+    Variability, POWERS,
 };
 use crate::integrate::simulator::{Snapshot, CLOSURE_LIMIT};
 use crate::integrate::{SimError, Simulator, Stats};
@@ -307,50 +308,28 @@ impl fmt::Debug for Instance {
     }
 }
 
-/// Parses an FMI resource location (`file:///dir`, `file:/dir`, with or without a trailing
-/// slash, %-escapes decoded) into a directory path.
-pub fn resource_dir(uri: &str) -> Option<PathBuf> {
-    let rest = uri
-        .strip_prefix("file://localhost")
-        .or_else(|| uri.strip_prefix("file://"))
-        .or_else(|| uri.strip_prefix("file:"))?;
-    let mut bytes = Vec::with_capacity(rest.len());
-    let b = rest.as_bytes();
-    let mut i = 0;
-    while i < b.len() {
-        if b[i] == b'%' && i + 2 < b.len() {
-            let hex = std::str::from_utf8(&b[i + 1..i + 3]).ok()?;
-            bytes.push(u8::from_str_radix(hex, 16).ok()?);
-            i += 3;
-        } else {
-            bytes.push(b[i]);
-            i += 1;
-        }
-    }
-    let mut s = String::from_utf8(bytes).ok()?;
-    while s.len() > 1 && s.ends_with('/') {
-        s.pop();
-    }
-    Some(PathBuf::from(s))
-}
-
 impl Instance {
-    /// fmi2Instantiate, after the ffi layer checked the pointers and the GUID.
+    /// fmi2Instantiate, after the ffi layer checked the pointers and [`super::refinement`]
+    /// found the table of the FMU's refinement (and what to log about how).
     pub fn new(
         kind: Kind,
         name: &str,
-        resource_location: Option<&str>,
+        resolved: Resolved,
         logging_on: bool,
         logger: Logger,
     ) -> FmiResult<Instance> {
-        let table = table();
+        let Resolved {
+            table,
+            resources,
+            notes,
+        } = resolved;
         let params = Params::default();
         let sim = Simulator::new(params.clone(), table.refine)
             .map_err(|e| FmiError::error(format!("default parameters refused: {e}")))?;
         let ws = sim.workspace().clone();
         // logStatusError is on unless switched off; the others follow loggingOn.
         let categories = [logging_on, logging_on, true, logging_on];
-        let mut inst = Instance {
+        let inst = Instance {
             kind,
             name: name.to_string(),
             logger,
@@ -359,7 +338,7 @@ impl Instance {
             logging_at_start: (logging_on, categories),
             mode: Mode::Instantiated,
             table,
-            resources: None,
+            resources,
             params,
             rebuild: false,
             dy: vec![0.0; table.n_states()],
@@ -372,22 +351,8 @@ impl Instance {
             tangent: None,
             last_error: None,
         };
-        if let Some(uri) = resource_location {
-            match resource_dir(uri) {
-                Some(dir) if dir.is_dir() => {
-                    inst.log(
-                        Category::Events,
-                        Status::Ok,
-                        &format!("fmi2Instantiate: resources in {}", dir.display()),
-                    );
-                    inst.resources = Some(dir);
-                }
-                _ => inst.log(
-                    Category::StatusWarning,
-                    Status::Warning,
-                    &format!("fmi2Instantiate: resource location {uri:?} is not a local directory"),
-                ),
-            }
+        for (category, status, message) in &notes {
+            inst.log(*category, *status, &format!("fmi2Instantiate: {message}"));
         }
         inst.log(
             Category::Events,
@@ -1480,21 +1445,8 @@ mod tests {
     use super::*;
 
     fn quiet(kind: Kind) -> Instance {
-        Instance::new(kind, "t", None, false, Box::new(|_, _, _| {})).unwrap()
-    }
-
-    #[test]
-    fn resource_locations() {
-        for uri in [
-            "file:///tmp/res",
-            "file:///tmp/res/",
-            "file:/tmp/res",
-            "file://localhost/tmp/res/",
-        ] {
-            assert_eq!(resource_dir(uri), Some(PathBuf::from("/tmp/res")), "{uri}");
-        }
-        assert_eq!(resource_dir("file:///a%20b/"), Some(PathBuf::from("/a b")));
-        assert_eq!(resource_dir("http://x/"), None);
+        let r = Resolved::bare(1).unwrap();
+        Instance::new(kind, "t", r, false, Box::new(|_, _, _| {})).unwrap()
     }
 
     #[test]

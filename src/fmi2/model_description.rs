@@ -1,13 +1,13 @@
 //! Renders modelDescription.xml from the variable table ([`super::variables`]); never edited
 //! by hand. The GUID is a hash of the rendered interface, so the library (which renders the
-//! same text for its own refinement) and the XML always agree.
+//! same text for the refinement it is instantiated for, see [`super::refinement`]) and the XML
+//! always agree, and a GUID names one refinement.
 
 use super::variables::{
     Causality, Initial, Table, Type, Variability, INTEGRATOR_ITEMS, MODEL_IDENTIFIER, MODEL_NAME,
 };
 use crate::model::GF_CM2;
 use std::fmt::Write;
-use std::sync::OnceLock;
 
 /// Log categories the FMU declares, in the order of [`super::instance::Category`].
 pub const LOG_CATEGORIES: [(&str, &str); 4] = [
@@ -86,8 +86,12 @@ fn variability(v: Variability) -> &'static str {
 
 const GUID_PLACEHOLDER: &str = "{GUID}";
 
-/// 128-bit FNV-1a of the text, formatted as a GUID.
-fn guid_of(text: &str) -> String {
+/// 128-bit FNV-1a of the text, formatted as a GUID whose third group is the refinement m (four
+/// hex digits) instead of hash bits: a GUID then names its m at a glance, and the library finds
+/// the m of a GUID by rendering one interface, not all of them (the size of the interface grows
+/// as m squared: rendering m = 1..=50 takes some 15 s). The other 112 bits still change with
+/// every byte of the interface.
+fn guid_of(text: &str, m: usize) -> String {
     let mut h: u128 = 0x6c62272e07bb014262b821756295c58d;
     for b in text.bytes() {
         h ^= b as u128;
@@ -95,30 +99,33 @@ fn guid_of(text: &str) -> String {
     }
     let x = format!("{h:032x}");
     format!(
-        "{{{}-{}-{}-{}-{}}}",
+        "{{{}-{}-{m:04x}-{}-{}}}",
         &x[0..8],
         &x[8..12],
-        &x[12..16],
         &x[16..20],
         &x[20..32]
     )
 }
 
+/// The refinement a GUID of this scheme names (its third group), without checking the rest:
+/// compare with [`guid`] of that refinement's table for that.
+pub fn guid_refinement(g: &str) -> Option<usize> {
+    let group = g.strip_prefix('{')?.split('-').nth(2)?;
+    if group.len() != 4 {
+        return None;
+    }
+    usize::from_str_radix(group, 16).ok()
+}
+
 /// The GUID of the FMU built for the table's refinement.
 pub fn guid(table: &Table) -> String {
-    guid_of(&render_template(table))
+    guid_of(&render_template(table), table.refine)
 }
 
 /// modelDescription.xml for the table.
 pub fn render(table: &Table) -> String {
     let t = render_template(table);
-    t.replacen(GUID_PLACEHOLDER, &guid_of(&t), 1)
-}
-
-/// The GUID of this library's own build (computed once).
-pub fn own_guid() -> &'static str {
-    static GUID: OnceLock<String> = OnceLock::new();
-    GUID.get_or_init(|| guid(super::variables::table()))
+    t.replacen(GUID_PLACEHOLDER, &guid_of(&t, table.refine), 1)
 }
 
 fn render_template(table: &Table) -> String {
@@ -325,6 +332,17 @@ mod tests {
         assert_ne!(a, guid(&Table::new(2)));
         assert_eq!(a.len(), 38);
         assert!(render(&Table::new(1)).contains(&a));
+        assert_eq!(guid_refinement(&a), Some(1));
+        assert_eq!(guid_refinement(&guid(&Table::new(12))), Some(12));
+        assert_eq!(&guid(&Table::new(12))[15..20], "000c-");
+        for bad in [
+            "",
+            "{wrong}",
+            "{0-0-0-0-0}",
+            "{00000000-0000-00x1-0000-000000000000}",
+        ] {
+            assert_eq!(guid_refinement(bad), None, "{bad}");
+        }
     }
 
     #[test]

@@ -14,27 +14,6 @@ pub const MODEL_IDENTIFIER: &str = "LaminatedFin";
 /// The model's name in modelDescription.xml.
 pub const MODEL_NAME: &str = "LaminatedFin";
 
-/// Film refinement m this library was built for: `LAMFIN_REFINE` at compile time (fmu-build's
-/// `--refine m`), 1 when unset (41 film joints).
-pub const REFINE: usize = parse_refine(option_env!("LAMFIN_REFINE"));
-
-const fn parse_refine(s: Option<&str>) -> usize {
-    let Some(s) = s else { return 1 };
-    let b = s.as_bytes();
-    let mut v = 0usize;
-    let mut i = 0;
-    while i < b.len() {
-        assert!(
-            b[i].is_ascii_digit(),
-            "LAMFIN_REFINE must be a positive integer"
-        );
-        v = v * 10 + (b[i] - b'0') as usize;
-        i += 1;
-    }
-    assert!(v >= 1, "LAMFIN_REFINE must be at least 1");
-    v
-}
-
 /// FMI causality.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Causality {
@@ -513,12 +492,6 @@ impl Table {
         deps.sort_unstable();
         Some(deps)
     }
-}
-
-/// The table of this library's own build ([`REFINE`]), built once.
-pub fn table() -> &'static Table {
-    static TABLE: std::sync::OnceLock<Table> = std::sync::OnceLock::new();
-    TABLE.get_or_init(|| Table::new(REFINE))
 }
 
 /// R1..R(n+1) then L1..Ln.

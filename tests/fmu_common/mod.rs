@@ -1,10 +1,13 @@
 //! The built FMU's shared library as an importer sees it, shared by the adversarial FMU tests
 //! (state machine table, misuse, property-based sequences): the `.so` is unpacked from
-//! `target/fmu/LaminatedFin.fmu` (or `LAMFIN_FMU`), loaded with libloading, and every one of
-//! the 44 functions of fmi2Functions.h is reached through a raw C function pointer.
+//! `target/fmu/LaminatedFin.fmu` (or `LAMFIN_FMU`) with its `resources/`, loaded with
+//! libloading, and every one of the 44 functions of fmi2Functions.h is reached through a raw C
+//! function pointer. Instances get the unpacked resources' URI, as an importer passes it, so
+//! the library reads its refinement from `resources/refinement.json`.
 #![allow(dead_code)]
 
-use lamfin::fmi2::variables::{table, Table};
+use lamfin::fmi2::refinement::{parse_resource_json, RESOURCE_FILE};
+use lamfin::fmi2::variables::Table;
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::io::Read;
 use std::path::PathBuf;
@@ -51,15 +54,26 @@ macro_rules! api {
         /// The FMU's functions.
         pub struct Api {
             pub guid: CString,
+            /// `file://` URI of the unpacked `resources/`.
+            pub resources: CString,
+            /// The table of the FMU's refinement (from its `resources/refinement.json`).
+            pub table: &'static Table,
             $( pub $field: unsafe extern "C" fn($($arg),*) $(-> $ret)?, )*
         }
         impl Api {
-            fn load(lib: &'static libloading::Library, guid: CString) -> Api {
+            fn load(
+                lib: &'static libloading::Library,
+                guid: CString,
+                resources: CString,
+                table: &'static Table,
+            ) -> Api {
                 // SAFETY: the symbols are the FMU's exported C functions with these signatures
                 // (fmi2Functions.h); the library is leaked, so the pointers stay valid.
                 unsafe {
                     Api {
                         guid,
+                        resources,
+                        table,
                         $( $field: *lib
                             .get::<unsafe extern "C" fn($($arg),*) $(-> $ret)?>(concat!($sym, "\0").as_bytes())
                             .unwrap_or_else(|e| panic!("{}: {e}", $sym)), )*
@@ -161,10 +175,38 @@ pub fn api() -> &'static Api {
             .read_to_end(&mut bytes)
             .unwrap();
         std::fs::write(&so, bytes).unwrap();
+        let resources = dir.join("resources");
+        for k in 0..zip.len() {
+            let mut f = zip.by_index(k).unwrap();
+            if let Some(rel) = f.name().strip_prefix("resources/").map(str::to_string) {
+                if !rel.is_empty() && !f.is_dir() {
+                    let path = resources.join(rel);
+                    std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+                    let mut data = Vec::new();
+                    f.read_to_end(&mut data).unwrap();
+                    std::fs::write(path, data).unwrap();
+                }
+            }
+        }
+        let text = std::fs::read_to_string(resources.join(RESOURCE_FILE))
+            .expect("resources/refinement.json in the .fmu");
+        let m = parse_resource_json(&text).expect("refinement.json parses");
+        let table: &'static Table = Box::leak(Box::new(Table::new(m)));
+        let uri = CString::new(format!("file://{}", resources.display())).unwrap();
         // SAFETY: loading the FMU's library runs no initialisers beyond Rust's std.
         let lib = unsafe { libloading::Library::new(&so) }.expect("load LaminatedFin.so");
-        Api::load(Box::leak(Box::new(lib)), CString::new(guid).unwrap())
+        Api::load(
+            Box::leak(Box::new(lib)),
+            CString::new(guid).unwrap(),
+            uri,
+            table,
+        )
     })
+}
+
+/// The variable table of the FMU under test.
+pub fn table() -> &'static Table {
+    api().table
 }
 
 /// One logged message.
@@ -213,8 +255,23 @@ pub struct Inst {
 unsafe impl Send for Inst {}
 
 impl Inst {
-    /// A new instance (loggingOn as given), panicking if refused.
+    /// A new instance (loggingOn as given) of the FMU under test, given its unpacked
+    /// resources; panics if refused.
     pub fn new(kind: c_int, logging_on: bool) -> Inst {
+        let api = api();
+        Inst::with(kind, logging_on, &api.guid, Some(&api.resources), api.table)
+            .unwrap_or_else(|logs| panic!("instantiate: {logs:?}"))
+    }
+
+    /// An instance with this GUID and resource location (None: NULL), whose variables are
+    /// those of `t`; the messages logged if refused.
+    pub fn with(
+        kind: c_int,
+        logging_on: bool,
+        guid: &CStr,
+        resources: Option<&CStr>,
+        t: &'static Table,
+    ) -> Result<Inst, Vec<Log>> {
         let api = api();
         let logs = Arc::new(Logs::default());
         let callbacks = Box::new(Callbacks {
@@ -230,22 +287,24 @@ impl Inst {
             (api.instantiate)(
                 name.as_ptr(),
                 kind,
-                api.guid.as_ptr(),
-                std::ptr::null(),
+                guid.as_ptr(),
+                resources.map_or(std::ptr::null(), CStr::as_ptr),
                 &*callbacks,
                 0,
                 logging_on as c_int,
             )
         };
-        assert!(!c.is_null(), "instantiate: {:?}", logs.lock().unwrap());
-        Inst {
+        if c.is_null() {
+            return Err(logs.lock().unwrap().clone());
+        }
+        Ok(Inst {
             api,
             c,
             kind,
             logs,
             _callbacks: callbacks,
-            t: table(),
-        }
+            t,
+        })
     }
 
     pub fn vr(&self, name: &str) -> u32 {

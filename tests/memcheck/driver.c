@@ -2,13 +2,18 @@
  * (scripts/memcheck.sh): Co-Simulation and Model Exchange instances made, stepped, saved and
  * restored through FMU states (also serialized), misused (NULL arrays, unknown value
  * references, bad steps, stale FMU states, double frees), reset and freed, many times over.
- * Exits non-zero if a call does not return what it should.
+ * The Co-Simulation instances get a resources directory (made here, refinement.json saying
+ * the m of NUMBER_OF_EVENT_INDICATORS = 40 m + 1) as an importer passes it; the Model Exchange
+ * ones a NULL location (the library then identifies m from the GUID); resources of another m
+ * are refused. Exits non-zero if a call does not return what it should.
  * Usage: driver path/to/LaminatedFin.so GUID NUMBER_OF_EVENT_INDICATORS [cycles] */
+#define _POSIX_C_SOURCE 200809L /* mkdtemp under -std=c99 */
 #include <dlfcn.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 typedef void *C;
 typedef int St;
@@ -47,6 +52,37 @@ static void *sym(const char *name) {
     return p;
 }
 
+/* A temporary resources directory (its path in d) whose refinement.json says m; its file
+ * URI in uri. */
+static int resources(char *d, size_t d_size, char *uri, size_t uri_size, int m) {
+    snprintf(d, d_size, "/tmp/lamfin-memcheck-XXXXXX");
+    if (!mkdtemp(d)) return -1;
+    char path[512];
+    snprintf(path, sizeof path, "%s/refinement.json", d);
+    FILE *f = fopen(path, "w");
+    if (!f) return -1;
+    fprintf(f, "{\"refine\": %d}\n", m);
+    fclose(f);
+    snprintf(uri, uri_size, "file://%s/", d);
+    return 0;
+}
+
+static char dir[256], other_dir[256]; /* the temporary resources directories */
+
+static void remove_resources(const char *d) {
+    char path[512];
+    if (!d[0]) return;
+    snprintf(path, sizeof path, "%s/refinement.json", d);
+    unlink(path);
+    rmdir(d);
+}
+
+/* At exit, on every path: the temporary resources directories. */
+static void cleanup(void) {
+    remove_resources(dir);
+    remove_resources(other_dir);
+}
+
 #define EXPECT(call, want)                                                                 \
     do {                                                                                   \
         St got_ = (call);                                                                  \
@@ -66,7 +102,15 @@ int main(int argc, char **argv) {
     /* One event indicator per film joint; the states are theta, omega and the joint angles. */
     size_t nz = (size_t)atoi(argv[3]), nx = nz + 2;
     int cycles = argc > 4 ? atoi(argv[4]) : 10;
-    if (nx > 1024) return 2;
+    if (nx > 1024 || nz < 41 || (nz - 1) % 40) return 2;
+    int m = (int)(nz - 1) / 40;
+    char uri[300], other_uri[300];
+    atexit(cleanup);
+    if (resources(dir, sizeof dir, uri, sizeof uri, m) ||
+        resources(other_dir, sizeof other_dir, other_uri, sizeof other_uri, m + 1)) {
+        perror("resources");
+        return 2;
+    }
     lib = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
     if (!lib) {
         fprintf(stderr, "dlopen: %s\n", dlerror());
@@ -117,9 +161,10 @@ int main(int argc, char **argv) {
         if (instantiate("x", 9, guid, NULL, &cb, 0, 0)) failures++;
         if (instantiate("x", 1, guid, "http://nowhere/", &cb, 0, 0)) failures++;
         if (instantiate("x", 1, guid, NULL, NULL, 0, 0)) failures++;
+        if (instantiate("x", 1, guid, other_uri, &cb, 0, 0)) failures++; /* m + 1's resources */
 
         /* Co-Simulation. */
-        C cs = instantiate("cs", 1, guid, "file:///tmp", &cb, 0, cycle % 2);
+        C cs = instantiate("cs", 1, guid, uri, &cb, 0, cycle % 2);
         if (!cs) return 3;
         EXPECT(set_debug_logging(cs, 1, 4, all), OK);
         EXPECT(setup(cs, 0, 0.0, 0.0, 0, 0.0), OK);
@@ -202,8 +247,9 @@ int main(int argc, char **argv) {
         EXPECT(reset(me), OK);
         free_instance(me);
     }
-    /* No dlclose: the library's process-wide caches (the variable table, built once) stay
-     * reachable, so memcheck's "definitely lost" counts only what a cycle fails to free. */
+    /* No dlclose: the library's process-wide caches (the variable tables and GUIDs, built
+     * once per refinement) stay reachable, so memcheck's "definitely lost" counts only what a
+     * cycle fails to free. */
     printf("driver: %d cycles, %d messages logged, %d failures\n", cycles, messages, failures);
     return failures ? 1 : 0;
 }

@@ -1,0 +1,412 @@
+//! The film refinement m of an instance, a run-time property of the FMU: one library build
+//! serves every m, and each FMU says which m it is in two places that must agree:
+//!
+//! - `resources/refinement.json`, written by fmu-build: one JSON object with one field,
+//!   `{"refine": m}` (an integer from 1 to [`MAX_REFINE`]; see [`resource_json`]);
+//! - the GUID of its modelDescription.xml, a hash of the interface rendered for that m
+//!   ([`super::model_description::guid`]), which the importer passes to fmi2Instantiate.
+//!
+//! [`resolve`] reads the first, checks it against the second and returns the variable table of
+//! that m. Tables are built on first use and kept for the life of the process (leaked: at most
+//! one per m, so at most [`MAX_REFINE`]), so every instance of a refinement shares one
+//! `&'static Table` and an instance never consults a global one.
+
+use super::instance::{Category, Status};
+use super::model_description::{guid, guid_refinement};
+use super::variables::Table;
+use std::path::{Path, PathBuf};
+use std::sync::{Mutex, MutexGuard};
+
+/// The largest refinement an FMU may be built for (2001 film joints).
+pub const MAX_REFINE: usize = 50;
+
+/// The resource file naming the FMU's refinement, relative to its `resources/` directory.
+pub const RESOURCE_FILE: &str = "refinement.json";
+
+/// The text of [`RESOURCE_FILE`] for refinement `m`: `{"refine": m}` and a newline.
+pub fn resource_json(m: usize) -> String {
+    format!("{{\"refine\": {m}}}\n")
+}
+
+#[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ResourceFile {
+    refine: usize,
+}
+
+/// The refinement written in the text of a [`RESOURCE_FILE`].
+pub fn parse_resource_json(text: &str) -> Result<usize, String> {
+    let f: ResourceFile =
+        serde_json::from_str(text).map_err(|e| format!("not {{\"refine\": m}}: {e}"))?;
+    if (1..=MAX_REFINE).contains(&f.refine) {
+        Ok(f.refine)
+    } else {
+        Err(format!("refine = {} is outside 1..={MAX_REFINE}", f.refine))
+    }
+}
+
+/// Parses an FMI resource location into a directory path: `file:///dir`, `file:/dir` and
+/// `file://localhost/dir` (RFC 8089; fmpy passes Python's `Path.as_uri()`, i.e.
+/// `file:///dir` with %-escapes, no trailing slash), with or without trailing slashes,
+/// %-escapes decoded. None for another scheme, another host, a relative path or a malformed
+/// escape.
+pub fn resource_dir(uri: &str) -> Option<PathBuf> {
+    let rest = uri.strip_prefix("file:")?;
+    let path = match rest.strip_prefix("//") {
+        Some(auth_path) => {
+            let slash = auth_path.find('/')?;
+            let (host, path) = auth_path.split_at(slash);
+            if !(host.is_empty() || host.eq_ignore_ascii_case("localhost")) {
+                return None;
+            }
+            path
+        }
+        None => rest,
+    };
+    if !path.starts_with('/') {
+        return None;
+    }
+    let b = path.as_bytes();
+    let mut bytes = Vec::with_capacity(b.len());
+    let mut i = 0;
+    while i < b.len() {
+        if b[i] == b'%' {
+            let hex = b.get(i + 1..i + 3)?;
+            let hex = std::str::from_utf8(hex).ok()?;
+            bytes.push(u8::from_str_radix(hex, 16).ok()?);
+            i += 3;
+        } else {
+            bytes.push(b[i]);
+            i += 1;
+        }
+    }
+    let mut s = String::from_utf8(bytes).ok()?;
+    while s.len() > 1 && s.ends_with('/') {
+        s.pop();
+    }
+    Some(PathBuf::from(s))
+}
+
+/// Tables and GUIDs computed so far, by m - 1.
+struct Cache {
+    tables: Vec<Option<&'static Table>>,
+    guids: Vec<Option<String>>,
+}
+
+static CACHE: Mutex<Cache> = Mutex::new(Cache {
+    tables: Vec::new(),
+    guids: Vec::new(),
+});
+
+fn cache() -> MutexGuard<'static, Cache> {
+    // No panic happens while the lock is held (Table::new and the rendering do not panic);
+    // recover from poisoning all the same.
+    let mut c = CACHE.lock().unwrap_or_else(|p| p.into_inner());
+    if c.tables.is_empty() {
+        c.tables = vec![None; MAX_REFINE];
+        c.guids = vec![None; MAX_REFINE];
+    }
+    c
+}
+
+/// The variable table of refinement `m` (None outside 1..=[`MAX_REFINE`]), built once.
+pub fn table(m: usize) -> Option<&'static Table> {
+    if !(1..=MAX_REFINE).contains(&m) {
+        return None;
+    }
+    let mut c = cache();
+    Some(table_in(&mut c, m))
+}
+
+fn table_in(c: &mut Cache, m: usize) -> &'static Table {
+    *c.tables[m - 1].get_or_insert_with(|| Box::leak(Box::new(Table::new(m))))
+}
+
+/// The GUID of the FMU of refinement `m` (None outside 1..=[`MAX_REFINE`]), computed once.
+pub fn guid_of_refinement(m: usize) -> Option<String> {
+    if !(1..=MAX_REFINE).contains(&m) {
+        return None;
+    }
+    let mut c = cache();
+    Some(guid_in(&mut c, m))
+}
+
+fn guid_in(c: &mut Cache, m: usize) -> String {
+    if let Some(g) = &c.guids[m - 1] {
+        return g.clone();
+    }
+    // Only the GUID is kept: the tables of the refinements that are not instantiated are
+    // dropped (the one of m = 50 holds some 2000 joints' variables).
+    let g = match c.tables[m - 1] {
+        Some(t) => guid(t),
+        None => guid(&Table::new(m)),
+    };
+    c.guids[m - 1] = Some(g.clone());
+    g
+}
+
+/// The refinement whose GUID is `g`, if any: the one its third group names
+/// ([`guid_refinement`]), if `g` is that refinement's GUID.
+pub fn refinement_of_guid(g: &str) -> Option<usize> {
+    let m = guid_refinement(g).filter(|m| (1..=MAX_REFINE).contains(m))?;
+    let mut c = cache();
+    (guid_in(&mut c, m) == g).then_some(m)
+}
+
+/// What fmi2Instantiate found: the instance's table, its resources directory (if it exists)
+/// and what to log once the instance (hence its logging filter) exists.
+#[derive(Debug)]
+pub struct Resolved {
+    /// The variable table of the FMU's refinement.
+    pub table: &'static Table,
+    /// The resources directory, if the location names an existing one.
+    pub resources: Option<PathBuf>,
+    /// Messages for the instance's log: (category, status, text).
+    pub notes: Vec<(Category, Status, String)>,
+}
+
+impl Resolved {
+    /// The table of refinement `m` with no resources and nothing to log (for tests of the
+    /// safe instance).
+    pub fn bare(m: usize) -> Option<Resolved> {
+        Some(Resolved {
+            table: table(m)?,
+            resources: None,
+            notes: Vec::new(),
+        })
+    }
+}
+
+/// The refinement of the FMU being instantiated with `fmu_guid` and `location` (the
+/// `fmuResourceLocation`, None when the importer passed NULL): the m of
+/// `resources/refinement.json`, whose GUID must be `fmu_guid`. Err (the message to log) when
+/// they disagree, the file does not parse, or the location is not a file URI.
+///
+/// When the file cannot be read (a NULL location, which FMI 2.0 importers sometimes pass, a
+/// directory that does not exist or has no refinement.json), m is identified from the GUID
+/// instead, with a warning that says so. That is as safe as reading the file: the GUID is a
+/// hash of the whole interface of one m (and of this version), so it names at most one m and
+/// the table found is exactly the one the importer's modelDescription.xml describes; what
+/// refusing would add is only a failure for an importer that never reads resources. A GUID of
+/// no refinement is refused as before.
+pub fn resolve(fmu_guid: &str, location: Option<&str>) -> Result<Resolved, String> {
+    let mut notes = Vec::new();
+    let Some(uri) = location else {
+        let m = from_guid(fmu_guid, "fmuResourceLocation is NULL")?;
+        notes.push((
+            Category::StatusWarning,
+            Status::Warning,
+            format!(
+                "fmuResourceLocation is NULL, so resources/{RESOURCE_FILE} was not read: \
+                 refinement m = {m} identified from fmuGUID"
+            ),
+        ));
+        return resolved(m, None, notes);
+    };
+    let dir = resource_dir(uri).ok_or_else(|| {
+        format!("fmuResourceLocation {uri:?} is not a file URI (file:///path/to/resources)")
+    })?;
+    let resources = dir.is_dir().then(|| dir.clone());
+    if resources.is_some() {
+        notes.push((
+            Category::Events,
+            Status::Ok,
+            format!("resources in {}", dir.display()),
+        ));
+    }
+    let file = dir.join(RESOURCE_FILE);
+    let text = match std::fs::read_to_string(&file) {
+        Ok(text) => text,
+        Err(e) => {
+            let m = from_guid(
+                fmu_guid,
+                &format!("{} cannot be read ({e})", file.display()),
+            )?;
+            let why = if resources.is_some() {
+                format!("{} cannot be read ({e})", file.display())
+            } else {
+                format!("resource location {uri:?} is not a local directory")
+            };
+            notes.push((
+                Category::StatusWarning,
+                Status::Warning,
+                format!("{why}: refinement m = {m} identified from fmuGUID"),
+            ));
+            return resolved(m, resources, notes);
+        }
+    };
+    let m = parse_resource_json(&text).map_err(|e| format!("{}: {e}", file.display()))?;
+    let want = guid_of_refinement(m).unwrap_or_default();
+    if fmu_guid != want {
+        return Err(mismatch(fmu_guid, &file, m, &want));
+    }
+    notes.push((
+        Category::Events,
+        Status::Ok,
+        format!("refinement m = {m} (from {})", file.display()),
+    ));
+    resolved(m, resources, notes)
+}
+
+fn resolved(
+    m: usize,
+    resources: Option<PathBuf>,
+    notes: Vec<(Category, Status, String)>,
+) -> Result<Resolved, String> {
+    Ok(Resolved {
+        table: table(m).ok_or(format!("refinement m = {m} out of range"))?,
+        resources,
+        notes,
+    })
+}
+
+fn from_guid(fmu_guid: &str, why: &str) -> Result<usize, String> {
+    refinement_of_guid(fmu_guid).ok_or_else(|| {
+        format!(
+            "fmuGUID {fmu_guid} is the GUID of no refinement m = 1..={MAX_REFINE} of this binary \
+             (modelDescription.xml of another build or version?), and the refinement cannot be \
+             read from the resources: {why}"
+        )
+    })
+}
+
+fn mismatch(fmu_guid: &str, file: &Path, m: usize, want: &str) -> String {
+    let other = match refinement_of_guid(fmu_guid) {
+        Some(k) => format!("the modelDescription.xml of refinement m = {k}"),
+        None => "no refinement of this binary (another build or version?)".into(),
+    };
+    format!(
+        "the resources and the modelDescription.xml disagree: {} says refinement m = {m}, whose \
+         GUID is {want}, but fmuGUID is {fmu_guid}, {other}",
+        file.display()
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn resource_locations() {
+        for uri in [
+            "file:///tmp/res",
+            "file:///tmp/res/",
+            "file:/tmp/res",
+            "file:/tmp/res//",
+            "file://localhost/tmp/res/",
+            "file://LOCALHOST/tmp/res",
+            "file:///tmp/%72es",
+        ] {
+            assert_eq!(resource_dir(uri), Some(PathBuf::from("/tmp/res")), "{uri}");
+        }
+        // fmpy: pathlib.Path("/tmp/a b/resources").as_uri().
+        assert_eq!(
+            resource_dir("file:///tmp/a%20b/resources"),
+            Some(PathBuf::from("/tmp/a b/resources"))
+        );
+        assert_eq!(resource_dir("file:///a%20b/"), Some(PathBuf::from("/a b")));
+        assert_eq!(
+            resource_dir("file:///%C3%A9t%C3%A9"),
+            Some(PathBuf::from("/\u{e9}t\u{e9}"))
+        );
+        assert_eq!(resource_dir("file:///"), Some(PathBuf::from("/")));
+        for bad in [
+            "http://x/",
+            "resources/",
+            "C:\\temp",
+            "file://otherhost/tmp/res",
+            "file:relative/res",
+            "file://",
+            "file:///a%2",
+            "file:///a%zz",
+            "file:///%FF",
+        ] {
+            assert_eq!(resource_dir(bad), None, "{bad}");
+        }
+    }
+
+    #[test]
+    fn resource_file_round_trips_and_refuses_nonsense() {
+        for m in [1, 2, MAX_REFINE] {
+            assert_eq!(parse_resource_json(&resource_json(m)), Ok(m));
+        }
+        assert_eq!(resource_json(2), "{\"refine\": 2}\n");
+        for bad in [
+            "",
+            "{}",
+            "{\"refine\": 0}",
+            "{\"refine\": 51}",
+            "{\"refine\": -1}",
+            "{\"refine\": 1.5}",
+            "{\"refine\": \"2\"}",
+            "{\"refine\": 2, \"extra\": 1}",
+        ] {
+            assert!(parse_resource_json(bad).is_err(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn tables_are_shared_and_guids_identify_the_refinement() {
+        let a = table(2).unwrap();
+        assert!(std::ptr::eq(a, table(2).unwrap()));
+        assert_eq!(a.refine, 2);
+        assert!(table(0).is_none() && table(MAX_REFINE + 1).is_none());
+        let g3 = guid_of_refinement(3).unwrap();
+        assert_eq!(g3, guid(&Table::new(3)));
+        assert_eq!(refinement_of_guid(&g3), Some(3));
+        assert_eq!(refinement_of_guid(&guid_of_refinement(1).unwrap()), Some(1));
+        assert_eq!(refinement_of_guid("{wrong}"), None);
+        // The right third group, the wrong hash: no refinement.
+        let forged = "{00000000-0000-0003-0000-000000000000}";
+        assert_eq!(refinement_of_guid(forged), None);
+    }
+
+    fn temp_resources(tag: &str, text: Option<&str>) -> PathBuf {
+        let dir =
+            std::env::temp_dir().join(format!("lamfin-refinement-{tag}-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        if let Some(t) = text {
+            std::fs::write(dir.join(RESOURCE_FILE), t).unwrap();
+        }
+        dir
+    }
+
+    #[test]
+    fn resolve_reads_the_file_checks_the_guid_and_falls_back_on_the_guid() {
+        let g1 = guid_of_refinement(1).unwrap();
+        let g2 = guid_of_refinement(2).unwrap();
+        let d2 = temp_resources("m2", Some(&resource_json(2)));
+        let uri = format!("file://{}/", d2.display());
+        let r = resolve(&g2, Some(&uri)).unwrap();
+        assert_eq!(r.table.refine, 2);
+        assert_eq!(r.resources.as_deref(), Some(d2.as_path()));
+        assert!(r.notes.iter().all(|n| n.1 == Status::Ok), "{:?}", r.notes);
+        // The resources say m = 2, the modelDescription is m = 1's: refused, naming both.
+        let e = resolve(&g1, Some(&uri)).unwrap_err();
+        assert!(e.contains("m = 2") && e.contains(&g2), "{e}");
+        assert!(e.contains(&g1) && e.contains("m = 1"), "{e}");
+        // NULL, a missing directory, a directory without the file: the GUID decides, warned.
+        let empty = temp_resources("empty", None);
+        for loc in [
+            None,
+            Some("file:///nonexistent/lamfin/".to_string()),
+            Some(format!("file://{}", empty.display())),
+        ] {
+            let r = resolve(&g2, loc.as_deref()).unwrap();
+            assert_eq!(r.table.refine, 2, "{loc:?}");
+            let warnings: Vec<_> = r.notes.iter().filter(|n| n.1 == Status::Warning).collect();
+            assert_eq!(warnings.len(), 1, "{loc:?}: {:?}", r.notes);
+            assert!(warnings[0].2.contains("identified from fmuGUID"));
+            assert!(resolve("{wrong}", loc.as_deref())
+                .unwrap_err()
+                .contains("{wrong}"));
+        }
+        // A file that does not parse is a broken FMU, not a missing file: refused.
+        let broken = temp_resources("broken", Some("{\"refine\": 0}"));
+        let e = resolve(&g1, Some(&format!("file:{}", broken.display()))).unwrap_err();
+        assert!(e.contains(RESOURCE_FILE) && e.contains("outside"), "{e}");
+        assert!(resolve(&g1, Some("http://x/"))
+            .unwrap_err()
+            .contains("file URI"));
+    }
+}
