@@ -1,6 +1,17 @@
-//! documentation/index.html, generated from the variable table.
+//! documentation/index.html, generated from the variable table (one page per refinement m).
+//!
+//! The page's fmpy example is run by tests/python/test_fmu_docs.py as the page shows it: the
+//! code block `#fmpy-example` must print exactly the text of `#fmpy-example-output`, which is
+//! computed here by the physics library the way the FMU runs it (Co-Simulation at the default
+//! parameters: RK-Gill, steps of dt_internal = 1 ms, landing on each 1 ms communication point).
 
-use lamfin::fmi2::variables::{Causality, Initial, Table, Variability, MODEL_IDENTIFIER};
+use lamfin::fmi2::refinement::RESOURCE_FILE;
+use lamfin::fmi2::variables::{
+    Causality, Initial, Role, Table, Type, Variability, Variable, INTEGRATOR_ITEMS,
+    MODEL_IDENTIFIER,
+};
+use lamfin::integrate::Simulator;
+use lamfin::model::Params;
 
 fn esc(s: &str) -> String {
     s.replace('&', "&amp;")
@@ -8,8 +19,62 @@ fn esc(s: &str) -> String {
         .replace('>', "&gt;")
 }
 
+/// The example's constant torque tau_A [N m] and its stop time [s].
+const EXAMPLE_TORQUE: f64 = 0.02;
+const EXAMPLE_STOP: f64 = 0.2;
+
+/// The .fmu name fmu-build gives refinement m by default (the example opens it by that name).
+fn fmu_file_name(m: usize) -> String {
+    if m == 1 {
+        format!("{MODEL_IDENTIFIER}.fmu")
+    } else {
+        format!("{MODEL_IDENTIFIER}_m{m}.fmu")
+    }
+}
+
+/// What the example prints: theta at the stop time, run by the physics library.
+fn example_output(m: usize) -> Result<String, String> {
+    let mut sim = Simulator::new(Params::default(), m).map_err(|e| e.to_string())?;
+    sim.set_input(EXAMPLE_TORQUE);
+    let steps = (EXAMPLE_STOP / 1e-3).round() as usize;
+    for _ in 0..steps {
+        sim.advance(1e-3)
+            .map_err(|e| format!("documentation example: {e}"))?;
+    }
+    Ok(example_line(EXAMPLE_STOP, sim.state()[0]))
+}
+
+/// The example's print statement, in Rust (the Python is `f"theta({t:.1f} s) = {v:.4f} rad"`).
+fn example_line(t: f64, theta: f64) -> String {
+    format!("theta({t:.1} s) = {theta:.4} rad")
+}
+
+/// The start value as the variable's type shows it: a Real as its shortest round-trip
+/// decimal, an Enumeration as its item's name with its value, `rk_gill (1)`. (The table has no
+/// Integer, Boolean or String variables; a new type must say here how it is printed.)
+fn start_text(v: &Variable) -> String {
+    match (v.start, v.ty) {
+        (Some(s), Type::Real) => format!("{s:?}"),
+        (Some(s), Type::Enumeration) => {
+            let items: &[(&str, &str)] = match v.role {
+                Role::Integrator => &INTEGRATOR_ITEMS,
+                _ => &[],
+            };
+            let k = s as i64;
+            match usize::try_from(k - 1).ok().and_then(|i| items.get(i)) {
+                Some((name, _)) => format!("{name} ({k})"),
+                None => k.to_string(),
+            }
+        }
+        (None, _) if v.initial == Some(Initial::Calculated) => "calculated".into(),
+        (None, _) => String::new(),
+    }
+}
+
 /// The page.
-pub fn index_html(t: &Table) -> String {
+pub fn index_html(t: &Table) -> Result<String, String> {
+    let example_out = example_output(t.refine)?;
+    let fmu_name = fmu_file_name(t.refine);
     let mut rows = String::new();
     for v in &t.vars {
         let causality = match v.causality {
@@ -23,11 +88,7 @@ pub fn index_html(t: &Table) -> String {
             Variability::Tunable => "tunable",
             Variability::Continuous => "continuous",
         };
-        let start = match (v.initial, v.start) {
-            (_, Some(s)) => format!("{s:?}"),
-            (Some(Initial::Calculated), None) => "calculated".into(),
-            _ => String::new(),
-        };
+        let start = start_text(v);
         let unit = match v.display_unit {
             Some(d) => format!("{} (display {d})", v.unit),
             None => v.unit.to_string(),
@@ -41,7 +102,7 @@ pub fn index_html(t: &Table) -> String {
             esc(&v.description)
         );
     }
-    format!(
+    Ok(format!(
         r#"<!DOCTYPE html>
 <html lang="en">
 <head><meta charset="utf-8"><title>{id}: the laminated fin robot</title>
@@ -51,8 +112,11 @@ pub fn index_html(t: &Table) -> String {
 <h1>{id}: the laminated fin robot (FMI 2.0, Model Exchange and Co-Simulation)</h1>
 
 <h2>What the model is</h2>
-<p><img src="model.png" width="256" height="256" style="float:right;margin:0 0 1em 1em"
-alt="The fin (orange) on its pivot inside the film loop (blue) at rest, top view"></p>
+<figure style="float:right;margin:0 0 1em 1em;text-align:center">
+<img src="model.png" width="256" height="256"
+alt="The fin (orange) on its pivot inside the film loop (blue) at rest, top view">
+<figcaption>The fin and the film at rest (top view)</figcaption>
+</figure>
 <p>A rigid fin (an 80 mm plate, 2 mm thick) pivots on a motor joint at the origin inside a
 closed loop of plastic film: {links} massless links of {l_mm} mm joined by {joints} passive
 elastic revolute joints (right chain R1..R{nr} first, then L1..L{n}; film refinement m = {m}).
@@ -60,6 +124,33 @@ The film touches the fin through penalty contacts at its joints, is pushed back 
 hydrodynamic drag when it moves outward, and the fluid it encloses (Fluorinert FC-3283) adds
 inertia to the fin. After "Dynamic Modeling of a Serial Link Robot Laminated with Plastic Film"
 (IntechOpen, 2018). All units SI.</p>
+
+<h2>Platforms</h2>
+<p>The binary in this FMU is for <b>linux64 only</b> (<code>binaries/linux64/{id}.so</code>,
+x86-64 Linux). On Windows or macOS, build the FMU from the source on that platform, with the
+same two commands as on Linux, run from the source tree: <code>bash scripts/main.sh</code> builds
+the FMU and runs the chapter's experiment; <code>bash scripts/test-all.sh</code> runs every
+test.</p>
+
+<h2>Using it from Python (fmpy)</h2>
+<p>Co-Simulation for {stop} s under a constant motor torque tau_A = {torque} N m (a start value
+of the input), recording two outputs, then reading the fin's last angle:</p>
+<pre><code class="language-python" id="fmpy-example">from fmpy import simulate_fmu
+
+result = simulate_fmu(
+    "{fmu_name}",
+    fmi_type="CoSimulation",
+    stop_time={stop},
+    output_interval=1e-3,
+    start_values={{"tau_A": {torque}}},
+    output=["theta", "tau_p"],
+)
+print(f"theta({{result['time'][-1]:.1f}} s) = {{result['theta'][-1]:.4f}} rad")
+</code></pre>
+<p>It prints:</p>
+<pre id="fmpy-example-output">{example_out}</pre>
+<p>Model Exchange works the same way with <code>fmi_type="ModelExchange"</code> (fmpy's CVode
+integrates the states). Any parameter of the table below can be a start value, by name.</p>
 
 <h2>Equations in brief</h2>
 <ul>
@@ -120,8 +211,9 @@ continuous-time mode, NaN or infinite values (by variable name), values out of r
 call; sets of values that only fail together, at fmi2ExitInitializationMode), a
 currentCommunicationPoint more than 1e-9 (relative) from the FMU's time, a step that is not
 positive or goes past stopTime, FMU states that are not this FMU's live ones or whose bytes do
-not parse. fmi2Instantiate returns NULL for a wrong GUID, an unknown fmuType, no logger or a
-resource location that is not a file URI.</li>
+not parse. fmi2Instantiate returns NULL for a wrong GUID, an unknown fmuType, no logger, a
+resource location that is not a file URI, or a <code>resources/{refinement_file}</code> that does not
+parse or names another refinement than the GUID's (the message names both).</li>
 <li>A simulation that cannot go on (non-finite state, film loop closure beyond its bound, the
 rate solve's Newton iteration failing, the adaptive step under its minimum) makes fmi2DoStep
 return fmi2Error with the time and the cause in the log; the instance keeps the state of the last
@@ -136,8 +228,18 @@ NaN.</li>
 </ul>
 
 <h2>Resources</h2>
-<p><code>resources/film_EI_&lt;EI&gt;_gfcm2.json</code>: the chapter's three films (EI = 3.14, 31.4 and
-314 gf cm&sup2;) as the physics library's parameter files; set the FMU's parameters from them.</p>
+<ul>
+<li><code>resources/{refinement_file}</code>: <code>{{"refine": {m}}}</code>, this FMU's film
+refinement m. The binary is the same for every m: it reads m from this file at fmi2Instantiate
+and checks it against the GUID (whose third group is m in hexadecimal). If the importer passes
+no resource location, m is taken from the GUID, with a warning. Do not edit it: build the FMU of
+another m with <code>cargo run --release -p fmu-build -- --refine m</code>.</li>
+<li><code>resources/film_EI_&lt;EI&gt;_gfcm2.json</code>: the chapter's three films (EI = 3.14,
+31.4 and 314 gf cm&sup2;), one JSON object of parameter values keyed by the FMU's variable names
+(<code>EI</code>, <code>dt_internal</code>, ...). Load one as fmpy start values from the
+unpacked FMU:
+<code>simulate_fmu("{fmu_name}", start_values=json.load(open("resources/film_EI_314_gfcm2.json")), ...)</code>.</li>
+</ul>
 
 <h2>Variables</h2>
 <table>
@@ -153,5 +255,10 @@ NaN.</li>
         nr = t.n + 1,
         n = t.n,
         m = t.refine,
-    )
+        example_out = esc(&example_out),
+        refinement_file = RESOURCE_FILE,
+        fmu_name = esc(&fmu_name),
+        stop = EXAMPLE_STOP,
+        torque = EXAMPLE_TORQUE,
+    ))
 }

@@ -105,7 +105,7 @@ fn try_main() -> Result<(), String> {
         (format!("binaries/linux64/{MODEL_IDENTIFIER}.so"), so),
         (
             "documentation/index.html".into(),
-            docs::index_html(&table).into_bytes(),
+            docs::index_html(&table)?.into_bytes(),
         ),
     ];
     // The icon importers show, at the root, and the same picture for the documentation page.

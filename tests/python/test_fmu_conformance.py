@@ -31,6 +31,8 @@ def test_zip_layout(fmu_path):
         "modelDescription.xml",
         "binaries/linux64/LaminatedFin.so",
         "documentation/index.html",
+        "documentation/model.png",
+        "resources/refinement.json",
         "resources/film_EI_3.14_gfcm2.json",
         "resources/film_EI_31.4_gfcm2.json",
         "resources/film_EI_314_gfcm2.json",

@@ -1,6 +1,8 @@
-"""fmu-build --refine 2: a finer film is a separate FMU with its own variable count and GUID;
-it validates and runs like the default one."""
+"""fmu-build --refine 2: a finer film is a separate FMU with its own variable count and GUID
+(and resources/refinement.json saying m = 2), the same binary as the default one; it validates
+and runs like the default one."""
 
+import json
 import subprocess
 import zipfile
 import xml.etree.ElementTree as ET
@@ -29,6 +31,10 @@ def test_refined_fmu_validates_and_runs(refined, fmu_path):
     vrs = [int(v.get("valueReference")) for v in
            ET.fromstring(zipfile.ZipFile(refined).read("modelDescription.xml")).iter("ScalarVariable")]
     assert len(vrs) == len(set(vrs))
+    so = "binaries/linux64/LaminatedFin.so"
+    assert zipfile.ZipFile(refined).read(so) == zipfile.ZipFile(fmu_path).read(so)
+    assert json.loads(zipfile.ZipFile(refined).read("resources/refinement.json")) == {"refine": 2}
+    assert json.loads(zipfile.ZipFile(fmu_path).read("resources/refinement.json")) == {"refine": 1}
     r = simulate_fmu(refined, fmi_type="CoSimulation", stop_time=0.1, output_interval=1e-3,
                      start_values={"tau_A": 0.02}, output=["theta", "f_contact[81]", "closure_residual"])
     coarse = simulate_fmu(fmu_path, fmi_type="CoSimulation", stop_time=0.1, output_interval=1e-3,

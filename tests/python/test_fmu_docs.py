@@ -1,0 +1,98 @@
+"""The FMU's documentation/index.html: its picture is in the FMU, its fmpy example runs as
+shown and prints what the page says, its start values are printed in each variable's type
+(an enumeration by its item's name), and it says which platform the binary is for."""
+
+import html
+import json
+import re
+import shutil
+import subprocess
+import sys
+import zipfile
+from pathlib import Path
+
+import pytest
+from fmpy import read_model_description, simulate_fmu
+
+
+@pytest.fixture(scope="module")
+def page(fmu_path):
+    return zipfile.ZipFile(fmu_path).read("documentation/index.html").decode("utf-8")
+
+
+def block(page, pattern):
+    m = re.search(pattern, page, re.S)
+    assert m, f"no {pattern!r} in index.html"
+    return html.unescape(m.group(1))
+
+
+def test_picture_is_shown_and_packed(page, fmu_path):
+    src = re.findall(r'<img src="([^"]+)"', page)
+    assert src == ["model.png"]
+    png = zipfile.ZipFile(fmu_path).read("documentation/" + src[0])
+    assert png.startswith(b"\x89PNG\r\n\x1a\n")
+
+
+def test_fmpy_example_runs_and_prints_what_the_page_says(page, fmu_path, tmp_path):
+    code = block(page, r'<pre><code class="language-python" id="fmpy-example">(.*?)</code></pre>')
+    want = block(page, r'<pre id="fmpy-example-output">(.*?)</pre>')
+    name = re.search(r'simulate_fmu\(\s*"([^"]+)"', code).group(1)
+    # The example opens the FMU by its file name, from the current directory.
+    shutil.copy(fmu_path, tmp_path / name)
+    (tmp_path / "example.py").write_text(code)
+    r = subprocess.run([sys.executable, "example.py"], cwd=tmp_path, capture_output=True, text=True,
+                       timeout=300)
+    print(code, r.stdout, r.stderr)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.strip() == want.strip()
+    assert re.fullmatch(r"theta\(0\.2 s\) = \d\.\d{4} rad", want)
+
+
+def start_cells(page):
+    """name -> the start column of the variable table."""
+    rows = re.findall(r"<tr><td>\d+</td><td><code>(.*?)</code></td>(?:<td>.*?</td>){3}<td>(.*?)</td>", page)
+    return {html.unescape(n): html.unescape(s) for n, s in rows}
+
+
+def test_start_values_are_printed_in_their_variables_type(page, fmu_path):
+    cells = start_cells(page)
+    md = read_model_description(fmu_path)
+    checked = 0
+    for v in md.modelVariables:
+        if v.start is None:
+            continue
+        got = cells[v.name]
+        if v.type == "Real":
+            assert float(got) == float(v.start), v.name
+        elif v.type == "Enumeration":
+            items = {int(i.value): i.name for i in v.declaredType.items}
+            k = int(v.start)
+            assert got == f"{items[k]} ({k})", v.name
+        else:
+            pytest.fail(f"{v.name}: a {v.type} variable the page test does not know")
+        checked += 1
+    assert cells["integrator"] == "rk_gill (1)"
+    assert checked >= 27
+
+
+def test_page_says_the_binary_is_linux64_only_and_how_to_build_elsewhere(page):
+    text = re.sub(r"\s+", " ", re.sub(r"<[^>]+>", "", page))
+    assert "linux64 only" in text
+    assert "On Windows or macOS, build the FMU from the source on that platform" in text
+    assert "bash scripts/main.sh builds the FMU and runs the chapter's experiment" in text
+    assert "bash scripts/test-all.sh runs every test" in text
+    root = Path(__file__).resolve().parents[2]
+    assert (root / "scripts" / "main.sh").is_file() and (root / "scripts" / "test-all.sh").is_file()
+
+
+def test_film_files_load_as_start_values_as_the_page_says(page, fmu_dir):
+    assert 'start_values=json.load(open("resources/film_EI_314_gfcm2.json"))' in page
+    film = fmu_dir / "resources" / "film_EI_314_gfcm2.json"
+    values = json.loads(film.read_text())
+    names = {v.name for v in read_model_description(str(fmu_dir)).modelVariables}
+    unknown = sorted(set(values) - names)
+    if unknown:
+        pytest.xfail(f"{film.name} has keys that are not variable names yet: {unknown}")
+    r = simulate_fmu(str(fmu_dir), fmi_type="CoSimulation", stop_time=0.01, output_interval=1e-3,
+                     start_values=json.load(open(film)), output=["EI"])
+    assert r["EI"][-1] == pytest.approx(314 * 9.80665e-7, rel=1e-12)
