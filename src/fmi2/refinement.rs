@@ -119,7 +119,7 @@ pub fn table(m: usize) -> Option<&'static Table> {
 }
 
 fn table_in(c: &mut Cache, m: usize) -> &'static Table {
-    *c.tables[m - 1].get_or_insert_with(|| Box::leak(Box::new(Table::new(m))))
+    c.tables[m - 1].get_or_insert_with(|| Box::leak(Box::new(Table::new(m))))
 }
 
 /// The GUID of the FMU of refinement `m` (None outside 1..=[`MAX_REFINE`]), computed once.
