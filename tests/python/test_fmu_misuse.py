@@ -137,9 +137,14 @@ def make(lib, md):
         i.free()
 
 
-def test_instantiation_refuses_bad_arguments(make):
+def test_instantiation_refuses_bad_arguments(make, fmu_dir, tmp_path):
+    # The resources of another refinement than the modelDescription's GUID (m = 1).
+    other = tmp_path / "resources of m2"
+    other.mkdir()
+    (other / "refinement.json").write_text('{"refine": 2}\n')
     for kw, piece in [
-        (dict(guid="{00000000-0000-0000-0000-000000000000}"), "does not match"),
+        (dict(guid="{00000000-0000-0000-0000-000000000000}"), "is the GUID of no refinement"),
+        (dict(resources=other.as_uri().encode()), "the resources and the modelDescription.xml disagree"),
         (dict(kind=5), "fmuType 5 is neither"),
         (dict(name=None), "instanceName is NULL"),
         (dict(guid=b""), "fmuGUID is NULL"),
@@ -152,7 +157,10 @@ def test_instantiation_refuses_bad_arguments(make):
     # No logger or no callbacks at all: refused (told on standard error).
     assert not make(logger=False).c
     assert not make(functions=False).c
-    # A file URI of a missing directory is fine (a warning): the model needs no resources.
+    # The FMU's own resources, as fmpy passes them (Path.as_uri(): %-escaped, no trailing slash).
+    own = make(resources=(fmu_dir / "resources").as_uri().encode(), name=b"own")
+    assert own.c and not any(s != OK for s, _, _ in own.messages), own.messages
+    # A file URI of a missing directory is fine (a warning): the GUID names the refinement.
     assert make(resources=b"file:///nonexistent/lamfin/").c
 
 
