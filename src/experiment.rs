@@ -2,9 +2,21 @@
 //! (sample and hold, as an FMU co-simulation master does), and the figures of the run.
 
 use crate::integrate::{Energy, SimError, Simulator, Stats};
-use crate::model::{ParamError, Params, Powers};
+use crate::model::{Integrator, ParamError, Params, Powers, GF_CM2};
 use crate::servo::Servo;
 use std::fmt;
+
+/// Largest stiffness number `2 EI h / (l b)` (h the internal step, l and b the chapter's link
+/// length and joint damping) at which the fixed-step integrators stay stable on the film.
+///
+/// The film is massless: its joint angles follow a first-order relaxation whose fastest rate
+/// grows as k / b = 2 EI / (l b), and an explicit Runge-Kutta method of order 4 is stable only
+/// for h |lambda| <= 2.785 (its stability interval). Measured by bisection on EI over a 3 s
+/// run: RK-Gill 5.54, RK4 5.51, the same at h = 1 ms and 0.1 ms (so EI h at the limit is a
+/// constant), at refinement 1 and 2 (the per-joint k and b both scale as m), and with b
+/// doubled (the limit doubles). Beyond it the film's angles oscillate with growing amplitude
+/// from the first step: the run fails on the loop closure or a folded joint.
+pub const FIXED_STEP_STIFFNESS_LIMIT: f64 = 5.5;
 
 /// The chapter's three films, EI in gf cm^2.
 #[allow(clippy::approx_constant)] // 3.14 gf cm^2 is the prototype's film, not pi
@@ -89,6 +101,9 @@ pub struct Summary {
     pub inertia_fluid_max: f64,
     /// Largest closure residual over the run (every internal step) [m].
     pub closure_max: f64,
+    /// Start of the window the amplitude, tracking and saturation figures were taken over [s]:
+    /// [`Experiment::window_start`], or 0 (the whole run) for a run that ends before it.
+    pub window_start: f64,
     /// Energy account at the end [J].
     pub energy: Energy,
     /// Integration counters.
@@ -115,6 +130,22 @@ pub enum RunError {
     Sim(SimError),
     /// Experiment settings out of range.
     Settings(String),
+    /// The simulation failed with a film too stiff for the step (see
+    /// [`FIXED_STEP_STIFFNESS_LIMIT`]): the cause, and what to change.
+    TooStiff {
+        /// The failure.
+        cause: SimError,
+        /// The integrator.
+        integrator: Integrator,
+        /// Flexural rigidity asked for [gf cm^2].
+        ei_gfcm2: f64,
+        /// Internal step used [s].
+        step: f64,
+        /// Largest stable EI at this step [gf cm^2].
+        ei_limit_gfcm2: f64,
+        /// Largest stable step at this EI [s].
+        step_limit: f64,
+    },
 }
 
 impl fmt::Display for RunError {
@@ -123,11 +154,56 @@ impl fmt::Display for RunError {
             RunError::Params(e) => write!(f, "{e}"),
             RunError::Sim(e) => write!(f, "simulation failed {e}"),
             RunError::Settings(s) => write!(f, "{s}"),
+            RunError::TooStiff {
+                cause,
+                integrator: Integrator::Dopri5,
+                ei_gfcm2,
+                step,
+                ..
+            } => write!(
+                f,
+                "simulation failed {cause}: the film (EI = {} gf cm^2) is too stiff for \
+                 dopri5's first trial step of dt_internal = {step} s, and a trial step that folds \
+                 the film fails the run: give a smaller dt_internal (--dt)",
+                Sig3(*ei_gfcm2),
+            ),
+            RunError::TooStiff {
+                cause,
+                integrator,
+                ei_gfcm2,
+                step,
+                ei_limit_gfcm2,
+                step_limit,
+            } => write!(
+                f,
+                "simulation failed {cause}: the film is too stiff for {} steps of {step} s \
+                 (EI = {} gf cm^2, stable up to about {ei_limit} gf cm^2 at this step: \
+                 2 EI dt / (link_length joint_damping) <= {FIXED_STEP_STIFFNESS_LIMIT}); give \
+                 dt_internal <= {step_limit:.2e} s (--dt), or EI <= {ei_limit} gf cm^2, or \
+                 the adaptive integrator dopri5",
+                integrator.name(),
+                Sig3(*ei_gfcm2),
+                ei_limit = Sig3(*ei_limit_gfcm2),
+            ),
         }
     }
 }
 
 impl std::error::Error for RunError {}
+
+/// A number to 3 significant digits, without an exponent where that reads better (56500).
+struct Sig3(f64);
+
+impl fmt::Display for Sig3 {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let v: f64 = format!("{:.2e}", self.0).parse().unwrap_or(self.0);
+        if (1e-3..1e7).contains(&v.abs()) {
+            write!(f, "{v}")
+        } else {
+            write!(f, "{v:e}")
+        }
+    }
+}
 
 impl Experiment {
     /// The chapter's experiment for a film of flexural rigidity `ei_gfcm2`.
@@ -138,8 +214,43 @@ impl Experiment {
         }
     }
 
+    /// The internal step of the fixed-step integrators: the control period divided into the
+    /// fewest equal steps of at most `dt` (as [`Simulator::advance`] divides it), so never more
+    /// than the control period. For dopri5, the largest step it may take.
+    pub fn internal_step(&self) -> f64 {
+        let n = (self.control_period / self.params.dt * (1.0 - 1e-12))
+            .ceil()
+            .max(1.0);
+        self.control_period / n
+    }
+
+    /// The stiffness number `2 EI h / (l b)` of the film at the internal step h (see
+    /// [`FIXED_STEP_STIFFNESS_LIMIT`]).
+    pub fn stiffness_number(&self) -> f64 {
+        let p = &self.params;
+        2.0 * p.ei * self.internal_step() / (p.link_length * p.joint_damping)
+    }
+
     /// Runs the experiment.
     pub fn run(&self) -> Result<Run, RunError> {
+        self.run_inner().map_err(|e| match e {
+            RunError::Sim(cause) if self.stiffness_number() > 0.9 * FIXED_STEP_STIFFNESS_LIMIT => {
+                let p = &self.params;
+                let ratio = FIXED_STEP_STIFFNESS_LIMIT / self.stiffness_number();
+                RunError::TooStiff {
+                    cause,
+                    integrator: p.integrator,
+                    ei_gfcm2: p.ei / GF_CM2,
+                    step: self.internal_step(),
+                    ei_limit_gfcm2: p.ei / GF_CM2 * ratio,
+                    step_limit: self.internal_step() * ratio,
+                }
+            }
+            e => e,
+        })
+    }
+
+    fn run_inner(&self) -> Result<Run, RunError> {
         if !(self.t_end.is_finite() && self.t_end > 0.0) {
             return Err(RunError::Settings(format!(
                 "t_end = {} must be positive",
@@ -189,7 +300,7 @@ impl Experiment {
         let summary = summarise(
             &samples,
             self.window_start,
-            self.params.ei / crate::model::GF_CM2,
+            self.params.ei / GF_CM2,
             sim.closure_max(),
             sim.energy(),
             sim.stats(),
@@ -214,10 +325,18 @@ pub fn summarise(
     let max = |it: &mut dyn Iterator<Item = f64>| it.fold(f64::NEG_INFINITY, f64::max);
     let min = |it: &mut dyn Iterator<Item = f64>| it.fold(f64::INFINITY, f64::min);
     let c = std::f64::consts::FRAC_PI_2;
-    let win: Vec<&Sample> = samples
+    let mut win: Vec<&Sample> = samples
         .iter()
         .filter(|s| s.t >= window_start - 1e-12)
         .collect();
+    // A run that ends before the window: its figures are those of the whole run (the start-up
+    // transient included), and `window_start` says so, rather than -inf and inf from no sample.
+    let window_start = if win.is_empty() {
+        win = samples.iter().collect();
+        samples.first().map_or(0.0, |s| s.t)
+    } else {
+        window_start
+    };
     let nw = win.len().max(1) as f64;
     let mean_sq_err = win
         .iter()
@@ -234,6 +353,7 @@ pub fn summarise(
         inertia_fluid_min: min(&mut samples.iter().map(|s| s.inertia_fluid)),
         inertia_fluid_max: max(&mut samples.iter().map(|s| s.inertia_fluid)),
         closure_max: closure_max.max(max(&mut samples.iter().map(|s| s.closure))),
+        window_start,
         energy,
         stats,
     }

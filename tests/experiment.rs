@@ -1,10 +1,13 @@
 //! The chapter's experiment for its three films: no failed solve, the closure held under
-//! 1e-7 m throughout, and the CLI prints the three-film table.
+//! 1e-7 m throughout, and the CLI prints the three-film table. A run shorter than the figures'
+//! window takes them over the whole run; the internal step is the one the simulator takes; a
+//! film too stiff for the step fails with the remedy.
 //!
 //! The chapter's "+-8 deg" is not asserted: MODEL.md's last section explains why a faithful
 //! reading gives the full +-10 deg; the figures are reported in the README and the notes.
 
-use lamfin::experiment::{Experiment, CHAPTER_FILMS_GFCM2};
+use lamfin::experiment::{Experiment, RunError, CHAPTER_FILMS_GFCM2, FIXED_STEP_STIFFNESS_LIMIT};
+use lamfin::model::Integrator;
 use std::process::Command;
 
 #[test]
@@ -27,6 +30,93 @@ fn chapter_films_run_cleanly() {
             "EI {ei}: {s:?}"
         );
         assert!(s.rms_tracking_error_deg.is_finite());
+    }
+}
+
+#[test]
+fn a_run_shorter_than_the_window_takes_the_figures_over_the_whole_run() {
+    let short = Experiment {
+        t_end: 0.3,
+        ..Experiment::default()
+    };
+    let run = short.run().unwrap();
+    let s = run.summary;
+    assert_eq!(s.window_start, 0.0);
+    // Before: the empty window gave max -inf, min inf, RMS 0.
+    assert!(s.amplitude_max_deg.is_finite() && s.amplitude_min_deg.is_finite());
+    let theta: Vec<f64> = run.samples.iter().map(|x| x.theta).collect();
+    let top = theta.iter().cloned().fold(f64::MIN, f64::max);
+    assert_eq!(
+        s.amplitude_max_deg,
+        (top - std::f64::consts::FRAC_PI_2).to_degrees()
+    );
+    assert!(s.rms_tracking_error_deg > 0.0);
+    // From 0.5 s on, the window is the experiment's.
+    let long = Experiment {
+        t_end: 0.5,
+        ..Experiment::default()
+    };
+    assert_eq!(long.run().unwrap().summary.window_start, 0.5);
+}
+
+#[test]
+fn internal_step_is_the_simulators() {
+    for (dt, integrator, want) in [
+        (1e-3, Integrator::RkGill, 1e-3),
+        (1.0, Integrator::RkGill, 1e-3),
+        (3e-4, Integrator::Rk4, 2.5e-4),
+        (1e-4, Integrator::RkGill, 1e-4),
+    ] {
+        let mut exp = Experiment {
+            t_end: 0.01,
+            ..Experiment::default()
+        };
+        exp.params.dt = dt;
+        exp.params.integrator = integrator;
+        let h = exp.internal_step();
+        assert!((h - want).abs() <= 1e-15, "dt {dt}: {h}");
+        // The simulator's step count over the run: 10 control periods of 1 ms / h steps.
+        let steps = exp.run().unwrap().summary.stats.steps;
+        assert_eq!(steps, (0.01 / h).round() as u64, "dt {dt}");
+    }
+}
+
+#[test]
+fn a_film_too_stiff_for_the_step_names_the_stable_step_and_ei() {
+    let mut exp = Experiment::chapter(1e9);
+    exp.t_end = 0.01;
+    let e = exp.run().unwrap_err();
+    let RunError::TooStiff {
+        ei_limit_gfcm2,
+        step_limit,
+        step,
+        ..
+    } = e
+    else {
+        panic!("not TooStiff: {e}")
+    };
+    assert_eq!(step, 1e-3);
+    // The limit's stiffness number is the constant: 2 EI h / (l b) = 5.5.
+    let s = 2.0 * ei_limit_gfcm2 * lamfin::model::GF_CM2 * step / (0.005 * 0.004);
+    assert!((s - FIXED_STEP_STIFFNESS_LIMIT).abs() < 1e-9, "{s}");
+    assert!((step_limit - 5.6085e-8).abs() < 1e-11, "{step_limit:e}");
+    let msg = e.to_string();
+    assert!(
+        msg.contains("give dt_internal <= 5.61e-8 s") && msg.contains("or EI <= 56100 gf cm^2"),
+        "{msg}"
+    );
+    // The constant is measured (RK-Gill's limit: 5.54, EI = 56,540 gf cm^2 at 1 ms): 2 % below
+    // it a 1 s run is clean, 2 % above it the run fails, with the remedy.
+    for (ei, ok) in [(55_400.0, true), (57_700.0, false)] {
+        let mut exp = Experiment::chapter(ei);
+        exp.t_end = 1.0;
+        match exp.run() {
+            Ok(_) => assert!(ok, "EI {ei} gf cm^2 ran"),
+            Err(e) => assert!(
+                !ok && matches!(e, RunError::TooStiff { .. }),
+                "EI {ei}: {e}"
+            ),
+        }
     }
 }
 

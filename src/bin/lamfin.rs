@@ -1,10 +1,15 @@
 //! `lamfin`: runs the chapter's experiment on the laminated fin model and prints its figures.
 //!
 //! `lamfin run` (EI = 3.14 gf cm^2, 3 s, RK-Gill 1 ms), `lamfin run --all-films` (the
-//! chapter's three films, one row each), `lamfin params` (the defaults as JSON).
+//! chapter's three films, one row each), `lamfin params` (the defaults as JSON, keyed by the
+//! FMU's variable names: the file is a dictionary of FMU start values).
+//!
+//! Every numeric flag takes a negative number as its value (`--t-end -1` reaches the check and
+//! is refused by flag and value, instead of clap reading `-1` as an unknown flag).
 
 use clap::{Parser, Subcommand};
 use lamfin::experiment::{Experiment, Run, Summary, CHAPTER_FILMS_GFCM2};
+use lamfin::model::params::param_info;
 use lamfin::model::{Integrator, Params, Powers, GF_CM2};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -26,26 +31,28 @@ struct Cli {
 enum Command {
     /// Run the chapter's experiment (PD servo on a 10 deg, 2 Hz sine) and print its figures.
     Run(RunArgs),
-    /// Print the default parameters as JSON (SI units).
+    /// Print the default parameters as JSON: the FMU's variable names and SI units, the
+    /// integrator as the FMU's enumeration value (1 rk_gill, 2 rk4, 3 dopri5).
     Params,
 }
 
 #[derive(clap::Args)]
 struct RunArgs {
-    /// Flexural rigidity of the film in gf cm^2 (overrides the parameter file's `ei`).
-    #[arg(long)]
+    /// Flexural rigidity of the film in gf cm^2 (overrides the parameter file's `EI`, in N m^2).
+    #[arg(long, allow_negative_numbers = true)]
     ei_gfcm2: Option<f64>,
-    /// Duration [s].
-    #[arg(long, default_value_t = 3.0)]
+    /// Duration [s] (the amplitude, tracking and saturation figures need more than 0.5 s).
+    #[arg(long, default_value_t = 3.0, allow_negative_numbers = true)]
     t_end: f64,
-    /// Largest internal step [s] (overrides the parameter file's `dt`).
-    #[arg(long)]
+    /// Largest internal step [s] (overrides the parameter file's `dt_internal`); the 1 ms
+    /// servo period is divided into whole steps of at most this.
+    #[arg(long, allow_negative_numbers = true)]
     dt: Option<f64>,
-    /// Integrator: rk-gill, rk4 or dopri5 (overrides the parameter file's).
+    /// Integrator: rk_gill, rk4 or dopri5 (overrides the parameter file's).
     #[arg(long)]
     integrator: Option<String>,
     /// Film refinement m: every 5 mm link split into m links (2*20m+1 joints).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
     refine: usize,
     /// Parameter file (JSON, as `lamfin params` prints; missing fields take the defaults).
     #[arg(long)]
@@ -79,9 +86,38 @@ fn try_main() -> Result<(), String> {
     }
 }
 
+/// Refuses a flag's value outside the range of the parameter it sets, naming the flag.
+fn check_flag(flag: &str, value: f64, param: &str) -> Result<(), String> {
+    let info = param_info(param).expect("the flag's parameter is in the table");
+    info.check_value(value)
+        .map_err(|e| format!("{flag} {value}: {}", e.reason))
+}
+
+fn check_flags(args: &RunArgs) -> Result<(), String> {
+    if !(args.t_end.is_finite() && args.t_end > 0.0) {
+        return Err(format!("--t-end {}: must be positive", args.t_end));
+    }
+    if let Some(dt) = args.dt {
+        check_flag("--dt", dt, "dt")?;
+    }
+    if let Some(ei) = args.ei_gfcm2 {
+        check_flag("--ei-gfcm2", ei, "ei")?;
+    }
+    if args.refine == 0 {
+        return Err("--refine 0: must be at least 1".into());
+    }
+    Ok(())
+}
+
 fn base_params(args: &RunArgs) -> Result<Params, String> {
     let mut p = match &args.params {
-        Some(path) => Params::load(path).map_err(|e| e.to_string())?,
+        Some(path) => {
+            let file = Params::load_with_notes(path).map_err(|e| e.to_string())?;
+            for note in &file.notes {
+                eprintln!("lamfin: warning: {}: {note}", path.display());
+            }
+            file.params
+        }
         None => Params::default(),
     };
     if let Some(dt) = args.dt {
@@ -89,38 +125,42 @@ fn base_params(args: &RunArgs) -> Result<Params, String> {
     }
     if let Some(name) = &args.integrator {
         p.integrator = Integrator::from_name(name).ok_or_else(|| {
-            format!("unknown integrator `{name}` (expected rk-gill, rk4 or dopri5)")
+            format!(
+                "--integrator {name}: unknown integrator (expected {})",
+                Integrator::ALL.map(|i| i.name()).join(", ")
+            )
         })?;
+        if p.integrator.old_name() == Some(name.as_str()) {
+            eprintln!(
+                "lamfin: warning: --integrator {name} is deprecated: write --integrator {} (the FMU's name)",
+                p.integrator.name()
+            );
+        }
     }
     Ok(p)
 }
 
 fn run(args: RunArgs) -> Result<(), String> {
-    if args.refine == 0 {
-        return Err("--refine must be at least 1".into());
-    }
+    check_flags(&args)?;
     let base = base_params(&args)?;
     let films: Vec<Option<f64>> = if args.all_films {
         CHAPTER_FILMS_GFCM2.iter().map(|&e| Some(e)).collect()
     } else {
         vec![args.ei_gfcm2]
     };
+    let setup = Experiment {
+        params: base.clone(),
+        refine: args.refine,
+        t_end: args.t_end,
+        ..Experiment::default()
+    };
     let mut rows = Vec::new();
     for ei in films {
-        let mut params = base.clone();
+        let mut exp = setup.clone();
         if let Some(ei) = ei {
-            if !(ei.is_finite() && ei > 0.0) {
-                return Err(format!("--ei-gfcm2 = {ei}: must be finite and positive"));
-            }
-            params.ei = ei * GF_CM2;
+            exp.params.ei = ei * GF_CM2;
         }
-        params.validate().map_err(|e| e.to_string())?;
-        let exp = Experiment {
-            params,
-            refine: args.refine,
-            t_end: args.t_end,
-            ..Experiment::default()
-        };
+        exp.params.validate().map_err(|e| e.to_string())?;
         let start = Instant::now();
         let result = exp.run().map_err(|e| e.to_string())?;
         let wall = start.elapsed().as_secs_f64();
@@ -134,21 +174,54 @@ fn run(args: RunArgs) -> Result<(), String> {
         }
         rows.push((result.summary, wall));
     }
-    let p = &base;
     println!(
-        "laminated fin, chapter's experiment: {} s, {} dt = {} s, refine m = {} ({} joints)",
+        "laminated fin, chapter's experiment: {} s, {}, refine m = {} ({} joints)",
         args.t_end,
-        p.integrator.name(),
-        p.dt,
+        step_text(&setup),
         args.refine,
         40 * args.refine + 1
     );
-    println!(
-        "window for amplitude, tracking and saturation: t >= {} s; other figures: whole run",
-        Experiment::default().window_start
-    );
+    let window = rows
+        .first()
+        .map_or(setup.window_start, |r| r.0.window_start);
+    if window < setup.window_start {
+        println!(
+            "window for amplitude, tracking and saturation: the whole run (it ends before \
+             t = {} s, where the periodic motion starts: these figures include the start-up \
+             transient); other figures: whole run",
+            setup.window_start
+        );
+    } else {
+        println!(
+            "window for amplitude, tracking and saturation: t >= {window} s; other figures: whole run"
+        );
+    }
     print_table(&rows);
     Ok(())
+}
+
+/// The integrator and the step actually taken, with the reason where it is not the `dt` asked
+/// for: the servo period is divided into whole steps of at most dt.
+fn step_text(exp: &Experiment) -> String {
+    let (p, h, period) = (&exp.params, exp.internal_step(), exp.control_period);
+    let same = (h - p.dt).abs() <= 1e-9 * p.dt;
+    let name = p.integrator.name();
+    match (p.integrator, same) {
+        (Integrator::Dopri5, true) => format!("{name} adaptive, steps of at most dt = {h} s"),
+        (Integrator::Dopri5, false) => format!(
+            "{name} adaptive, steps of at most {h} s (dt = {} s asked; capped by the {period} s servo period)",
+            p.dt
+        ),
+        (_, true) => format!("{name} dt = {h} s"),
+        (_, false) if p.dt > period => format!(
+            "{name} dt = {h} s (dt = {} s asked; capped by the {period} s servo period)",
+            p.dt
+        ),
+        (_, false) => format!(
+            "{name} dt = {h} s (dt = {} s asked; the {period} s servo period is divided into whole steps of at most dt)",
+            p.dt
+        ),
+    }
 }
 
 fn suffixed(path: &Path, tag: &str) -> PathBuf {
@@ -203,11 +276,28 @@ fn write_csv(path: &Path, run: &Run) -> std::io::Result<()> {
         ]
         .iter()
         .chain(s.powers.terms().iter())
-        .map(|v| v.to_string())
+        .map(|&v| shortest(v))
         .collect::<Vec<_>>()
         .join(",");
         line.push('\n');
         w.write_all(line.as_bytes())?;
     }
     w.flush()
+}
+
+/// The shortest text that parses back to `v` exactly: Rust's `{}` and `{:e}` are both the
+/// shortest round-trip digits, the first without an exponent (up to 68 characters for
+/// 2.48e-32), the second always with one (`1e0`): the shorter of the two. Zero is `0`, of
+/// either sign (a `-0` is noise, e.g. a power of an exactly zero rate times a negative factor).
+fn shortest(v: f64) -> String {
+    if v == 0.0 {
+        return "0".into();
+    }
+    let plain = format!("{v}");
+    let sci = format!("{v:e}");
+    if sci.len() < plain.len() {
+        sci
+    } else {
+        plain
+    }
 }

@@ -1,13 +1,21 @@
 //! `Params`: every constant of the model, with its SI unit, its default and its check.
 //!
-//! The fields are declared once, in the `params!` table below. The table generates the struct
-//! (serde, with unknown fields refused), its `Default` (the chapter's Table 1 with the errata of
-//! MODEL.md applied), and [`REAL_PARAMS`], the metadata that validation, the CLI and the FMU's
-//! variable table read. Nothing else lists the fields.
+//! The fields are declared once, in the `params!` table below. The table generates the struct,
+//! its `Default` (the chapter's Table 1 with the errata of MODEL.md applied), and
+//! [`REAL_PARAMS`], the metadata that validation, the CLI and the FMU's variable table read.
+//! Nothing else lists the fields.
+//!
+//! The parameter file (`lamfin params`, `lamfin run --params FILE`, the FMU's
+//! `resources/film_EI_*.json`) is JSON keyed by the FMU's variable names, in the FMU's SI units,
+//! with the integrator as its FMI enumeration value: the file is a dictionary of FMU start
+//! values, `fmpy.simulate_fmu(fmu, start_values=json.load(open(FILE)))` as it stands. The names
+//! of the first format (`ei`, `dt`, `"integrator": "rk-gill"`) are still read, with a note
+//! ([`ParamsFile::notes`]) that the caller shows as a deprecation warning.
 
 use serde::{Deserialize, Serialize};
+use serde_json::Value;
 use std::fmt;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// 1 gf cm^2 in N m^2 (the chapter states flexural rigidity in gram-force square centimetres).
 pub const GF_CM2: f64 = 9.80665e-7;
@@ -17,8 +25,11 @@ pub const GF_CM2: f64 = 9.80665e-7;
 pub const PROTOTYPE_EI_GFCM2: f64 = 3.14;
 
 /// Which integrator advances the state.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "kebab-case")]
+///
+/// Serialised as its FMI enumeration value (1, 2, 3: the FMU's `integrator`), the one spelling
+/// an FMU importer takes as a start value (fmpy converts an Enumeration's start value with
+/// `int()`); read from that value or from an item name (`"rk_gill"`, or the old `"rk-gill"`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Integrator {
     /// Runge-Kutta-Gill, fixed step (the chapter's method).
     #[default]
@@ -33,19 +44,75 @@ impl Integrator {
     /// All integrators, in the order of their FMI enumeration values (1, 2, 3).
     pub const ALL: [Integrator; 3] = [Integrator::RkGill, Integrator::Rk4, Integrator::Dopri5];
 
-    /// The name used on the command line and in JSON.
+    /// The name on the command line: the FMU's enumeration item (`rk_gill`, `rk4`, `dopri5`).
     pub fn name(self) -> &'static str {
         match self {
-            Integrator::RkGill => "rk-gill",
+            Integrator::RkGill => "rk_gill",
             Integrator::Rk4 => "rk4",
             Integrator::Dopri5 => "dopri5",
         }
     }
 
-    /// Parses a name as given by [`Integrator::name`].
-    pub fn from_name(s: &str) -> Option<Self> {
-        Self::ALL.into_iter().find(|i| i.name() == s)
+    /// The spelling of the first parameter-file format and CLI, where it differs.
+    pub fn old_name(self) -> Option<&'static str> {
+        match self {
+            Integrator::RkGill => Some("rk-gill"),
+            _ => None,
+        }
     }
+
+    /// The FMI enumeration value (1-based), as a parameter file stores it.
+    pub fn value(self) -> i64 {
+        match self {
+            Integrator::RkGill => 1,
+            Integrator::Rk4 => 2,
+            Integrator::Dopri5 => 3,
+        }
+    }
+
+    /// The integrator of an FMI enumeration value.
+    pub fn from_value(v: i64) -> Option<Self> {
+        Self::ALL.into_iter().find(|i| i.value() == v)
+    }
+
+    /// Parses a name as given by [`Integrator::name`] or [`Integrator::old_name`].
+    pub fn from_name(s: &str) -> Option<Self> {
+        Self::ALL
+            .into_iter()
+            .find(|i| i.name() == s || i.old_name() == Some(s))
+    }
+
+    /// What a parameter file or the CLI accepts, for error messages.
+    pub fn expected() -> String {
+        let items: Vec<String> = Self::ALL
+            .iter()
+            .map(|i| format!("{} ({})", i.value(), i.name()))
+            .collect();
+        format!("{}, {} or {}", items[0], items[1], items[2])
+    }
+}
+
+impl Serialize for Integrator {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_i64(self.value())
+    }
+}
+
+impl<'de> Deserialize<'de> for Integrator {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let v = Value::deserialize(d)?;
+        integrator_of(&v).map_err(serde::de::Error::custom)
+    }
+}
+
+/// The integrator a JSON value spells (enumeration value or item name).
+fn integrator_of(v: &Value) -> Result<Integrator, String> {
+    let found = match v {
+        Value::Number(n) => n.as_i64().and_then(Integrator::from_value),
+        Value::String(s) => Integrator::from_name(s),
+        _ => None,
+    };
+    found.ok_or_else(|| format!("`integrator` = {v}: expected {}", Integrator::expected()))
 }
 
 /// What values a field accepts (besides being finite, which every field must be).
@@ -72,8 +139,10 @@ pub enum Tuning {
 /// Metadata of one real-valued field of [`Params`].
 #[derive(Debug, Clone, Copy)]
 pub struct ParamInfo {
-    /// Field name (also the JSON key and the FMI variable name).
+    /// Field name in Rust (and the key of the first parameter-file format).
     pub name: &'static str,
+    /// Key in the parameter file: the FMU's variable name (`EI`, `dt_internal`, else `name`).
+    pub key: &'static str,
     /// SI unit, in FMI notation (`"N.m2"`, `"kg/m3"`, `""` for dimensionless).
     pub unit: &'static str,
     /// One-line meaning.
@@ -90,18 +159,29 @@ pub struct ParamInfo {
     pub set: fn(&mut Params, f64),
 }
 
+/// The file key of a field: its FMU name where given (`ei as "EI"`), else the field's name.
+macro_rules! key_of {
+    ($field:ident) => {
+        stringify!($field)
+    };
+    ($field:ident $key:literal) => {
+        $key
+    };
+}
+
 macro_rules! params {
-    ($( #[doc = $doc:literal] $field:ident [$unit:literal] = $default:expr, $check:ident, $tuning:ident; )*) => {
+    ($( #[doc = $doc:literal] $field:ident $(as $key:literal)? [$unit:literal] = $default:expr, $check:ident, $tuning:ident; )*) => {
         /// Every constant of the model; fixed during a run unless marked tunable.
         ///
         /// Defaults are the chapter's Table 1 and Section 4, with MODEL.md's errata applied
         /// (base joints at `a = 0.01 m`). Per-joint constants are given for the chapter's
         /// 5 mm links; a refined film rescales them (see [`crate::model::film::FilmLayout`]).
-        #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-        #[serde(deny_unknown_fields, default)]
+        ///
+        /// Serialised with the FMU's names (see the module doc); read by [`Params::from_json`].
+        #[derive(Debug, Clone, PartialEq, Serialize)]
         pub struct Params {
-            $( #[doc = $doc] pub $field: f64, )*
-            /// Integrator: `rk-gill` (default), `rk4` or `dopri5`.
+            $( #[doc = $doc] $(#[serde(rename = $key)])? pub $field: f64, )*
+            /// Integrator: `rk_gill` (default), `rk4` or `dopri5`.
             pub integrator: Integrator,
         }
 
@@ -115,6 +195,7 @@ macro_rules! params {
         pub const REAL_PARAMS: &[ParamInfo] = &[ $(
             ParamInfo {
                 name: stringify!($field),
+                key: key_of!($field $($key)?),
                 unit: $unit,
                 description: $doc,
                 default: $default,
@@ -141,7 +222,7 @@ params! {
     /// Depth of fin and film out of the plane, d [m].
     depth ["m"] = 0.1, Positive, Tunable;
     /// Flexural rigidity of the film, EI; joint stiffness k = 2 EI / l (3.14 gf cm^2) [N m^2].
-    ei ["N.m2"] = PROTOTYPE_EI_GFCM2 * GF_CM2, Positive, Tunable;
+    ei as "EI" ["N.m2"] = PROTOTYPE_EI_GFCM2 * GF_CM2, Positive, Tunable;
     /// Damping of one film joint of the chapter's 5 mm link, b [N m s/rad].
     joint_damping ["N.m.s/rad"] = 0.004, Positive, Tunable;
     /// Penalty stiffness of one fin-joint contact of the chapter's film, K_p [N/m].
@@ -173,7 +254,7 @@ params! {
     /// Baumgarte gain holding the loop closure: the residual decays as exp(-beta t) [1/s].
     closure_gain ["1/s"] = 20.0, NonNegative, Tunable;
     /// Largest internal integration step (the fixed step of RK-Gill and RK4) [s].
-    dt ["s"] = 1e-3, Positive, Tunable;
+    dt as "dt_internal" ["s"] = 1e-3, Positive, Tunable;
     /// Relative tolerance of the adaptive integrator [1].
     rtol [""] = 1e-6, Positive, Tunable;
     /// Absolute tolerance of the adaptive integrator (on angles and rates) [1].
@@ -183,7 +264,7 @@ params! {
 /// A field that was refused, with the value and the reason.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ParamError {
-    /// The field's name.
+    /// The field's name: its parameter-file key, which is the FMU's variable name (`EI`).
     pub field: String,
     /// The refused value, as written.
     pub value: String,
@@ -204,7 +285,8 @@ impl fmt::Display for ParamError {
 impl std::error::Error for ParamError {}
 
 impl ParamInfo {
-    /// Checks one value against this field's range; the error names the field and the value.
+    /// Checks one value against this field's range; the error names the field (by its file
+    /// key) and the value.
     pub fn check_value(&self, v: f64) -> Result<(), ParamError> {
         let reason = if !v.is_finite() {
             Some("must be finite")
@@ -217,7 +299,7 @@ impl ParamInfo {
         };
         match reason {
             Some(r) => Err(ParamError {
-                field: self.name.to_string(),
+                field: self.key.to_string(),
                 value: format!("{v}"),
                 reason: r.to_string(),
             }),
@@ -226,9 +308,19 @@ impl ParamInfo {
     }
 }
 
-/// Looks up a real field by name.
+/// Looks up a real field by its Rust name or its file key (`ei` or `EI`).
 pub fn param_info(name: &str) -> Option<&'static ParamInfo> {
-    REAL_PARAMS.iter().find(|p| p.name == name)
+    REAL_PARAMS.iter().find(|p| p.name == name || p.key == name)
+}
+
+/// A parameter file as read: the parameters, and notes on what it spells the old way.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ParamsFile {
+    /// The parameters (fields the file leaves out take the defaults).
+    pub params: Params,
+    /// One line per old spelling met (`ei` for `EI`, ...): the caller shows them as
+    /// deprecation warnings. Empty for a file in the current format.
+    pub notes: Vec<String>,
 }
 
 impl Params {
@@ -259,49 +351,178 @@ impl Params {
         Ok(())
     }
 
-    /// Parses and validates JSON; unknown fields and bad values are refused by name.
+    /// Parses and validates JSON; unknown fields and bad values are refused by name. The
+    /// notes on old spellings are dropped: see [`Params::from_json_with_notes`].
     pub fn from_json(text: &str) -> Result<Self, ParamsFileError> {
-        let p: Params = serde_json::from_str(text).map_err(ParamsFileError::Json)?;
-        p.validate().map_err(ParamsFileError::Invalid)?;
-        Ok(p)
+        Self::from_json_with_notes(text).map(|f| f.params)
     }
 
-    /// Pretty JSON of every field.
+    /// Parses and validates JSON, with a note for every old spelling it meets.
+    pub fn from_json_with_notes(text: &str) -> Result<ParamsFile, ParamsFileError> {
+        let value: Value = serde_json::from_str(text).map_err(|e| ParamsFileError {
+            file: None,
+            kind: FileErrorKind::Json(e.to_string()),
+        })?;
+        let (params, notes) =
+            Self::from_value(&value).map_err(|kind| ParamsFileError { file: None, kind })?;
+        Ok(ParamsFile { params, notes })
+    }
+
+    /// Reads an object of the file format, one key at a time, so that every error names the
+    /// key (serde's derive names neither the field of a type error nor the file).
+    fn from_value(value: &Value) -> Result<(Params, Vec<String>), FileErrorKind> {
+        let Value::Object(map) = value else {
+            return Err(FileErrorKind::Format(format!(
+                "expected a JSON object of parameters (as `lamfin params` prints), found {}",
+                kind_of(value)
+            )));
+        };
+        let mut p = Params::default();
+        let mut notes = Vec::new();
+        for (key, v) in map {
+            if key == "integrator" {
+                p.integrator = integrator_of(v).map_err(FileErrorKind::Format)?;
+                if let Value::String(s) = v {
+                    notes.push(format!(
+                        "`\"integrator\": \"{s}\"` is deprecated: write `\"integrator\": {}` (the FMU's enumeration value, which fmpy takes as a start value)",
+                        p.integrator.value()
+                    ));
+                }
+                continue;
+            }
+            let Some(info) = param_info(key) else {
+                return Err(FileErrorKind::Format(format!(
+                    "unknown parameter `{key}` (known: {}, integrator)",
+                    REAL_PARAMS
+                        .iter()
+                        .map(|i| i.key)
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                )));
+            };
+            if key != info.key {
+                // An old name: refuse it next to its new one (which of the two would win?).
+                if map.contains_key(info.key) {
+                    return Err(FileErrorKind::Format(format!(
+                        "`{key}` and `{}` are the same parameter (`{key}` is its old name): give only `{}`",
+                        info.key, info.key
+                    )));
+                }
+                notes.push(format!(
+                    "`{key}` is the old name of `{}` (deprecated): rename it, the FMU knows only `{}`",
+                    info.key, info.key
+                ));
+            }
+            let x = v.as_f64().ok_or_else(|| {
+                FileErrorKind::Format(format!(
+                    "`{key}` = {v}: expected a number in {}",
+                    if info.unit.is_empty() {
+                        "SI units"
+                    } else {
+                        info.unit
+                    }
+                ))
+            })?;
+            (info.set)(&mut p, x);
+        }
+        p.validate().map_err(FileErrorKind::Invalid)?;
+        Ok((p, notes))
+    }
+
+    /// Pretty JSON of every field, keyed by the FMU's names (the parameter file).
     pub fn to_json(&self) -> String {
         serde_json::to_string_pretty(self).expect("Params always serialise")
     }
 
-    /// Loads and validates a JSON file.
+    /// Loads and validates a JSON file; the notes on old spellings are dropped.
     pub fn load(path: &Path) -> Result<Self, ParamsFileError> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| ParamsFileError::Io(format!("{}: {e}", path.display())))?;
-        Self::from_json(&text)
+        Self::load_with_notes(path).map(|f| f.params)
+    }
+
+    /// Loads and validates a JSON file; every error names the file.
+    pub fn load_with_notes(path: &Path) -> Result<ParamsFile, ParamsFileError> {
+        let text = std::fs::read_to_string(path).map_err(|e| ParamsFileError {
+            file: Some(path.to_path_buf()),
+            kind: FileErrorKind::Io(e.to_string()),
+        })?;
+        Self::from_json_with_notes(&text).map_err(|e| ParamsFileError {
+            file: Some(path.to_path_buf()),
+            ..e
+        })
     }
 
     /// Writes the parameters as JSON.
     pub fn save(&self, path: &Path) -> Result<(), ParamsFileError> {
-        std::fs::write(path, self.to_json() + "\n")
-            .map_err(|e| ParamsFileError::Io(format!("{}: {e}", path.display())))
+        std::fs::write(path, self.to_json() + "\n").map_err(|e| ParamsFileError {
+            file: Some(path.to_path_buf()),
+            kind: FileErrorKind::Io(e.to_string()),
+        })
     }
 }
 
-/// Why a parameter file could not be used.
-#[derive(Debug)]
-pub enum ParamsFileError {
+impl<'de> Deserialize<'de> for Params {
+    /// The same reader as [`Params::from_json`] (old names accepted, notes dropped).
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let v = Value::deserialize(d)?;
+        Params::from_value(&v)
+            .map(|(p, _)| p)
+            .map_err(serde::de::Error::custom)
+    }
+}
+
+fn kind_of(v: &Value) -> &'static str {
+    match v {
+        Value::Null => "null",
+        Value::Bool(_) => "a boolean",
+        Value::Number(_) => "a number",
+        Value::String(_) => "a string",
+        Value::Array(_) => "an array",
+        Value::Object(_) => "an object",
+    }
+}
+
+/// Why a parameter file could not be used; the message names the file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ParamsFileError {
+    /// The file, when the parameters came from one (None for text given directly).
+    pub file: Option<PathBuf>,
+    /// What is wrong with it.
+    pub kind: FileErrorKind,
+}
+
+/// What is wrong with a parameter file.
+#[derive(Debug, Clone, PartialEq)]
+pub enum FileErrorKind {
     /// The file could not be read or written.
     Io(String),
-    /// Not valid JSON, a field of the wrong type, or an unknown field (serde names it).
-    Json(serde_json::Error),
+    /// Not valid JSON (serde's message, with line and column).
+    Json(String),
+    /// Valid JSON, but not a parameter object: an unknown key, a value of the wrong type, an
+    /// old name next to its new one.
+    Format(String),
     /// A value out of range.
     Invalid(ParamError),
 }
 
-impl fmt::Display for ParamsFileError {
+impl fmt::Display for FileErrorKind {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            ParamsFileError::Io(e) => write!(f, "cannot access parameter file {e}"),
-            ParamsFileError::Json(e) => write!(f, "bad parameter file: {e}"),
-            ParamsFileError::Invalid(e) => write!(f, "bad parameter file: {e}"),
+            FileErrorKind::Io(e) | FileErrorKind::Json(e) | FileErrorKind::Format(e) => {
+                write!(f, "{e}")
+            }
+            FileErrorKind::Invalid(e) => write!(f, "{e}"),
+        }
+    }
+}
+
+impl fmt::Display for ParamsFileError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match (&self.file, &self.kind) {
+            (Some(file), FileErrorKind::Io(e)) => {
+                write!(f, "cannot access parameter file {}: {e}", file.display())
+            }
+            (Some(file), kind) => write!(f, "bad parameter file {}: {kind}", file.display()),
+            (None, kind) => write!(f, "bad parameters: {kind}"),
         }
     }
 }
@@ -322,12 +543,13 @@ mod tests {
 
     #[test]
     fn table_covers_every_field() {
-        // The JSON of the defaults has exactly the table's fields plus the integrator.
+        // The JSON of the defaults has exactly the table's keys plus the integrator.
         let v: serde_json::Value = serde_json::from_str(&Params::default().to_json()).unwrap();
         let keys: Vec<_> = v.as_object().unwrap().keys().cloned().collect();
         assert_eq!(keys.len(), REAL_PARAMS.len() + 1);
+        assert_eq!(v["integrator"], 1);
         for info in REAL_PARAMS {
-            assert!(keys.iter().any(|k| k == info.name), "{} missing", info.name);
+            assert!(keys.iter().any(|k| k == info.key), "{} missing", info.key);
             let mut p = Params::default();
             (info.set)(&mut p, 0.123);
             assert_eq!((info.get)(&p), 0.123, "{} get/set", info.name);
