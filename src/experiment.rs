@@ -18,6 +18,13 @@ use std::fmt;
 /// from the first step: the run fails on the loop closure or a folded joint.
 pub const FIXED_STEP_STIFFNESS_LIMIT: f64 = 5.5;
 
+/// The same number for dopri5's first trial step (of `dt`): beyond it the trial step folds a
+/// film joint, which fails the run (a model error in a trial stage is not a step rejection).
+/// Measured: 3010 at dt = 1 ms (EI 3.07e7 gf cm^2), between 2940 and 5880 at 0.1 ms. Below
+/// it dopri5 runs, but its steps are bounded by the same stability (it is explicit too): at
+/// EI = 3e8 gf cm^2 it takes 17 s for 0.05 s of motion.
+pub const DOPRI5_STIFFNESS_LIMIT: f64 = 3000.0;
+
 /// The chapter's three films, EI in gf cm^2.
 #[allow(clippy::approx_constant)] // 3.14 gf cm^2 is the prototype's film, not pi
 pub const CHAPTER_FILMS_GFCM2: [f64; 3] = [3.14, 31.4, 314.0];
@@ -159,12 +166,14 @@ impl fmt::Display for RunError {
                 integrator: Integrator::Dopri5,
                 ei_gfcm2,
                 step,
+                step_limit,
                 ..
             } => write!(
                 f,
                 "simulation failed {cause}: the film (EI = {} gf cm^2) is too stiff for \
                  dopri5's first trial step of dt_internal = {step} s, and a trial step that folds \
-                 the film fails the run: give a smaller dt_internal (--dt)",
+                 the film fails the run: give dt_internal <= {step_limit:.2e} s (--dt) \
+                 (2 EI dt / (link_length joint_damping) <= {DOPRI5_STIFFNESS_LIMIT})",
                 Sig3(*ei_gfcm2),
             ),
             RunError::TooStiff {
@@ -179,8 +188,7 @@ impl fmt::Display for RunError {
                 "simulation failed {cause}: the film is too stiff for {} steps of {step} s \
                  (EI = {} gf cm^2, stable up to about {ei_limit} gf cm^2 at this step: \
                  2 EI dt / (link_length joint_damping) <= {FIXED_STEP_STIFFNESS_LIMIT}); give \
-                 dt_internal <= {step_limit:.2e} s (--dt), or EI <= {ei_limit} gf cm^2, or \
-                 the adaptive integrator dopri5",
+                 dt_internal <= {step_limit:.2e} s (--dt), or EI <= {ei_limit} gf cm^2",
                 integrator.name(),
                 Sig3(*ei_gfcm2),
                 ei_limit = Sig3(*ei_limit_gfcm2),
@@ -233,10 +241,16 @@ impl Experiment {
 
     /// Runs the experiment.
     pub fn run(&self) -> Result<Run, RunError> {
+        let limit = match self.params.integrator {
+            Integrator::Dopri5 => DOPRI5_STIFFNESS_LIMIT,
+            _ => FIXED_STEP_STIFFNESS_LIMIT,
+        };
         self.run_inner().map_err(|e| match e {
-            RunError::Sim(cause) if self.stiffness_number() > 0.9 * FIXED_STEP_STIFFNESS_LIMIT => {
+            // Near the limit or beyond it, a failure is the film's stiffness (the limits are
+            // measured, so a margin of 10 %).
+            RunError::Sim(cause) if self.stiffness_number() > 0.9 * limit => {
                 let p = &self.params;
-                let ratio = FIXED_STEP_STIFFNESS_LIMIT / self.stiffness_number();
+                let ratio = limit / self.stiffness_number();
                 RunError::TooStiff {
                     cause,
                     integrator: p.integrator,

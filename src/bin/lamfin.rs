@@ -242,7 +242,7 @@ fn print_table(rows: &[(Summary, f64)]) {
     for (s, wall) in rows {
         println!(
             "{:>9} {:>9.3} {:>9.3} {:>9.4} {:>7.2} {:>10.4} {:>11.4e} {:>11.4e} {:>10.2e} {:>8.3}",
-            s.ei_gfcm2,
+            shortest(s.ei_gfcm2),
             s.amplitude_max_deg,
             s.amplitude_min_deg,
             s.rms_tracking_error_deg,
