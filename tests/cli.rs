@@ -47,6 +47,10 @@ fn failure(args: &[&str]) -> String {
 fn negative_values_reach_the_checks_and_name_the_flag() {
     for (flag, value, reason) in [
         ("--t-end", "-1", "must be positive"),
+        ("--t-end", "inf", "must be finite"),
+        ("--t-end", "-inf", "must be finite"),
+        ("--ei-gfcm2", "-1e9", "must be positive"),
+        ("--t-end", "-1e-3", "must be positive"),
         ("--dt", "-0.001", "must be positive"),
         ("--ei-gfcm2", "-3.14", "must be positive"),
         ("--ei-gfcm2", "0", "must be positive"),
@@ -61,6 +65,9 @@ fn negative_values_reach_the_checks_and_name_the_flag() {
     // --refine is a count: clap's own message, which names the flag and the value.
     let err = failure(&["run", "--refine", "-2"]);
     assert!(err.contains("'-2'") && err.contains("--refine"), "{err}");
+    // A flag where the value should be: the number parser names the flag.
+    let err = failure(&["run", "--t-end", "--all-films"]);
+    assert!(err.contains("'--all-films'") && err.contains("--t-end"), "{err}");
     let err = failure(&["run", "--refine", "0"]);
     assert!(err.contains("--refine 0: must be at least 1"), "{err}");
 }
@@ -113,7 +120,15 @@ fn the_header_shows_the_step_taken_and_why_it_differs() {
     );
     let text = stdout(&lamfin(&["run", "--t-end", "0.05"]));
     assert!(
-        text.contains("rk_gill dt = 0.001 s,") && !text.contains("asked"),
+        text.contains("experiment: 0.05 s, rk_gill dt = 0.001 s,") && !text.contains("asked"),
+        "{text}"
+    );
+    // The duration too: the run is whole servo periods (the samples say so).
+    let text = stdout(&lamfin(&["run", "--t-end", "0.0526"]));
+    assert!(
+        text.contains(
+            "experiment: 0.053 s (t_end = 0.0526 s asked; rounded to whole 0.001 s servo periods)"
+        ),
         "{text}"
     );
     let text = stdout(&lamfin(&[

@@ -4,8 +4,10 @@
 //! chapter's three films, one row each), `lamfin params` (the defaults as JSON, keyed by the
 //! FMU's variable names: the file is a dictionary of FMU start values).
 //!
-//! Every numeric flag takes a negative number as its value (`--t-end -1` reaches the check and
-//! is refused by flag and value, instead of clap reading `-1` as an unknown flag).
+//! Every numeric flag takes a value that starts with a hyphen (`--t-end -1` reaches the check
+//! and is refused by flag and value, instead of clap reading `-1` as an unknown flag). clap's
+//! `allow_negative_numbers` would not do: it takes `-1` but not `-1e-3` or `-inf`; a flag
+//! given as the value (`--t-end --csv`) is refused by the number parser, naming the flag.
 
 use clap::{Parser, Subcommand};
 use lamfin::experiment::{Experiment, Run, Summary, CHAPTER_FILMS_GFCM2};
@@ -39,20 +41,20 @@ enum Command {
 #[derive(clap::Args)]
 struct RunArgs {
     /// Flexural rigidity of the film in gf cm^2 (overrides the parameter file's `EI`, in N m^2).
-    #[arg(long, allow_negative_numbers = true)]
-    ei_gfcm2: Option<f64>,
+    #[arg(long, allow_hyphen_values = true, value_parser = number)]
+    ei_gfcm2: Option<Number>,
     /// Duration [s] (the amplitude, tracking and saturation figures need more than 0.5 s).
-    #[arg(long, default_value_t = 3.0, allow_negative_numbers = true)]
-    t_end: f64,
+    #[arg(long, default_value = "3", allow_hyphen_values = true, value_parser = number)]
+    t_end: Number,
     /// Largest internal step [s] (overrides the parameter file's `dt_internal`); the 1 ms
     /// servo period is divided into whole steps of at most this.
-    #[arg(long, allow_negative_numbers = true)]
-    dt: Option<f64>,
+    #[arg(long, allow_hyphen_values = true, value_parser = number)]
+    dt: Option<Number>,
     /// Integrator: rk_gill, rk4 or dopri5 (overrides the parameter file's).
     #[arg(long)]
     integrator: Option<String>,
     /// Film refinement m: every 5 mm link split into m links (2*20m+1 joints).
-    #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 1, allow_hyphen_values = true)]
     refine: usize,
     /// Parameter file (JSON, as `lamfin params` prints; missing fields take the defaults).
     #[arg(long)]
@@ -63,6 +65,21 @@ struct RunArgs {
     /// Run the chapter's three films (3.14, 31.4, 314 gf cm^2) and print one table.
     #[arg(long)]
     all_films: bool,
+}
+
+/// A number given on the command line, with the text typed (for the error messages).
+#[derive(Debug, Clone)]
+struct Number {
+    text: String,
+    value: f64,
+}
+
+fn number(s: &str) -> Result<Number, String> {
+    let value = s.trim().parse::<f64>().map_err(|e| e.to_string())?;
+    Ok(Number {
+        text: s.to_string(),
+        value,
+    })
 }
 
 fn main() -> ExitCode {
@@ -86,21 +103,26 @@ fn try_main() -> Result<(), String> {
     }
 }
 
-/// Refuses a flag's value outside the range of the parameter it sets, naming the flag.
-fn check_flag(flag: &str, value: f64, param: &str) -> Result<(), String> {
+/// Refuses a flag's value outside the range of the parameter it sets, naming the flag and the
+/// value as typed.
+fn check_flag(flag: &str, n: &Number, param: &str) -> Result<(), String> {
     let info = param_info(param).expect("the flag's parameter is in the table");
-    info.check_value(value)
-        .map_err(|e| format!("{flag} {value}: {}", e.reason))
+    info.check_value(n.value)
+        .map_err(|e| format!("{flag} {}: {}", n.text, e.reason))
 }
 
 fn check_flags(args: &RunArgs) -> Result<(), String> {
-    if !(args.t_end.is_finite() && args.t_end > 0.0) {
-        return Err(format!("--t-end {}: must be positive", args.t_end));
+    let t = &args.t_end;
+    if !t.value.is_finite() {
+        return Err(format!("--t-end {}: must be finite", t.text));
     }
-    if let Some(dt) = args.dt {
+    if t.value <= 0.0 {
+        return Err(format!("--t-end {}: must be positive", t.text));
+    }
+    if let Some(dt) = &args.dt {
         check_flag("--dt", dt, "dt")?;
     }
-    if let Some(ei) = args.ei_gfcm2 {
+    if let Some(ei) = &args.ei_gfcm2 {
         check_flag("--ei-gfcm2", ei, "ei")?;
     }
     if args.refine == 0 {
@@ -120,8 +142,8 @@ fn base_params(args: &RunArgs) -> Result<Params, String> {
         }
         None => Params::default(),
     };
-    if let Some(dt) = args.dt {
-        p.dt = dt;
+    if let Some(dt) = &args.dt {
+        p.dt = dt.value;
     }
     if let Some(name) = &args.integrator {
         p.integrator = Integrator::from_name(name).ok_or_else(|| {
@@ -146,12 +168,12 @@ fn run(args: RunArgs) -> Result<(), String> {
     let films: Vec<Option<f64>> = if args.all_films {
         CHAPTER_FILMS_GFCM2.iter().map(|&e| Some(e)).collect()
     } else {
-        vec![args.ei_gfcm2]
+        vec![args.ei_gfcm2.as_ref().map(|n| n.value)]
     };
     let setup = Experiment {
         params: base.clone(),
         refine: args.refine,
-        t_end: args.t_end,
+        t_end: args.t_end.value,
         ..Experiment::default()
     };
     let mut rows = Vec::new();
@@ -175,8 +197,8 @@ fn run(args: RunArgs) -> Result<(), String> {
         rows.push((result.summary, wall));
     }
     println!(
-        "laminated fin, chapter's experiment: {} s, {}, refine m = {} ({} joints)",
-        args.t_end,
+        "laminated fin, chapter's experiment: {}, {}, refine m = {} ({} joints)",
+        duration_text(&setup),
         step_text(&setup),
         args.refine,
         40 * args.refine + 1
@@ -198,6 +220,22 @@ fn run(args: RunArgs) -> Result<(), String> {
     }
     print_table(&rows);
     Ok(())
+}
+
+/// The duration run: t_end, or the whole number of servo periods it was rounded to.
+fn duration_text(exp: &Experiment) -> String {
+    let periods = (exp.t_end / exp.control_period).round().max(1.0);
+    let run = periods * exp.control_period;
+    if (run - exp.t_end).abs() <= 1e-9 * exp.t_end {
+        format!("{} s", exp.t_end)
+    } else {
+        format!(
+            "{} s (t_end = {} s asked; rounded to whole {} s servo periods)",
+            shortest(run),
+            exp.t_end,
+            exp.control_period
+        )
+    }
 }
 
 /// The integrator and the step actually taken, with the reason where it is not the `dt` asked
