@@ -11,7 +11,8 @@ use std::fmt;
 ///
 /// The film is massless: its joint angles follow a first-order relaxation whose fastest rate
 /// grows as k / b = 2 EI / (l b), and an explicit Runge-Kutta method of order 4 is stable only
-/// for h |lambda| <= 2.785 (its stability interval). Measured by bisection on EI over a 3 s
+/// for h |lambda| <= 2.785 (its stability interval): the limit below puts the fastest rate at
+/// about k / (2 b). Measured by bisection on EI over a 3 s
 /// run: RK-Gill 5.54, RK4 5.51, the same at h = 1 ms and 0.1 ms (so EI h at the limit is a
 /// constant), at refinement 1 and 2 (the per-joint k and b both scale as m), and with b
 /// doubled (the limit doubles). Beyond it the film's angles oscillate with growing amplitude
@@ -199,7 +200,7 @@ impl fmt::Display for RunError {
 
 impl std::error::Error for RunError {}
 
-/// A number to 3 significant digits, without an exponent where that reads better (56500).
+/// A number to 3 significant digits, without an exponent where that reads better (56100, 1e9).
 struct Sig3(f64);
 
 impl fmt::Display for Sig3 {

@@ -67,7 +67,10 @@ fn negative_values_reach_the_checks_and_name_the_flag() {
     assert!(err.contains("'-2'") && err.contains("--refine"), "{err}");
     // A flag where the value should be: the number parser names the flag.
     let err = failure(&["run", "--t-end", "--all-films"]);
-    assert!(err.contains("'--all-films'") && err.contains("--t-end"), "{err}");
+    assert!(
+        err.contains("'--all-films'") && err.contains("--t-end"),
+        "{err}"
+    );
     let err = failure(&["run", "--refine", "0"]);
     assert!(err.contains("--refine 0: must be at least 1"), "{err}");
 }

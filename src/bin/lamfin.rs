@@ -123,6 +123,7 @@ fn check_flags(args: &RunArgs) -> Result<(), String> {
         check_flag("--dt", dt, "dt")?;
     }
     if let Some(ei) = &args.ei_gfcm2 {
+        // EI's check is its sign and finiteness: the same in gf cm^2 as in N m^2.
         check_flag("--ei-gfcm2", ei, "ei")?;
     }
     if args.refine == 0 {
