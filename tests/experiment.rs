@@ -3,7 +3,7 @@
 //! window takes them over the whole run; the internal step is the one the simulator takes; a
 //! film too stiff for the step fails with the remedy.
 //!
-//! The chapter's "+-8 deg" is not asserted: MODEL.md's last section explains why a faithful
+//! The chapter's "+-8 deg" is not asserted: docs/model.md (the chapter's experiment) explains why a faithful
 //! reading gives the full +-10 deg; the figures are reported in the README and the notes.
 
 use lamfin::experiment::{Experiment, RunError, CHAPTER_FILMS_GFCM2, FIXED_STEP_STIFFNESS_LIMIT};

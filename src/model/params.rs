@@ -1,7 +1,7 @@
 //! `Params`: every constant of the model, with its SI unit, its default and its check.
 //!
 //! The fields are declared once, in the `params!` table below. The table generates the struct,
-//! its `Default` (the chapter's Table 1 with the errata of MODEL.md applied), and
+//! its `Default` (the chapter's Table 1 with the errata of docs/model.md applied), and
 //! [`REAL_PARAMS`], the metadata that validation, the CLI and the FMU's variable table read.
 //! Nothing else lists the fields.
 //!
@@ -173,7 +173,7 @@ macro_rules! params {
     ($( #[doc = $doc:literal] $field:ident $(as $key:literal)? [$unit:literal] = $default:expr, $check:ident, $tuning:ident; )*) => {
         /// Every constant of the model; fixed during a run unless marked tunable.
         ///
-        /// Defaults are the chapter's Table 1 and Section 4, with MODEL.md's errata applied
+        /// Defaults are the chapter's Table 1 and Section 4, with the errata of docs/model.md applied
         /// (base joints at `a = 0.01 m`). Per-joint constants are given for the chapter's
         /// 5 mm links; a refined film rescales them (see [`crate::model::film::FilmLayout`]).
         ///
