@@ -100,14 +100,15 @@ fn try_main() -> Result<(), String> {
     if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     }
-    let so = std::fs::read(&lib).map_err(|e| format!("{}: {e}", lib.display()))?;
     let mut entries: Vec<(String, Vec<u8>)> = vec![
         ("modelDescription.xml".into(), xml.clone().into_bytes()),
-        (format!("binaries/linux64/{MODEL_IDENTIFIER}.so"), so),
+        lib.entry()?,
         (
             "documentation/index.html".into(),
             docs::index_html(&table).into_bytes(),
         ),
+        // How the binary was built (portable or host build) and where it loads.
+        ("documentation/build-info.txt".into(), lib.info.into_bytes()),
     ];
     // The icon importers show, at the root, and the same picture for the documentation page.
     let png = icon::model_png(m)?;
@@ -165,14 +166,174 @@ fn write_cross_check(fmu: &Path, m: usize) -> Result<(), String> {
     Ok(())
 }
 
-/// Builds the cdylib in release for refinement m and returns the path of the .so.
-fn build_library(root: &Path, target: &Path, m: usize) -> Result<PathBuf, String> {
+/// The cargo profile of the FMU's library (Cargo.toml: fat LTO, one codegen unit, stripped,
+/// unwinding kept for the FFI layer's catch_unwind).
+const PROFILE: &str = "fmu-lib";
+/// The portable build's target: x86_64 Linux against glibc 2.17, the manylinux2014 floor
+/// (RHEL/CentOS 7, Debian 8, Ubuntu 14.04 and every later one). cargo-zigbuild links with
+/// `zig cc` against glibc 2.17's symbol versions; the output lands in
+/// `target/x86_64-unknown-linux-gnu/`, apart from the host builds.
+const PORTABLE_TARGET: &str = "x86_64-unknown-linux-gnu.2.17";
+const PORTABLE_TRIPLE: &str = "x86_64-unknown-linux-gnu";
+/// Set (to anything but 0 or empty) to skip the portable build and use the host's toolchain.
+const HOST_BUILD_VAR: &str = "LAMFIN_FMU_HOST_BUILD";
+/// What a user runs to get the portable build's tools into the repository (no root).
+const INSTALL_HINT: &str =
+    "bash scripts/install-fmu-tools.sh (cargo-zigbuild into target/tools, ziglang into ./venv)";
+
+/// The FMU's shared library as built: where it is, its name inside the FMU and how it was made.
+struct Library {
+    path: PathBuf,
+    /// `binaries/<platform>/<modelIdentifier>.<ext>`.
+    fmu_name: String,
+    /// The FMU's `documentation/build-info.txt`: the tool chain and where the binary loads.
+    info: String,
+}
+
+impl Library {
+    /// The FMU entry `(binaries/<platform>/<id>.<ext>, bytes)`.
+    fn entry(&self) -> Result<(String, Vec<u8>), String> {
+        let bytes =
+            std::fs::read(&self.path).map_err(|e| format!("{}: {e}", self.path.display()))?;
+        Ok((self.fmu_name.clone(), bytes))
+    }
+}
+
+/// The portable build's tools, as found: cargo-zigbuild and a zig for it.
+struct ZigTools {
+    zigbuild: PathBuf,
+    zigbuild_version: String,
+    /// A Python with the `ziglang` package (`python -m ziglang`), which cargo-zigbuild prefers;
+    /// None: a `zig` executable.
+    python: Option<PathBuf>,
+    zig_version: String,
+}
+
+/// Builds the cdylib for refinement m and returns it.
+///
+/// The default, on an x86_64 Linux host with the tools at hand, is the portable build:
+/// `cargo-zigbuild zigbuild --target x86_64-unknown-linux-gnu.2.17`, so that the FMU loads on
+/// any Linux with glibc 2.17 or newer (a host build needs the build machine's glibc: 2.35 or
+/// newer on Debian 12). cargo-zigbuild is looked for in `target/tools/bin` (where
+/// `cargo install --locked --root target/tools cargo-zigbuild` puts it) and then on PATH; zig in
+/// the `ziglang` package of `./venv`, then `python3 -m ziglang`, then `zig` on PATH (the order
+/// cargo-zigbuild itself follows: `CARGO_ZIGBUILD_PYTHON_PATH` and `CARGO_ZIGBUILD_ZIG_PATH`
+/// are honoured). Their caches go to `target/tools/cache`, not the user's home.
+///
+/// Otherwise, or with `LAMFIN_FMU_HOST_BUILD=1`, it is a plain `cargo build` for the host, in the
+/// host's FMI platform folder and extension (linux64/.so, darwin64/.dylib, win64/.dll): an FMU
+/// for machines like this one. Either way the profile is `fmu-lib`, and fmu-build says which
+/// build it made, as does the FMU's `documentation/build-info.txt`. When the tools are there but
+/// the portable build fails, that is an error, not a silent fallback to a less portable FMU.
+fn build_library(root: &Path, target: &Path, m: usize) -> Result<Library, String> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let status = Command::new(&cargo)
+    let rustc = command_version(
+        Command::new(std::env::var("RUSTC").unwrap_or_else(|_| "rustc".into())).arg("-V"),
+    )
+    .unwrap_or_else(|| "rustc (version unknown)".into());
+    let tools = match std::env::var(HOST_BUILD_VAR) {
+        Ok(v) if !v.is_empty() && v != "0" => Err(format!("{HOST_BUILD_VAR}={v} is set")),
+        _ => find_zig_tools(root),
+    };
+    let (lib, platform, info) = match tools {
+        Ok(z) => {
+            // The FMU's build-info names no path of the build machine; the output does.
+            let (zig, found) = match &z.python {
+                Some(py) => (
+                    format!("zig {} (PyPI ziglang)", z.zig_version),
+                    format!("{} -m ziglang", py.display()),
+                ),
+                None => (format!("zig {}", z.zig_version), "zig on PATH".into()),
+            };
+            let how = format!(
+                "{} with {zig}, --target {PORTABLE_TARGET}",
+                z.zigbuild_version
+            );
+            println!(
+                "fmu-build: portable build of the library: {how}, profile {PROFILE} ({}, {found})",
+                z.zigbuild.display()
+            );
+            let cache = root.join("target").join("tools").join("cache");
+            let mut c = Command::new(&z.zigbuild);
+            c.arg("zigbuild").args(["--target", PORTABLE_TARGET]);
+            if let Some(py) = &z.python {
+                c.env("CARGO_ZIGBUILD_PYTHON_PATH", py);
+            }
+            for (var, dir) in [
+                ("CARGO_ZIGBUILD_CACHE_DIR", "cargo-zigbuild"),
+                ("ZIG_GLOBAL_CACHE_DIR", "zig"),
+            ] {
+                if std::env::var_os(var).is_none() {
+                    c.env(var, cache.join(dir));
+                }
+            }
+            run_build(c, root, target, m).map_err(|e| {
+                format!(
+                    "{e}\n  (the portable build failed; {HOST_BUILD_VAR}=1 builds for this machine only)"
+                )
+            })?;
+            let lib = target
+                .join(PORTABLE_TRIPLE)
+                .join(PROFILE)
+                .join("liblamfin.so");
+            let info = format!(
+                "built by: {how}, cargo profile {PROFILE}, {rustc}\n\
+                 loads on: Linux x86_64 with glibc 2.17 or newer (manylinux2014: RHEL/CentOS 7, \
+                 Debian 8, Ubuntu 14.04 and later)\n"
+            );
+            (lib, "linux64", info)
+        }
+        Err(why) => {
+            let platform = host_platform()?;
+            println!(
+                "fmu-build: HOST build of the library (cargo build, profile {PROFILE}, for \
+                 {platform} machines like this one; not the portable glibc 2.17 build): {why}"
+            );
+            if cfg!(all(target_os = "linux", target_arch = "x86_64")) {
+                println!("  for the portable build: {INSTALL_HINT}");
+            }
+            let mut c = Command::new(&cargo);
+            c.arg("build");
+            run_build(c, root, target, m)?;
+            let name = format!(
+                "{}lamfin{}",
+                std::env::consts::DLL_PREFIX,
+                std::env::consts::DLL_SUFFIX
+            );
+            let info = format!(
+                "built by: cargo build for the host ({platform}), cargo profile {PROFILE}, \
+                 {rustc} (the host fallback: {why})\n\
+                 loads on: {platform} machines with this build machine's system libraries or \
+                 newer (on Linux: its glibc version); not the portable glibc 2.17 build\n"
+            );
+            (target.join(PROFILE).join(name), platform, info)
+        }
+    };
+    if !lib.is_file() {
+        return Err(format!("{} was not built", lib.display()));
+    }
+    let fmu_name = format!(
+        "binaries/{platform}/{MODEL_IDENTIFIER}.{}",
+        std::env::consts::DLL_EXTENSION
+    );
+    println!("fmu-build: built {} as {fmu_name}", lib.display());
+    let info = format!("{fmu_name}\n{info}");
+    Ok(Library {
+        path: lib,
+        fmu_name,
+        info,
+    })
+}
+
+/// Runs one build of the library (`cargo build` or `cargo-zigbuild zigbuild`, already given its
+/// subcommand) in the `fmu-lib` profile.
+fn run_build(mut c: Command, root: &Path, target: &Path, m: usize) -> Result<(), String> {
+    let program = c.get_program().to_string_lossy().into_owned();
+    let status = c
         .current_dir(root)
         .args([
-            "build",
-            "--release",
+            "--profile",
+            PROFILE,
             "--lib",
             "-p",
             "lamfin",
@@ -181,15 +342,93 @@ fn build_library(root: &Path, target: &Path, m: usize) -> Result<PathBuf, String
         .arg(target)
         .env("LAMFIN_REFINE", m.to_string())
         .status()
-        .map_err(|e| format!("cannot run {cargo}: {e}"))?;
+        .map_err(|e| format!("cannot run {program}: {e}"))?;
     if !status.success() {
-        return Err(format!("cargo build of the library failed ({status})"));
+        return Err(format!(
+            "{program}: the build of the library failed ({status})"
+        ));
     }
-    let lib = target.join("release").join("liblamfin.so");
-    if !lib.is_file() {
-        return Err(format!("{} was not built", lib.display()));
+    Ok(())
+}
+
+/// The FMI 2.0 platform folder of the host (`binaries/<platform>/`), for the host build.
+fn host_platform() -> Result<&'static str, String> {
+    let bits64 = cfg!(target_pointer_width = "64");
+    Ok(match std::env::consts::OS {
+        "linux" if bits64 => "linux64",
+        "linux" => "linux32",
+        "macos" if bits64 => "darwin64",
+        "macos" => "darwin32",
+        "windows" if bits64 => "win64",
+        "windows" => "win32",
+        os => {
+            return Err(format!(
+                "FMI 2.0 defines binaries for Linux, macOS and Windows only, not {os}"
+            ))
+        }
+    })
+}
+
+/// cargo-zigbuild and a zig for the portable build, or why there are none.
+fn find_zig_tools(root: &Path) -> Result<ZigTools, String> {
+    if !cfg!(all(
+        target_os = "linux",
+        target_arch = "x86_64",
+        target_env = "gnu"
+    )) {
+        return Err("the portable build is made on x86_64 Linux (glibc) hosts only".into());
     }
-    Ok(lib)
+    let local = root.join("target/tools/bin/cargo-zigbuild");
+    let (zigbuild, zigbuild_version) = [local.clone(), PathBuf::from("cargo-zigbuild")]
+        .into_iter()
+        .find_map(|p| {
+            Some((
+                p.clone(),
+                command_version(Command::new(p).arg("--version"))?,
+            ))
+        })
+        .ok_or(format!(
+            "cargo-zigbuild not found (neither {} nor on PATH)",
+            local.display()
+        ))?;
+    let pythons = match std::env::var_os("CARGO_ZIGBUILD_PYTHON_PATH") {
+        Some(p) => vec![PathBuf::from(p)],
+        None => vec![root.join("venv/bin/python"), PathBuf::from("python3")],
+    };
+    for py in pythons {
+        if let Some(v) = command_version(Command::new(&py).args(["-m", "ziglang", "version"])) {
+            return Ok(ZigTools {
+                zigbuild,
+                zigbuild_version,
+                python: Some(py),
+                zig_version: v,
+            });
+        }
+    }
+    let zig = std::env::var_os("CARGO_ZIGBUILD_ZIG_PATH").unwrap_or_else(|| "zig".into());
+    let zig_version = command_version(Command::new(&zig).arg("version")).ok_or(format!(
+        "zig not found (no ziglang package in {} or python3, no {} on PATH)",
+        root.join("venv").display(),
+        zig.to_string_lossy()
+    ))?;
+    Ok(ZigTools {
+        zigbuild,
+        zigbuild_version,
+        python: None,
+        zig_version,
+    })
+}
+
+/// The first line a version query prints, if the program runs and succeeds.
+fn command_version(c: &mut Command) -> Option<String> {
+    let out = c
+        .stdin(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .output()
+        .ok()?;
+    let text = String::from_utf8(out.stdout).ok()?;
+    let line = text.lines().next()?.trim();
+    (out.status.success() && !line.is_empty()).then(|| line.to_string())
 }
 
 fn write_zip(out: &Path, entries: &[(String, Vec<u8>)]) -> Result<(), String> {
