@@ -1,6 +1,7 @@
 //! The examples run on a short horizon (0.75 s: the figures' window from 0.5 s holds half a
 //! cycle), and the numbers they print are the library's own `Experiment::chapter` figures.
-//! `fmi_importer` needs the built FMU (`cargo run --release -p fmu-build`, or `LAMFIN_FMU`).
+//! (The FMU through the fmi crate is a crate of its own, examples/fmi-importer, with its test:
+//! its bindgen needs libclang.)
 
 use lamfin::experiment::{Experiment, Summary, CHAPTER_FILMS_GFCM2};
 use std::path::{Path, PathBuf};
@@ -59,16 +60,6 @@ fn close(name: &str, got: f64, want: f64, tol: f64) {
     );
 }
 
-/// `key = value` lines of the importer's output.
-fn value(out: &str, key: &str) -> f64 {
-    out.lines()
-        .find_map(|l| {
-            let (k, v) = l.split_once('=')?;
-            (k.trim() == key).then(|| v.trim().trim_end_matches('%').trim().parse().unwrap())
-        })
-        .unwrap_or_else(|| panic!("no line {key} = ... in\n{out}"))
-}
-
 #[test]
 fn library_example_prints_the_chapters_figures_for_three_films() {
     let out = run("library", &["--t-end", &T_END.to_string()]);
@@ -100,62 +91,6 @@ fn library_example_prints_the_chapters_figures_for_three_films() {
         close(
             "I_F max",
             row[7],
-            s.inertia_fluid_max,
-            1e-6 * s.inertia_fluid_max,
-        );
-    }
-}
-
-#[test]
-fn fmi_importer_example_reproduces_the_library_through_the_fmu() {
-    let fmu = std::env::var("LAMFIN_FMU").unwrap_or_else(|_| {
-        concat!(env!("CARGO_MANIFEST_DIR"), "/target/fmu/LaminatedFin.fmu").into()
-    });
-    assert!(
-        Path::new(&fmu).is_file(),
-        "{fmu} missing: cargo run --release -p fmu-build"
-    );
-    for ei in [CHAPTER_FILMS_GFCM2[0], CHAPTER_FILMS_GFCM2[2]] {
-        let out = run(
-            "fmi_importer",
-            &[
-                "--fmu",
-                &fmu,
-                "--t-end",
-                &T_END.to_string(),
-                "--ei-gfcm2",
-                &ei.to_string(),
-            ],
-        );
-        // The FMU's CS loop at 1 ms is the library's experiment bit for bit: only printing rounds.
-        let s = chapter(ei);
-        close(
-            "max",
-            value(&out, "amplitude_max_deg"),
-            s.amplitude_max_deg,
-            PRINTED,
-        );
-        close(
-            "min",
-            value(&out, "amplitude_min_deg"),
-            s.amplitude_min_deg,
-            PRINTED,
-        );
-        close(
-            "rms",
-            value(&out, "rms_error_deg"),
-            s.rms_tracking_error_deg,
-            PRINTED,
-        );
-        close(
-            "saturated",
-            value(&out, "saturated"),
-            100.0 * s.saturation_fraction,
-            0.06,
-        );
-        close(
-            "I_F max",
-            value(&out, "I_F_max_kgm2"),
             s.inertia_fluid_max,
             1e-6 * s.inertia_fluid_max,
         );

@@ -4,12 +4,14 @@
 //!
 //! ```sh
 //! cargo run --release -p fmu-build                     # builds target/fmu/LaminatedFin.fmu
-//! cargo run --release --example fmi_importer           # EI = 31.4 gf cm², 1 s
-//! cargo run --release --example fmi_importer -- --t-end 3 --ei-gfcm2 3.14 --fmu PATH.fmu
+//! cargo run --release -p fmi-importer                  # EI = 31.4 gf cm², 1 s
+//! cargo run --release -p fmi-importer -- --t-end 3 --ei-gfcm2 3.14 --fmu PATH.fmu
 //! ```
 //!
 //! Nothing of the lamfin library is used here: the variables are found by name in the FMU's
-//! modelDescription.xml and the servo is written out below, as in any importer's code.
+//! modelDescription.xml and the servo is written out below, as in any importer's code. A crate
+//! of its own because the fmi crate's bindgen needs libclang (see Cargo.toml); its test
+//! (tests/figures.rs) checks the printed figures against the library's.
 
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common};
@@ -61,7 +63,7 @@ fn parse_args() -> Result<Options, String> {
             "--dt" => o.dt = number("--dt", value("--dt")?)?,
             other => {
                 return Err(format!(
-                    "unknown argument {other:?}; usage: fmi_importer [--fmu PATH] [--t-end S] [--ei-gfcm2 X] [--dt S]"
+                    "unknown argument {other:?}; usage: fmi-importer [--fmu PATH] [--t-end S] [--ei-gfcm2 X] [--dt S]"
                 ))
             }
         }
@@ -91,7 +93,7 @@ fn main() -> Result<(), Box<dyn Error>> {
         vr("I_F")?,
     );
     println!(
-        "fmi_importer: {} ({}, FMI {}, {} variables), Co-Simulation through the fmi crate",
+        "fmi-importer: {} ({}, FMI {}, {} variables), Co-Simulation through the fmi crate",
         o.fmu,
         md.model_name,
         md.fmi_version,
