@@ -3,15 +3,23 @@
 # (tests/memcheck/driver.c) loads binaries/linux64/LaminatedFin.so out of the built .fmu and
 # runs Co-Simulation and Model Exchange instances through steps, FMU states and misuse.
 # Fails on any definitely-lost byte, invalid read or write, or a call returning the wrong
-# status. Installs valgrind from Debian if missing; builds the .fmu if missing.
+# status. Needs valgrind and a C compiler: without them it says SKIP: and how to install them
+# (it installs no system package: .ci/run does). Builds the .fmu if missing.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-if ! command -v valgrind >/dev/null 2>&1; then
-    apt-get update -qq
-    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq valgrind
+source scripts/prerequisites.sh
+missing=()
+command -v valgrind >/dev/null 2>&1 || missing+=(valgrind)
+command -v cc >/dev/null 2>&1 || missing+=(gcc libc6-dev)
+if [ ${#missing[@]} -gt 0 ]; then
+    skip "memcheck (valgrind over the FMU, scripts/memcheck.sh)" "${missing[@]}"
+    exit 0
 fi
 FMU="${LAMFIN_FMU:-target/fmu/LaminatedFin.fmu}"
-[ -f "$FMU" ] || cargo run --release -p fmu-build
+if [ ! -f "$FMU" ]; then
+    bash scripts/install-fmu-tools.sh
+    cargo run --release -p fmu-build
+fi
 OUT=target/memcheck
 mkdir -p "$OUT"
 python3 - "$FMU" "$OUT" <<'PY'

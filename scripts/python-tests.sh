@@ -3,9 +3,15 @@
 # the built FMU through fmpy and fmu-manipulation-toolbox (tests/python), then the co-design
 # sweep tool (python/tests: a Dask LocalCluster, and a scheduler with two workers as separate
 # processes, all on 127.0.0.1). Expects target/fmu/LaminatedFin.fmu (cargo run --release -p
-# fmu-build). Needs only PyPI.
+# fmu-build). Needs only PyPI, and a Python that can make a venv: without one it says SKIP:
+# and how to install it (Debian's python3-venv).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source scripts/prerequisites.sh
+if ! have_python_venv; then
+    skip "the Python tests (scripts/python-tests.sh)" python3-venv
+    exit 0
+fi
 export LAMFIN_FMU="$PWD/target/fmu/LaminatedFin.fmu"
 PY="${PYTHON:-python3}"
 if [ ! -x venv/bin/python ]; then

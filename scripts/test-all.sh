@@ -1,18 +1,39 @@
 #!/usr/bin/env bash
 # Every test: formatting, clippy, the Rust tests (physics, integrators, CLI, the FMU's shared
-# library loaded from the built .fmu), then the FMU through fmpy in a Python venv.
+# library loaded from the built .fmu, the FMU through the fmi crate), valgrind over the FMU,
+# then the FMU through fmpy in a Python venv, and the README's first command.
+# Installs no system package (.ci/run does, as root): when one that a test needs is missing,
+# that test alone is skipped, on a line starting SKIP: with the command that installs it.
+# The portable build's own tools (cargo-zigbuild, zig) go inside the repository:
+# scripts/install-fmu-tools.sh.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-# The fmi crate (dev-dependency of examples/fmi_importer.rs) runs bindgen, which needs libclang.
-if ! dpkg -s libclang-dev >/dev/null 2>&1 && command -v apt-get >/dev/null; then
-    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq libclang-dev
+source scripts/prerequisites.sh
+# examples/fmi-importer: the fmi crate runs bindgen (fmi-sys), which needs libclang. The other
+# members do not depend on it, so the workspace builds and tests without that one member.
+members=(--workspace)
+if ! have_libclang; then
+    skip "examples/fmi-importer (clippy and its test: the FMU through the fmi crate)" libclang-dev
+    members=(--workspace --exclude fmi-importer)
+fi
+# The portable build's zig comes from PyPI into ./venv: without a venv the FMU is a host build,
+# and the test of its glibc floor cannot pass.
+test_skips=()
+python=1
+if ! have_python_venv; then
+    skip "the Python tests, scripts/main.sh's fmpy run and the FMU's glibc 2.17 check (zig from PyPI)" python3-venv
+    test_skips=(-- --skip needs_nothing_newer_than_glibc_2_17)
+    python=0
 fi
 cargo fmt --all -- --check
-cargo clippy --workspace --all-targets --release -- -D warnings
+cargo clippy "${members[@]}" --all-targets --release -- -D warnings
 # The FMU first: the Rust FMU tests load the .so out of target/fmu/LaminatedFin.fmu.
+bash scripts/install-fmu-tools.sh
 cargo run --release -p fmu-build
-cargo test --workspace --release
+cargo test "${members[@]}" --release "${test_skips[@]}"
 bash scripts/memcheck.sh
-bash scripts/python-tests.sh
-# The README's first command, as a newcomer runs it: the FMU, the table, the pictures.
-bash scripts/main.sh
+if [ "$python" = 1 ]; then
+    bash scripts/python-tests.sh
+    # The README's first command, as a newcomer runs it: the FMU, the table, the pictures.
+    bash scripts/main.sh
+fi
