@@ -395,6 +395,7 @@ fn find_zig_tools(root: &Path) -> Result<ZigTools, String> {
         Some(p) => vec![PathBuf::from(p)],
         None => vec![root.join("venv/bin/python"), PathBuf::from("python3")],
     };
+    let tried: Vec<String> = pythons.iter().map(|p| p.display().to_string()).collect();
     for py in pythons {
         if let Some(v) = command_version(Command::new(&py).args(["-m", "ziglang", "version"])) {
             return Ok(ZigTools {
@@ -407,8 +408,8 @@ fn find_zig_tools(root: &Path) -> Result<ZigTools, String> {
     }
     let zig = std::env::var_os("CARGO_ZIGBUILD_ZIG_PATH").unwrap_or_else(|| "zig".into());
     let zig_version = command_version(Command::new(&zig).arg("version")).ok_or(format!(
-        "zig not found (no ziglang package in {} or python3, no {} on PATH)",
-        root.join("venv").display(),
+        "zig not found (no ziglang package for {}; no {} on PATH)",
+        tried.join(" or "),
         zig.to_string_lossy()
     ))?;
     Ok(ZigTools {
