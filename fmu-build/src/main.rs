@@ -213,8 +213,8 @@ struct ZigTools {
 ///
 /// The default, on an x86_64 Linux host with the tools at hand, is the portable build:
 /// `cargo-zigbuild zigbuild --target x86_64-unknown-linux-gnu.2.17`, so that the FMU loads on
-/// any Linux with glibc 2.17 or newer (a host build needs the build machine's glibc: 2.35 or
-/// newer on Debian 12). cargo-zigbuild is looked for in `target/tools/bin` (where
+/// any Linux with glibc 2.17 or newer (a host build needs glibc 2.35 when made on Debian 12,
+/// whose glibc is 2.36). cargo-zigbuild is looked for in `target/tools/bin` (where
 /// `cargo install --locked --root target/tools cargo-zigbuild` puts it) and then on PATH; zig in
 /// the `ziglang` package of `./venv`, then `python3 -m ziglang`, then `zig` on PATH (the order
 /// cargo-zigbuild itself follows: `CARGO_ZIGBUILD_PYTHON_PATH` and `CARGO_ZIGBUILD_ZIG_PATH`
@@ -226,7 +226,6 @@ struct ZigTools {
 /// build it made, as does the FMU's `documentation/build-info.txt`. When the tools are there but
 /// the portable build fails, that is an error, not a silent fallback to a less portable FMU.
 fn build_library(root: &Path, target: &Path, m: usize) -> Result<Library, String> {
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let rustc = command_version(
         Command::new(std::env::var("RUSTC").unwrap_or_else(|_| "rustc".into())).arg("-V"),
     )
@@ -235,79 +234,14 @@ fn build_library(root: &Path, target: &Path, m: usize) -> Result<Library, String
         Ok(v) if !v.is_empty() && v != "0" => Err(format!("{HOST_BUILD_VAR}={v} is set")),
         _ => find_zig_tools(root),
     };
-    let (lib, platform, info) = match tools {
-        Ok(z) => {
-            // The FMU's build-info names no path of the build machine; the output does.
-            let (zig, found) = match &z.python {
-                Some(py) => (
-                    format!("zig {} (PyPI ziglang)", z.zig_version),
-                    format!("{} -m ziglang", py.display()),
-                ),
-                None => (format!("zig {}", z.zig_version), "zig on PATH".into()),
-            };
-            let how = format!(
-                "{} with {zig}, --target {PORTABLE_TARGET}",
-                z.zigbuild_version
-            );
-            println!(
-                "fmu-build: portable build of the library: {how}, profile {PROFILE} ({}, {found})",
-                z.zigbuild.display()
-            );
-            let cache = root.join("target").join("tools").join("cache");
-            let mut c = Command::new(&z.zigbuild);
-            c.arg("zigbuild").args(["--target", PORTABLE_TARGET]);
-            if let Some(py) = &z.python {
-                c.env("CARGO_ZIGBUILD_PYTHON_PATH", py);
-            }
-            for (var, dir) in [
-                ("CARGO_ZIGBUILD_CACHE_DIR", "cargo-zigbuild"),
-                ("ZIG_GLOBAL_CACHE_DIR", "zig"),
-            ] {
-                if std::env::var_os(var).is_none() {
-                    c.env(var, cache.join(dir));
-                }
-            }
-            run_build(c, root, target, m).map_err(|e| {
-                format!(
-                    "{e}\n  (the portable build failed; {HOST_BUILD_VAR}=1 builds for this machine only)"
-                )
-            })?;
-            let lib = target
-                .join(PORTABLE_TRIPLE)
-                .join(PROFILE)
-                .join("liblamfin.so");
-            let info = format!(
-                "built by: {how}, cargo profile {PROFILE}, {rustc}\n\
-                 loads on: Linux x86_64 with glibc 2.17 or newer (manylinux2014: RHEL/CentOS 7, \
-                 Debian 8, Ubuntu 14.04 and later)\n"
-            );
-            (lib, "linux64", info)
-        }
-        Err(why) => {
-            let platform = host_platform()?;
-            println!(
-                "fmu-build: HOST build of the library (cargo build, profile {PROFILE}, for \
-                 {platform} machines like this one; not the portable glibc 2.17 build): {why}"
-            );
-            if cfg!(all(target_os = "linux", target_arch = "x86_64")) {
-                println!("  for the portable build: {INSTALL_HINT}");
-            }
-            let mut c = Command::new(&cargo);
-            c.arg("build");
-            run_build(c, root, target, m)?;
-            let name = format!(
-                "{}lamfin{}",
-                std::env::consts::DLL_PREFIX,
-                std::env::consts::DLL_SUFFIX
-            );
-            let info = format!(
-                "built by: cargo build for the host ({platform}), cargo profile {PROFILE}, \
-                 {rustc} (the host fallback: {why})\n\
-                 loads on: {platform} machines with this build machine's system libraries or \
-                 newer (on Linux: its glibc version); not the portable glibc 2.17 build\n"
-            );
-            (target.join(PROFILE).join(name), platform, info)
-        }
+    let Built {
+        lib,
+        platform,
+        built_by,
+        loads_on,
+    } = match tools {
+        Ok(z) => build_portable(root, target, m, &z)?,
+        Err(why) => build_host(root, target, m, &why)?,
     };
     if !lib.is_file() {
         return Err(format!("{} was not built", lib.display()));
@@ -317,11 +251,105 @@ fn build_library(root: &Path, target: &Path, m: usize) -> Result<Library, String
         std::env::consts::DLL_EXTENSION
     );
     println!("fmu-build: built {} as {fmu_name}", lib.display());
-    let info = format!("{fmu_name}\n{info}");
     Ok(Library {
         path: lib,
+        info: format!(
+            "{fmu_name}\nbuilt by: {built_by}, cargo profile {PROFILE}, {rustc}\nloads on: {loads_on}\n"
+        ),
         fmu_name,
-        info,
+    })
+}
+
+/// What one build made: the library, its FMI platform folder, and for build-info.txt how it
+/// was built and where it loads.
+struct Built {
+    lib: PathBuf,
+    platform: &'static str,
+    built_by: String,
+    loads_on: String,
+}
+
+/// The portable build: cargo-zigbuild for x86_64 Linux with glibc 2.17.
+fn build_portable(root: &Path, target: &Path, m: usize, z: &ZigTools) -> Result<Built, String> {
+    // The FMU's build-info names no path of the build machine; the output does.
+    let (zig, found) = match &z.python {
+        Some(py) => (
+            format!("zig {} (PyPI ziglang)", z.zig_version),
+            format!("{} -m ziglang", py.display()),
+        ),
+        None => (format!("zig {}", z.zig_version), "zig on PATH".into()),
+    };
+    let how = format!(
+        "{} with {zig}, --target {PORTABLE_TARGET}",
+        z.zigbuild_version
+    );
+    println!(
+        "fmu-build: portable build of the library: {how}, profile {PROFILE} ({}, {found})",
+        z.zigbuild.display()
+    );
+    let mut c = Command::new(&z.zigbuild);
+    c.arg("zigbuild").args(["--target", PORTABLE_TARGET]);
+    if let Some(py) = &z.python {
+        c.env("CARGO_ZIGBUILD_PYTHON_PATH", py);
+    }
+    // Their caches inside the repository's target/, unless the user chose others.
+    let cache = root.join("target").join("tools").join("cache");
+    for (var, dir) in [
+        ("CARGO_ZIGBUILD_CACHE_DIR", "cargo-zigbuild"),
+        ("ZIG_GLOBAL_CACHE_DIR", "zig"),
+    ] {
+        if std::env::var_os(var).is_none() {
+            c.env(var, cache.join(dir));
+        }
+    }
+    run_build(c, root, target, m).map_err(|e| {
+        format!(
+            "{e}\n  (the portable build failed; {HOST_BUILD_VAR}=1 builds for this machine only)"
+        )
+    })?;
+    let lib = target
+        .join(PORTABLE_TRIPLE)
+        .join(PROFILE)
+        .join("liblamfin.so");
+    let loads_on = "Linux x86_64 with glibc 2.17 or newer (manylinux2014: RHEL/CentOS 7, \
+                    Debian 8, Ubuntu 14.04 and later)";
+    Ok(Built {
+        lib,
+        platform: "linux64",
+        built_by: how,
+        loads_on: loads_on.into(),
+    })
+}
+
+/// The host build: plain `cargo build`, for machines like this one; `why` the portable one
+/// was not made.
+fn build_host(root: &Path, target: &Path, m: usize, why: &str) -> Result<Built, String> {
+    let platform = host_platform()?;
+    println!(
+        "fmu-build: HOST build of the library (cargo build, profile {PROFILE}, for {platform} \
+         machines like this one; not the portable glibc 2.17 build): {why}"
+    );
+    if cfg!(all(target_os = "linux", target_arch = "x86_64")) {
+        println!("  for the portable build: {INSTALL_HINT}");
+    }
+    let mut c = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()));
+    c.arg("build");
+    run_build(c, root, target, m)?;
+    let name = format!(
+        "{}lamfin{}",
+        std::env::consts::DLL_PREFIX,
+        std::env::consts::DLL_SUFFIX
+    );
+    let built_by = format!("cargo build for the host ({platform}; the host fallback: {why})");
+    let loads_on = format!(
+        "{platform} machines with this build machine's system libraries or newer (on Linux: \
+         its glibc version); not the portable glibc 2.17 build"
+    );
+    Ok(Built {
+        lib: target.join(PROFILE).join(name),
+        platform,
+        built_by,
+        loads_on,
     })
 }
 
