@@ -341,9 +341,13 @@ fn build_host(root: &Path, target: &Path, m: usize, why: &str) -> Result<Built, 
         std::env::consts::DLL_SUFFIX
     );
     let built_by = format!("cargo build for the host ({platform}; the host fallback: {why})");
+    // On Linux the floor is this machine's glibc (a symbol may bind to its newest version).
+    let libc = command_version(Command::new("getconf").arg("GNU_LIBC_VERSION"))
+        .map(|v| format!(" ({v})"))
+        .unwrap_or_default();
     let loads_on = format!(
-        "{platform} machines with this build machine's system libraries or newer (on Linux: \
-         its glibc version); not the portable glibc 2.17 build"
+        "{platform} machines with this build machine's system libraries{libc} or newer; not the \
+         portable glibc 2.17 build"
     );
     Ok(Built {
         lib: target.join(PROFILE).join(name),
