@@ -21,11 +21,12 @@ skip() {
     echo "SKIP: $what: needs $*; install with: $cmd"
 }
 
-# libclang, for bindgen in fmi-sys (examples/fmi-importer). clang-sys also honours
-# LIBCLANG_PATH; Debian's libclang-dev brings clang's headers too, which bindgen needs.
+# libclang, for bindgen in fmi-sys (examples/fmi-importer). A LIBCLANG_PATH decides alone, as
+# it does for clang-sys; Debian's libclang-dev brings clang's headers too, which bindgen needs.
 have_libclang() {
-    if [ -n "${LIBCLANG_PATH:-}" ] && compgen -G "$LIBCLANG_PATH/libclang*" >/dev/null; then
-        return 0
+    if [ -n "${LIBCLANG_PATH:-}" ]; then
+        compgen -G "$LIBCLANG_PATH/libclang*" >/dev/null || [ -f "$LIBCLANG_PATH" ]
+        return
     fi
     if command -v dpkg-query >/dev/null 2>&1; then
         dpkg-query -W -f='${Status}\n' 'libclang-*dev' 2>/dev/null | grep -q 'ok installed'
