@@ -214,3 +214,39 @@ fn the_same_library_instantiates_a_refined_fmu_from_its_resources() {
         k.last_error()
     );
 }
+
+/// `cargo build` of one target of the workspace; its standard error (cargo's progress lines).
+fn cargo_build(args: &[&str]) -> String {
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let o = std::process::Command::new(cargo)
+        .current_dir(root())
+        .args(["build", "--release"])
+        .args(args)
+        .output()
+        .expect("run cargo build");
+    let stderr = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert!(o.status.success(), "cargo build {args:?} failed: {stderr}");
+    stderr
+}
+
+#[test]
+fn switching_between_fmu_build_and_the_cli_compiles_nothing() {
+    // Both built once; then each switch must be a no-op. It was not while fmu-build's graph
+    // turned on a feature of a shared dependency (memchr's `default`, through zip) that the
+    // CLI's lacked: lamfin was compiled anew at every switch.
+    let fmu_build = ["-p", "fmu-build", "--bin", "fmu-build"];
+    let cli = ["-p", "lamfin", "--bin", "lamfin"];
+    cargo_build(&fmu_build);
+    cargo_build(&cli);
+    for (name, args) in [
+        ("fmu-build", &fmu_build),
+        ("lamfin", &cli),
+        ("fmu-build", &fmu_build),
+    ] {
+        let out = cargo_build(args);
+        assert!(
+            !out.contains("Compiling"),
+            "building {name} after the other recompiled:\n{out}"
+        );
+    }
+}

@@ -71,8 +71,8 @@ fn start_text(v: &Variable) -> String {
     }
 }
 
-/// The page.
-pub fn index_html(t: &Table) -> Result<String, String> {
+/// The page; `binary` is the library's path inside the FMU (`binaries/<platform>/<id>.<ext>`).
+pub fn index_html(t: &Table, binary: &str) -> Result<String, String> {
     let example_out = example_output(t.refine)?;
     let fmu_name = fmu_file_name(t.refine);
     let mut rows = String::new();
@@ -126,11 +126,14 @@ inertia to the fin. After "Dynamic Modeling of a Serial Link Robot Laminated wit
 (IntechOpen, 2018). All units SI.</p>
 
 <h2>Platforms</h2>
-<p>The binary in this FMU is for <b>linux64 only</b> (<code>binaries/linux64/{id}.so</code>,
-x86-64 Linux). On Windows or macOS, build the FMU from the source on that platform, with the
-same two commands as on Linux, run from the source tree: <code>bash scripts/main.sh</code> builds
-the FMU and runs the chapter's experiment; <code>bash scripts/test-all.sh</code> runs every
-test.</p>
+<p>This FMU carries one binary, <code>{binary}</code>, and so runs on that platform only
+(<code>documentation/build-info.txt</code> says how it was built and where it loads). The
+project's published FMU is built on Linux against glibc 2.17: <b>linux64 only</b>, for any x86-64
+Linux with glibc 2.17 or newer. On Windows or macOS, build the FMU from the source on that
+platform with the same command as on Linux, run from the source tree: <code>bash
+scripts/main.sh</code> builds the FMU, with a binary for that platform, and runs the chapter's
+experiment. <code>bash scripts/test-all.sh</code> runs every test; the test suite runs on Linux
+only.</p>
 
 <h2>Using it from Python (fmpy)</h2>
 <p>Co-Simulation for {stop} s under a constant motor torque tau_A = {torque} N m (a start value
@@ -260,5 +263,6 @@ unpacked FMU:
         fmu_name = esc(&fmu_name),
         stop = EXAMPLE_STOP,
         torque = EXAMPLE_TORQUE,
+        binary = esc(binary),
     ))
 }

@@ -102,13 +102,12 @@ fn try_main() -> Result<(), String> {
     if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     }
+    let binary = lib.entry()?;
+    let page = docs::index_html(&table, &binary.0)?;
     let mut entries: Vec<(String, Vec<u8>)> = vec![
         ("modelDescription.xml".into(), xml.clone().into_bytes()),
-        lib.entry()?,
-        (
-            "documentation/index.html".into(),
-            docs::index_html(&table)?.into_bytes(),
-        ),
+        binary,
+        ("documentation/index.html".into(), page.into_bytes()),
         // How the binary was built (portable or host build) and where it loads.
         ("documentation/build-info.txt".into(), lib.info.into_bytes()),
     ];

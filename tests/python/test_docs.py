@@ -51,7 +51,7 @@ def test_tables_are_current():
 
 
 def test_the_pages_hold_snippets():
-    assert len(SNIPPETS) >= 3
+    assert len(SNIPPETS) >= 4
 
 
 @pytest.mark.parametrize("page, code, expected", SNIPPETS,

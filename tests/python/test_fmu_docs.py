@@ -75,11 +75,14 @@ def test_start_values_are_printed_in_their_variables_type(page, fmu_path):
     assert checked >= 27
 
 
-def test_page_says_the_binary_is_linux64_only_and_how_to_build_elsewhere(page):
+def test_page_names_the_binary_the_fmu_carries_and_how_to_build_elsewhere(page, fmu_dir):
     text = re.sub(r"\s+", " ", re.sub(r"<[^>]+>", "", page))
+    binaries = [p.relative_to(fmu_dir).as_posix() for p in (fmu_dir / "binaries").glob("*/*")]
+    assert len(binaries) == 1, binaries
+    assert f"This FMU carries one binary, {binaries[0]}, and so runs on that platform only" in text
     assert "linux64 only" in text
     assert "On Windows or macOS, build the FMU from the source on that platform" in text
-    assert "bash scripts/main.sh builds the FMU and runs the chapter's experiment" in text
+    assert "bash scripts/main.sh builds the FMU, with a binary for that platform," in text
     assert "bash scripts/test-all.sh runs every test" in text
     root = Path(__file__).resolve().parents[2]
     assert (root / "scripts" / "main.sh").is_file() and (root / "scripts" / "test-all.sh").is_file()
