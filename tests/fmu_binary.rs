@@ -11,6 +11,8 @@
 //!   exported, and nothing else is.
 #![cfg(all(target_os = "linux", target_arch = "x86_64"))]
 
+mod fmi2_functions;
+use fmi2_functions::FMI2_FUNCTIONS;
 use object::read::elf::ElfFile64;
 use object::{Endianness, Object, ObjectSection, ObjectSymbol};
 use std::collections::{BTreeMap, BTreeSet};
@@ -21,54 +23,6 @@ use std::sync::OnceLock;
 /// The oldest glibc the FMU must load on: manylinux2014 (RHEL/CentOS 7).
 const GLIBC_FLOOR: (u32, u32) = (2, 17);
 const SO: &str = "binaries/linux64/LaminatedFin.so";
-
-/// fmi2Functions.h: the common, Model Exchange and Co-Simulation functions (FMI 2.0.4).
-const FMI2_FUNCTIONS: [&str; 44] = [
-    "fmi2GetTypesPlatform",
-    "fmi2GetVersion",
-    "fmi2SetDebugLogging",
-    "fmi2Instantiate",
-    "fmi2FreeInstance",
-    "fmi2SetupExperiment",
-    "fmi2EnterInitializationMode",
-    "fmi2ExitInitializationMode",
-    "fmi2Terminate",
-    "fmi2Reset",
-    "fmi2GetReal",
-    "fmi2GetInteger",
-    "fmi2GetBoolean",
-    "fmi2GetString",
-    "fmi2SetReal",
-    "fmi2SetInteger",
-    "fmi2SetBoolean",
-    "fmi2SetString",
-    "fmi2GetFMUstate",
-    "fmi2SetFMUstate",
-    "fmi2FreeFMUstate",
-    "fmi2SerializedFMUstateSize",
-    "fmi2SerializeFMUstate",
-    "fmi2DeSerializeFMUstate",
-    "fmi2GetDirectionalDerivative",
-    "fmi2EnterEventMode",
-    "fmi2NewDiscreteStates",
-    "fmi2EnterContinuousTimeMode",
-    "fmi2CompletedIntegratorStep",
-    "fmi2SetTime",
-    "fmi2SetContinuousStates",
-    "fmi2GetDerivatives",
-    "fmi2GetEventIndicators",
-    "fmi2GetContinuousStates",
-    "fmi2GetNominalsOfContinuousStates",
-    "fmi2SetRealInputDerivatives",
-    "fmi2GetRealOutputDerivatives",
-    "fmi2DoStep",
-    "fmi2CancelStep",
-    "fmi2GetStatus",
-    "fmi2GetRealStatus",
-    "fmi2GetIntegerStatus",
-    "fmi2GetBooleanStatus",
-    "fmi2GetStringStatus",
-];
 
 /// The FMU's path and its .so's bytes, read once per test process.
 fn so() -> &'static (PathBuf, Vec<u8>) {
@@ -229,5 +183,25 @@ fn exports_the_44_fmi2_functions_and_nothing_else() {
     assert!(
         extra.is_empty(),
         "{SO} exports more than fmi2Functions.h: {extra:?}"
+    );
+}
+
+#[test]
+fn the_readme_states_the_size_of_the_binary() {
+    let readme =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    let claim = format!("`{SO}`: about ");
+    let at = readme
+        .find(&claim)
+        .unwrap_or_else(|| panic!("the README has no {claim:?}... MB"));
+    let figure = &readme[at + claim.len()..];
+    let stated: f64 = figure[..figure.find(" MB").expect("a size in MB")]
+        .parse()
+        .expect("a number of MB");
+    let actual = so().1.len() as f64 / 1e6;
+    // "about 0.8 MB": the figure rounded to its one decimal.
+    assert!(
+        (actual - stated).abs() <= 0.05,
+        "the README says about {stated} MB; the .so is {actual:.3} MB"
     );
 }

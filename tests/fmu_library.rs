@@ -7,6 +7,8 @@
 //!
 //! Set `LAMFIN_FMU` to test another .fmu; otherwise fmu-build is run first.
 
+mod fmi2_functions;
+use fmi2_functions::FMI2_FUNCTIONS;
 use lamfin::fmi2::refinement::{parse_resource_json, RESOURCE_FILE};
 use lamfin::fmi2::variables::{Output, Role, Table};
 use lamfin::integrate::Simulator;
@@ -48,54 +50,6 @@ struct EventInfo {
     next_event_time_defined: c_int,
     next_event_time: f64,
 }
-
-/// Every function of fmi2Functions.h (FMI 2.0).
-const ALL_FUNCTIONS: [&str; 44] = [
-    "fmi2GetTypesPlatform",
-    "fmi2GetVersion",
-    "fmi2SetDebugLogging",
-    "fmi2Instantiate",
-    "fmi2FreeInstance",
-    "fmi2SetupExperiment",
-    "fmi2EnterInitializationMode",
-    "fmi2ExitInitializationMode",
-    "fmi2Terminate",
-    "fmi2Reset",
-    "fmi2GetReal",
-    "fmi2GetInteger",
-    "fmi2GetBoolean",
-    "fmi2GetString",
-    "fmi2SetReal",
-    "fmi2SetInteger",
-    "fmi2SetBoolean",
-    "fmi2SetString",
-    "fmi2GetFMUstate",
-    "fmi2SetFMUstate",
-    "fmi2FreeFMUstate",
-    "fmi2SerializedFMUstateSize",
-    "fmi2SerializeFMUstate",
-    "fmi2DeSerializeFMUstate",
-    "fmi2GetDirectionalDerivative",
-    "fmi2EnterEventMode",
-    "fmi2NewDiscreteStates",
-    "fmi2EnterContinuousTimeMode",
-    "fmi2CompletedIntegratorStep",
-    "fmi2SetTime",
-    "fmi2SetContinuousStates",
-    "fmi2GetDerivatives",
-    "fmi2GetEventIndicators",
-    "fmi2GetContinuousStates",
-    "fmi2GetNominalsOfContinuousStates",
-    "fmi2SetRealInputDerivatives",
-    "fmi2GetRealOutputDerivatives",
-    "fmi2DoStep",
-    "fmi2CancelStep",
-    "fmi2GetStatus",
-    "fmi2GetRealStatus",
-    "fmi2GetIntegerStatus",
-    "fmi2GetBooleanStatus",
-    "fmi2GetStringStatus",
-];
 
 macro_rules! api {
     ($( $field:ident: $sym:literal => fn($($arg:ty),*) $(-> $ret:ty)?; )*) => {
@@ -512,7 +466,7 @@ fn torque(k: usize) -> f64 {
 #[test]
 fn every_fmi2_function_is_exported_and_the_platform_is_default() {
     let api = api();
-    for name in ALL_FUNCTIONS {
+    for name in FMI2_FUNCTIONS {
         // SAFETY: only looks the symbol up.
         let sym = unsafe { api.lib.get::<*const c_void>(format!("{name}\0").as_bytes()) };
         assert!(sym.is_ok(), "{name} is not exported");
