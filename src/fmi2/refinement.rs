@@ -80,11 +80,8 @@ pub fn resource_dir(uri: &str) -> Option<PathBuf> {
             i += 1;
         }
     }
-    let mut s = String::from_utf8(bytes).ok()?;
-    while s.len() > 1 && s.ends_with('/') {
-        s.pop();
-    }
-    Some(PathBuf::from(s))
+    // A trailing slash needs no stripping: a path's components ignore it.
+    String::from_utf8(bytes).ok().map(PathBuf::from)
 }
 
 /// Tables and GUIDs computed so far, by m - 1.
@@ -136,11 +133,9 @@ fn guid_in(c: &mut Cache, m: usize) -> String {
         return g.clone();
     }
     // Only the GUID is kept: the tables of the refinements that are not instantiated are
-    // dropped (the one of m = 50 holds some 2000 joints' variables).
-    let g = match c.tables[m - 1] {
-        Some(t) => guid(t),
-        None => guid(&Table::new(m)),
-    };
+    // dropped (the one of m = 50 holds some 2000 joints' variables). Building the table
+    // again for the m being instantiated is a one-off cost per process.
+    let g = guid(&Table::new(m));
     c.guids[m - 1] = Some(g.clone());
     g
 }
