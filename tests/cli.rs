@@ -134,6 +134,18 @@ fn the_header_shows_the_step_taken_and_why_it_differs() {
         ),
         "{text}"
     );
+    // "The same" is to rounding of the numbers asked for, relative to them: a step or a
+    // duration that differs by 1e-10 s is said to differ.
+    let text = stdout(&lamfin(&["run", "--t-end", "0.05", "--dt", "0.0005000001"]));
+    assert!(
+        text.contains("dt = 0.0005 s (dt = 0.0005000001 s asked;"),
+        "{text}"
+    );
+    let text = stdout(&lamfin(&["run", "--t-end", "0.0500000001"]));
+    assert!(
+        text.contains("experiment: 0.05 s (t_end = 0.0500000001 s asked;"),
+        "{text}"
+    );
     let text = stdout(&lamfin(&[
         "run",
         "--t-end",
@@ -335,4 +347,28 @@ fn a_film_too_stiff_for_the_step_says_what_to_change() {
     // And so does the EI it names, at the default step.
     let out = lamfin(&["run", "--ei-gfcm2", "5e4", "--t-end", "0.6"]);
     assert!(out.status.success(), "{}", stderr(&out));
+}
+
+#[test]
+fn refine_reaches_the_run_and_all_films_writes_one_csv_per_film() {
+    let text = stdout(&lamfin(&["run", "--t-end", "0.01", "--refine", "2"]));
+    assert!(text.contains("refine m = 2 (81 joints)"), "{text}");
+    let dir = scratch("all-films");
+    let csv = dir.join("run.csv");
+    let out = lamfin(&[
+        "run",
+        "--all-films",
+        "--t-end",
+        "0.01",
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    for ei in ["3.14", "31.4", "314"] {
+        let f = dir.join(format!("run_{ei}.csv"));
+        let text = std::fs::read_to_string(&f).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
+        // A header and one row per 1 ms sample from t = 0.
+        assert_eq!(text.lines().count(), 12, "{}", f.display());
+    }
+    assert!(!csv.exists(), "the un-suffixed name is not written");
 }

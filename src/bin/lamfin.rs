@@ -334,9 +334,32 @@ fn shortest(v: f64) -> String {
     }
     let plain = format!("{v}");
     let sci = format!("{v:e}");
+    // On a tie the plain form, which reads more easily (100, not 1e2).
     if sci.len() < plain.len() {
         sci
     } else {
         plain
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::shortest;
+
+    #[test]
+    fn shortest_takes_the_shorter_form_and_the_plain_one_on_a_tie() {
+        for (v, want) in [
+            (100.0, "100"),
+            (0.001, "1e-3"),
+            (0.0125, "0.0125"),
+            (2.4807438848978993e-32, "2.4807438848978993e-32"),
+            (-0.0, "0"),
+            (0.0, "0"),
+            (-1.5, "-1.5"),
+            (1e21, "1e21"),
+        ] {
+            assert_eq!(shortest(v), want, "{v:e}");
+            assert_eq!(shortest(v).parse::<f64>().unwrap(), v);
+        }
     }
 }

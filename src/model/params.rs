@@ -555,4 +555,51 @@ mod tests {
             assert_eq!((info.get)(&p), 0.123, "{} get/set", info.name);
         }
     }
+
+    #[test]
+    fn serde_reads_the_file_format_with_the_integrator_by_value_or_name() {
+        let p: Params =
+            serde_json::from_str(r#"{"EI": 1.5e-5, "integrator": 2, "dt_internal": 5e-4}"#)
+                .unwrap();
+        assert_eq!((p.ei, p.integrator, p.dt), (1.5e-5, Integrator::Rk4, 5e-4));
+        let p: Params = serde_json::from_str(r#"{"ei": 2e-5, "integrator": "dopri5"}"#).unwrap();
+        assert_eq!((p.ei, p.integrator), (2e-5, Integrator::Dopri5));
+        let i: Integrator = serde_json::from_str("3").unwrap();
+        assert_eq!(i, Integrator::Dopri5);
+        assert!(serde_json::from_str::<Integrator>("4").is_err());
+        let e = serde_json::from_str::<Params>(r#"{"EI": "soft"}"#).unwrap_err();
+        assert!(
+            e.to_string().contains("`EI` = \"soft\": expected a number"),
+            "{e}"
+        );
+        for (text, kind) in [
+            ("[1]", "an array"),
+            ("null", "null"),
+            ("true", "a boolean"),
+            ("1", "a number"),
+            ("\"x\"", "a string"),
+        ] {
+            let e = serde_json::from_str::<Params>(text).unwrap_err();
+            assert!(
+                e.to_string().contains(&format!("found {kind}")),
+                "{text}: {e}"
+            );
+        }
+    }
+
+    #[test]
+    fn non_negative_fields_take_zero_and_positive_ones_do_not() {
+        for info in REAL_PARAMS {
+            let zero = info.check_value(0.0);
+            match info.check {
+                Check::NonNegative => assert!(zero.is_ok(), "{}: {zero:?}", info.key),
+                Check::Positive => assert!(zero.is_err(), "{}", info.key),
+                _ => {}
+            }
+            assert!(info.check_value(f64::NAN).is_err(), "{}", info.key);
+        }
+        assert!(REAL_PARAMS
+            .iter()
+            .any(|i| matches!(i.check, Check::NonNegative)));
+    }
 }
