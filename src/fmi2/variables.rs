@@ -220,16 +220,15 @@ fn param_display_unit(field: &str) -> Option<&'static str> {
     }
 }
 
-/// The FMI integrator enumeration value (1-based) of an integrator.
+/// The FMI integrator enumeration value (1-based) of an integrator: [`Integrator::value`], the
+/// one a parameter file stores.
 pub fn integrator_value(i: Integrator) -> i32 {
-    Integrator::ALL.iter().position(|&x| x == i).unwrap_or(0) as i32 + 1
+    i.value() as i32
 }
 
-/// The integrator of an FMI enumeration value, if valid.
+/// The integrator of an FMI enumeration value, if valid ([`Integrator::from_value`]).
 pub fn integrator_from_value(v: i32) -> Option<Integrator> {
-    usize::try_from(v - 1)
-        .ok()
-        .and_then(|k| Integrator::ALL.get(k).copied())
+    Integrator::from_value(i64::from(v))
 }
 
 /// The whole table for one film refinement.
