@@ -3,8 +3,8 @@
 //! window takes them over the whole run; the internal step is the one the simulator takes; a
 //! film too stiff for the step fails with the remedy.
 //!
-//! The chapter's "+-8 deg" is not asserted: docs/model.md (the chapter's experiment) explains why a faithful
-//! reading gives the full +-10 deg; the figures are reported in the README and the notes.
+//! The chapter's "+-8 deg" is not asserted: docs/model.md (the chapter's experiment) explains
+//! why a faithful reading gives the full +-10 deg; docs/experiment.md reports the figures.
 
 use lamfin::experiment::{Experiment, RunError, CHAPTER_FILMS_GFCM2, FIXED_STEP_STIFFNESS_LIMIT};
 use lamfin::model::Integrator;
@@ -190,4 +190,96 @@ fn cli_writes_csv_and_refuses_bad_input() {
     let out = lamfin(&["params"]);
     assert!(out.status.success());
     lamfin::model::Params::from_json(&String::from_utf8(out.stdout).unwrap()).unwrap();
+}
+
+#[test]
+fn settings_out_of_range_are_refused_by_name() {
+    for (t_end, period, what) in [
+        (0.0, 1e-3, "t_end = 0 must be positive"),
+        (-1.0, 1e-3, "t_end = -1 must be positive"),
+        (f64::INFINITY, 1e-3, "t_end = inf must be positive"),
+        (0.01, 0.0, "control period = 0 must be positive"),
+        (0.01, -1e-3, "control period = -0.001 must be positive"),
+        (0.01, f64::NAN, "control period = NaN must be positive"),
+        (0.01, f64::INFINITY, "control period = inf must be positive"),
+    ] {
+        let exp = Experiment {
+            t_end,
+            control_period: period,
+            ..Experiment::default()
+        };
+        match exp.run() {
+            Err(RunError::Settings(m)) => assert_eq!(m, what),
+            other => panic!("{what}: {:?}", other.map(|r| r.samples.len())),
+        }
+    }
+}
+
+#[test]
+fn saturation_is_the_fraction_of_the_window_at_the_torque_limit() {
+    // 0.3 s: the start-up, where the servo saturates, and the whole run is the window.
+    let run = Experiment {
+        t_end: 0.3,
+        ..Experiment::default()
+    }
+    .run()
+    .unwrap();
+    let n = run.samples.len();
+    let at_limit = run.samples.iter().filter(|s| s.saturated).count();
+    assert!(0 < at_limit && at_limit < n, "{at_limit} of {n}");
+    assert_eq!(run.summary.saturation_fraction, at_limit as f64 / n as f64);
+    // And the RMS tracking error over the same samples.
+    let sq: f64 = run
+        .samples
+        .iter()
+        .map(|s| (s.theta_d - s.theta).powi(2))
+        .sum();
+    let rms = (sq / n as f64).sqrt().to_degrees();
+    assert!(
+        (run.summary.rms_tracking_error_deg - rms).abs() <= 1e-12 * rms,
+        "{} vs {rms}",
+        run.summary.rms_tracking_error_deg
+    );
+}
+
+#[test]
+fn a_failure_far_from_the_stiffness_limit_is_not_called_stiff() {
+    // The chapter's film, the fin whipped far past what the film can follow (a 90 deg swing
+    // at 5 Hz with a hundred times the torque): the loop tears at 0.38 s, and that is not the
+    // stiffness (its stiffness number is 3e-4, against a limit of 5.5).
+    let mut exp = Experiment::default();
+    exp.servo.amplitude = std::f64::consts::FRAC_PI_2;
+    exp.servo.frequency = 5.0;
+    exp.servo.kp = 3000.0;
+    exp.servo.tau_max = 6.0;
+    exp.params.tau_max = 6.0;
+    exp.t_end = 1.0;
+    assert!(exp.stiffness_number() < 0.2 * FIXED_STEP_STIFFNESS_LIMIT);
+    match exp.run() {
+        Err(RunError::Sim(e)) => assert!(e.to_string().contains("closure"), "{e}"),
+        other => panic!("{:?}", other.map(|r| r.summary)),
+    }
+}
+
+#[test]
+fn dopri5_has_its_own_stiffness_limit() {
+    let mut exp = Experiment::chapter(1e9);
+    exp.params.integrator = Integrator::Dopri5;
+    exp.t_end = 0.01;
+    let e = exp.run().unwrap_err();
+    let RunError::TooStiff {
+        integrator,
+        ei_limit_gfcm2,
+        ..
+    } = e
+    else {
+        panic!("not TooStiff: {e}")
+    };
+    assert_eq!(integrator, Integrator::Dopri5);
+    // The limit is DOPRI5_STIFFNESS_LIMIT / stiffness number of EI: 3000 / 1.1e5 of 1e9.
+    let want = 1e9 * lamfin::experiment::DOPRI5_STIFFNESS_LIMIT / exp.stiffness_number();
+    assert!(
+        (ei_limit_gfcm2 / want - 1.0).abs() < 1e-12,
+        "{ei_limit_gfcm2}"
+    );
 }

@@ -201,8 +201,8 @@ fn run(args: RunArgs) -> Result<(), String> {
         "laminated fin, chapter's experiment: {}, {}, refine m = {} ({} joints)",
         duration_text(&setup),
         step_text(&setup),
-        args.refine,
-        40 * args.refine + 1
+        setup.refine,
+        40 * setup.refine + 1
     );
     let window = rows
         .first()
@@ -252,7 +252,8 @@ fn step_text(exp: &Experiment) -> String {
             p.dt
         ),
         (_, true) => format!("{name} dt = {h} s"),
-        (_, false) if p.dt > period => format!(
+        // One step per servo period, not the dt asked: dt is above the period.
+        (_, false) if h >= period => format!(
             "{name} dt = {h} s (dt = {} s asked; capped by the {period} s servo period)",
             p.dt
         ),
