@@ -244,17 +244,19 @@ fn saturation_is_the_fraction_of_the_window_at_the_torque_limit() {
 
 #[test]
 fn a_failure_far_from_the_stiffness_limit_is_not_called_stiff() {
-    // The chapter's film, the fin whipped far past what the film can follow (a 90 deg swing
-    // at 5 Hz with a hundred times the torque): the loop tears at 0.38 s, and that is not the
-    // stiffness (its stiffness number is 3e-4, against a limit of 5.5).
-    let mut exp = Experiment::default();
+    // A film of 1e4 gf cm^2 (stiffness number 0.98, a fifth of the limit's 5.5) and the fin
+    // whipped far past what the film can follow (a 90 deg swing at 5 Hz, a thousand times the
+    // gain and the torque): the loop tears within 0.04 s, and that is not the stiffness. (A
+    // number above the classifier's margin, 0.9 of the limit, would be called stiff.)
+    let mut exp = Experiment::chapter(1e4);
     exp.servo.amplitude = std::f64::consts::FRAC_PI_2;
     exp.servo.frequency = 5.0;
-    exp.servo.kp = 3000.0;
-    exp.servo.tau_max = 6.0;
-    exp.params.tau_max = 6.0;
+    exp.servo.kp = 3e4;
+    exp.servo.tau_max = 60.0;
+    exp.params.tau_max = 60.0;
     exp.t_end = 1.0;
-    assert!(exp.stiffness_number() < 0.2 * FIXED_STEP_STIFFNESS_LIMIT);
+    let s = exp.stiffness_number();
+    assert!(0.9 < s && s < 0.2 * FIXED_STEP_STIFFNESS_LIMIT, "{s}");
     match exp.run() {
         Err(RunError::Sim(e)) => assert!(e.to_string().contains("closure"), "{e}"),
         other => panic!("{:?}", other.map(|r| r.summary)),
