@@ -100,6 +100,70 @@ mod tests {
         assert!(links[1].n_out[0] > 0.9 && links[f.n + 2].n_out[0] < -0.9);
     }
 
+    /// Shoelace area and centroid of the polygon R1..R(n+1), Ln..L1 (closed by the base from
+    /// L1 to R1).
+    fn polygon(kin: &Kinematics, n: usize) -> (f64, V2) {
+        let mut p: Vec<V2> = kin.right[..=n].to_vec();
+        p.extend(kin.left[..n].iter().rev());
+        let (mut a2, mut cx, mut cy) = (0.0, 0.0, 0.0);
+        for i in 0..p.len() {
+            let (a, b) = (p[i], p[(i + 1) % p.len()]);
+            let cross = a[0] * b[1] - b[0] * a[1];
+            a2 += cross;
+            cx += (a[0] + b[0]) * cross;
+            cy += (a[1] + b[1]) * cross;
+        }
+        (a2 / 2.0, [cx / (3.0 * a2), cy / (3.0 * a2)])
+    }
+
+    /// The film's links and the base bound the enclosed fluid, so the divergence theorem pins
+    /// the links' outward normals, lengths and midpoints: with the sums over the film's links
+    /// (the base adds (0, -2a) to the first and nothing to the others, since x.n = 0 on it),
+    /// sum l n_out = (0, 2a), sum l (mid.n_out) = 2 A and sum l (mid.n_out) mid = 3 A c,
+    /// A the enclosed area and c its centroid (x.n is constant along a straight link, so its
+    /// midpoint carries the link's first moment exactly).
+    #[test]
+    fn outward_normals_and_midpoints_bound_the_enclosed_fluid() {
+        let m = Model::new(Params::default(), 1).unwrap();
+        let f = &m.film;
+        let mut sim = crate::integrate::Simulator::new(Params::default(), 1).unwrap();
+        let mut shapes = vec![State::initial(&m).y];
+        // And a swung fin's film (0.25 s under a held torque).
+        sim.set_input(0.03);
+        sim.advance(0.25).unwrap();
+        shapes.push(sim.state().to_vec());
+        for y in shapes {
+            let mut kin = Kinematics::new(f);
+            film_kinematics(f, &y[2..], &mut kin);
+            let mut links = vec![DragLink::default(); f.links()];
+            drag_links(f, &kin, &mut links);
+            let (area, centroid) = polygon(&kin, f.n);
+            assert!(area > 1e-3, "{area}");
+            let (mut normal, mut flux, mut moment) = ([0.0; 2], 0.0, [0.0; 2]);
+            for link in &links {
+                let xn = link.mid[0] * link.n_out[0] + link.mid[1] * link.n_out[1];
+                for i in 0..2 {
+                    normal[i] += f.l * link.n_out[i];
+                    moment[i] += f.l * xn * link.mid[i];
+                }
+                flux += f.l * xn;
+            }
+            let a = m.params.base_half_width;
+            assert!(
+                normal[0].abs() < 1e-9 && (normal[1] - 2.0 * a).abs() < 1e-9,
+                "{normal:?}"
+            );
+            assert!((flux / (2.0 * area) - 1.0).abs() < 1e-7, "{flux} vs {area}");
+            for i in 0..2 {
+                let want = 3.0 * area * centroid[i];
+                assert!(
+                    (moment[i] - want).abs() < 1e-7 * area * 0.1,
+                    "{i}: {moment:?}"
+                );
+            }
+        }
+    }
+
     #[test]
     fn drag_resists_outward_motion_only() {
         let c = 0.325;
