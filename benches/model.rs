@@ -4,28 +4,14 @@
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use lamfin::experiment::Experiment;
-use lamfin::integrate::Simulator;
-use lamfin::model::{derivatives, Params, Workspace};
-use lamfin::servo::Servo;
+use lamfin::model::{derivatives, Workspace};
 use std::hint::black_box;
+
+mod common;
+use common::in_contact;
 use std::time::Duration;
 
 const REFINEMENTS: [usize; 5] = [1, 2, 4, 8, 16];
-
-/// The simulator at t = 0.25 s of the chapter's experiment: the fin presses the film.
-fn in_contact(refine: usize) -> (Simulator, f64) {
-    let servo = Servo::default();
-    let mut sim = Simulator::new(Params::default(), refine).unwrap();
-    let mut tau = 0.0;
-    for k in 0..250 {
-        let t = k as f64 * 1e-3;
-        sim.set_time(t);
-        tau = servo.torque(t, sim.state()[0], sim.state()[1]);
-        sim.set_input(tau);
-        sim.advance(1e-3).unwrap();
-    }
-    (sim, tau)
-}
 
 fn evaluation(c: &mut Criterion) {
     let mut g = c.benchmark_group("evaluation");

@@ -4,6 +4,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo bench --bench model
+# Instructions per evaluation and per step (callgrind): the measure that shared machines' noise
+# does not move.
+bash scripts/instructions.sh
 cargo run --release -p fmu-build
 if [ ! -x venv/bin/python ]; then
     "${PYTHON:-python3}" -m venv venv

@@ -96,3 +96,25 @@ fn library_example_prints_the_chapters_figures_for_three_films() {
         );
     }
 }
+
+#[test]
+fn instructions_runs_what_it_is_asked_and_refuses_nonsense() {
+    for what in ["evaluation", "step"] {
+        run("instructions", &[what, "1", "3"]);
+    }
+    for bad in [
+        &["evaluation", "0", "3"][..],
+        &["walk", "1", "3"],
+        &["step", "1"],
+    ] {
+        let out = Command::new(example("instructions"))
+            .args(bad)
+            .output()
+            .unwrap();
+        assert!(!out.status.success(), "{bad:?} succeeded");
+        assert!(
+            String::from_utf8_lossy(&out.stderr).contains("evaluation"),
+            "{bad:?}"
+        );
+    }
+}

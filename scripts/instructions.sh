@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Instructions per derivative evaluation and per RK-Gill step (1 ms) at film refinements
+# m = 1 and m = 16, counted by valgrind's callgrind: a machine-independent measure beside
+# criterion's medians (scripts/bench.sh runs both). Each figure is the difference between the
+# instruction counts of two runs of examples/instructions.rs, N and 2N repetitions, over N, so
+# that the set-up (building the model, reaching the benchmark's state) cancels.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+if ! command -v valgrind >/dev/null 2>&1; then
+    echo "SKIP: instruction counts: needs valgrind; install with: sudo apt-get install valgrind"
+    exit 0
+fi
+cargo build --release -q --example instructions
+bin=target/release/examples/instructions
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+# Total instructions (Ir) of one run under callgrind.
+count() {
+    valgrind --tool=callgrind --callgrind-out-file="$out/cg" "$bin" "$@" >/dev/null 2>&1
+    awk '/^(summary|totals):/ { print $2; exit }' "$out/cg"
+}
+echo "| what | m | instructions (callgrind, Ir) |"
+echo "|---|---|---|"
+for what in evaluation step; do
+    for m in 1 16; do
+        if [ "$what" = evaluation ]; then n=2000; else n=200; fi
+        [ "$m" = 16 ] && n=$((n / 10))
+        a=$(count "$what" "$m" "$n")
+        b=$(count "$what" "$m" $((2 * n)))
+        echo "| one $what | $m | $(( (b - a) / n )) |"
+    done
+done
