@@ -3,19 +3,12 @@
 //! (The FMU through the fmi crate is a crate of its own, examples/fmi-importer, with its test:
 //! its bindgen needs libclang.)
 
-use lamfin::experiment::{Experiment, Summary, CHAPTER_FILMS_GFCM2};
+use lamfin::experiment::CHAPTER_FILMS_GFCM2;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-const T_END: f64 = 0.75;
-/// The examples print 6 decimals: half a unit of the last one, and a little more.
-const PRINTED: f64 = 6e-7;
-
-fn chapter(ei_gfcm2: f64) -> Summary {
-    let mut exp = Experiment::chapter(ei_gfcm2);
-    exp.t_end = T_END;
-    exp.run().expect("the chapter's experiment runs").summary
-}
+mod printed;
+use printed::{chapter, close, stdout_of, PRINTED, T_END};
 
 /// The example's binary, built by `cargo test` next to this test's (target/<profile>/examples/).
 fn example(name: &str) -> PathBuf {
@@ -39,25 +32,12 @@ fn example(name: &str) -> PathBuf {
 }
 
 fn run(name: &str, args: &[&str]) -> String {
-    let out = Command::new(example(name))
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .args(args)
-        .output()
-        .unwrap();
-    let stdout = String::from_utf8(out.stdout).unwrap();
-    assert!(
-        out.status.success(),
-        "{name} failed: {}\n{stdout}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    stdout
-}
-
-fn close(name: &str, got: f64, want: f64, tol: f64) {
-    assert!(
-        (got - want).abs() <= tol,
-        "{name}: printed {got}, the library's figure is {want}"
-    );
+    stdout_of(
+        name,
+        Command::new(example(name))
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .args(args),
+    )
 }
 
 #[test]

@@ -3,42 +3,24 @@
 //! prints are the library's own `Experiment::chapter` figures, for the stiffest and the
 //! softest of the chapter's films.
 
-use lamfin::experiment::{Experiment, Summary, CHAPTER_FILMS_GFCM2};
+use lamfin::experiment::CHAPTER_FILMS_GFCM2;
 use std::path::Path;
 use std::process::Command;
 
-const T_END: f64 = 0.75;
-/// The importer prints 6 decimals: half a unit of the last one, and a little more.
-const PRINTED: f64 = 6e-7;
+#[path = "../../../tests/printed/mod.rs"]
+mod printed;
+use printed::{chapter, close, stdout_of, PRINTED, T_END};
+
 /// The workspace root: the importer's default FMU path is relative to it.
 const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
 
-fn chapter(ei_gfcm2: f64) -> Summary {
-    let mut exp = Experiment::chapter(ei_gfcm2);
-    exp.t_end = T_END;
-    exp.run().expect("the chapter's experiment runs").summary
-}
-
 fn run(args: &[&str]) -> String {
-    let out = Command::new(env!("CARGO_BIN_EXE_fmi-importer"))
-        .current_dir(ROOT)
-        .args(args)
-        .output()
-        .unwrap();
-    let stdout = String::from_utf8(out.stdout).unwrap();
-    assert!(
-        out.status.success(),
-        "fmi-importer failed: {}\n{stdout}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    stdout
-}
-
-fn close(name: &str, got: f64, want: f64, tol: f64) {
-    assert!(
-        (got - want).abs() <= tol,
-        "{name}: printed {got}, the library's figure is {want}"
-    );
+    stdout_of(
+        "fmi-importer",
+        Command::new(env!("CARGO_BIN_EXE_fmi-importer"))
+            .current_dir(ROOT)
+            .args(args),
+    )
 }
 
 /// `key = value` lines of the importer's output.
