@@ -224,13 +224,16 @@ impl Experiment {
     }
 
     /// The internal step of the fixed-step integrators: the control period divided into the
-    /// fewest equal steps of at most `dt` (as [`Simulator::advance`] divides it), so never more
-    /// than the control period. For dopri5, the largest step it may take.
+    /// fewest equal steps of at most `dt` ([`Simulator::uniform_steps`], as
+    /// [`Simulator::advance`] divides it), so never more than the control period. For dopri5,
+    /// the largest step it may take.
     pub fn internal_step(&self) -> f64 {
-        let n = (self.control_period / self.params.dt * (1.0 - 1e-12))
-            .ceil()
-            .max(1.0);
-        self.control_period / n
+        self.control_period / Simulator::uniform_steps(self.control_period, self.params.dt) as f64
+    }
+
+    /// The number of servo periods run: `t_end` rounded to whole periods, at least one.
+    pub fn control_steps(&self) -> usize {
+        (self.t_end / self.control_period).round().max(1.0) as usize
     }
 
     /// The stiffness number `2 EI h / (l b)` of the film at the internal step h (see
@@ -279,7 +282,7 @@ impl Experiment {
             )));
         }
         let mut sim = Simulator::new(self.params.clone(), self.refine).map_err(RunError::Params)?;
-        let steps = (self.t_end / self.control_period).round().max(1.0) as usize;
+        let steps = self.control_steps();
         let mut samples = Vec::with_capacity(steps + 1);
         let mut stored = (0.0, 0.0);
         for k in 0..=steps {

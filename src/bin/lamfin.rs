@@ -225,8 +225,7 @@ fn run(args: RunArgs) -> Result<(), String> {
 
 /// The duration run: t_end, or the whole number of servo periods it was rounded to.
 fn duration_text(exp: &Experiment) -> String {
-    let periods = (exp.t_end / exp.control_period).round().max(1.0);
-    let run = periods * exp.control_period;
+    let run = exp.control_steps() as f64 * exp.control_period;
     if (run - exp.t_end).abs() <= 1e-9 * exp.t_end {
         format!("{} s", exp.t_end)
     } else {

@@ -423,6 +423,12 @@ impl Simulator {
         Ok(())
     }
 
+    /// The number of uniform internal steps the fixed-step integrators take over `h_comm`:
+    /// the fewest of at most `dt` (a step within rounding of dt counts as dt).
+    pub fn uniform_steps(h_comm: f64, dt: f64) -> u64 {
+        (h_comm / dt * (1.0 - 1e-12)).ceil().max(1.0) as u64
+    }
+
     /// Advances from t to t + `h_comm` exactly, in internal steps of at most `dt`.
     ///
     /// On failure the state is that of the last good internal step.
@@ -434,10 +440,8 @@ impl Simulator {
         let t_end = t0 + h_comm;
         let dt = self.model.params.dt;
         if self.model.params.integrator != Integrator::Dopri5 {
-            // Uniform steps: the fewest of at most dt (a step within rounding of dt counts).
-            let n = (h_comm / dt * (1.0 - 1e-12)).ceil().max(1.0);
-            let h = h_comm / n;
-            let n = n as u64;
+            let n = Self::uniform_steps(h_comm, dt);
+            let h = h_comm / n as f64;
             for i in 0..n {
                 self.attempt(h)?;
                 let t_new = if i + 1 == n {
