@@ -86,24 +86,19 @@ pub fn resource_dir(uri: &str) -> Option<PathBuf> {
 
 /// Tables and GUIDs computed so far, by m - 1.
 struct Cache {
-    tables: Vec<Option<&'static Table>>,
-    guids: Vec<Option<String>>,
+    tables: [Option<&'static Table>; MAX_REFINE],
+    guids: [Option<String>; MAX_REFINE],
 }
 
 static CACHE: Mutex<Cache> = Mutex::new(Cache {
-    tables: Vec::new(),
-    guids: Vec::new(),
+    tables: [None; MAX_REFINE],
+    guids: [const { None }; MAX_REFINE],
 });
 
 fn cache() -> MutexGuard<'static, Cache> {
     // No panic happens while the lock is held (Table::new and the rendering do not panic);
     // recover from poisoning all the same.
-    let mut c = CACHE.lock().unwrap_or_else(|p| p.into_inner());
-    if c.tables.is_empty() {
-        c.tables = vec![None; MAX_REFINE];
-        c.guids = vec![None; MAX_REFINE];
-    }
-    c
+    CACHE.lock().unwrap_or_else(|p| p.into_inner())
 }
 
 /// The variable table of refinement `m` (None outside 1..=[`MAX_REFINE`]), built once.
@@ -132,10 +127,13 @@ fn guid_in(c: &mut Cache, m: usize) -> String {
     if let Some(g) = &c.guids[m - 1] {
         return g.clone();
     }
-    // Only the GUID is kept: the tables of the refinements that are not instantiated are
-    // dropped (the one of m = 50 holds some 2000 joints' variables). Building the table
-    // again for the m being instantiated is a one-off cost per process.
-    let g = guid(&Table::new(m));
+    // The table of an instantiated m is reused; for any other m (a GUID checked but not
+    // instantiated) only the GUID is kept and its table dropped (the one of m = 50 holds some
+    // 2000 joints' variables).
+    let g = match c.tables[m - 1] {
+        Some(t) => guid(t),
+        None => guid(&Table::new(m)),
+    };
     c.guids[m - 1] = Some(g.clone());
     g
 }
@@ -213,15 +211,12 @@ pub fn resolve(fmu_guid: &str, location: Option<&str>) -> Result<Resolved, Strin
     let text = match std::fs::read_to_string(&file) {
         Ok(text) => text,
         Err(e) => {
-            let m = from_guid(
-                fmu_guid,
-                &format!("{} cannot be read ({e})", file.display()),
-            )?;
             let why = if resources.is_some() {
                 format!("{} cannot be read ({e})", file.display())
             } else {
                 format!("resource location {uri:?} is not a local directory")
             };
+            let m = from_guid(fmu_guid, &why)?;
             notes.push((
                 Category::StatusWarning,
                 Status::Warning,
@@ -231,6 +226,8 @@ pub fn resolve(fmu_guid: &str, location: Option<&str>) -> Result<Resolved, Strin
         }
     };
     let m = parse_resource_json(&text).map_err(|e| format!("{}: {e}", file.display()))?;
+    // The table first, so that its GUID is rendered from it rather than from a second one.
+    table(m);
     let want = guid_of_refinement(m).unwrap_or_default();
     if fmu_guid != want {
         return Err(mismatch(fmu_guid, &file, m, &want));
