@@ -31,15 +31,10 @@ def run_servo_loop(fmu_path, fmu_dir, film):
     fmu.enterInitializationMode()
     # The film's parameters come from the FMU's own resources (the chapter's three films).
     params = json.loads((fmu_dir / "resources" / f"film_EI_{film['ei_gfcm2']:g}_gfcm2.json").read_text())
-    # Keyed by the physics field names (ei, dt) or by the FMU's variable names (EI,
-    # dt_internal); the integrator by its name (rk-gill) or by its enumeration value (1).
-    names = {"ei": "EI", "dt": "dt_internal"}
-    reals = [(vr[names.get(k, k)], v) for k, v in params.items() if k != "integrator"]
+    # Keyed by the FMU's variable names, the integrator as its enumeration value.
+    reals = [(vr[k], v) for k, v in params.items() if k != "integrator"]
     fmu.setReal([r for r, _ in reals], [v for _, v in reals])
-    integrator = params["integrator"]
-    if isinstance(integrator, str):
-        integrator = 1 + ["rk-gill", "rk4", "dopri5"].index(integrator.replace("_", "-"))
-    fmu.setInteger([vr["integrator"]], [int(integrator)])
+    fmu.setInteger([vr["integrator"]], [params["integrator"]])
     fmu.exitInitializationMode()
     assert fmu.getReal([vr["EI"]])[0] == pytest.approx(film["ei_gfcm2"] * 9.80665e-7, rel=1e-12)
 
