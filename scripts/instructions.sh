@@ -6,8 +6,9 @@
 # that the set-up (building the model, reaching the benchmark's state) cancels.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source scripts/prerequisites.sh
 if ! command -v valgrind >/dev/null 2>&1; then
-    echo "SKIP: instruction counts: needs valgrind; install with: sudo apt-get install valgrind"
+    skip "instruction counts (scripts/instructions.sh)" valgrind
     exit 0
 fi
 cargo build --release -q --example instructions
