@@ -12,7 +12,7 @@
 use super::instance::{
     serial, Category, FmiError, FmiResult, FmuState, Func, Instance, Kind, Status,
 };
-use super::refinement::resolve;
+use super::models::resolve;
 use std::collections::BTreeSet;
 use std::ffi::{c_char, c_int, c_uint, c_void, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -443,7 +443,8 @@ pub extern "C" fn fmi2Instantiate(
                 Err(e) => return refuse(e.message),
             }
         };
-        // The refinement m: resources/refinement.json, checked against the GUID.
+        // The model of the GUID (the fin's refinement m: resources/refinement.json, checked
+        // against the GUID).
         let resolved = match resolve(guid, location) {
             Ok(r) => r,
             Err(msg) => return refuse(msg),
@@ -748,10 +749,12 @@ pub extern "C" fn fmi2DeSerializeFMUstate(
         // SAFETY: the importer's buffer of `size` bytes.
         let bytes = unsafe { slice(serializedState as *const u8, size, "serializedState")? };
         let s = serial::from_bytes(bytes)?;
-        if s.eval_warm.len() != inst.table().joints {
-            return Err(FmiError::error(
-                "serialized FMU state of another film refinement",
-            ));
+        if s.guid != inst.guid() {
+            return Err(FmiError::error(format!(
+                "serialized FMU state of another FMU (GUID {}; this instance's is {})",
+                s.guid,
+                inst.guid()
+            )));
         }
         // SAFETY: FMUstate is the importer's slot (checked for NULL inside).
         unsafe { store_state(FMUstate, s) }

@@ -1,24 +1,12 @@
-//! The safe FMU instance and the FMI 2.0 state machine: every function has a mask of the
-//! states it may be called in ([`Func::mask`]); [`Instance::call`] checks it, runs the body,
-//! logs a failure with the function's name and moves to the Error state on `fmi2Error`.
-//!
-//! Evaluations for outputs, derivatives and event indicators run on the instance's own
-//! [`Workspace`] (never the simulator's), so reading outputs never perturbs a Co-Simulation
-//! trajectory, and a restored FMU state reproduces the same numbers bit for bit.
+//! The safe FMU instance and the FMI 2.0 state machine, written once for every model: every
+//! function has a mask of the states it may be called in ([`Func::mask`]); [`Instance::call`]
+//! checks it, runs the body, logs a failure with the function's name and moves to the Error
+//! state on `fmi2Error`. The instance checks what the variable table decides (value
+//! references, types, causality and variability against the state, lengths, finite values,
+//! communication points) before the model ([`FmuModel`]) sees a call, and keeps the FMU states.
 
 use super::model_description::LOG_CATEGORIES;
-use super::refinement::Resolved;
-use super::variables::{
-    integrator_from_value, integrator_value, param_fmi_name, Causality, Output, Role, Table, Type,
-    Variability, POWERS,
-};
-use crate::integrate::simulator::{Snapshot, CLOSURE_LIMIT};
-use crate::integrate::{SimError, Simulator, Stats};
-use crate::model::film::{
-    closure_norm, closure_residual, film_kinematics, project_closure, Kinematics,
-};
-use crate::model::state::PROJECTION_TOL;
-use crate::model::{derivatives, tangent, Params, Tangent, Workspace, REAL_PARAMS};
+use super::variables::{Causality, Role, Table, Type, Variability, Variable};
 use std::fmt;
 use std::path::PathBuf;
 
@@ -211,6 +199,46 @@ impl Category {
 /// logger in one of these.
 pub type Logger = Box<dyn Fn(Status, &str, &str)>;
 
+/// The instance's logger and its filter (fmi2SetDebugLogging); models log through it.
+pub struct Log {
+    logger: Logger,
+    logging_on: bool,
+    categories: [bool; 4],
+}
+
+impl Log {
+    /// Whether a message of `category` reaches the logger.
+    pub fn logs(&self, category: Category) -> bool {
+        match category {
+            Category::StatusError => self.categories[2] || (self.logging_on && self.categories[3]),
+            c => self.logging_on && (self.categories[c as usize] || self.categories[3]),
+        }
+    }
+
+    /// Logs a message if its category is on.
+    pub fn log(&self, category: Category, status: Status, message: &str) {
+        if self.logs(category) {
+            (self.logger)(status, category.name(), message);
+        }
+    }
+
+    /// A logger that drops everything (for tests of models).
+    pub fn quiet() -> Log {
+        Log {
+            logger: Box::new(|_, _, _| {}),
+            logging_on: false,
+            categories: [false; 4],
+        }
+    }
+
+    /// Logs an event (logEvents, fmi2OK), building the message only if it is logged.
+    pub fn event(&self, message: impl FnOnce() -> String) {
+        if self.logs(Category::Events) {
+            (self.logger)(Status::Ok, Category::Events.name(), &message());
+        }
+    }
+}
+
 /// fmi2EventInfo, safe.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct EventInfo {
@@ -226,74 +254,63 @@ pub struct EventInfo {
     pub next_event_time: Option<f64>,
 }
 
-/// A saved FMU state: everything that determines the instance's future numbers.
+/// A saved FMU state: the model's bytes ([`FmuModel::save`]), the FMU they belong to and the
+/// state machine's state.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FmuState {
-    /// The simulator (parameters, time, input, state, warm start of the rate solve).
-    pub snapshot: Snapshot,
-    /// The film rates the instance's own evaluations warm-start from [rad/s].
-    pub eval_warm: Vec<f64>,
-    /// Parameters as set (differ from the snapshot's while initialisation is pending).
-    pub params: Params,
-    /// Whether the parameters were changed since the simulator was built (initialisation).
-    pub rebuild: bool,
-    /// Whether the point was evaluated (restoring evaluates it again, from the same warm start).
-    pub evaluated: bool,
+    /// The GUID of the FMU (model and variant) whose instance saved it.
+    pub guid: String,
     /// The state-machine state when the state was saved (restored by fmi2SetFMUstate from the
     /// Error state, the standard's way back after an fmi2Error).
     pub mode: Mode,
+    /// The model's state.
+    pub data: Vec<u8>,
 }
 
 /// Relative tolerance on `currentCommunicationPoint` (importers accumulate it in floating point).
 pub const TIME_DRIFT_TOL: f64 = 1e-9;
 
-/// Largest film loop closure residual of a state a Model Exchange importer may accept [m]: a
-/// fifth of a link. fmi2CompletedIntegratorStep and fmi2NewDiscreteStates refuse a state past
-/// it (fmi2Error): the loop is torn there, not drifting, and projecting it would be a jump, not
-/// a correction. It bounds accepted states only: fmi2GetDerivatives evaluates any finite state,
-/// because an implicit integrator's Newton iterates are no states of the trajectory and stray
-/// further (CVode's reached 6e-3 m through a contact onset before it cut its step; refusing
-/// them with fmi2Error killed runs that CVode recovers when they evaluate).
-pub const ME_CLOSURE_LIMIT: f64 = 1e-3;
+/// What fmi2Instantiate found for a GUID and a resource location: the FMU's table, the model
+/// to serve it, the resources directory (if it exists) and what to log once the instance (hence
+/// its logging filter) exists.
+pub struct Resolved {
+    /// The variable table.
+    pub table: &'static Table,
+    /// The GUID the instance was created with (checked against the table).
+    pub guid: String,
+    /// Makes the model for an interface.
+    pub make: Box<dyn FnOnce(Kind) -> FmiResult<Box<dyn FmuModel>>>,
+    /// The resources directory, if the location names an existing one.
+    pub resources: Option<PathBuf>,
+    /// Messages for the instance's log: (category, status, text).
+    pub notes: Vec<(Category, Status, String)>,
+}
 
-/// Film loop closure residual past which fmi2CompletedIntegratorStep asks the importer for an
-/// event, in which fmi2NewDiscreteStates projects the film back onto the closure manifold [m]:
-/// a tenth of Co-Simulation's failure threshold
-/// [`crate::integrate::simulator::CLOSURE_LIMIT`] (1e-5 m), so that every state a Model
-/// Exchange importer accepts is as closed as Co-Simulation guarantees, with a margin of ten for
-/// the drift within the step that crosses it. The Baumgarte term (closure_gain, 20/s) keeps the
-/// drift of a well-tolerated integrator far below it, so events are rare: fmpy's CVode on the
-/// cross-check input held to 3 s meets 3 at rtol 1e-5, 1 at 1e-6 and none at 1e-8 (its accepted
-/// residuals otherwise stay under 9e-7 m), while explicit Euler at 1 ms through the contacts
-/// meets one every 7 ms. 1e-6 m is 2e-4 of a link: the projection's jump is invisible.
-pub const ME_EVENT_CLOSURE: f64 = 1e-6;
+impl fmt::Debug for Resolved {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("Resolved")
+            .field("model", &self.table.info.identifier)
+            .field("guid", &self.guid)
+            .field("resources", &self.resources)
+            .field("notes", &self.notes)
+            .finish()
+    }
+}
 
-/// Largest closure residual a projection in event mode may leave [m] (the projection iterates to
-/// [`crate::model::state::PROJECTION_TOL`]; this leaves it a decade of rounding).
-pub const ME_PROJECTION_ACCEPT: f64 = 1e-12;
+use super::model::FmuModel;
 
 /// One FMU instance.
 pub struct Instance {
     kind: Kind,
     name: String,
-    logger: Logger,
-    logging_on: bool,
-    categories: [bool; 4],
+    log: Log,
     logging_at_start: (bool, [bool; 4]),
     mode: Mode,
     table: &'static Table,
+    guid: String,
     resources: Option<PathBuf>,
-    params: Params,
-    rebuild: bool,
-    sim: Simulator,
-    start_time: f64,
     stop_time: Option<f64>,
-    ws: Workspace,
-    dy: Vec<f64>,
-    evaluated: bool,
-    pre_warm: Vec<f64>,
-    /// Scratch of the directional derivatives (sized on first use).
-    tangent: Option<Tangent>,
+    model: Box<dyn FmuModel>,
     /// The message of the call that moved the instance to the Error state.
     last_error: Option<String>,
 }
@@ -301,6 +318,7 @@ pub struct Instance {
 impl fmt::Debug for Instance {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.debug_struct("Instance")
+            .field("model", &self.table.info.identifier)
             .field("kind", &self.kind)
             .field("name", &self.name)
             .field("mode", &self.mode)
@@ -309,8 +327,8 @@ impl fmt::Debug for Instance {
 }
 
 impl Instance {
-    /// fmi2Instantiate, after the ffi layer checked the pointers and [`super::refinement`]
-    /// found the table of the FMU's refinement (and what to log about how).
+    /// fmi2Instantiate, after the ffi layer checked the pointers and [`super::models`] found
+    /// the FMU's model and table (and what to log about how).
     pub fn new(
         kind: Kind,
         name: &str,
@@ -320,50 +338,42 @@ impl Instance {
     ) -> FmiResult<Instance> {
         let Resolved {
             table,
+            guid,
+            make,
             resources,
             notes,
         } = resolved;
-        let params = Params::default();
-        let sim = Simulator::new(params.clone(), table.refine)
-            .map_err(|e| FmiError::error(format!("default parameters refused: {e}")))?;
-        let ws = sim.workspace().clone();
+        let model = make(kind)?;
         // logStatusError is on unless switched off; the others follow loggingOn.
         let categories = [logging_on, logging_on, true, logging_on];
         let inst = Instance {
             kind,
             name: name.to_string(),
-            logger,
-            logging_on,
-            categories,
+            log: Log {
+                logger,
+                logging_on,
+                categories,
+            },
             logging_at_start: (logging_on, categories),
             mode: Mode::Instantiated,
             table,
+            guid,
             resources,
-            params,
-            rebuild: false,
-            dy: vec![0.0; table.n_states()],
-            sim,
-            start_time: 0.0,
             stop_time: None,
-            ws,
-            evaluated: false,
-            pre_warm: Vec::new(),
-            tangent: None,
+            model,
             last_error: None,
         };
         for (category, status, message) in &notes {
             inst.log(*category, *status, &format!("fmi2Instantiate: {message}"));
         }
-        inst.log(
-            Category::Events,
-            Status::Ok,
-            &format!(
-                "fmi2Instantiate: {:?} instance {name:?}, {} states, refinement {}",
+        inst.log.event(|| {
+            format!(
+                "fmi2Instantiate: {:?} instance {name:?} of {}, {} states",
                 kind,
+                table.info.identifier,
                 table.n_states(),
-                table.refine
-            ),
-        );
+            )
+        });
         Ok(inst)
     }
 
@@ -382,29 +392,24 @@ impl Instance {
         self.table
     }
 
+    /// The GUID the instance was created with.
+    pub fn guid(&self) -> &str {
+        &self.guid
+    }
+
     /// The resources directory given at instantiation, if it exists.
     pub fn resources(&self) -> Option<&PathBuf> {
         self.resources.as_ref()
     }
 
-    /// The simulator (read-only; for tests and diagnostics).
-    pub fn simulator(&self) -> &Simulator {
-        &self.sim
-    }
-
     /// Whether a message of `category` reaches the logger.
     pub fn logs(&self, category: Category) -> bool {
-        match category {
-            Category::StatusError => self.categories[2] || (self.logging_on && self.categories[3]),
-            c => self.logging_on && (self.categories[c as usize] || self.categories[3]),
-        }
+        self.log.logs(category)
     }
 
     /// Logs a message if its category is on.
     pub fn log(&self, category: Category, status: Status, message: &str) {
-        if self.logs(category) {
-            (self.logger)(status, category.name(), message);
-        }
+        self.log.log(category, status, message);
     }
 
     /// Logs a failure of `func` (category by status) and moves to Error on `fmi2Error`.
@@ -474,8 +479,8 @@ impl Instance {
     /// fmi2SetDebugLogging: `categories` empty sets all of them.
     pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> FmiResult {
         if categories.is_empty() {
-            self.logging_on = on;
-            self.categories = [on; 4];
+            self.log.logging_on = on;
+            self.log.categories = [on; 4];
             return Ok(());
         }
         let mut idx = Vec::with_capacity(categories.len());
@@ -490,10 +495,10 @@ impl Instance {
             }
         }
         for i in idx {
-            self.categories[i] = on;
+            self.log.categories[i] = on;
         }
         if on {
-            self.logging_on = true;
+            self.log.logging_on = true;
         }
         Ok(())
     }
@@ -510,76 +515,51 @@ impl Instance {
                 )));
             }
         }
-        self.start_time = start;
+        self.model.set_time(start)?;
         self.stop_time = stop;
-        self.sim.set_time(start);
-        self.evaluated = false;
         Ok(())
     }
 
     /// fmi2EnterInitializationMode.
     pub fn enter_initialization_mode(&mut self) -> FmiResult {
         self.mode = Mode::InitializationMode;
-        self.log(Category::Events, Status::Ok, "entered initialization mode");
+        self.log.event(|| "entered initialization mode".into());
         Ok(())
     }
 
     /// fmi2ExitInitializationMode.
     pub fn exit_initialization_mode(&mut self) -> FmiResult {
-        // Validates the parameters; evaluation stays lazy (an evaluation moves the warm start).
-        self.ensure_sim()?;
+        let what = self.model.initialize()?;
         self.mode = match self.kind {
             Kind::ModelExchange => Mode::EventMode,
             Kind::CoSimulation => Mode::StepComplete,
         };
-        self.log(
-            Category::Events,
-            Status::Ok,
-            &format!(
-                "initialized at t = {}: theta = {}, {:?}",
-                self.sim.time(),
-                self.sim.state()[0],
+        self.log.event(|| {
+            format!(
+                "initialized at t = {}: {what}, {:?}",
+                self.model.time(),
                 self.mode
-            ),
-        );
+            )
+        });
         Ok(())
     }
 
     /// fmi2Terminate.
     pub fn terminate(&mut self) -> FmiResult {
         self.mode = Mode::Terminated;
-        let message = match self.kind {
-            Kind::CoSimulation => {
-                let st = self.sim.stats();
-                format!(
-                    "terminated at t = {}; internal integration: {} steps, {} rejected, {} evaluations, {} contact onsets located",
-                    self.sim.time(),
-                    st.steps,
-                    st.rejected,
-                    st.evaluations,
-                    self.sim.located_onsets()
-                )
-            }
-            Kind::ModelExchange => format!("terminated at t = {}", self.sim.time()),
-        };
-        self.log(Category::Events, Status::Ok, &message);
+        let message = self.model.summary();
+        self.log.event(|| message);
         Ok(())
     }
 
     /// fmi2Reset: back to the just-instantiated state (default parameters, t = 0).
     pub fn reset(&mut self) -> FmiResult {
-        self.params = Params::default();
-        self.sim = Simulator::new(self.params.clone(), self.table.refine)
-            .map_err(|e| FmiError::error(format!("default parameters refused: {e}")))?;
-        self.ws = self.sim.workspace().clone();
-        self.rebuild = false;
-        self.start_time = 0.0;
+        self.model.reset()?;
         self.stop_time = None;
-        self.evaluated = false;
-        (self.logging_on, self.categories) = self.logging_at_start;
+        (self.log.logging_on, self.log.categories) = self.logging_at_start;
         self.mode = Mode::Instantiated;
         self.last_error = None;
-        self.log(Category::Events, Status::Ok, "reset");
+        self.log.event(|| "reset".into());
         Ok(())
     }
 
@@ -587,114 +567,14 @@ impl Instance {
         matches!(self.mode, Mode::Instantiated | Mode::InitializationMode)
     }
 
-    /// Rebuilds the simulator if parameters changed during setup (the initial state depends on
-    /// the fixed ones).
-    fn ensure_sim(&mut self) -> FmiResult {
-        if !self.rebuild {
-            return Ok(());
-        }
-        let input = self.sim.input();
-        let sim = Simulator::new(self.params.clone(), self.table.refine)
-            .map_err(|e| FmiError::error(e.to_string()))?;
-        // Each shape parameter may be valid alone and the loop still not close (a rest angle
-        // far from Eq. 18's): refuse here rather than step a torn film.
-        let residual = sim.closure_max();
-        if residual.is_nan() || residual > CLOSURE_LIMIT {
-            return Err(FmiError::error(format!(
-                "the parameters give an initial film shape that does not close: loop closure residual {residual:e} m exceeds {CLOSURE_LIMIT:e} m (rest_* angles, link_length, base_half_width)"
-            )));
-        }
-        self.sim = sim;
-        self.sim.set_time(self.start_time);
-        self.sim.set_input(input);
-        self.ws = self.sim.workspace().clone();
-        self.rebuild = false;
-        self.evaluated = false;
-        Ok(())
-    }
-
-    /// Evaluates the model at the current point (once per point). Co-Simulation evaluates on
-    /// the simulator's own workspace, exactly as the physics library's experiment does (so an
-    /// importer's loop reproduces it), then copies the results to the instance's workspace;
-    /// Model Exchange evaluates on the instance's workspace from a cold start. The warm start
-    /// before the evaluation is kept, for exact FMU states.
-    fn ensure_evaluated(&mut self) -> FmiResult {
-        self.ensure_sim()?;
-        if self.evaluated {
-            return Ok(());
-        }
-        match self.evaluate_point() {
-            // Model Exchange: the point may be an integrator's trial point (a Newton iterate
-            // far from the trajectory): fmi2Discard, the standard's "retry with a smaller
-            // step" (FMI 2.0, 2.1.3); the instance stays usable. Accepted states are checked
-            // by fmi2CompletedIntegratorStep.
-            Err(mut e) if self.kind == Kind::ModelExchange && e.status == Status::Error => {
-                e.status = Status::Discard;
-                e.message
-                    .push_str(" (fmi2Discard: evaluate again after a smaller step)");
-                Err(e)
-            }
-            r => r,
-        }
-    }
-
-    /// The evaluation of [`Self::ensure_evaluated`], its failures as fmi2Error.
-    fn evaluate_point(&mut self) -> FmiResult {
-        let t = self.sim.time();
-        let fail = |e: &dyn fmt::Display| {
-            FmiError::error(format!("model evaluation failed at t = {t}: {e}"))
-        };
-        match self.kind {
-            Kind::CoSimulation => {
-                self.pre_warm.clear();
-                self.pre_warm
-                    .extend_from_slice(self.sim.workspace().film_rates());
-                self.sim.evaluate_into(&mut self.dy).map_err(|e| fail(&e))?;
-                self.ws.clone_from(self.sim.workspace());
-            }
-            Kind::ModelExchange => {
-                self.pre_warm.clear();
-                self.pre_warm.extend_from_slice(self.ws.film_rates());
-                // A cold start: the derivatives are then a function of (x, u, p) alone, to the
-                // last bit. With a warm start carried from the previous call they would depend
-                // on the call history at rounding level, which ruins an importer's
-                // difference-quotient Jacobian near equilibrium (CVode from rest diverged).
-                self.ws.solver.u.fill(0.0);
-                derivatives(
-                    self.sim.model(),
-                    self.sim.state(),
-                    self.sim.input(),
-                    &mut self.ws,
-                    &mut self.dy,
-                )
-                .map_err(|e| fail(&e))?;
-                // Any finite closure evaluates (see ME_CLOSURE_LIMIT: accepted states are
-                // checked in fmi2CompletedIntegratorStep, trial points are the importer's).
-                if self.ws.closure_norm.is_nan() {
-                    return Err(FmiError::error(format!(
-                        "model evaluation failed at t = {t}: film loop closure residual is NaN"
-                    )));
-                }
-            }
-        }
-        // Never hand out a non-finite number: name the first one instead.
-        if let Some(i) = self.dy.iter().position(|d| !d.is_finite()) {
-            let name = &self.table.vars[self.table.derivative_vr[i] as usize].name;
-            return Err(FmiError::error(format!(
-                "model evaluation failed at t = {t}: {name} = {} is not finite",
-                self.dy[i]
-            )));
-        }
-        self.evaluated = true;
-        Ok(())
-    }
-
-    fn var(&self, vr: u32, ty: Type) -> FmiResult<&'static super::variables::Variable> {
-        match self.table.get(vr) {
-            Some(v) if v.ty == ty => Ok(v),
+    fn var(&self, vr: u32, ty: Type) -> FmiResult<&'static Variable> {
+        let table: &'static Table = self.table;
+        match table.get(vr) {
+            Some(v) if v.ty == ty || matches!((v.ty, ty), (Type::Enumeration(_), Type::Enumeration(_))) => Ok(v),
             Some(v) => Err(FmiError::error(format!(
-                "value reference {vr} ({}) is not of type {ty:?}",
-                v.name
+                "value reference {vr} ({}) is not of type {}",
+                v.name,
+                type_name(ty)
             ))),
             None => Err(FmiError::error(format!("unknown value reference {vr}"))),
         }
@@ -704,37 +584,21 @@ impl Instance {
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> FmiResult {
         for (k, &vr) in vrs.iter().enumerate() {
             let v = self.var(vr, Type::Real)?;
-            out[k] = match v.role {
-                Role::Param(i) => (REAL_PARAMS[i].get)(&self.params),
-                Role::Input => self.sim.input(),
-                Role::State(i) => {
-                    self.ensure_sim()?;
-                    self.sim.state()[i]
-                }
-                Role::Derivative(i) => {
-                    self.ensure_evaluated()?;
-                    self.dy[i]
-                }
-                Role::Output(o) => {
-                    self.ensure_evaluated()?;
-                    output_value(&self.ws, &self.sim.model().film, o)
-                }
-                Role::Integrator => unreachable!("the integrator is an enumeration"),
-            };
+            out[k] = self.model.get_real(v)?;
         }
         Ok(())
     }
 
-    /// fmi2GetInteger (the `integrator` enumeration).
+    /// fmi2GetInteger (enumerations).
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> FmiResult {
         for (k, &vr) in vrs.iter().enumerate() {
-            self.var(vr, Type::Enumeration)?;
-            out[k] = integrator_value(self.params.integrator);
+            let v = self.var(vr, Type::Enumeration(0))?;
+            out[k] = self.model.get_integer(v)?;
         }
         Ok(())
     }
 
-    /// fmi2GetBoolean / fmi2GetString / their setters: the FMU has no such variables.
+    /// fmi2GetBoolean / fmi2GetString / their setters: the FMUs have no such variables.
     pub fn no_variables(&self, vrs: &[u32], ty: &str) -> FmiResult {
         match vrs.first() {
             None => Ok(()),
@@ -744,136 +608,100 @@ impl Instance {
         }
     }
 
-    /// Checks that a parameter may be set now.
-    fn check_param_settable(&self, v: &super::variables::Variable) -> FmiResult {
-        let ok = match self.mode {
-            Mode::Instantiated | Mode::InitializationMode => true,
-            Mode::EventMode | Mode::StepComplete => v.variability == Variability::Tunable,
-            _ => false,
-        };
-        if ok {
-            Ok(())
-        } else {
-            Err(FmiError::error(format!(
-                "parameter {} ({:?}) cannot be set in state {:?}",
-                v.name, v.variability, self.mode
-            )))
-        }
-    }
-
-    /// Applies changed parameters: at setup they are validated when the simulator is rebuilt;
-    /// later (tunable only) at once, reverted if refused.
-    fn apply_params(&mut self, new: Params) -> FmiResult {
-        if self.in_setup() {
-            self.params = new;
-            self.rebuild = true;
-        } else {
-            self.sim
-                .set_params(new.clone())
-                .map_err(|e| FmiError::error(e.to_string()))?;
-            self.params = new;
-        }
-        self.evaluated = false;
-        Ok(())
-    }
-
-    /// fmi2SetReal: parameters (tunable ones after initialisation) and the input.
-    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> FmiResult {
-        let mut new = self.params.clone();
-        let mut changed = false;
-        let mut input = None;
-        for (k, &vr) in vrs.iter().enumerate() {
-            let v = self.var(vr, Type::Real)?;
-            let x = values[k];
-            match v.role {
-                Role::Param(i) => {
-                    self.check_param_settable(v)?;
-                    let info = &REAL_PARAMS[i];
-                    info.check_value(x).map_err(|e| {
-                        FmiError::error(format!(
-                            "{}: {}",
-                            param_fmi_name(info.name),
-                            e.reason.clone() + &format!(" (got {x})")
-                        ))
-                    })?;
-                    (info.set)(&mut new, x);
-                    changed = true;
+    /// Checks that a variable may be set now: a parameter by its variability and the state,
+    /// an input in any state that allows setting, nothing else; only inputs in
+    /// continuous-time mode.
+    fn check_settable(&self, v: &Variable) -> FmiResult {
+        match v.causality {
+            Causality::Parameter => {
+                let ok = match self.mode {
+                    Mode::Instantiated | Mode::InitializationMode => true,
+                    Mode::EventMode | Mode::StepComplete => v.variability == Variability::Tunable,
+                    _ => false,
+                };
+                if !ok {
+                    let why = if self.mode == Mode::ContinuousTimeMode {
+                        format!("only inputs can be set in continuous-time mode, not {}", v.name)
+                    } else {
+                        format!(
+                            "parameter {} ({:?}) cannot be set in state {:?}",
+                            v.name, v.variability, self.mode
+                        )
+                    };
+                    return Err(FmiError::error(why));
                 }
-                Role::Input => {
-                    if !x.is_finite() {
-                        return Err(FmiError::error(format!("tau_A = {x} is not finite")));
-                    }
-                    input = Some(x);
-                }
-                _ => {
-                    return Err(FmiError::error(format!(
-                        "variable {} (value reference {vr}, causality {:?}) cannot be set",
-                        v.name, v.causality
-                    )))
-                }
+                Ok(())
             }
-            if self.mode == Mode::ContinuousTimeMode && v.causality != Causality::Input {
+            Causality::Input => Ok(()),
+            _ => Err(FmiError::error(format!(
+                "variable {} (value reference {}, causality {:?}) cannot be set",
+                v.name, v.vr, v.causality
+            ))),
+        }
+    }
+
+    /// fmi2SetReal: parameters (tunable ones after initialisation) and inputs.
+    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> FmiResult {
+        let mut batch = Vec::with_capacity(vrs.len());
+        for (&vr, &x) in vrs.iter().zip(values) {
+            let v = self.var(vr, Type::Real)?;
+            self.check_settable(v)?;
+            if !x.is_finite() {
+                return Err(FmiError::error(match v.causality {
+                    Causality::Input => format!("{} = {x} is not finite", v.name),
+                    _ => format!("{}: must be finite (got {x})", v.name),
+                }));
+            }
+            batch.push((v, x));
+        }
+        let in_setup = self.in_setup();
+        self.model.set_reals(&batch, in_setup)
+    }
+
+    /// fmi2SetInteger (enumeration parameters).
+    pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> FmiResult {
+        let mut batch = Vec::with_capacity(vrs.len());
+        for (&vr, &x) in vrs.iter().zip(values) {
+            let v = self.var(vr, Type::Enumeration(0))?;
+            self.check_settable(v)?;
+            let Type::Enumeration(e) = v.ty else {
+                unreachable!("var() checked the type")
+            };
+            let items = self.table.enumerations[e].items;
+            if !(1..=items.len() as i64).contains(&i64::from(x)) {
+                let names: Vec<String> = items
+                    .iter()
+                    .enumerate()
+                    .map(|(k, (n, _))| format!("{} ({n})", k + 1))
+                    .collect();
                 return Err(FmiError::error(format!(
-                    "only inputs can be set in continuous-time mode, not {}",
-                    v.name
+                    "{} = {x}: must be {}",
+                    v.name,
+                    or_list(&names)
                 )));
             }
+            batch.push((v, x));
         }
-        if changed {
-            self.apply_params(new)?;
-        }
-        if let Some(x) = input {
-            self.sim.set_input(x);
-            self.evaluated = false;
-        }
-        Ok(())
+        let in_setup = self.in_setup();
+        self.model.set_integers(&batch, in_setup)
     }
 
-    /// fmi2SetInteger (the `integrator` enumeration).
-    pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> FmiResult {
-        let mut new = self.params.clone();
-        for (k, &vr) in vrs.iter().enumerate() {
-            let v = self.var(vr, Type::Enumeration)?;
-            self.check_param_settable(v)?;
-            new.integrator = integrator_from_value(values[k]).ok_or_else(|| {
-                FmiError::error(format!(
-                    "integrator = {}: must be 1 (rk_gill), 2 (rk4) or 3 (dopri5)",
-                    values[k]
-                ))
-            })?;
-        }
-        if !vrs.is_empty() {
-            self.apply_params(new)?;
-        }
-        Ok(())
-    }
-
-    /// fmi2GetFMUstate. If the current point was evaluated, the warm starts saved are those
-    /// from before the evaluation, which restoring repeats: every number after a restore is
-    /// then the same, bit for bit, whatever the importer calls next.
+    /// fmi2GetFMUstate.
     pub fn get_state(&mut self) -> FmiResult<FmuState> {
-        let mut snapshot = self.sim.snapshot();
-        let mut eval_warm = self.ws.film_rates().to_vec();
-        if self.evaluated {
-            match self.kind {
-                Kind::CoSimulation => snapshot.warm.clone_from(&self.pre_warm),
-                Kind::ModelExchange => eval_warm.clone_from(&self.pre_warm),
-            }
-        }
         Ok(FmuState {
-            snapshot,
-            eval_warm,
-            params: self.params.clone(),
-            rebuild: self.rebuild,
-            evaluated: self.evaluated,
+            guid: self.guid.clone(),
             mode: self.mode,
+            data: self.model.save()?,
         })
     }
 
     /// fmi2SetFMUstate.
     pub fn set_state(&mut self, s: &FmuState) -> FmiResult {
-        if s.eval_warm.len() != self.ws.film_rates().len() {
-            return Err(FmiError::error("FMU state of another film refinement"));
+        if s.guid != self.guid {
+            return Err(FmiError::error(format!(
+                "FMU state of another FMU (GUID {}; this instance's is {})",
+                s.guid, self.guid
+            )));
         }
         let foreign = match s.mode {
             Mode::EventMode | Mode::ContinuousTimeMode => self.kind != Kind::ModelExchange,
@@ -888,27 +716,11 @@ impl Instance {
                 s.mode, self.kind
             )));
         }
-        s.params
-            .validate()
-            .map_err(|e| FmiError::error(format!("FMU state refused: {e}")))?;
-        self.sim
-            .restore(&s.snapshot)
-            .map_err(|e| FmiError::error(e.to_string()))?;
-        self.ws
-            .solver
-            .u
-            .as_mut_slice()
-            .copy_from_slice(&s.eval_warm);
-        self.params = s.params.clone();
-        self.rebuild = s.rebuild;
-        self.evaluated = false;
+        self.model.restore(&s.data)?;
         // After an fmi2Error, the state saved before it is the way back (FMI 2.0, 2.1.3).
         if self.mode == Mode::Error && s.mode != Mode::Error {
             self.mode = s.mode;
             self.last_error = None;
-        }
-        if s.evaluated {
-            self.ensure_evaluated()?;
         }
         Ok(())
     }
@@ -916,95 +728,20 @@ impl Instance {
     /// ME: fmi2EnterEventMode.
     pub fn enter_event_mode(&mut self) -> FmiResult {
         self.mode = Mode::EventMode;
-        self.log(
-            Category::Events,
-            Status::Ok,
-            &format!("event at t = {}", self.sim.time()),
-        );
+        self.log
+            .event(|| format!("event at t = {}", self.model.time()));
         Ok(())
     }
 
-    /// The film loop closure residual of the current state [m] (kinematics only, on a scratch
-    /// [`Kinematics`]: the workspace and its warm start are not touched).
-    fn state_closure(&self) -> f64 {
-        let f = &self.sim.model().film;
-        let mut kin = Kinematics::new(f);
-        film_kinematics(f, &self.sim.state()[2..], &mut kin);
-        closure_norm(f, &closure_residual(f, &kin))
-    }
-
-    /// The closure residual of the current state, refused (with the cause) if the loop is torn
-    /// beyond recovery: not finite, or past [`ME_CLOSURE_LIMIT`].
-    fn recoverable_closure(&self) -> FmiResult<f64> {
-        let residual = self.state_closure();
-        if residual.is_finite() && residual <= ME_CLOSURE_LIMIT {
-            return Ok(residual);
-        }
-        Err(FmiError::error(format!(
-            "at t = {}: film loop closure residual {residual:e} m exceeds {ME_CLOSURE_LIMIT:e} m: the loop is torn beyond projection (the importer's integrator left the closed loop; reduce its step or tolerance)",
-            self.sim.time()
-        )))
-    }
-
-    /// ME: fmi2CompletedIntegratorStep: `Ok(true)` (enterEventMode) when the film loop closure
-    /// residual exceeds [`ME_EVENT_CLOSURE`]; fmi2Error past [`ME_CLOSURE_LIMIT`]. Never asks
-    /// for termination.
+    /// ME: fmi2CompletedIntegratorStep: `Ok(true)` asks for event mode (the model decides);
+    /// never asks for termination.
     pub fn completed_integrator_step(&mut self) -> FmiResult<bool> {
-        self.ensure_sim()?;
-        let residual = self.recoverable_closure()?;
-        let event = residual > ME_EVENT_CLOSURE;
-        if event {
-            self.log(
-                Category::Events,
-                Status::Ok,
-                &format!(
-                    "at t = {}: film loop closure residual {residual:e} m exceeds {ME_EVENT_CLOSURE:e} m: event requested (projection)",
-                    self.sim.time()
-                ),
-            );
-        }
-        Ok(event)
+        self.model.completed_integrator_step(&self.log)
     }
 
-    /// ME: fmi2NewDiscreteStates. The model has no discrete states (contact onset only changes
-    /// the force law, nothing to iterate); but if the film loop closure residual exceeds
-    /// [`ME_EVENT_CLOSURE`], the film angles are projected onto the closure manifold
-    /// ([`project_closure`], minimal-norm) and valuesOfContinuousStatesChanged is set. A loop
-    /// torn past [`ME_CLOSURE_LIMIT`] or a projection that does not reach
-    /// [`ME_PROJECTION_ACCEPT`] is fmi2Error, the state left as it was.
+    /// ME: fmi2NewDiscreteStates.
     pub fn new_discrete_states(&mut self) -> FmiResult<EventInfo> {
-        self.ensure_sim()?;
-        let before = self.recoverable_closure()?;
-        if before <= ME_EVENT_CLOSURE {
-            return Ok(EventInfo::default());
-        }
-        let t = self.sim.time();
-        let mut y = self.sim.state().to_vec();
-        let after = project_closure(&self.sim.model().film, &mut y[2..], PROJECTION_TOL);
-        let finite = y.iter().all(|v| v.is_finite());
-        if !finite || after.is_nan() || after > ME_PROJECTION_ACCEPT {
-            return Err(FmiError::error(format!(
-                "at t = {t}: the projection of the film onto the closed loop failed (closure residual {before:e} m -> {after:e} m, accepted at most {ME_PROJECTION_ACCEPT:e} m{}); the state is left as it was",
-                if finite { "" } else { ", non-finite angles" }
-            )));
-        }
-        let moved = y
-            .iter()
-            .zip(self.sim.state())
-            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
-        self.sim.set_state(&y);
-        self.evaluated = false;
-        self.log(
-            Category::Events,
-            Status::Ok,
-            &format!(
-                "at t = {t}: film projected onto the closed loop: closure residual {before:e} m -> {after:e} m (largest angle change {moved:e} rad)"
-            ),
-        );
-        Ok(EventInfo {
-            values_changed: moved > 0.0,
-            ..EventInfo::default()
-        })
+        self.model.new_discrete_states(&self.log)
     }
 
     /// ME: fmi2EnterContinuousTimeMode.
@@ -1018,23 +755,7 @@ impl Instance {
         if !t.is_finite() {
             return Err(FmiError::error(format!("time {t} is not finite")));
         }
-        self.sim.set_time(t);
-        Ok(())
-    }
-
-    /// ME: fmi2SetContinuousStates.
-    pub fn set_continuous_states(&mut self, x: &[f64]) -> FmiResult {
-        self.check_len(x.len(), self.table.n_states(), "nx")?;
-        if let Some(i) = x.iter().position(|v| !v.is_finite()) {
-            let name = &self.table.vars[self.table.state_vr[i] as usize].name;
-            return Err(FmiError::error(format!(
-                "x[{i}] ({name}) = {} is not finite",
-                x[i]
-            )));
-        }
-        self.sim.set_state(x);
-        self.evaluated = false;
-        Ok(())
+        self.model.set_time(t)
     }
 
     fn check_len(&self, got: usize, want: usize, what: &str) -> FmiResult {
@@ -1047,43 +768,55 @@ impl Instance {
         }
     }
 
+    /// ME: fmi2SetContinuousStates.
+    pub fn set_continuous_states(&mut self, x: &[f64]) -> FmiResult {
+        self.check_len(x.len(), self.table.n_states(), "nx")?;
+        if let Some(i) = x.iter().position(|v| !v.is_finite()) {
+            return Err(FmiError::error(format!(
+                "x[{i}] ({}) = {} is not finite",
+                self.table.state_name(i),
+                x[i]
+            )));
+        }
+        self.model.set_states(x)
+    }
+
     /// ME: fmi2GetContinuousStates.
     pub fn get_continuous_states(&mut self, out: &mut [f64]) -> FmiResult {
         self.check_len(out.len(), self.table.n_states(), "nx")?;
-        self.ensure_sim()?;
-        out.copy_from_slice(self.sim.state());
-        Ok(())
+        self.model.states(out)
     }
 
-    /// ME: fmi2GetDerivatives (the film's rate solve happens here).
+    /// ME: fmi2GetDerivatives. Never hands out a non-finite number: names the first one.
     pub fn get_derivatives(&mut self, out: &mut [f64]) -> FmiResult {
         self.check_len(out.len(), self.table.n_states(), "nx")?;
-        self.ensure_evaluated()?;
-        out.copy_from_slice(&self.dy);
-        Ok(())
-    }
-
-    /// ME: fmi2GetEventIndicators: the contact penetrations of the film joints [m].
-    pub fn get_event_indicators(&mut self, out: &mut [f64]) -> FmiResult {
-        self.check_len(out.len(), self.table.n_event_indicators(), "ni")?;
-        self.ensure_evaluated()?;
-        for (o, c) in out.iter_mut().zip(&self.ws.contacts) {
-            *o = c.depth;
+        self.model.derivatives(out)?;
+        if let Some(i) = out.iter().position(|d| !d.is_finite()) {
+            return Err(FmiError::error(format!(
+                "model evaluation failed at t = {}: {} = {} is not finite",
+                self.model.time(),
+                self.table.derivative_name(i),
+                out[i]
+            )));
         }
         Ok(())
     }
 
-    /// ME: fmi2GetNominalsOfContinuousStates (angles and rates of order 1).
+    /// ME: fmi2GetEventIndicators.
+    pub fn get_event_indicators(&mut self, out: &mut [f64]) -> FmiResult {
+        self.check_len(out.len(), self.table.n_event_indicators(), "ni")?;
+        self.model.event_indicators(out)
+    }
+
+    /// ME: fmi2GetNominalsOfContinuousStates.
     pub fn get_nominals(&mut self, out: &mut [f64]) -> FmiResult {
         self.check_len(out.len(), self.table.n_states(), "nx")?;
-        out.fill(1.0);
-        Ok(())
+        self.model.nominals(out)
     }
 
     /// CS: fmi2DoStep from `t` (within [`TIME_DRIFT_TOL`] of the FMU's time) by `h`.
     pub fn do_step(&mut self, t: f64, h: f64) -> FmiResult {
-        self.ensure_sim()?;
-        let now = self.sim.time();
+        let now = self.model.time();
         if !(h.is_finite() && h > 0.0) {
             return Err(FmiError::error(format!(
                 "communicationStepSize {h} must be positive"
@@ -1103,56 +836,16 @@ impl Instance {
                 )));
             }
         }
-        // The simulator stops at the failing internal step, whose state may be non-finite: keep
-        // the last communication point instead, so that diagnostics never read NaN.
-        let before = self.sim.snapshot();
-        self.sim.set_time(t);
-        self.evaluated = false;
-        match self.sim.advance(h) {
-            Ok(()) => {
-                if self.logs(Category::Events) {
-                    self.log(
-                        Category::Events,
-                        Status::Ok,
-                        &format!("step {t} -> {} done", self.sim.time()),
-                    );
-                }
-                Ok(())
-            }
-            Err(e @ SimError::BadStep { .. }) => Err(FmiError::error(e.to_string())),
-            Err(e) => {
-                let kept = self.sim.restore(&before).is_ok();
-                Err(FmiError::error(format!(
-                    "the simulation cannot go on in the step {t} -> {}: {e}{}",
-                    t + h,
-                    if kept {
-                        format!("; the state stays at t = {}", before.t)
-                    } else {
-                        String::new()
-                    }
-                )))
-            }
-        }
+        self.model.do_step(t, h, &self.log)
     }
 
     /// CS: fmi2GetRealStatus(fmi2LastSuccessfulTime).
     pub fn last_successful_time(&self) -> f64 {
-        self.sim.time()
-    }
-
-    /// The integration counters.
-    pub fn stats(&self) -> Stats {
-        self.sim.stats()
+        self.model.time()
     }
 
     /// fmi2GetDirectionalDerivative: d unknowns / d knowns . dv, for unknowns among the
-    /// outputs and state derivatives and knowns among the states and the input, exact: the
-    /// forward-mode tangent of the evaluation at the current point ([`tangent()`]), whose film
-    /// rates come from one more KKT solve with the rate solver's factorisation at the
-    /// solution (implicit function theorem), O(n) per seed. Model Exchange linearises at its
-    /// cold-start evaluation, Co-Simulation at the evaluation of the instance's workspace.
-    /// The instance's results and warm start are never changed (only the rate solver's
-    /// scratch is).
+    /// outputs and state derivatives and knowns among the states and the inputs.
     pub fn directional_derivative(
         &mut self,
         unknown_vrs: &[u32],
@@ -1163,121 +856,57 @@ impl Instance {
         let mut unknowns = Vec::with_capacity(unknown_vrs.len());
         for &vr in unknown_vrs {
             let v = self.var(vr, Type::Real)?;
-            match v.role {
-                Role::Derivative(_) | Role::Output(_) => unknowns.push(v),
-                Role::State(_) if v.causality == Causality::Output => unknowns.push(v),
-                _ => {
-                    return Err(FmiError::error(format!(
-                        "unknown {} is neither an output nor a state derivative",
-                        v.name
-                    )))
-                }
+            if !(v.causality == Causality::Output || matches!(v.role, Role::Derivative(_))) {
+                return Err(FmiError::error(format!(
+                    "unknown {} is neither an output nor a state derivative",
+                    v.name
+                )));
             }
+            unknowns.push(v);
         }
         let mut knowns = Vec::with_capacity(known_vrs.len());
         for &vr in known_vrs {
             let v = self.var(vr, Type::Real)?;
-            match v.role {
-                Role::State(_) | Role::Input => knowns.push(v),
-                _ => {
-                    return Err(FmiError::error(format!(
-                        "known {} is neither a state nor the input",
-                        v.name
-                    )))
-                }
+            if !matches!(v.role, Role::State(_) | Role::Input(_)) {
+                return Err(FmiError::error(format!(
+                    "known {} is neither a state nor an input",
+                    v.name
+                )));
             }
+            knowns.push(v);
         }
         if let Some(d) = dv.iter().find(|d| !d.is_finite()) {
             return Err(FmiError::error(format!("seed {d} is not finite")));
         }
-        self.ensure_evaluated()?;
-        let scale = dv.iter().fold(0.0f64, |m, d| m.max(d.abs()));
-        if scale == 0.0 {
-            out.fill(0.0);
-            return Ok(());
-        }
-        let model = self.sim.model();
-        let mut dir = vec![0.0; model.state_len()];
-        let mut dtau = 0.0;
-        for (v, d) in knowns.iter().zip(dv) {
-            match v.role {
-                Role::State(i) => dir[i] += d,
-                Role::Input => dtau += d,
-                _ => unreachable!("checked"),
-            }
-        }
-        let t = match &mut self.tangent {
-            Some(t) if t.fits(model) => t,
-            slot => slot.insert(Tangent::new(model)),
-        };
-        tangent(
-            model,
-            self.sim.state(),
-            self.sim.input(),
-            &mut self.ws,
-            &dir,
-            dtau,
-            t,
-        )
-        .map_err(|e| FmiError::error(format!("model evaluation failed: {e}")))?;
-        let f = &model.film;
-        for (o, v) in out.iter_mut().zip(&unknowns) {
-            *o = match v.role {
-                Role::Derivative(i) => t.dy[i],
-                Role::State(i) => dir[i],
-                Role::Output(which) => output_tangent(t, f, which),
-                _ => unreachable!("checked"),
-            };
-        }
-        Ok(())
+        self.model
+            .directional_derivative(&unknowns, &knowns, dv, out)
     }
 }
 
-/// The directional derivative of an output (see [`output_value`]) in a tangent.
-fn output_tangent(t: &Tangent, f: &crate::model::film::FilmLayout, o: Output) -> f64 {
-    match o {
-        Output::TauApplied => t.fin.tau_applied,
-        Output::TauP => t.fin.tau_p,
-        Output::InertiaFluid => t.fin.inertia_fluid,
-        Output::ForceX => t.fin.contact_force[0],
-        Output::ForceY => t.fin.contact_force[1],
-        Output::ContactForce(j) => t.contact_force[j],
-        Output::JointX(j) => t.kin.joint(f, j)[0],
-        Output::JointY(j) => t.kin.joint(f, j)[1],
-        Output::Power(k) => t.powers.terms()[k.min(POWERS.len() - 1)],
-        Output::ClosureResidual => t.closure_norm,
-        Output::Load(k) => {
-            let l = &t.loads;
-            [l.hydro, l.pivot, l.base_right, l.base_left][k / 2][k % 2]
-        }
+/// The FMI name of a base type.
+fn type_name(ty: Type) -> &'static str {
+    match ty {
+        Type::Real => "Real",
+        Type::Enumeration(_) => "Enumeration",
     }
 }
 
-/// The value of an output in a workspace.
-fn output_value(ws: &Workspace, f: &crate::model::film::FilmLayout, o: Output) -> f64 {
-    match o {
-        Output::TauApplied => ws.fin.tau_applied,
-        Output::TauP => ws.fin.tau_p,
-        Output::InertiaFluid => ws.fin.inertia_fluid,
-        Output::ForceX => ws.fin.contact_force[0],
-        Output::ForceY => ws.fin.contact_force[1],
-        Output::ContactForce(j) => ws.contact_force[j],
-        Output::JointX(j) => ws.kin.joint(f, j)[0],
-        Output::JointY(j) => ws.kin.joint(f, j)[1],
-        Output::Power(k) => ws.powers.terms()[k.min(POWERS.len() - 1)],
-        Output::ClosureResidual => ws.closure_norm,
-        Output::Load(k) => {
-            let l = &ws.loads;
-            [l.hydro, l.pivot, l.base_right, l.base_left][k / 2][k % 2]
-        }
+/// "a, b or c".
+fn or_list(items: &[String]) -> String {
+    match items.split_last() {
+        None => String::new(),
+        Some((last, [])) => last.clone(),
+        Some((last, rest)) => format!("{} or {last}", rest.join(", ")),
     }
 }
 
-/// Byte serialisation of an [`FmuState`] (little endian, versioned, length-checked).
+/// Byte serialisation of an [`FmuState`]: a magic, the GUID, the state-machine state and the
+/// model's bytes (little endian, length-checked).
 pub mod serial {
+    use super::super::model::{Reader, Writer};
     use super::*;
 
-    const MAGIC: &[u8; 8] = b"LAMFIN02";
+    const MAGIC: &[u8; 8] = b"LAMFMU03";
 
     const MODES: [Mode; 9] = [
         Mode::Instantiated,
@@ -1293,185 +922,39 @@ pub mod serial {
 
     /// The state as bytes.
     pub fn to_bytes(s: &FmuState) -> Vec<u8> {
-        let mut b = Vec::with_capacity(64 + 8 * (s.snapshot.y.len() + 2 * s.eval_warm.len()));
-        b.extend_from_slice(MAGIC);
-        let params = |b: &mut Vec<u8>, p: &Params| {
-            for info in REAL_PARAMS {
-                b.extend_from_slice(&(info.get)(p).to_le_bytes());
-            }
-            b.push(integrator_value(p.integrator) as u8);
-        };
-        let vec = |b: &mut Vec<u8>, v: &[f64]| {
-            b.extend_from_slice(&(v.len() as u64).to_le_bytes());
-            for x in v {
-                b.extend_from_slice(&x.to_le_bytes());
-            }
-        };
-        let sn = &s.snapshot;
-        b.extend_from_slice(&(REAL_PARAMS.len() as u64).to_le_bytes());
-        params(&mut b, &sn.params);
-        params(&mut b, &s.params);
-        b.push(s.rebuild as u8);
-        b.push(s.evaluated as u8);
-        b.push(MODES.iter().position(|&m| m == s.mode).unwrap_or(0) as u8);
-        for x in [sn.t, sn.input, sn.h_next, sn.closure_max] {
-            b.extend_from_slice(&x.to_le_bytes());
-        }
-        for x in [sn.stats.steps, sn.stats.rejected, sn.stats.evaluations] {
-            b.extend_from_slice(&x.to_le_bytes());
-        }
-        vec(&mut b, &sn.y);
-        vec(&mut b, &sn.warm);
-        vec(&mut b, &s.eval_warm);
-        b
+        let mut w = Writer(Vec::with_capacity(64 + s.data.len()));
+        w.0.extend_from_slice(MAGIC);
+        w.string(&s.guid);
+        w.u8(MODES.iter().position(|&m| m == s.mode).unwrap_or(0) as u8);
+        w.u64(s.data.len() as u64);
+        w.0.extend_from_slice(&s.data);
+        w.0
     }
 
-    struct Reader<'a>(&'a [u8]);
-
-    impl Reader<'_> {
-        fn take(&mut self, n: usize) -> FmiResult<&[u8]> {
-            if self.0.len() < n {
-                return Err(FmiError::error("serialized FMU state is truncated"));
-            }
-            let (a, rest) = self.0.split_at(n);
-            self.0 = rest;
-            Ok(a)
-        }
-        fn u64(&mut self) -> FmiResult<u64> {
-            Ok(u64::from_le_bytes(
-                self.take(8)?.try_into().unwrap_or([0; 8]),
-            ))
-        }
-        fn f64(&mut self) -> FmiResult<f64> {
-            Ok(f64::from_bits(self.u64()?))
-        }
-        fn u8(&mut self) -> FmiResult<u8> {
-            Ok(self.take(1)?[0])
-        }
-        fn params(&mut self) -> FmiResult<Params> {
-            let mut p = Params::default();
-            for info in REAL_PARAMS {
-                (info.set)(&mut p, self.f64()?);
-            }
-            p.integrator = integrator_from_value(self.u8()? as i32)
-                .ok_or_else(|| FmiError::error("serialized FMU state: bad integrator"))?;
-            Ok(p)
-        }
-        fn vec(&mut self, max: usize) -> FmiResult<Vec<f64>> {
-            let n = self.u64()? as usize;
-            if n > max {
-                return Err(FmiError::error("serialized FMU state: bad vector length"));
-            }
-            (0..n).map(|_| self.f64()).collect()
-        }
-    }
-
-    /// Parses bytes written by [`to_bytes`].
+    /// Parses bytes written by [`to_bytes`] (the model's part is checked when restored).
     pub fn from_bytes(bytes: &[u8]) -> FmiResult<FmuState> {
-        let mut r = Reader(bytes);
-        if r.take(8)? != MAGIC {
+        if bytes.get(..8) != Some(&MAGIC[..]) {
             return Err(FmiError::error(
-                "not a serialized LaminatedFin FMU state (bad magic)",
+                "not a serialized FMU state of this library (bad magic)",
             ));
         }
-        if r.u64()? != REAL_PARAMS.len() as u64 {
-            return Err(FmiError::error(
-                "serialized FMU state of another parameter layout",
-            ));
-        }
-        let sp = r.params()?;
-        let params = r.params()?;
-        let rebuild = r.u8()? != 0;
-        let evaluated = r.u8()? != 0;
+        let mut r = Reader(&bytes[8..]);
+        let guid = r.string(64)?;
         let mode = *MODES
             .get(r.u8()? as usize)
             .ok_or_else(|| FmiError::error("serialized FMU state: bad state-machine state"))?;
-        let (t, input, h_next, closure_max) = (r.f64()?, r.f64()?, r.f64()?, r.f64()?);
-        let stats = Stats {
-            steps: r.u64()?,
-            rejected: r.u64()?,
-            evaluations: r.u64()?,
-        };
-        let max = bytes.len() / 8;
-        let y = r.vec(max)?;
-        let warm = r.vec(max)?;
-        let eval_warm = r.vec(max)?;
-        if !r.0.is_empty() {
-            return Err(FmiError::error("serialized FMU state has trailing bytes"));
+        let n = r.u64()? as usize;
+        if n != r.0.len() {
+            return Err(FmiError::error(if n > r.0.len() {
+                "serialized FMU state is truncated"
+            } else {
+                "serialized FMU state has trailing bytes"
+            }));
         }
-        // Bytes from outside: nothing non-finite may enter the instance.
-        let scalars = [("t", t), ("input", input), ("h_next", h_next)];
-        if let Some((what, v)) = scalars.iter().find(|(_, v)| !v.is_finite()) {
-            return Err(FmiError::error(format!(
-                "serialized FMU state: {what} = {v} is not finite"
-            )));
-        }
-        for (what, v) in [
-            ("state", &y),
-            ("warm start", &warm),
-            ("warm start", &eval_warm),
-        ] {
-            if let Some(x) = v.iter().find(|x| !x.is_finite()) {
-                return Err(FmiError::error(format!(
-                    "serialized FMU state: a {what} entry {x} is not finite"
-                )));
-            }
-        }
-        sp.validate()
-            .and_then(|()| params.validate())
-            .map_err(|e| FmiError::error(format!("serialized FMU state: {e}")))?;
         Ok(FmuState {
-            snapshot: Snapshot {
-                params: sp,
-                t,
-                input,
-                h_next,
-                y,
-                warm,
-                stats,
-                closure_max,
-            },
-            eval_warm,
-            params,
-            rebuild,
-            evaluated,
+            guid,
             mode,
+            data: r.0.to_vec(),
         })
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn quiet(kind: Kind) -> Instance {
-        let r = Resolved::bare(1).unwrap();
-        Instance::new(kind, "t", r, false, Box::new(|_, _, _| {})).unwrap()
-    }
-
-    #[test]
-    fn state_machine_refuses_a_step_before_initialisation() {
-        let mut i = quiet(Kind::CoSimulation);
-        assert_eq!(
-            i.call(Func::DoStep, |i| i.do_step(0.0, 1e-3)),
-            Err(Status::Error)
-        );
-        assert_eq!(i.mode(), Mode::Error);
-        assert!(i.call(Func::Reset, |i| i.reset()).is_ok());
-        assert_eq!(i.mode(), Mode::Instantiated);
-        assert!(i.call(Func::GetDerivatives, |_| Ok(())).is_err());
-    }
-
-    #[test]
-    fn serialisation_round_trips() {
-        let mut i = quiet(Kind::CoSimulation);
-        i.enter_initialization_mode().unwrap();
-        i.exit_initialization_mode().unwrap();
-        i.set_real(&[i.table().input_vr], &[0.01]).unwrap();
-        i.do_step(0.0, 0.01).unwrap();
-        let s = i.get_state().unwrap();
-        let b = serial::to_bytes(&s);
-        assert_eq!(serial::from_bytes(&b).unwrap(), s);
-        assert!(serial::from_bytes(&b[..b.len() - 1]).is_err());
     }
 }

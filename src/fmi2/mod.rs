@@ -1,17 +1,18 @@
-//! The FMI 2.0 FMU (Model Exchange and Co-Simulation in one library, modelIdentifier
-//! `LaminatedFin`):
+//! The FMI 2.0 FMUs: one library serves three models, each an FMU of its own (Model Exchange
+//! and Co-Simulation), through one FMI layer written once:
 //!
-//! - [`variables`]: THE table of variables (one per film refinement), generated from the
-//!   physics parameters.
-//! - [`model_description`]: renders modelDescription.xml from the table.
-//! - [`refinement`]: the film refinement of an instance, read from its resources at
-//!   fmi2Instantiate and checked against the GUID (one build serves every refinement).
-//! - [`instance`]: the safe instance and the FMI state machine.
+//! - [`variables`]: the variable table of an FMU, from which everything else is read.
+//! - [`model_description`]: renders modelDescription.xml from a table.
+//! - [`model`]: what a model provides to the layer ([`model::FmuModel`]).
+//! - [`instance`]: the safe instance: the FMI state machine, the argument checks, the FMU
+//!   states and the logging.
 //! - [`ffi`]: every `fmi2*` C function; the only unsafe code of the crate.
+//! - [`models`]: the models (`LaminatedFin`, `Servo`, `Hull`) and which GUID is which.
 
 #[allow(unsafe_code)]
 pub mod ffi;
 pub mod instance;
+pub mod model;
 pub mod model_description;
-pub mod refinement;
+pub mod models;
 pub mod variables;

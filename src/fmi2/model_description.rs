@@ -1,11 +1,9 @@
-//! Renders modelDescription.xml from the variable table ([`super::variables`]); never edited
-//! by hand. The GUID is a hash of the rendered interface, so the library (which renders the
-//! same text for the refinement it is instantiated for, see [`super::refinement`]) and the XML
-//! always agree, and a GUID names one refinement.
+//! Renders modelDescription.xml from a model's variable table ([`super::variables`]); never
+//! edited by hand. The GUID is a hash of the rendered interface, so the library (which renders
+//! the same text for the model and variant it is instantiated for, see [`super::models`]) and
+//! the XML always agree, and a GUID names one model and variant.
 
-use super::variables::{
-    Causality, Initial, Table, Type, Variability, INTEGRATOR_ITEMS, MODEL_IDENTIFIER, MODEL_NAME,
-};
+use super::variables::{Causality, Initial, Role, Table, Type, Variability};
 use crate::model::GF_CM2;
 use std::fmt::Write;
 
@@ -44,6 +42,12 @@ pub fn base_unit(unit: &str) -> Option<[i32; 4]> {
         "s" => [0, 0, 1, 0],
         "N" => [1, 1, -2, 0],
         "W" => [1, 2, -3, 0],
+        "kg" => [1, 0, 0, 0],
+        "m2" => [0, 2, 0, 0],
+        "m/s" => [0, 1, -1, 0],
+        "m/s2" => [0, 1, -2, 0],
+        "N.m/rad" => [1, 2, -2, -1],
+        "Hz" => [0, 0, -1, 0],
         _ => return None,
     })
 }
@@ -86,11 +90,11 @@ fn variability(v: Variability) -> &'static str {
 
 const GUID_PLACEHOLDER: &str = "{GUID}";
 
-/// 128-bit FNV-1a of the text, formatted as a GUID whose third group is the refinement m (four
-/// hex digits) instead of hash bits: a GUID then names its m at a glance, and the library finds
-/// the m of a GUID by rendering one interface, not all of them (the size of the interface grows
-/// as m squared: rendering m = 1..=50 takes some 15 s). The other 112 bits still change with
-/// every byte of the interface.
+/// 128-bit FNV-1a of the text, formatted as a GUID whose third group is the model's variant
+/// (the fin's refinement m; four hex digits) instead of hash bits: a GUID then names its m at a
+/// glance, and the library finds the m of a GUID by rendering one interface, not all of them
+/// (the size of the fin's interface grows as m squared: rendering m = 1..=50 takes some 15 s).
+/// The other 112 bits still change with every byte of the interface.
 fn guid_of(text: &str, m: usize) -> String {
     let mut h: u128 = 0x6c62272e07bb014262b821756295c58d;
     for b in text.bytes() {
@@ -107,7 +111,7 @@ fn guid_of(text: &str, m: usize) -> String {
     )
 }
 
-/// The refinement a GUID of this scheme names (its third group), without checking the rest:
+/// The variant (the fin's refinement) a GUID of this scheme names (its third group), without checking the rest:
 /// compare with [`guid`] of that refinement's table for that.
 pub fn guid_refinement(g: &str) -> Option<usize> {
     let group = g.strip_prefix('{')?.split('-').nth(2)?;
@@ -117,15 +121,15 @@ pub fn guid_refinement(g: &str) -> Option<usize> {
     usize::from_str_radix(group, 16).ok()
 }
 
-/// The GUID of the FMU built for the table's refinement.
+/// The GUID of the FMU of the table.
 pub fn guid(table: &Table) -> String {
-    guid_of(&render_template(table), table.refine)
+    guid_of(&render_template(table), table.info.variant)
 }
 
 /// modelDescription.xml for the table.
 pub fn render(table: &Table) -> String {
     let t = render_template(table);
-    t.replacen(GUID_PLACEHOLDER, &guid_of(&t, table.refine), 1)
+    t.replacen(GUID_PLACEHOLDER, &guid_of(&t, table.info.variant), 1)
 }
 
 fn render_template(table: &Table) -> String {
@@ -135,21 +139,21 @@ fn render_template(table: &Table) -> String {
     let caps = "canNotUseMemoryManagementFunctions=\"true\" canGetAndSetFMUstate=\"true\" \
                 canSerializeFMUstate=\"true\" providesDirectionalDerivative=\"true\"";
     let _ = writeln!(w, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+    let id = table.info.identifier;
     let _ = writeln!(
         w,
-        r#"<fmiModelDescription fmiVersion="2.0" modelName="{MODEL_NAME}" guid="{GUID_PLACEHOLDER}" description="Laminated fin robot: a rigid fin on a motor joint inside a closed loop of {} massless film links (refinement m = {}), penalty contact, one-sided drag, enclosed-fluid inertia" author="lamfin" version="{}" generationTool="lamfin fmu-build" variableNamingConvention="structured" numberOfEventIndicators="{}">"#,
-        2 * table.n,
-        table.refine,
+        r#"<fmiModelDescription fmiVersion="2.0" modelName="{id}" guid="{GUID_PLACEHOLDER}" description="{}" author="lamfin" version="{}" generationTool="lamfin fmu-build" variableNamingConvention="structured" numberOfEventIndicators="{}">"#,
+        esc(&table.info.description),
         env!("CARGO_PKG_VERSION"),
         table.n_event_indicators()
     );
     let _ = writeln!(
         w,
-        r#"  <ModelExchange modelIdentifier="{MODEL_IDENTIFIER}" needsExecutionTool="false" completedIntegratorStepNotNeeded="false" canBeInstantiatedOnlyOncePerProcess="false" {caps}/>"#
+        r#"  <ModelExchange modelIdentifier="{id}" needsExecutionTool="false" completedIntegratorStepNotNeeded="false" canBeInstantiatedOnlyOncePerProcess="false" {caps}/>"#
     );
     let _ = writeln!(
         w,
-        r#"  <CoSimulation modelIdentifier="{MODEL_IDENTIFIER}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" {caps}/>"#
+        r#"  <CoSimulation modelIdentifier="{id}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" {caps}/>"#
     );
 
     // Units: every unit the table uses, sorted, with its SI base units.
@@ -193,20 +197,24 @@ fn render_template(table: &Table) -> String {
     }
     let _ = writeln!(w, "  </UnitDefinitions>");
 
-    let _ = writeln!(w, "  <TypeDefinitions>");
-    let _ = writeln!(w, r#"    <SimpleType name="IntegratorKind">"#);
-    let _ = writeln!(w, "      <Enumeration>");
-    for (k, (name, desc)) in INTEGRATOR_ITEMS.iter().enumerate() {
-        let _ = writeln!(
-            w,
-            r#"        <Item name="{name}" value="{}" description="{}"/>"#,
-            k + 1,
-            esc(desc)
-        );
+    if !table.enumerations.is_empty() {
+        let _ = writeln!(w, "  <TypeDefinitions>");
+        for e in &table.enumerations {
+            let _ = writeln!(w, r#"    <SimpleType name="{}">"#, esc(e.name));
+            let _ = writeln!(w, "      <Enumeration>");
+            for (k, (name, desc)) in e.items.iter().enumerate() {
+                let _ = writeln!(
+                    w,
+                    r#"        <Item name="{name}" value="{}" description="{}"/>"#,
+                    k + 1,
+                    esc(desc)
+                );
+            }
+            let _ = writeln!(w, "      </Enumeration>");
+            let _ = writeln!(w, "    </SimpleType>");
+        }
+        let _ = writeln!(w, "  </TypeDefinitions>");
     }
-    let _ = writeln!(w, "      </Enumeration>");
-    let _ = writeln!(w, "    </SimpleType>");
-    let _ = writeln!(w, "  </TypeDefinitions>");
 
     let _ = writeln!(w, "  <LogCategories>");
     for (name, desc) in LOG_CATEGORIES {
@@ -218,9 +226,13 @@ fn render_template(table: &Table) -> String {
     }
     let _ = writeln!(w, "  </LogCategories>");
 
+    let [start, stop, step] = table.info.default_experiment;
     let _ = writeln!(
         w,
-        r#"  <DefaultExperiment startTime="0" stopTime="3" stepSize="0.001"/>"#
+        r#"  <DefaultExperiment startTime="{}" stopTime="{}" stepSize="{}"/>"#,
+        real(start),
+        real(stop),
+        real(step)
     );
 
     let _ = writeln!(w, "  <ModelVariables>");
@@ -248,7 +260,7 @@ fn render_template(table: &Table) -> String {
         if let Some(d) = v.display_unit {
             let _ = write!(inner, r#" displayUnit="{}""#, esc(d));
         }
-        if let super::variables::Role::Derivative(i) = v.role {
+        if let Role::Derivative(i) = v.role {
             let _ = write!(inner, r#" derivative="{}""#, table.state_vr[i] + 1);
         }
         match v.ty {
@@ -258,10 +270,11 @@ fn render_template(table: &Table) -> String {
                 }
                 let _ = writeln!(w, "      <Real{inner}/>");
             }
-            Type::Enumeration => {
+            Type::Enumeration(k) => {
                 let _ = writeln!(
                     w,
-                    r#"      <Enumeration declaredType="IntegratorKind" start="{}"/>"#,
+                    r#"      <Enumeration declaredType="{}" start="{}"/>"#,
+                    esc(table.enumerations[k].name),
                     v.start.unwrap_or(1.0) as i64
                 );
             }
@@ -324,6 +337,7 @@ fn render_template(table: &Table) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::fmi2::models::fin::FinTable as Table;
 
     #[test]
     fn guid_is_stable_and_depends_on_refinement() {

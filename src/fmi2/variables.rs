@@ -1,25 +1,18 @@
-//! THE table of the FMU's variables: value reference, name, causality, variability, initial,
-//! unit, start, description and what the value is ([`Role`]). The modelDescription.xml, the
-//! get/set functions and the dependencies of `ModelStructure` are all read from here.
-//!
-//! The parameters are generated from [`REAL_PARAMS`] (plus the `integrator` enumeration), so a
-//! field added to the physics appears in the FMU without touching this file. The value
-//! reference of a variable is its position in the table (0-based); its FMI index is that + 1.
+//! The variable table of an FMU, whichever model it serves: value reference, name,
+//! causality, variability, initial, unit, start, description, what the value is ([`Role`]) and
+//! what it depends on ([`Deps`]). The modelDescription.xml, the get/set checks and the
+//! dependencies of `ModelStructure` are all read from a [`Table`]; each model builds its own
+//! (see [`super::models`]). The value reference of a variable is its position in the table
+//! (0-based); its FMI index is that + 1.
 
-use crate::model::params::{ParamInfo, Tuning};
-use crate::model::{Integrator, Params, REAL_PARAMS};
-
-/// The FMU's model identifier (the shared library is `binaries/linux64/LaminatedFin.so`).
-pub const MODEL_IDENTIFIER: &str = "LaminatedFin";
-/// The model's name in modelDescription.xml.
-pub const MODEL_NAME: &str = "LaminatedFin";
+use std::ops::Range;
 
 /// FMI causality.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Causality {
     /// A parameter, set before or between steps.
     Parameter,
-    /// The actuator torque input.
+    /// An input.
     Input,
     /// An output.
     Output,
@@ -47,48 +40,19 @@ pub enum Initial {
     Calculated,
 }
 
-/// A computed output of the plant (read from the workspace of an evaluation).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Output {
-    /// Applied actuator torque [N m].
-    TauApplied,
-    /// Contact torque on the fin [N m].
-    TauP,
-    /// Fluid inertia I_F [kg m^2].
-    InertiaFluid,
-    /// Total contact force on the fin, x [N].
-    ForceX,
-    /// Total contact force on the fin, y [N].
-    ForceY,
-    /// Magnitude of the contact force on film joint j (0-based, right chain first), fn |n| [N].
-    ContactForce(usize),
-    /// x of film joint j [m].
-    JointX(usize),
-    /// y of film joint j [m].
-    JointY(usize),
-    /// Power term k of [`POWERS`] [W].
-    Power(usize),
-    /// Loop closure residual [m].
-    ClosureResidual,
-    /// Load term k of [`LOADS`]: a force on the body [N].
-    Load(usize),
-}
-
-/// What a variable's value is.
+/// What a variable's value is, as an index into its model's own lists.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Role {
-    /// Field `REAL_PARAMS[i]` of the parameters.
+    /// The model's parameter k (real or enumeration).
     Param(usize),
-    /// The integrator enumeration (`Params::integrator`).
-    Integrator,
-    /// The input torque `tau_A`.
-    Input,
-    /// State entry i (0 theta, 1 omega, 2.. film joint angles).
+    /// The model's input k.
+    Input(usize),
+    /// Continuous state entry i.
     State(usize),
     /// Derivative of state entry i.
     Derivative(usize),
-    /// A computed output.
-    Output(Output),
+    /// The model's computed output k.
+    Output(usize),
 }
 
 /// FMI base type of a variable.
@@ -96,8 +60,37 @@ pub enum Role {
 pub enum Type {
     /// fmi2Real.
     Real,
-    /// fmi2Integer, declared as the `IntegratorKind` enumeration.
-    Enumeration,
+    /// fmi2Integer, declared as the table's enumeration type k ([`Table::enumerations`]).
+    Enumeration(usize),
+}
+
+/// An enumeration type of the table: its name and items (name, meaning), valued 1, 2, ...
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Enumeration {
+    /// The `SimpleType` name.
+    pub name: &'static str,
+    /// The items, in the order of their values 1, 2, ...
+    pub items: &'static [(&'static str, &'static str)],
+}
+
+/// What a continuous-time unknown (an output or a state derivative) depends on: a range of
+/// state entries and some inputs (indices, not value references: the table maps them).
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub struct Deps {
+    /// State entries.
+    pub states: Range<usize>,
+    /// Input indices.
+    pub inputs: Vec<usize>,
+}
+
+impl Deps {
+    /// The dependencies on `states` and `inputs`.
+    pub fn on(states: Range<usize>, inputs: &[usize]) -> Deps {
+        Deps {
+            states,
+            inputs: inputs.to_vec(),
+        }
+    }
 }
 
 /// One scalar variable.
@@ -117,408 +110,121 @@ pub struct Variable {
     pub causality: Causality,
     /// Variability.
     pub variability: Variability,
-    /// `initial` (None for the input, where FMI forbids it).
+    /// `initial` (None for inputs, where FMI forbids it).
     pub initial: Option<Initial>,
     /// Unit, FMI notation (`""`: dimensionless, no unit attribute).
     pub unit: &'static str,
     /// Display unit, if any.
     pub display_unit: Option<&'static str>,
-    /// Start value (params, input).
+    /// Start value (parameters, inputs).
     pub start: Option<f64>,
+    /// Dependencies of an output or a state derivative (None for the others).
+    pub deps: Option<Deps>,
 }
 
-/// The power terms of the physics library, in the order of [`Output::Power`]: (name, meaning).
-pub const POWERS: [(&str, &str); 7] = [
-    ("P_actuator", "Actuator power tau_applied * omega"),
-    ("P_joint_damping", "Power dissipated by film joint damping"),
-    ("P_contact_damping", "Power dissipated by contact damping"),
-    (
-        "P_drag",
-        "Power dissipated by hydrodynamic drag on the film",
-    ),
-    (
-        "P_inertia_change",
-        "1/2 dI_F/dt omega^2, left unbalanced by the chapter's fin equation",
-    ),
-    (
-        "P_closure",
-        "Work rate of the Baumgarte loop-closure correction",
-    ),
-    (
-        "P_stored_rate",
-        "Rate of change of stored energy (kinetic + elastic)",
-    ),
-];
-
-/// The forces on the body, in the order of [`Output::Load`]: (name, meaning).
-pub const LOADS: [(&str, &str); 8] = [
-    (
-        "F_hydro_x",
-        "Force of the water on the film, summed over the links, x component",
-    ),
-    (
-        "F_hydro_y",
-        "Force of the water on the film, summed over the links, y component",
-    ),
-    (
-        "F_pivot_x",
-        "Force of the fin on the body at the pivot, x component",
-    ),
-    (
-        "F_pivot_y",
-        "Force of the fin on the body at the pivot, y component",
-    ),
-    (
-        "F_base_R_x",
-        "Force of the film on the body at base joint R1, x component",
-    ),
-    (
-        "F_base_R_y",
-        "Force of the film on the body at base joint R1, y component",
-    ),
-    (
-        "F_base_L_x",
-        "Force of the film on the body at base joint L1, x component",
-    ),
-    (
-        "F_base_L_y",
-        "Force of the film on the body at base joint L1, y component",
-    ),
-];
-
-/// The enumeration items of `integrator`, in the order of [`Integrator::ALL`] (values 1, 2, 3).
-pub const INTEGRATOR_ITEMS: [(&str, &str); 3] = [
-    (
-        "rk_gill",
-        "Runge-Kutta-Gill, fixed step dt_internal (the chapter's method)",
-    ),
-    (
-        "rk4",
-        "Classical fourth-order Runge-Kutta, fixed step dt_internal",
-    ),
-    (
-        "dopri5",
-        "Dormand-Prince 5(4), adaptive (rtol, atol), steps of at most dt_internal",
-    ),
-];
-
-/// The FMI name of a physics field: `ei` is `EI`, `dt` is `dt_internal`, the rest as is.
-pub fn param_fmi_name(field: &str) -> &str {
-    match field {
-        "ei" => "EI",
-        "dt" => "dt_internal",
-        other => other,
-    }
+/// What modelDescription.xml says of the model besides its variables.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModelInfo {
+    /// The model identifier (the shared library's name, `binaries/linux64/<id>.so`).
+    pub identifier: &'static str,
+    /// One-paragraph description.
+    pub description: String,
+    /// The variant of the model the GUID's third group names (the fin's film refinement m; 0
+    /// for models without variants).
+    pub variant: usize,
+    /// DefaultExperiment: start, stop and step size [s].
+    pub default_experiment: [f64; 3],
 }
 
-/// The display unit of a physics field, if it has one.
-fn param_display_unit(field: &str) -> Option<&'static str> {
-    match field {
-        "ei" => Some("gf.cm2"),
-        "rest_r1" | "rest_r17" | "rest_r21" | "rest_l1" | "rest_l17" | "theta_start" => Some("deg"),
-        _ => None,
-    }
-}
-
-/// The FMI integrator enumeration value (1-based) of an integrator: [`Integrator::value`], the
-/// one a parameter file stores.
-pub fn integrator_value(i: Integrator) -> i32 {
-    i.value() as i32
-}
-
-/// The integrator of an FMI enumeration value, if valid ([`Integrator::from_value`]).
-pub fn integrator_from_value(v: i32) -> Option<Integrator> {
-    Integrator::from_value(i64::from(v))
-}
-
-/// The whole table for one film refinement.
+/// The whole table of one FMU.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Table {
-    /// Film refinement m.
-    pub refine: usize,
-    /// Links per half loop n = 20 m.
-    pub n: usize,
-    /// Film joints 2n + 1.
-    pub joints: usize,
+    /// The model's identity and its description.
+    pub info: ModelInfo,
     /// Variables, indexed by value reference.
     pub vars: Vec<Variable>,
     /// Value reference of state i.
     pub state_vr: Vec<u32>,
     /// Value reference of the derivative of state i.
     pub derivative_vr: Vec<u32>,
-    /// Value reference of the input.
-    pub input_vr: u32,
+    /// Value reference of input k.
+    pub input_vr: Vec<u32>,
+    /// Number of event indicators.
+    pub event_indicators: usize,
+    /// Enumeration types ([`Type::Enumeration`]).
+    pub enumerations: Vec<Enumeration>,
 }
+
+/// How a variable is declared: causality, variability and initial.
+pub type Declared = (Causality, Variability, Option<Initial>);
+
+/// A calculated output.
+pub const OUTPUT: Declared = (
+    Causality::Output,
+    Variability::Continuous,
+    Some(Initial::Calculated),
+);
+/// A state or a derivative that is not an output.
+pub const LOCAL: Declared = (
+    Causality::Local,
+    Variability::Continuous,
+    Some(Initial::Calculated),
+);
+/// A continuous input.
+pub const INPUT: Declared = (Causality::Input, Variability::Continuous, None);
+/// A tunable parameter.
+pub const TUNABLE: Declared = (
+    Causality::Parameter,
+    Variability::Tunable,
+    Some(Initial::Exact),
+);
+/// A fixed parameter.
+pub const FIXED: Declared = (
+    Causality::Parameter,
+    Variability::Fixed,
+    Some(Initial::Exact),
+);
 
 impl Table {
-    /// The table for film refinement `refine` (at least 1).
-    pub fn new(refine: usize) -> Table {
-        let refine = refine.max(1);
-        let n = crate::model::film::CHAPTER_N * refine;
-        let joints = 2 * n + 1;
-        let mut t = TableBuilder { vars: Vec::new() };
-        let defaults = Params::default();
-        for (i, info) in REAL_PARAMS.iter().enumerate() {
-            t.param(i, info, (info.get)(&defaults));
-        }
-        t.push(
-            "integrator",
-            "Integrator of the Co-Simulation interface (unused in Model Exchange)".into(),
-            Role::Integrator,
-            Type::Enumeration,
-            (
-                Causality::Parameter,
-                Variability::Tunable,
-                Some(Initial::Exact),
-            ),
-            ("", None),
-            Some(integrator_value(defaults.integrator) as f64),
-        );
-        let input_vr = t.push(
-            "tau_A",
-            "Actuator torque asked for; the plant applies it clamped to +-tau_max".into(),
-            Role::Input,
-            Type::Real,
-            (Causality::Input, Variability::Continuous, None),
-            ("N.m", None),
-            Some(0.0),
-        );
-        let out = (
-            Causality::Output,
-            Variability::Continuous,
-            Some(Initial::Calculated),
-        );
-        let local = (
-            Causality::Local,
-            Variability::Continuous,
-            Some(Initial::Calculated),
-        );
-        let mut state_vr = vec![0; 2 + joints];
-        state_vr[0] = t.push(
-            "theta",
-            "Fin angle, counter-clockwise from +x (pi/2 at rest); a state".into(),
-            Role::State(0),
-            Type::Real,
-            out,
-            ("rad", Some("deg")),
-            None,
-        );
-        state_vr[1] = t.push(
-            "omega",
-            "Fin angular rate; a state".into(),
-            Role::State(1),
-            Type::Real,
-            out,
-            ("rad/s", None),
-            None,
-        );
-        let mut o = |name: String, desc: String, which: Output, unit: &'static str| {
-            t.push(
-                &name,
-                desc,
-                Role::Output(which),
-                Type::Real,
-                out,
-                (unit, None),
-                None,
-            );
-        };
-        o(
-            "tau_applied".into(),
-            "Actuator torque applied (tau_A clamped to +-tau_max)".into(),
-            Output::TauApplied,
-            "N.m",
-        );
-        o(
-            "tau_p".into(),
-            "Torque of the film's contact forces on the fin about the pivot".into(),
-            Output::TauP,
-            "N.m",
-        );
-        o(
-            "I_F".into(),
-            "Inertia of the fluid enclosed by the film, carried by the fin".into(),
-            Output::InertiaFluid,
-            "kg.m2",
-        );
-        o(
-            "F_contact_x".into(),
-            "Total contact force on the fin, x component".into(),
-            Output::ForceX,
-            "N",
-        );
-        o(
-            "F_contact_y".into(),
-            "Total contact force on the fin, y component".into(),
-            Output::ForceY,
-            "N",
-        );
-        for j in 0..joints {
-            o(
-                format!("f_contact[{}]", j + 1),
-                format!(
-                    "Magnitude of the contact force on film joint {}",
-                    joint_label(n, j)
-                ),
-                Output::ContactForce(j),
-                "N",
-            );
-        }
-        for j in 0..joints {
-            o(
-                format!("x_joint[{}]", j + 1),
-                format!("x of film joint {}", joint_label(n, j)),
-                Output::JointX(j),
-                "m",
-            );
-        }
-        for j in 0..joints {
-            o(
-                format!("y_joint[{}]", j + 1),
-                format!("y of film joint {}", joint_label(n, j)),
-                Output::JointY(j),
-                "m",
-            );
-        }
-        for (k, (name, desc)) in POWERS.iter().enumerate() {
-            o(name.to_string(), desc.to_string(), Output::Power(k), "W");
-        }
-        o(
-            "closure_residual".into(),
-            "Film loop closure residual (as a length)".into(),
-            Output::ClosureResidual,
-            "m",
-        );
-        for (k, (name, desc)) in LOADS.iter().enumerate() {
-            o(name.to_string(), desc.to_string(), Output::Load(k), "N");
-        }
-        for j in 0..joints {
-            state_vr[2 + j] = t.push(
-                &format!("q[{}]", j + 1),
-                format!(
-                    "Relative angle of film joint {} (a state)",
-                    joint_label(n, j)
-                ),
-                Role::State(2 + j),
-                Type::Real,
-                local,
-                ("rad", Some("deg")),
-                None,
-            );
-        }
-        let mut derivative_vr = vec![0; 2 + joints];
-        for i in 0..2 + joints {
-            let state = &t.vars[state_vr[i] as usize];
-            let unit = match i {
-                0 => "rad/s",
-                1 => "rad/s2",
-                _ => "rad/s",
-            };
-            derivative_vr[i] = t.push(
-                &format!("der({})", state.name),
-                format!("Time derivative of {}", state.name),
-                Role::Derivative(i),
-                Type::Real,
-                local,
-                (unit, None),
-                None,
-            );
-        }
+    /// An empty table for a model.
+    pub fn new(info: ModelInfo) -> Table {
         Table {
-            refine,
-            n,
-            joints,
-            vars: t.vars,
-            state_vr,
-            derivative_vr,
-            input_vr,
+            info,
+            vars: Vec::new(),
+            state_vr: Vec::new(),
+            derivative_vr: Vec::new(),
+            input_vr: Vec::new(),
+            event_indicators: 0,
+            enumerations: Vec::new(),
         }
     }
 
-    /// Number of continuous states (theta, omega and the film angles).
-    pub fn n_states(&self) -> usize {
-        self.state_vr.len()
-    }
-
-    /// Number of event indicators (one contact penetration per film joint).
-    pub fn n_event_indicators(&self) -> usize {
-        self.joints
-    }
-
-    /// The variable of a value reference.
-    pub fn get(&self, vr: u32) -> Option<&Variable> {
-        self.vars.get(vr as usize)
-    }
-
-    /// The variable of a name.
-    pub fn by_name(&self, name: &str) -> Option<&Variable> {
-        self.vars.iter().find(|v| v.name == name)
-    }
-
-    /// The state entries (0 theta, 1 omega, 2.. film) a film joint's position depends on:
-    /// the joint angles of its chain before it.
-    fn joint_position_deps(&self, j: usize) -> Vec<usize> {
-        let first = if j <= self.n { 0 } else { self.n + 1 };
-        (first..j).map(|k| 2 + k).collect()
-    }
-
-    /// The states and input a continuous-time unknown (output or derivative) depends on, as
-    /// value references; None for variables that are neither.
-    pub fn dependencies(&self, v: &Variable) -> Option<Vec<u32>> {
-        let ns = self.n_states();
-        let all_states: Vec<usize> = (0..ns).collect();
-        let film: Vec<usize> = (2..ns).collect();
-        // (state entries, depends on tau_A)
-        let (states, input): (Vec<usize>, bool) = match v.role {
-            Role::State(i) if v.causality == Causality::Output => (vec![i], false),
-            Role::Derivative(0) => (vec![1], false),
-            Role::Derivative(1) => (all_states, true),
-            Role::Derivative(_) => (all_states, false),
-            Role::Output(o) => match o {
-                Output::TauApplied => (vec![], true),
-                Output::InertiaFluid | Output::ClosureResidual => (film, false),
-                Output::JointX(j) | Output::JointY(j) => (self.joint_position_deps(j), false),
-                Output::Power(0) => (vec![1], true),
-                Output::Power(6) => (all_states, true),
-                _ => (all_states, false),
-            },
-            _ => return None,
-        };
-        let mut deps: Vec<u32> = states.into_iter().map(|i| self.state_vr[i]).collect();
-        if input {
-            deps.push(self.input_vr);
-        }
-        deps.sort_unstable();
-        Some(deps)
-    }
-}
-
-/// R1..R(n+1) then L1..Ln.
-fn joint_label(n: usize, j: usize) -> String {
-    if j <= n {
-        format!("R{}", j + 1)
-    } else {
-        format!("L{}", j - n)
-    }
-}
-
-struct TableBuilder {
-    vars: Vec<Variable>,
-}
-
-impl TableBuilder {
+    /// Appends a variable and returns its value reference; a state, derivative or input is
+    /// also entered in its list (a state's index must be the next one, and so on).
     #[allow(clippy::too_many_arguments)]
-    fn push(
+    pub fn push(
         &mut self,
         name: &str,
         description: String,
         role: Role,
         ty: Type,
-        (causality, variability, initial): (Causality, Variability, Option<Initial>),
+        (causality, variability, initial): Declared,
         (unit, display_unit): (&'static str, Option<&'static str>),
         start: Option<f64>,
     ) -> u32 {
         let vr = self.vars.len() as u32;
+        let list = match role {
+            Role::State(i) => Some((&mut self.state_vr, i)),
+            Role::Derivative(i) => Some((&mut self.derivative_vr, i)),
+            Role::Input(k) => Some((&mut self.input_vr, k)),
+            _ => None,
+        };
+        if let Some((list, i)) = list {
+            if list.len() <= i {
+                list.resize(i + 1, u32::MAX);
+            }
+            list[i] = vr;
+        }
         self.vars.push(Variable {
             vr,
             name: name.to_string(),
@@ -531,93 +237,150 @@ impl TableBuilder {
             unit,
             display_unit,
             start,
+            deps: None,
         });
         vr
     }
 
-    fn param(&mut self, i: usize, info: &ParamInfo, start: f64) {
-        let variability = match info.tuning {
-            Tuning::Tunable => Variability::Tunable,
-            Tuning::Fixed => Variability::Fixed,
-        };
-        // The physics docs end with " [unit].": the unit has its own attribute.
-        let desc = info.description.trim().trim_end_matches('.');
-        let desc = match desc.rfind(" [") {
-            Some(k) if desc.ends_with(']') => &desc[..k],
-            _ => desc,
-        };
-        let desc = desc.trim_end_matches('.').to_string();
-        let desc = match info.name {
-            "dt" | "rtol" | "atol" => format!("{desc} (Co-Simulation only)"),
-            _ => desc,
-        };
+    /// Appends a real variable with no display unit, start value or dependencies.
+    pub fn push_real(
+        &mut self,
+        name: &str,
+        description: &str,
+        role: Role,
+        declared: Declared,
+        unit: &'static str,
+        start: Option<f64>,
+    ) -> u32 {
         self.push(
-            param_fmi_name(info.name),
-            desc,
-            Role::Param(i),
+            name,
+            description.to_string(),
+            role,
             Type::Real,
-            (Causality::Parameter, variability, Some(Initial::Exact)),
-            (info.unit, param_display_unit(info.name)),
-            Some(start),
-        );
+            declared,
+            (unit, None),
+            start,
+        )
+    }
+
+    /// Sets the dependencies of variable `vr`.
+    pub fn depends(&mut self, vr: u32, deps: Deps) {
+        self.vars[vr as usize].deps = Some(deps);
+    }
+
+    /// Number of continuous states.
+    pub fn n_states(&self) -> usize {
+        self.state_vr.len()
+    }
+
+    /// Number of event indicators.
+    pub fn n_event_indicators(&self) -> usize {
+        self.event_indicators
+    }
+
+    /// The variable of a value reference.
+    pub fn get(&self, vr: u32) -> Option<&Variable> {
+        self.vars.get(vr as usize)
+    }
+
+    /// The variable of a name.
+    pub fn by_name(&self, name: &str) -> Option<&Variable> {
+        self.vars.iter().find(|v| v.name == name)
+    }
+
+    /// The name of state entry i.
+    pub fn state_name(&self, i: usize) -> &str {
+        &self.vars[self.state_vr[i] as usize].name
+    }
+
+    /// The name of the derivative of state entry i.
+    pub fn derivative_name(&self, i: usize) -> &str {
+        &self.vars[self.derivative_vr[i] as usize].name
+    }
+
+    /// The dependencies of a variable as sorted value references (None for variables that
+    /// are no continuous-time unknowns). An output that is a state depends on itself.
+    pub fn dependencies(&self, v: &Variable) -> Option<Vec<u32>> {
+        let deps = match (&v.deps, v.role) {
+            (Some(d), _) => d.clone(),
+            (None, Role::State(i)) if v.causality == Causality::Output => {
+                Deps::on(i..i + 1, &[])
+            }
+            _ => return None,
+        };
+        let mut vrs: Vec<u32> = deps
+            .states
+            .map(|i| self.state_vr[i])
+            .chain(deps.inputs.iter().map(|&k| self.input_vr[k]))
+            .collect();
+        vrs.sort_unstable();
+        vrs.dedup();
+        Some(vrs)
+    }
+
+    /// Checks the table's consistency: value references are positions, names are unique,
+    /// every state has a derivative, every listed state, derivative and input exists, every
+    /// output and derivative declares its dependencies. Err names the first fault.
+    pub fn check(&self) -> Result<(), String> {
+        let mut names = std::collections::HashSet::new();
+        for (k, v) in self.vars.iter().enumerate() {
+            if v.vr as usize != k {
+                return Err(format!("{}: value reference {} at {k}", v.name, v.vr));
+            }
+            if !names.insert(v.name.as_str()) {
+                return Err(format!("{}: name used twice", v.name));
+            }
+            let unknown = v.causality == Causality::Output
+                && !matches!(v.role, Role::State(_))
+                || matches!(v.role, Role::Derivative(_));
+            if unknown && v.deps.is_none() {
+                return Err(format!("{}: no dependencies declared", v.name));
+            }
+        }
+        if self.derivative_vr.len() != self.state_vr.len() {
+            return Err("states and derivatives differ in number".into());
+        }
+        let lists = [&self.state_vr, &self.derivative_vr, &self.input_vr];
+        if lists.iter().any(|l| l.contains(&u32::MAX)) {
+            return Err("a state, derivative or input index is missing".into());
+        }
+        Ok(())
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use std::collections::HashSet;
 
-    #[test]
-    fn value_references_and_names_are_unique() {
-        let t = Table::new(1);
-        let vrs: HashSet<u32> = t.vars.iter().map(|v| v.vr).collect();
-        let names: HashSet<&str> = t.vars.iter().map(|v| v.name.as_str()).collect();
-        assert_eq!(vrs.len(), t.vars.len());
-        assert_eq!(names.len(), t.vars.len());
-        assert_eq!(t.n_states(), 43);
-        assert_eq!(t.n_event_indicators(), 41);
-        for (k, v) in t.vars.iter().enumerate() {
-            assert_eq!(v.vr as usize, k);
+    fn info() -> ModelInfo {
+        ModelInfo {
+            identifier: "T",
+            description: String::new(),
+            variant: 0,
+            default_experiment: [0.0, 1.0, 0.1],
         }
     }
 
     #[test]
-    fn names_of_the_interface() {
-        let t = Table::new(1);
-        for name in [
-            "tau_A",
-            "tau_max",
-            "theta",
-            "omega",
-            "tau_applied",
-            "tau_p",
-            "I_F",
-            "F_contact_x",
-            "F_contact_y",
-            "f_contact[1]",
-            "f_contact[41]",
-            "x_joint[41]",
-            "y_joint[1]",
-            "closure_residual",
-            "EI",
-            "theta_start",
-            "integrator",
-            "dt_internal",
-            "rtol",
-        ] {
-            assert!(t.by_name(name).is_some(), "{name} missing");
-        }
-        assert!(t.by_name("f_contact[42]").is_none());
-        assert_eq!(Table::new(2).joints, 81);
-    }
-
-    #[test]
-    fn integrator_values_round_trip() {
-        for i in Integrator::ALL {
-            assert_eq!(integrator_from_value(integrator_value(i)), Some(i));
-        }
-        assert_eq!(integrator_from_value(0), None);
-        assert_eq!(integrator_from_value(4), None);
+    fn lists_and_dependencies_follow_the_roles() {
+        let mut t = Table::new(info());
+        let u = t.push_real("u", "", Role::Input(0), INPUT, "N", Some(0.0));
+        let x = t.push_real("x", "", Role::State(0), OUTPUT, "m", None);
+        let y = t.push_real("y", "", Role::State(1), LOCAL, "m", None);
+        let dx = t.push_real("der(x)", "", Role::Derivative(0), LOCAL, "m/s", None);
+        let dy = t.push_real("der(y)", "", Role::Derivative(1), LOCAL, "m/s", None);
+        assert_eq!(t.check(), Err("der(x): no dependencies declared".into()));
+        t.depends(dx, Deps::on(1..2, &[0]));
+        t.depends(dy, Deps::on(0..2, &[]));
+        assert_eq!(t.check(), Ok(()));
+        assert_eq!((t.state_vr.clone(), t.input_vr.clone()), (vec![x, y], vec![u]));
+        assert_eq!(t.derivative_vr, vec![dx, dy]);
+        assert_eq!(t.dependencies(&t.vars[dx as usize]), Some(vec![u, y]));
+        assert_eq!(t.dependencies(&t.vars[dy as usize]), Some(vec![x, y]));
+        assert_eq!(t.dependencies(&t.vars[x as usize]), Some(vec![x]));
+        assert_eq!(t.dependencies(&t.vars[y as usize]), None);
+        assert_eq!((t.state_name(1), t.derivative_name(0)), ("y", "der(x)"));
+        t.push_real("x", "", Role::Output(0), OUTPUT, "m", None);
+        assert_eq!(t.check(), Err("x: name used twice".into()));
     }
 }

@@ -4,16 +4,17 @@
 //! - `resources/refinement.json`, written by fmu-build: one JSON object with one field,
 //!   `{"refine": m}` (an integer from 1 to [`MAX_REFINE`]; see [`resource_json`]);
 //! - the GUID of its modelDescription.xml, a hash of the interface rendered for that m
-//!   ([`super::model_description::guid`]), which the importer passes to fmi2Instantiate.
+//!   ([`crate::fmi2::model_description::guid`]), which the importer passes to fmi2Instantiate.
 //!
 //! [`resolve`] reads the first, checks it against the second and returns the variable table of
 //! that m. Tables are built on first use and kept for the life of the process (leaked: at most
 //! one per m, so at most [`MAX_REFINE`]), so every instance of a refinement shares one
-//! `&'static Table` and an instance never consults a global one.
+//! `&'static FinTable` and an instance never consults a global one.
 
-use super::instance::{Category, Status};
-use super::model_description::{guid, guid_refinement};
-use super::variables::Table;
+use super::{FinModel, FinTable};
+use crate::fmi2::instance::{Category, Resolved, Status};
+use crate::fmi2::model::FmuModel;
+use crate::fmi2::model_description::{guid, guid_refinement};
 use std::path::{Path, PathBuf};
 use std::sync::{Mutex, MutexGuard};
 
@@ -86,7 +87,7 @@ pub fn resource_dir(uri: &str) -> Option<PathBuf> {
 
 /// Tables and GUIDs computed so far, by m - 1.
 struct Cache {
-    tables: [Option<&'static Table>; MAX_REFINE],
+    tables: [Option<&'static FinTable>; MAX_REFINE],
     guids: [Option<String>; MAX_REFINE],
 }
 
@@ -96,13 +97,13 @@ static CACHE: Mutex<Cache> = Mutex::new(Cache {
 });
 
 fn cache() -> MutexGuard<'static, Cache> {
-    // No panic happens while the lock is held (Table::new and the rendering do not panic);
+    // No panic happens while the lock is held (FinTable::new and the rendering do not panic);
     // recover from poisoning all the same.
     CACHE.lock().unwrap_or_else(|p| p.into_inner())
 }
 
 /// The variable table of refinement `m` (None outside 1..=[`MAX_REFINE`]), built once.
-pub fn table(m: usize) -> Option<&'static Table> {
+pub fn table(m: usize) -> Option<&'static FinTable> {
     if !(1..=MAX_REFINE).contains(&m) {
         return None;
     }
@@ -110,8 +111,8 @@ pub fn table(m: usize) -> Option<&'static Table> {
     Some(table_in(&mut c, m))
 }
 
-fn table_in(c: &mut Cache, m: usize) -> &'static Table {
-    c.tables[m - 1].get_or_insert_with(|| Box::leak(Box::new(Table::new(m))))
+fn table_in(c: &mut Cache, m: usize) -> &'static FinTable {
+    c.tables[m - 1].get_or_insert_with(|| Box::leak(Box::new(FinTable::new(m))))
 }
 
 /// The GUID of the FMU of refinement `m` (None outside 1..=[`MAX_REFINE`]), computed once.
@@ -132,7 +133,7 @@ fn guid_in(c: &mut Cache, m: usize) -> String {
     // 2000 joints' variables).
     let g = match c.tables[m - 1] {
         Some(t) => guid(t),
-        None => guid(&Table::new(m)),
+        None => guid(&FinTable::new(m)),
     };
     c.guids[m - 1] = Some(g.clone());
     g
@@ -146,28 +147,18 @@ pub fn refinement_of_guid(g: &str) -> Option<usize> {
     (guid_in(&mut c, m) == g).then_some(m)
 }
 
-/// What fmi2Instantiate found: the instance's table, its resources directory (if it exists)
-/// and what to log once the instance (hence its logging filter) exists.
-#[derive(Debug)]
-pub struct Resolved {
-    /// The variable table of the FMU's refinement.
-    pub table: &'static Table,
-    /// The resources directory, if the location names an existing one.
-    pub resources: Option<PathBuf>,
-    /// Messages for the instance's log: (category, status, text).
-    pub notes: Vec<(Category, Status, String)>,
-}
-
-impl Resolved {
-    /// The table of refinement `m` with no resources and nothing to log (for tests of the
-    /// safe instance).
-    pub fn bare(m: usize) -> Option<Resolved> {
-        Some(Resolved {
-            table: table(m)?,
-            resources: None,
-            notes: Vec::new(),
-        })
-    }
+/// The fin's [`Resolved`] of refinement `m`: its table and GUID, a maker of [`FinModel`]s.
+pub fn resolved_bare(m: usize) -> Option<Resolved> {
+    let table = table(m)?;
+    Some(Resolved {
+        table,
+        guid: guid_of_refinement(m)?,
+        make: Box::new(move |kind| {
+            Ok(Box::new(FinModel::new(table, kind)?) as Box<dyn FmuModel>)
+        }),
+        resources: None,
+        notes: Vec::new(),
+    })
 }
 
 /// The refinement of the FMU being instantiated with `fmu_guid` and `location` (the
@@ -245,19 +236,20 @@ fn resolved(
     resources: Option<PathBuf>,
     notes: Vec<(Category, Status, String)>,
 ) -> Result<Resolved, String> {
+    let r = resolved_bare(m).ok_or(format!("refinement m = {m} out of range"))?;
     Ok(Resolved {
-        table: table(m).ok_or(format!("refinement m = {m} out of range"))?,
         resources,
         notes,
+        ..r
     })
 }
 
 fn from_guid(fmu_guid: &str, why: &str) -> Result<usize, String> {
     refinement_of_guid(fmu_guid).ok_or_else(|| {
         format!(
-            "fmuGUID {fmu_guid} is the GUID of no refinement m = 1..={MAX_REFINE} of this binary \
-             (modelDescription.xml of another build or version?), and the refinement cannot be \
-             read from the resources: {why}"
+            "fmuGUID {fmu_guid} is the GUID of no FMU of this binary (LaminatedFin of refinement \
+             m = 1..={MAX_REFINE}, Servo, Hull: modelDescription.xml of another build or \
+             version?), and the refinement cannot be read from the resources: {why}"
         )
     })
 }
@@ -344,7 +336,7 @@ mod tests {
         assert_eq!(a.refine, 2);
         assert!(table(0).is_none() && table(MAX_REFINE + 1).is_none());
         let g3 = guid_of_refinement(3).unwrap();
-        assert_eq!(g3, guid(&Table::new(3)));
+        assert_eq!(g3, guid(&FinTable::new(3)));
         assert_eq!(refinement_of_guid(&g3), Some(3));
         assert_eq!(refinement_of_guid(&guid_of_refinement(1).unwrap()), Some(1));
         assert_eq!(refinement_of_guid("{wrong}"), None);
@@ -370,7 +362,7 @@ mod tests {
         let d2 = temp_resources("m2", Some(&resource_json(2)));
         let uri = format!("file://{}/", d2.display());
         let r = resolve(&g2, Some(&uri)).unwrap();
-        assert_eq!(r.table.refine, 2);
+        assert_eq!(r.table.info.variant, 2);
         assert_eq!(r.resources.as_deref(), Some(d2.as_path()));
         assert!(r.notes.iter().all(|n| n.1 == Status::Ok), "{:?}", r.notes);
         // The resources say m = 2, the modelDescription is m = 1's: refused, naming both.
@@ -385,7 +377,7 @@ mod tests {
             Some(format!("file://{}", empty.display())),
         ] {
             let r = resolve(&g2, loc.as_deref()).unwrap();
-            assert_eq!(r.table.refine, 2, "{loc:?}");
+            assert_eq!(r.table.info.variant, 2, "{loc:?}");
             let warnings: Vec<_> = r.notes.iter().filter(|n| n.1 == Status::Warning).collect();
             assert_eq!(warnings.len(), 1, "{loc:?}: {:?}", r.notes);
             assert!(warnings[0].2.contains("identified from fmuGUID"));

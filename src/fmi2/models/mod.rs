@@ -1,0 +1,178 @@
+//! The models the library serves, one FMU each, all through the one FMI layer: the GUID an
+//! importer passes to fmi2Instantiate says which ([`resolve`]).
+//!
+//! - [`fin`]: the laminated fin (`LaminatedFin.fmu`), one table per film refinement.
+//! - [`servo`]: the chapter's PD servo with its reference (`Servo.fmu`).
+//! - [`hull`]: a one-degree-of-freedom hull in surge (`Hull.fmu`).
+//!
+//! The two small models describe their parameters with [`Param`] and keep them in arrays.
+
+pub mod fin;
+pub mod hull;
+pub mod servo;
+
+use super::instance::{FmiError, FmiResult, Resolved};
+use super::model_description::guid;
+use super::variables::{Role, Table, Type, FIXED, TUNABLE};
+use std::sync::OnceLock;
+
+/// The identifiers of the FMUs this library serves.
+pub const IDENTIFIERS: [&str; 3] = [fin::MODEL_IDENTIFIER, servo::IDENTIFIER, hull::IDENTIFIER];
+
+/// One parameter of a small model: real, with a lower bound.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Param {
+    /// FMI name.
+    pub name: &'static str,
+    /// Unit (FMI notation).
+    pub unit: &'static str,
+    /// Display unit, if any.
+    pub display_unit: Option<&'static str>,
+    /// Meaning.
+    pub description: &'static str,
+    /// Start value.
+    pub start: f64,
+    /// Lower bound (None: any finite value).
+    pub min: Option<f64>,
+    /// Whether the bound itself is allowed.
+    pub min_allowed: bool,
+    /// Whether it may change after initialisation.
+    pub tunable: bool,
+}
+
+impl Param {
+    /// Checks a value against the bound (the layer refused non-finite ones).
+    pub fn check(&self, x: f64) -> FmiResult {
+        let Some(min) = self.min else {
+            return Ok(());
+        };
+        let ok = if self.min_allowed { x >= min } else { x > min };
+        if ok {
+            return Ok(());
+        }
+        let rel = if self.min_allowed { ">=" } else { ">" };
+        Err(FmiError::error(format!(
+            "{}: must be {rel} {min} (got {x})",
+            self.name
+        )))
+    }
+}
+
+/// Appends parameters to a table, as `Role::Param(k)` in their order.
+pub fn push_params(t: &mut Table, params: &[Param]) {
+    for (k, p) in params.iter().enumerate() {
+        let declared = if p.tunable { TUNABLE } else { FIXED };
+        t.push(
+            p.name,
+            p.description.to_string(),
+            Role::Param(k),
+            Type::Real,
+            declared,
+            (p.unit, p.display_unit),
+            Some(p.start),
+        );
+    }
+}
+
+/// The start values of parameters.
+pub fn starts<const N: usize>(params: &[Param; N]) -> [f64; N] {
+    params.map(|p| p.start)
+}
+
+/// A copy of `values` with a batch of parameter values set, each checked ([`Param::check`]);
+/// None in `inputs` for each input set (the caller applies them).
+pub fn set_batch<const N: usize>(
+    specs: &[Param; N],
+    values: &[f64; N],
+    batch: &[(&super::variables::Variable, f64)],
+    inputs: &mut [f64],
+) -> FmiResult<[f64; N]> {
+    let mut new = *values;
+    for &(v, x) in batch {
+        match v.role {
+            Role::Param(k) => {
+                specs[k].check(x)?;
+                new[k] = x;
+            }
+            Role::Input(k) => inputs[k] = x,
+            _ => unreachable!("the layer sets parameters and inputs only"),
+        }
+    }
+    Ok(new)
+}
+
+/// A small model's table and GUID, built once.
+pub struct Built {
+    /// The table.
+    pub table: Table,
+    /// Its GUID.
+    pub guid: String,
+}
+
+/// Builds a table once per process and keeps it with its GUID.
+pub fn built(cell: &'static OnceLock<Built>, make: fn() -> Table) -> &'static Built {
+    cell.get_or_init(|| {
+        let table = make();
+        let guid = guid(&table);
+        Built { table, guid }
+    })
+}
+
+/// The model and table of the FMU being instantiated with `fmu_guid` and `location` (the
+/// `fmuResourceLocation`, None when NULL): a small model whose GUID it is, or the fin (whose
+/// refinement comes from its resources, checked against the GUID). Err: the message to log.
+pub fn resolve(fmu_guid: &str, location: Option<&str>) -> Result<Resolved, String> {
+    for r in [servo::resolved(), hull::resolved()] {
+        if r.guid == fmu_guid {
+            let resources = location
+                .and_then(fin::refinement::resource_dir)
+                .filter(|d| d.is_dir());
+            return Ok(Resolved { resources, ..r });
+        }
+    }
+    fin::refinement::resolve(fmu_guid, location)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_guid_names_its_own_model() {
+        let g = [
+            fin::refinement::guid_of_refinement(1).unwrap(),
+            servo::resolved().guid,
+            hull::resolved().guid,
+        ];
+        for (k, guid) in g.iter().enumerate() {
+            let r = resolve(guid, None).unwrap();
+            assert_eq!(r.table.info.identifier, IDENTIFIERS[k]);
+            assert_eq!(&r.guid, guid);
+        }
+        let e = resolve("{00000000-0000-0000-0000-000000000000}", None).unwrap_err();
+        assert!(e.contains("Servo") && e.contains("Hull"), "{e}");
+    }
+
+    #[test]
+    fn parameter_bounds() {
+        let p = Param {
+            name: "M",
+            unit: "kg",
+            display_unit: None,
+            description: "",
+            start: 1.0,
+            min: Some(0.0),
+            min_allowed: false,
+            tunable: true,
+        };
+        assert!(p.check(1e-9).is_ok());
+        assert_eq!(p.check(0.0).unwrap_err().message, "M: must be > 0 (got 0)");
+        let q = Param {
+            min_allowed: true,
+            ..p
+        };
+        assert!(q.check(0.0).is_ok() && q.check(-1e-12).is_err());
+        let any = Param { min: None, ..p };
+        assert!(any.check(-1e300).is_ok());
+    }
+}
