@@ -9,8 +9,9 @@
 
 mod fmi2_functions;
 use fmi2_functions::FMI2_FUNCTIONS;
-use lamfin::fmi2::refinement::{parse_resource_json, RESOURCE_FILE};
-use lamfin::fmi2::variables::{Output, Role, Table};
+use lamfin::fmi2::models::fin::refinement::{parse_resource_json, RESOURCE_FILE};
+use lamfin::fmi2::models::fin::{FinTable as Table, Output};
+use lamfin::fmi2::variables::Role;
 use lamfin::integrate::Simulator;
 use lamfin::model::{Integrator, Params};
 use std::ffi::{c_char, c_int, c_void, CStr, CString};

@@ -8,7 +8,7 @@
 mod fmu_common;
 
 use fmu_common::*;
-use lamfin::fmi2::instance::{ME_CLOSURE_LIMIT, ME_EVENT_CLOSURE, ME_PROJECTION_ACCEPT};
+use lamfin::fmi2::models::fin::{ME_CLOSURE_LIMIT, ME_EVENT_CLOSURE, ME_PROJECTION_ACCEPT};
 use std::ffi::c_char;
 
 /// An initialised ME instance in continuous-time mode, with the input set.

@@ -4,8 +4,8 @@
 //! and the number of event indicators.
 
 use lamfin::fmi2::model_description::{guid, render};
-use lamfin::fmi2::refinement::{refinement_of_guid, table};
-use lamfin::fmi2::variables::Table;
+use lamfin::fmi2::models::fin::refinement::{refinement_of_guid, table};
+use lamfin::fmi2::models::fin::FinTable as Table;
 use lamfin::integrate::Simulator;
 use lamfin::model::Params;
 use std::collections::HashSet;

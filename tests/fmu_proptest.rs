@@ -15,7 +15,7 @@
 mod fmu_common;
 
 use fmu_common::*;
-use lamfin::fmi2::instance::{ME_CLOSURE_LIMIT, ME_EVENT_CLOSURE};
+use lamfin::fmi2::models::fin::{ME_CLOSURE_LIMIT, ME_EVENT_CLOSURE};
 use lamfin::fmi2::variables::{Causality, Role, Type, Variability};
 use lamfin::integrate::Simulator;
 use lamfin::model::film::{

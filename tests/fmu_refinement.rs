@@ -7,8 +7,8 @@ mod fmu_common;
 
 use fmu_common::*;
 use lamfin::fmi2::model_description::guid;
-use lamfin::fmi2::refinement::{resource_json, RESOURCE_FILE};
-use lamfin::fmi2::variables::Table;
+use lamfin::fmi2::models::fin::refinement::{resource_json, RESOURCE_FILE};
+use lamfin::fmi2::models::fin::FinTable as Table;
 use lamfin::integrate::Simulator;
 use lamfin::model::Params;
 use std::ffi::CString;
@@ -34,7 +34,7 @@ fn resources_saying(m: usize) -> (PathBuf, CString) {
 }
 
 fn table(m: usize) -> &'static Table {
-    lamfin::fmi2::refinement::table(m).unwrap()
+    lamfin::fmi2::models::fin::refinement::table(m).unwrap()
 }
 
 fn guid_c(m: usize) -> CString {

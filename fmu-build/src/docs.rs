@@ -5,11 +5,9 @@
 //! computed here by the physics library the way the FMU runs it (Co-Simulation at the default
 //! parameters: RK-Gill, steps of dt_internal = 1 ms, landing on each 1 ms communication point).
 
-use lamfin::fmi2::refinement::RESOURCE_FILE;
-use lamfin::fmi2::variables::{
-    Causality, Initial, Role, Table, Type, Variability, Variable, INTEGRATOR_ITEMS,
-    MODEL_IDENTIFIER,
-};
+use lamfin::fmi2::models::fin::refinement::RESOURCE_FILE;
+use lamfin::fmi2::models::fin::{FinTable, MODEL_IDENTIFIER};
+use lamfin::fmi2::variables::{Causality, Initial, Table, Type, Variability, Variable};
 use lamfin::integrate::Simulator;
 use lamfin::model::Params;
 
@@ -52,14 +50,11 @@ fn example_line(t: f64, theta: f64) -> String {
 /// The start value as the variable's type shows it: a Real as its shortest round-trip
 /// decimal, an Enumeration as its item's name with its value, `rk_gill (1)`. (The table has no
 /// Integer, Boolean or String variables; a new type must say here how it is printed.)
-fn start_text(v: &Variable) -> String {
+fn start_text(t: &Table, v: &Variable) -> String {
     match (v.start, v.ty) {
         (Some(s), Type::Real) => format!("{s:?}"),
-        (Some(s), Type::Enumeration) => {
-            let items: &[(&str, &str)] = match v.role {
-                Role::Integrator => &INTEGRATOR_ITEMS,
-                _ => &[],
-            };
+        (Some(s), Type::Enumeration(e)) => {
+            let items = t.enumerations[e].items;
             let k = s as i64;
             match usize::try_from(k - 1).ok().and_then(|i| items.get(i)) {
                 Some((name, _)) => format!("{name} ({k})"),
@@ -71,10 +66,9 @@ fn start_text(v: &Variable) -> String {
     }
 }
 
-/// The page; `binary` is the library's path inside the FMU (`binaries/<platform>/<id>.<ext>`).
-pub fn index_html(t: &Table, binary: &str) -> Result<String, String> {
-    let example_out = example_output(t.refine)?;
-    let fmu_name = fmu_file_name(t.refine);
+/// The rows of the variable table of a page: index, name, causality, variability, unit,
+/// start and description.
+fn variable_rows(t: &Table) -> String {
     let mut rows = String::new();
     for v in &t.vars {
         let causality = match v.causality {
@@ -88,7 +82,7 @@ pub fn index_html(t: &Table, binary: &str) -> Result<String, String> {
             Variability::Tunable => "tunable",
             Variability::Continuous => "continuous",
         };
-        let start = start_text(v);
+        let start = start_text(t, v);
         let unit = match v.display_unit {
             Some(d) => format!("{} (display {d})", v.unit),
             None => v.unit.to_string(),
@@ -102,6 +96,43 @@ pub fn index_html(t: &Table, binary: &str) -> Result<String, String> {
             esc(&v.description)
         );
     }
+    rows
+}
+
+/// The page of a small FMU (Servo, Hull): what it is, its equations and its variables.
+pub fn small_index_html(t: &Table, binary: &str) -> String {
+    let id = t.info.identifier;
+    format!(
+        r#"<!DOCTYPE html>
+<html lang="en">
+<head><meta charset="utf-8"><title>{id}</title>
+<style>body{{font-family:sans-serif;max-width:60em;margin:2em auto}} table{{border-collapse:collapse}} td,th{{border:1px solid #ccc;padding:2px 6px;font-size:90%}}</style>
+</head>
+<body>
+<h1>{id} (FMI 2.0, Model Exchange and Co-Simulation)</h1>
+<p>{description}.</p>
+<p>Part of the laminated fin robot's swimming system: LaminatedFin.fmu (the fin and its film),
+Servo.fmu (the chapter's PD servo) and Hull.fmu (the body in surge), wired in the project's
+examples/swim.ssd. This FMU carries one binary, <code>{binary}</code>, the same library as the
+fin's. All units SI.</p>
+<h2>Variables</h2>
+<table>
+<tr><th>vr</th><th>name</th><th>causality</th><th>variability</th><th>unit</th><th>start</th><th>description</th></tr>
+{rows}</table>
+</body>
+</html>
+"#,
+        description = esc(&t.info.description),
+        binary = esc(binary),
+        rows = variable_rows(t),
+    )
+}
+
+/// The page; `binary` is the library's path inside the FMU (`binaries/<platform>/<id>.<ext>`).
+pub fn index_html(t: &FinTable, binary: &str) -> Result<String, String> {
+    let example_out = example_output(t.refine)?;
+    let fmu_name = fmu_file_name(t.refine);
+    let rows = variable_rows(t);
     Ok(format!(
         r#"<!DOCTYPE html>
 <html lang="en">

@@ -1,4 +1,5 @@
-//! fmu-build: packages the lamfin library as the LaminatedFin FMI 2.0 FMU (xtask style).
+//! fmu-build: packages the lamfin library as FMI 2.0 FMUs (xtask style): LaminatedFin, and
+//! the Servo and Hull to swim with it.
 //!
 //! `cargo run --release -p fmu-build [-- --refine m --out PATH]`
 //!
@@ -14,9 +15,11 @@
 //!    `documentation/index.html` with its picture `documentation/model.png`, the icon `model.png`
 //!    (the fin and film at rest), and `resources/` with `refinement.json` (`{"refine": m}`: the
 //!    library reads m from it at fmi2Instantiate and checks it against the GUID, see
-//!    `lamfin::fmi2::refinement`) and the chapter's three films as parameter JSON files;
+//!    `lamfin::fmi2::models::fin::refinement`) and the chapter's three films as parameter JSON files;
 //! 4. writes the FMI Cross-Check reference next to it: `LaminatedFin_in.csv` (a torque input),
-//!    `LaminatedFin_ref.csv` (the library's CS-style run) and `LaminatedFin_ref.opt`.
+//!    `LaminatedFin_ref.csv` (the library's CS-style run) and `LaminatedFin_ref.opt`;
+//! 5. writes `Servo.fmu` and `Hull.fmu` next to it, the same library under their model
+//!    identifiers, with their own modelDescription.xml and documentation page.
 
 mod crosscheck;
 mod docs;
@@ -24,8 +27,9 @@ mod icon;
 
 use lamfin::experiment::CHAPTER_FILMS_GFCM2;
 use lamfin::fmi2::model_description::render;
-use lamfin::fmi2::refinement::{resource_json, MAX_REFINE, RESOURCE_FILE};
-use lamfin::fmi2::variables::{Table, MODEL_IDENTIFIER};
+use lamfin::fmi2::models::fin::refinement::{resource_json, MAX_REFINE, RESOURCE_FILE};
+use lamfin::fmi2::models::fin::{FinTable as Table, MODEL_IDENTIFIER};
+use lamfin::fmi2::models::{hull, servo};
 use lamfin::model::Params;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -102,14 +106,17 @@ fn try_main() -> Result<(), String> {
     if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     }
-    let binary = lib.entry()?;
+    let binary = lib.entry(MODEL_IDENTIFIER)?;
     let page = docs::index_html(&table, &binary.0)?;
     let mut entries: Vec<(String, Vec<u8>)> = vec![
         ("modelDescription.xml".into(), xml.clone().into_bytes()),
         binary,
         ("documentation/index.html".into(), page.into_bytes()),
         // How the binary was built (portable or host build) and where it loads.
-        ("documentation/build-info.txt".into(), lib.info.into_bytes()),
+        (
+            "documentation/build-info.txt".into(),
+            lib.info(MODEL_IDENTIFIER).into_bytes(),
+        ),
     ];
     // The icon importers show, at the root, and the same picture for the documentation page.
     let png = icon::model_png(m)?;
@@ -138,6 +145,27 @@ fn try_main() -> Result<(), String> {
         println!("  {:>9} bytes  {name}", data.len());
     }
     write_cross_check(&out, m)?;
+    // The servo and the hull, from the same library, next to it.
+    for b in [servo::table(), hull::table()] {
+        let t = &b.table;
+        let id = t.info.identifier;
+        let path = out.with_file_name(format!("{id}.fmu"));
+        let binary = lib.entry(id)?;
+        let page = docs::small_index_html(t, &binary.0);
+        let entries: Vec<(String, Vec<u8>)> = vec![
+            ("modelDescription.xml".into(), render(t).into_bytes()),
+            binary,
+            ("documentation/index.html".into(), page.into_bytes()),
+            ("documentation/build-info.txt".into(), lib.info(id).into_bytes()),
+        ];
+        write_zip(&path, &entries)?;
+        println!(
+            "fmu-build: wrote {} (modelIdentifier {id}, {} variables, {} states)",
+            path.display(),
+            t.vars.len(),
+            t.n_states()
+        );
+    }
     Ok(())
 }
 
@@ -186,21 +214,36 @@ const HOST_BUILD_VAR: &str = "LAMFIN_FMU_HOST_BUILD";
 const INSTALL_HINT: &str =
     "bash scripts/install-fmu-tools.sh (cargo-zigbuild into target/tools, ziglang into ./venv)";
 
-/// The FMU's shared library as built: where it is, its name inside the FMU and how it was made.
+/// The FMUs' shared library as built (one for all three): where it is, its FMI platform
+/// folder and how it was made.
 struct Library {
     path: PathBuf,
-    /// `binaries/<platform>/<modelIdentifier>.<ext>`.
-    fmu_name: String,
-    /// The FMU's `documentation/build-info.txt`: the tool chain and where the binary loads.
-    info: String,
+    /// `binaries/<platform>`.
+    platform_dir: String,
+    /// How it was built and where it loads (for build-info.txt).
+    built: String,
 }
 
 impl Library {
+    /// The name of the library in the FMU of `id`: `binaries/<platform>/<id>.<ext>`.
+    fn fmu_name(&self, id: &str) -> String {
+        format!(
+            "{}/{id}.{}",
+            self.platform_dir,
+            std::env::consts::DLL_EXTENSION
+        )
+    }
+
     /// The FMU entry `(binaries/<platform>/<id>.<ext>, bytes)`.
-    fn entry(&self) -> Result<(String, Vec<u8>), String> {
+    fn entry(&self, id: &str) -> Result<(String, Vec<u8>), String> {
         let bytes =
             std::fs::read(&self.path).map_err(|e| format!("{}: {e}", self.path.display()))?;
-        Ok((self.fmu_name.clone(), bytes))
+        Ok((self.fmu_name(id), bytes))
+    }
+
+    /// The FMU's `documentation/build-info.txt`: the tool chain and where the binary loads.
+    fn info(&self, id: &str) -> String {
+        format!("{}\n{}", self.fmu_name(id), self.built)
     }
 }
 
@@ -251,18 +294,19 @@ fn build_library(root: &Path, target: &Path) -> Result<Library, String> {
     if !lib.is_file() {
         return Err(format!("{} was not built", lib.display()));
     }
-    let fmu_name = format!(
-        "binaries/{platform}/{MODEL_IDENTIFIER}.{}",
-        std::env::consts::DLL_EXTENSION
-    );
-    println!("fmu-build: built {} as {fmu_name}", lib.display());
-    Ok(Library {
+    let library = Library {
         path: lib,
-        info: format!(
-            "{fmu_name}\nbuilt by: {built_by}, cargo profile {PROFILE}, {rustc}\nloads on: {loads_on}\n"
+        platform_dir: format!("binaries/{platform}"),
+        built: format!(
+            "built by: {built_by}, cargo profile {PROFILE}, {rustc}\nloads on: {loads_on}\n"
         ),
-        fmu_name,
-    })
+    };
+    println!(
+        "fmu-build: built {} as {}",
+        library.path.display(),
+        library.fmu_name(MODEL_IDENTIFIER)
+    );
+    Ok(library)
 }
 
 /// What one build made: the library, its FMI platform folder, and for build-info.txt how it

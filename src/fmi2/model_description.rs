@@ -135,7 +135,6 @@ pub fn render(table: &Table) -> String {
 fn render_template(table: &Table) -> String {
     let mut x = String::new();
     let w = &mut x;
-    let nstates = table.n_states();
     let caps = "canNotUseMemoryManagementFunctions=\"true\" canGetAndSetFMUstate=\"true\" \
                 canSerializeFMUstate=\"true\" providesDirectionalDerivative=\"true\"";
     let _ = writeln!(w, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
@@ -293,42 +292,46 @@ fn render_template(table: &Table) -> String {
             .collect::<Vec<_>>()
             .join(" ")
     };
-    let _ = writeln!(w, "    <Outputs>");
-    for v in table
+    // FMI 2.0's schema wants each list, when present, to hold an Unknown: an empty one is left
+    // out (the servo has no states, hence no derivatives).
+    let outputs: Vec<u32> = table
         .vars
         .iter()
         .filter(|v| v.causality == Causality::Output)
-    {
-        let _ = writeln!(
-            w,
-            r#"      <Unknown index="{}" dependencies="{}"/>"#,
-            v.vr + 1,
-            deps(v.vr)
-        );
-    }
-    let _ = writeln!(w, "    </Outputs>");
-    let _ = writeln!(w, "    <Derivatives>");
-    for i in 0..nstates {
-        let vr = table.derivative_vr[i];
-        let _ = writeln!(
-            w,
-            r#"      <Unknown index="{}" dependencies="{}"/>"#,
-            vr + 1,
-            deps(vr)
-        );
-    }
-    let _ = writeln!(w, "    </Derivatives>");
-    // Every output, state and derivative is calculated at initialisation, from the parameters
-    // and the input: no dependencies attribute (they depend on all the knowns).
-    let _ = writeln!(w, "    <InitialUnknowns>");
-    for v in table
+        .map(|v| v.vr)
+        .collect();
+    let initial: Vec<u32> = table
         .vars
         .iter()
         .filter(|v| v.initial == Some(Initial::Calculated))
-    {
-        let _ = writeln!(w, r#"      <Unknown index="{}"/>"#, v.vr + 1);
+        .map(|v| v.vr)
+        .collect();
+    // Every output, state and derivative is calculated at initialisation, from the parameters
+    // and the inputs: no dependencies attribute for the initial unknowns (they depend on all
+    // the knowns).
+    for (element, vrs, with_deps) in [
+        ("Outputs", &outputs, true),
+        ("Derivatives", &table.derivative_vr, true),
+        ("InitialUnknowns", &initial, false),
+    ] {
+        if vrs.is_empty() {
+            continue;
+        }
+        let _ = writeln!(w, "    <{element}>");
+        for &vr in vrs {
+            if with_deps {
+                let _ = writeln!(
+                    w,
+                    r#"      <Unknown index="{}" dependencies="{}"/>"#,
+                    vr + 1,
+                    deps(vr)
+                );
+            } else {
+                let _ = writeln!(w, r#"      <Unknown index="{}"/>"#, vr + 1);
+            }
+        }
+        let _ = writeln!(w, "    </{element}>");
     }
-    let _ = writeln!(w, "    </InitialUnknowns>");
     let _ = writeln!(w, "  </ModelStructure>");
     let _ = writeln!(w, "</fmiModelDescription>");
     x

@@ -6,8 +6,8 @@
 //! the library reads its refinement from `resources/refinement.json`.
 #![allow(dead_code)]
 
-use lamfin::fmi2::refinement::{parse_resource_json, RESOURCE_FILE};
-use lamfin::fmi2::variables::Table;
+use lamfin::fmi2::models::fin::refinement::{parse_resource_json, RESOURCE_FILE};
+use lamfin::fmi2::models::fin::FinTable as Table;
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::io::Read;
 use std::path::PathBuf;
