@@ -11,7 +11,6 @@ mod fmi2_functions;
 use fmi2_functions::FMI2_FUNCTIONS;
 use lamfin::fmi2::models::fin::refinement::{parse_resource_json, RESOURCE_FILE};
 use lamfin::fmi2::models::fin::{FinTable as Table, Output};
-use lamfin::fmi2::variables::Role;
 use lamfin::integrate::Simulator;
 use lamfin::model::{Integrator, Params};
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
@@ -1015,7 +1014,7 @@ fn directional_derivatives_match_analytic_entries_and_richardson_differences() {
     let outputs: Vec<u32> = t
         .vars
         .iter()
-        .filter(|v| matches!(v.role, Role::Output(o) if o != Output::ClosureResidual))
+        .filter(|v| matches!(t.output(v.role), Some(o) if o != Output::ClosureResidual))
         .map(|v| v.vr)
         .collect();
     assert!(outputs.len() > 100, "{}", outputs.len());
@@ -1211,7 +1210,7 @@ fn model_structure_dependencies_cover_the_numerical_jacobian() {
         .collect();
     let uvr: Vec<u32> = unknowns.iter().map(|v| v.vr).collect();
     let mut knowns = t.state_vr.clone();
-    knowns.push(t.input_vr);
+    knowns.extend(&t.input_vr);
     let mut entries = 0;
     for &k in &knowns {
         let col = fmu.directional(&uvr, &[k], &[1.0]);

@@ -273,7 +273,7 @@ impl Run {
             Op::SetReal(..) | Op::SetInput(_) | Op::SetParam(..) => {
                 let (vr, x) = match op {
                     Op::SetReal(vr, x) => (vr, x),
-                    Op::SetInput(x) => (&t.input_vr, x),
+                    Op::SetInput(x) => (&t.input_vr[0], x),
                     Op::SetParam(k, f) => {
                         let info = &REAL_PARAMS[*k];
                         let vr = t
@@ -291,7 +291,7 @@ impl Run {
                     None => want = Some(ERROR),
                     Some(v) if v.ty != Type::Real => want = Some(ERROR),
                     Some(v) => match v.role {
-                        Role::Input => {
+                        Role::Input(_) => {
                             if x.is_finite() {
                                 next.input = *x;
                                 if let Some((s, e)) = &mut next.reference {

@@ -1,9 +1,10 @@
 //! `Params` as JSON: round trips, the FMU's names (and the old ones, with a note), and bad
 //! files give errors that name the field and value.
 
-use lamfin::fmi2::variables::{
-    integrator_value, param_fmi_name, Role, Table, Type, INTEGRATOR_ITEMS,
+use lamfin::fmi2::models::fin::table::{
+    integrator_value, param_fmi_name, FinTable as Table, INTEGRATOR_ITEMS, INTEGRATOR_PARAM,
 };
+use lamfin::fmi2::variables::{Role, Type};
 use lamfin::model::params::{param_info, FileErrorKind, REAL_PARAMS};
 use lamfin::model::{Integrator, Params};
 
@@ -46,7 +47,10 @@ fn the_file_keys_are_the_fmu_variables() {
         assert_eq!(v.unit, info.unit, "{}", info.key);
     }
     let v = t.by_name("integrator").unwrap();
-    assert_eq!((v.role, v.ty), (Role::Integrator, Type::Enumeration));
+    assert_eq!(
+        (v.role, v.ty),
+        (Role::Param(INTEGRATOR_PARAM), Type::Enumeration(0))
+    );
     for (k, i) in Integrator::ALL.into_iter().enumerate() {
         assert_eq!(i.value(), i64::from(integrator_value(i)));
         assert_eq!(i.name(), INTEGRATOR_ITEMS[k].0);

@@ -156,7 +156,10 @@ fn try_main() -> Result<(), String> {
             ("modelDescription.xml".into(), render(t).into_bytes()),
             binary,
             ("documentation/index.html".into(), page.into_bytes()),
-            ("documentation/build-info.txt".into(), lib.info(id).into_bytes()),
+            (
+                "documentation/build-info.txt".into(),
+                lib.info(id).into_bytes(),
+            ),
         ];
         write_zip(&path, &entries)?;
         println!(

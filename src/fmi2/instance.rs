@@ -570,7 +570,12 @@ impl Instance {
     fn var(&self, vr: u32, ty: Type) -> FmiResult<&'static Variable> {
         let table: &'static Table = self.table;
         match table.get(vr) {
-            Some(v) if v.ty == ty || matches!((v.ty, ty), (Type::Enumeration(_), Type::Enumeration(_))) => Ok(v),
+            Some(v)
+                if v.ty == ty
+                    || matches!((v.ty, ty), (Type::Enumeration(_), Type::Enumeration(_))) =>
+            {
+                Ok(v)
+            }
             Some(v) => Err(FmiError::error(format!(
                 "value reference {vr} ({}) is not of type {}",
                 v.name,
@@ -621,7 +626,10 @@ impl Instance {
                 };
                 if !ok {
                     let why = if self.mode == Mode::ContinuousTimeMode {
-                        format!("only inputs can be set in continuous-time mode, not {}", v.name)
+                        format!(
+                            "only inputs can be set in continuous-time mode, not {}",
+                            v.name
+                        )
                     } else {
                         format!(
                             "parameter {} ({:?}) cannot be set in state {:?}",

@@ -303,9 +303,7 @@ impl Table {
     pub fn dependencies(&self, v: &Variable) -> Option<Vec<u32>> {
         let deps = match (&v.deps, v.role) {
             (Some(d), _) => d.clone(),
-            (None, Role::State(i)) if v.causality == Causality::Output => {
-                Deps::on(i..i + 1, &[])
-            }
+            (None, Role::State(i)) if v.causality == Causality::Output => Deps::on(i..i + 1, &[]),
             _ => return None,
         };
         let mut vrs: Vec<u32> = deps
@@ -330,8 +328,7 @@ impl Table {
             if !names.insert(v.name.as_str()) {
                 return Err(format!("{}: name used twice", v.name));
             }
-            let unknown = v.causality == Causality::Output
-                && !matches!(v.role, Role::State(_))
+            let unknown = v.causality == Causality::Output && !matches!(v.role, Role::State(_))
                 || matches!(v.role, Role::Derivative(_));
             if unknown && v.deps.is_none() {
                 return Err(format!("{}: no dependencies declared", v.name));
@@ -373,7 +370,10 @@ mod tests {
         t.depends(dx, Deps::on(1..2, &[0]));
         t.depends(dy, Deps::on(0..2, &[]));
         assert_eq!(t.check(), Ok(()));
-        assert_eq!((t.state_vr.clone(), t.input_vr.clone()), (vec![x, y], vec![u]));
+        assert_eq!(
+            (t.state_vr.clone(), t.input_vr.clone()),
+            (vec![x, y], vec![u])
+        );
         assert_eq!(t.derivative_vr, vec![dx, dy]);
         assert_eq!(t.dependencies(&t.vars[dx as usize]), Some(vec![u, y]));
         assert_eq!(t.dependencies(&t.vars[dy as usize]), Some(vec![x, y]));

@@ -41,13 +41,48 @@ const fn param(
 /// The parameters, in the order of `Role::Param`: a small fish-like body, 0.4 kg with its
 /// added mass, a frontal area of 40 cm^2 and a streamlined drag coefficient.
 pub const PARAMS: [Param; 5] = [
-    param("M", "kg", "Mass of the body plus its added mass in surge", 0.4, false, true),
-    param("C_hull", "", "Drag coefficient of the hull (on its frontal area)", 0.3, true, true),
-    param("A_hull", "m2", "Frontal area of the hull", 0.004, true, true),
-    param("rho_w", "kg/m3", "Density of the water", 1000.0, false, true),
+    param(
+        "M",
+        "kg",
+        "Mass of the body plus its added mass in surge",
+        0.4,
+        false,
+        true,
+    ),
+    param(
+        "C_hull",
+        "",
+        "Drag coefficient of the hull (on its frontal area)",
+        0.3,
+        true,
+        true,
+    ),
+    param(
+        "A_hull",
+        "m2",
+        "Frontal area of the hull",
+        0.004,
+        true,
+        true,
+    ),
+    param(
+        "rho_w",
+        "kg/m3",
+        "Density of the water",
+        1000.0,
+        false,
+        true,
+    ),
     Param {
         min: None,
-        ..param("U_start", "m/s", "Swimming speed at the start", 0.0, true, false)
+        ..param(
+            "U_start",
+            "m/s",
+            "Swimming speed at the start",
+            0.0,
+            true,
+            false,
+        )
     },
 ];
 
@@ -57,7 +92,9 @@ pub const OUTPUTS: [&str; 1] = ["hull_drag"];
 fn make_table() -> Table {
     let mut t = Table::new(ModelInfo {
         identifier: IDENTIFIER,
-        description: "A hull in surge: M dU/dt = thrust - 1/2 rho_w C_hull A_hull U |U|, d distance/dt = U".into(),
+        description:
+            "A hull in surge: M dU/dt = thrust - 1/2 rho_w C_hull A_hull U |U|, d distance/dt = U"
+                .into(),
         variant: 0,
         default_experiment: [0.0, 30.0, 0.001],
     });
@@ -70,7 +107,14 @@ fn make_table() -> Table {
         "N",
         Some(0.0),
     );
-    t.push_real("swim_speed", "Swimming speed U; a state", Role::State(0), OUTPUT, "m/s", None);
+    t.push_real(
+        "swim_speed",
+        "Swimming speed U; a state",
+        Role::State(0),
+        OUTPUT,
+        "m/s",
+        None,
+    );
     t.push_real(
         "distance",
         "Distance swum; a state",
@@ -268,7 +312,9 @@ impl FmuModel for HullModel {
         let t = r.finite("t")?;
         r.end()?;
         if params.len() != PARAMS.len() || x.len() != 2 {
-            return Err(FmiError::error("serialized FMU state of another hull layout"));
+            return Err(FmiError::error(
+                "serialized FMU state of another hull layout",
+            ));
         }
         for (p, v) in PARAMS.iter().zip(&params) {
             if !v.is_finite() {
@@ -280,7 +326,9 @@ impl FmuModel for HullModel {
             p.check(*v)?;
         }
         if x.iter().any(|v| !v.is_finite()) {
-            return Err(FmiError::error("serialized FMU state: a state is not finite"));
+            return Err(FmiError::error(
+                "serialized FMU state: a state is not finite",
+            ));
         }
         self.params.copy_from_slice(&params);
         self.thrust = thrust;
@@ -360,7 +408,10 @@ mod tests {
         m.set_reals(&[(v("thrust"), 0.0)], false).unwrap();
         let mut d = [0.0; 2];
         m.derivatives(&mut d).unwrap();
-        assert!((d[0] - k * 0.01 / 0.4).abs() < 1e-15 && d[1] == -0.1, "{d:?}");
+        assert!(
+            (d[0] - k * 0.01 / 0.4).abs() < 1e-15 && d[1] == -0.1,
+            "{d:?}"
+        );
     }
 
     #[test]

@@ -7,8 +7,8 @@
 use super::{built, push_params, set_batch, starts, Built, Param};
 use crate::fmi2::instance::{FmiError, FmiResult, Kind, Log, Resolved};
 use crate::fmi2::model::{FmuModel, Reader, Writer};
-use crate::fmi2::variables::{Deps, ModelInfo, Role, Table, INPUT, OUTPUT};
 use crate::fmi2::variables::Variable;
+use crate::fmi2::variables::{Deps, ModelInfo, Role, Table, INPUT, OUTPUT};
 use crate::servo::Servo;
 use std::f64::consts::{FRAC_PI_2, PI};
 use std::sync::OnceLock;
@@ -39,11 +39,46 @@ const fn param(
 /// The parameters, in the order of `Role::Param` (the chapter's values).
 pub const PARAMS: [Param; 6] = [
     param("K_P", "N.m/rad", None, "Proportional gain", 30.0, Some(0.0)),
-    param("K_D", "N.m.s/rad", None, "Derivative gain on the fin rate", 0.1, Some(0.0)),
-    param("amplitude", "rad", Some("deg"), "Amplitude of the reference", PI / 18.0, None),
-    param("frequency", "Hz", None, "Frequency of the reference", 2.0, Some(0.0)),
-    param("theta_center", "rad", Some("deg"), "Centre of the reference", FRAC_PI_2, None),
-    param("tau_max", "N.m", None, "Torque limit: the command is clamped to +-tau_max", 0.0588, Some(0.0)),
+    param(
+        "K_D",
+        "N.m.s/rad",
+        None,
+        "Derivative gain on the fin rate",
+        0.1,
+        Some(0.0),
+    ),
+    param(
+        "amplitude",
+        "rad",
+        Some("deg"),
+        "Amplitude of the reference",
+        PI / 18.0,
+        None,
+    ),
+    param(
+        "frequency",
+        "Hz",
+        None,
+        "Frequency of the reference",
+        2.0,
+        Some(0.0),
+    ),
+    param(
+        "theta_center",
+        "rad",
+        Some("deg"),
+        "Centre of the reference",
+        FRAC_PI_2,
+        None,
+    ),
+    param(
+        "tau_max",
+        "N.m",
+        None,
+        "Torque limit: the command is clamped to +-tau_max",
+        0.0588,
+        Some(0.0),
+    ),
 ];
 
 /// The inputs, in the order of `Role::Input`.
@@ -69,7 +104,14 @@ fn make_table() -> Table {
         ("rad", Some("deg")),
         Some(FRAC_PI_2),
     );
-    t.push_real(INPUTS[1], "Fin angular rate", Role::Input(1), INPUT, "rad/s", Some(0.0));
+    t.push_real(
+        INPUTS[1],
+        "Fin angular rate",
+        Role::Input(1),
+        INPUT,
+        "rad/s",
+        Some(0.0),
+    );
     let tau = t.push_real(
         OUTPUTS[0],
         "Torque command for the fin's actuator",
@@ -159,7 +201,10 @@ impl FmuModel for ServoModel {
     }
 
     fn initialize(&mut self) -> FmiResult<String> {
-        Ok(format!("tau_A = {}", self.servo().torque(self.t, self.inputs[0], self.inputs[1])))
+        Ok(format!(
+            "tau_A = {}",
+            self.servo().torque(self.t, self.inputs[0], self.inputs[1])
+        ))
     }
 
     fn get_real(&mut self, v: &Variable) -> FmiResult<f64> {
@@ -214,7 +259,9 @@ impl FmuModel for ServoModel {
         let t = r.finite("t")?;
         r.end()?;
         if params.len() != PARAMS.len() || inputs.len() != INPUTS.len() {
-            return Err(FmiError::error("serialized FMU state of another servo layout"));
+            return Err(FmiError::error(
+                "serialized FMU state of another servo layout",
+            ));
         }
         for (p, x) in PARAMS.iter().zip(&params) {
             if !x.is_finite() {
@@ -278,12 +325,22 @@ mod tests {
         let t = &table().table;
         assert_eq!(t.check(), Ok(()));
         assert_eq!(t.n_states(), 0);
-        for name in ["K_P", "K_D", "amplitude", "frequency", "theta_center", "tau_max"] {
+        for name in [
+            "K_P",
+            "K_D",
+            "amplitude",
+            "frequency",
+            "theta_center",
+            "tau_max",
+        ] {
             assert!(t.by_name(name).is_some(), "{name}");
         }
         let tau = t.by_name("tau_A").unwrap();
         assert_eq!(t.dependencies(tau), Some(t.input_vr.clone()));
-        assert_eq!(t.dependencies(t.by_name("theta_ref").unwrap()), Some(vec![]));
+        assert_eq!(
+            t.dependencies(t.by_name("theta_ref").unwrap()),
+            Some(vec![])
+        );
     }
 
     #[test]
@@ -291,13 +348,18 @@ mod tests {
         let mut m = ServoModel::default();
         let t = &table().table;
         let v = |n: &str| t.by_name(n).unwrap();
-        m.set_reals(&[(v("theta"), 1.5), (v("omega"), 0.3)], true).unwrap();
+        m.set_reals(&[(v("theta"), 1.5), (v("omega"), 0.3)], true)
+            .unwrap();
         m.set_time(0.1).unwrap();
         let s = Servo::default();
         assert_eq!(m.get_real(v("tau_A")).unwrap(), s.torque(0.1, 1.5, 0.3));
         assert_eq!(m.get_real(v("theta_ref")).unwrap(), s.reference(0.1));
         let e = m.set_reals(&[(v("tau_max"), -1.0)], false).unwrap_err();
         assert!(e.message.contains("tau_max: must be >= 0"), "{}", e.message);
-        assert_eq!(m.get_real(v("tau_max")).unwrap(), 0.0588, "refused, not applied");
+        assert_eq!(
+            m.get_real(v("tau_max")).unwrap(),
+            0.0588,
+            "refused, not applied"
+        );
     }
 }

@@ -475,9 +475,8 @@ impl FmuModel for FinModel {
 
     fn restore(&mut self, bytes: &[u8]) -> FmiResult {
         let s = serial::from_bytes(bytes)?;
-        if s.eval_warm.len() != self.ws.film_rates().len()
-            || s.snapshot.y.len() != self.sim.state().len()
-        {
+        // (The simulator checks the snapshot's own lengths.)
+        if s.eval_warm.len() != self.ws.film_rates().len() {
             return Err(FmiError::error("FMU state of another film refinement"));
         }
         self.sim
@@ -743,5 +742,11 @@ mod tests {
         let mut longer = b.clone();
         longer.push(0);
         assert!(serial::from_bytes(&longer).is_err());
+        // And back: the numbers after a restore are those after the save.
+        let mut other = FinModel::new(table, Kind::CoSimulation).unwrap();
+        other.restore(&b).unwrap();
+        m.sim.advance(0.01).unwrap();
+        other.sim.advance(0.01).unwrap();
+        assert_eq!(m.sim.state(), other.sim.state());
     }
 }

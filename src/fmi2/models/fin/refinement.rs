@@ -153,9 +153,7 @@ pub fn resolved_bare(m: usize) -> Option<Resolved> {
     Some(Resolved {
         table,
         guid: guid_of_refinement(m)?,
-        make: Box::new(move |kind| {
-            Ok(Box::new(FinModel::new(table, kind)?) as Box<dyn FmuModel>)
-        }),
+        make: Box::new(move |kind| Ok(Box::new(FinModel::new(table, kind)?) as Box<dyn FmuModel>)),
         resources: None,
         notes: Vec::new(),
     })

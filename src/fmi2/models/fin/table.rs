@@ -296,11 +296,23 @@ impl FinTable {
         }
         for j in 0..joints {
             let desc = format!("x of film joint {}", joint_label(n, j));
-            o(&mut t, &format!("x_joint[{}]", j + 1), &desc, Output::JointX(j), "m");
+            o(
+                &mut t,
+                &format!("x_joint[{}]", j + 1),
+                &desc,
+                Output::JointX(j),
+                "m",
+            );
         }
         for j in 0..joints {
             let desc = format!("y of film joint {}", joint_label(n, j));
-            o(&mut t, &format!("y_joint[{}]", j + 1), &desc, Output::JointY(j), "m");
+            o(
+                &mut t,
+                &format!("y_joint[{}]", j + 1),
+                &desc,
+                Output::JointY(j),
+                "m",
+            );
         }
         for (k, (name, desc)) in POWERS.iter().enumerate() {
             o(&mut t, name, desc, Output::Power(k), "W");
