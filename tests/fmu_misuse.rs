@@ -103,7 +103,7 @@ fn instantiation_refuses_bad_arguments_with_a_message() {
     };
     has(
         instantiate(CS, name, Some("{not-this-one}"), None, true, true),
-        "fmuGUID {not-this-one} is the GUID of no refinement",
+        "fmuGUID {not-this-one} is the GUID of no FMU of this binary",
     );
     has(
         instantiate(7, name, None, None, true, true),
@@ -668,15 +668,24 @@ fn fmu_states_from_elsewhere_are_refused() {
         de(b"garbage garbage garbage", "bad magic");
         de(&b[..n / 2], "truncated");
         de(&[b.as_slice(), &[0]].concat(), "trailing bytes");
-        // The time (after magic, layout, two parameter sets, three flags) made NaN.
+        // The envelope: magic, the GUID (its length, 38 characters), the state-machine state,
+        // the length of the fin's bytes; then the fin's: its layout (the number of
+        // parameters), two parameter sets, two flags, the time.
+        let header = 8 + 8 + 38 + 1 + 8;
+        assert_eq!(b[8], 38, "the GUID's length");
+        // Another FMU's GUID (one hex digit changed).
+        let mut other = b.clone();
+        other[8 + 8 + 5] ^= 1;
+        de(&other, "serialized FMU state of another FMU");
+        // The time made NaN.
         let mut nan = b.clone();
         let np = lamfin::model::REAL_PARAMS.len();
-        let at = 8 + 8 + 2 * (8 * np + 1) + 3;
+        let at = header + 8 + 2 * (8 * np + 1) + 2;
         nan[at..at + 8].copy_from_slice(&f64::NAN.to_le_bytes());
         de(&nan, "t = NaN is not finite");
         // A parameter (the first: inertia_fin) made negative.
         let mut neg = b.clone();
-        neg[16..24].copy_from_slice(&(-1.0f64).to_le_bytes());
+        neg[header + 8..header + 16].copy_from_slice(&(-1.0f64).to_le_bytes());
         de(&neg, "must be positive");
         refused(
             &cs,

@@ -749,13 +749,7 @@ pub extern "C" fn fmi2DeSerializeFMUstate(
         // SAFETY: the importer's buffer of `size` bytes.
         let bytes = unsafe { slice(serializedState as *const u8, size, "serializedState")? };
         let s = serial::from_bytes(bytes)?;
-        if s.guid != inst.guid() {
-            return Err(FmiError::error(format!(
-                "serialized FMU state of another FMU (GUID {}; this instance's is {})",
-                s.guid,
-                inst.guid()
-            )));
-        }
+        inst.check_state(&s)?;
         // SAFETY: FMUstate is the importer's slot (checked for NULL inside).
         unsafe { store_state(FMUstate, s) }
     })

@@ -613,9 +613,9 @@ impl Instance {
         }
     }
 
-    /// Checks that a variable may be set now: a parameter by its variability and the state,
-    /// an input in any state that allows setting, nothing else; only inputs in
-    /// continuous-time mode.
+    /// Checks that a variable may be set now: a parameter by its variability and the state
+    /// (none in continuous-time mode), an input in any state that allows setting, nothing
+    /// else.
     fn check_settable(&self, v: &Variable) -> FmiResult {
         match v.causality {
             Causality::Parameter => {
@@ -625,18 +625,10 @@ impl Instance {
                     _ => false,
                 };
                 if !ok {
-                    let why = if self.mode == Mode::ContinuousTimeMode {
-                        format!(
-                            "only inputs can be set in continuous-time mode, not {}",
-                            v.name
-                        )
-                    } else {
-                        format!(
-                            "parameter {} ({:?}) cannot be set in state {:?}",
-                            v.name, v.variability, self.mode
-                        )
-                    };
-                    return Err(FmiError::error(why));
+                    return Err(FmiError::error(format!(
+                        "parameter {} ({:?}) cannot be set in state {:?}",
+                        v.name, v.variability, self.mode
+                    )));
                 }
                 Ok(())
             }
@@ -701,6 +693,18 @@ impl Instance {
             mode: self.mode,
             data: self.model.save()?,
         })
+    }
+
+    /// Checks that a state is one of this FMU's (its GUID) and that the model can read it:
+    /// fmi2DeSerializeFMUstate refuses what fmi2SetFMUstate would.
+    pub fn check_state(&self, s: &FmuState) -> FmiResult {
+        if s.guid != self.guid {
+            return Err(FmiError::error(format!(
+                "serialized FMU state of another FMU (GUID {}; this instance's is {})",
+                s.guid, self.guid
+            )));
+        }
+        self.model.check_saved(&s.data)
     }
 
     /// fmi2SetFMUstate.

@@ -89,6 +89,9 @@ pub trait FmuModel: Send {
     /// outside are checked (nothing non-finite or inconsistent may enter).
     fn restore(&mut self, bytes: &[u8]) -> FmiResult;
 
+    /// Checks bytes as [`Self::restore`] would, without restoring them (fmi2DeSerializeFMUstate).
+    fn check_saved(&self, bytes: &[u8]) -> FmiResult;
+
     /// d unknowns / d knowns . dv at the current point (the layer checked that each unknown is
     /// an output or a state derivative, each known a state or an input, the seeds finite and
     /// not all zero).

@@ -143,7 +143,7 @@ def test_instantiation_refuses_bad_arguments(make, fmu_dir, tmp_path):
     other.mkdir()
     (other / "refinement.json").write_text('{"refine": 2}\n')
     for kw, piece in [
-        (dict(guid="{00000000-0000-0000-0000-000000000000}"), "is the GUID of no refinement"),
+        (dict(guid="{00000000-0000-0000-0000-000000000000}"), "is the GUID of no FMU of this binary"),
         (dict(resources=other.as_uri().encode()), "the resources and the modelDescription.xml disagree"),
         (dict(kind=5), "fmuType 5 is neither"),
         (dict(name=None), "instanceName is NULL"),

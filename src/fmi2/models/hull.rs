@@ -304,6 +304,10 @@ impl FmuModel for HullModel {
         Ok(w.0)
     }
 
+    fn check_saved(&self, bytes: &[u8]) -> FmiResult {
+        self.clone().restore(bytes)
+    }
+
     fn restore(&mut self, bytes: &[u8]) -> FmiResult {
         let mut r = Reader(bytes);
         let params = r.vec(PARAMS.len())?;

@@ -229,6 +229,16 @@ impl FinModel {
         Ok(())
     }
 
+    /// Parses the bytes of a saved state of this refinement.
+    fn read_saved(&self, bytes: &[u8]) -> FmiResult<serial::FinState> {
+        let s = serial::from_bytes(bytes)?;
+        let (y, warm) = (self.sim.snapshot().y.len(), self.ws.film_rates().len());
+        if (s.snapshot.y.len(), s.snapshot.warm.len(), s.eval_warm.len()) != (y, warm, warm) {
+            return Err(FmiError::error("FMU state of another film refinement"));
+        }
+        Ok(s)
+    }
+
     /// The film loop closure residual of the current state [m] (kinematics only, on a scratch
     /// [`Kinematics`]: the workspace and its warm start are not touched).
     fn state_closure(&self) -> f64 {
@@ -473,12 +483,12 @@ impl FmuModel for FinModel {
         }))
     }
 
+    fn check_saved(&self, bytes: &[u8]) -> FmiResult {
+        self.read_saved(bytes).map(|_| ())
+    }
+
     fn restore(&mut self, bytes: &[u8]) -> FmiResult {
-        let s = serial::from_bytes(bytes)?;
-        // (The simulator checks the snapshot's own lengths.)
-        if s.eval_warm.len() != self.ws.film_rates().len() {
-            return Err(FmiError::error("FMU state of another film refinement"));
-        }
+        let s = self.read_saved(bytes)?;
         self.sim
             .restore(&s.snapshot)
             .map_err(|e| FmiError::error(e.to_string()))?;
