@@ -3,8 +3,6 @@ on a local Dask cluster (all cores) or on an existing Dask cluster, append each 
 arrives, and write the table in case order at the end."""
 
 import os
-import tempfile
-import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -13,9 +11,6 @@ from tqdm import tqdm
 from . import cosim, design
 from .fmu import FmuFile, inspect
 from .table import Table, columns, write_parquet
-
-PACKAGE_DIR = Path(__file__).resolve().parent
-
 
 @dataclass
 class Sweep:
@@ -75,15 +70,6 @@ def dask_results(client, fmu_file, todo, t_end, step):
         client.cancel(list(futures))
 
 
-def package_zip(directory):
-    """This package as a zip, for client.upload_file (workers need not have it installed)."""
-    path = Path(directory) / "lamfin_sweep.zip"
-    with zipfile.ZipFile(path, "w") as z:
-        for source in sorted(PACKAGE_DIR.glob("*.py")):
-            z.write(source, f"lamfin_sweep/{source.name}")
-    return path
-
-
 def run(fmu_path, sweep, out_dir, *, scheduler=None, scheduler_file=None, workers=None, serial=False,
         fresh=False, progress=True, log=print):
     """Run `sweep` on the FMU at `fmu_path` into out_dir/sweep.csv. Cases already in that table
@@ -128,8 +114,10 @@ def run(fmu_path, sweep, out_dir, *, scheduler=None, scheduler_file=None, worker
     elif todo and (scheduler or scheduler_file):
         from distributed import Client
 
-        with Client(scheduler, scheduler_file=scheduler_file) as client, tempfile.TemporaryDirectory() as d:
-            client.upload_file(str(package_zip(d)))
+        from .shipping import ship
+
+        with Client(scheduler, scheduler_file=scheduler_file) as client:
+            ship(client)  # the workers need not have this package installed
             record(dask_results(client, fmu_file, todo, sweep.t_end, sweep.step))
     elif todo:
         from distributed import Client, LocalCluster
