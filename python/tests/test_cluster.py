@@ -76,7 +76,9 @@ class Cluster:
         self.procs[name].wait()
 
     def stop(self):
-        stop(self.procs.values())
+        """The workers first: a worker whose scheduler is gone takes seconds to close."""
+        stop([p for name, p in self.procs.items() if name != "scheduler"])
+        stop([p for name, p in self.procs.items() if name == "scheduler"])
 
 
 def wait_until(condition, what, proc=None, log=None, timeout=START_TIMEOUT):
