@@ -2,6 +2,7 @@
 
 import argparse
 import importlib.util
+import re
 import sys
 import time
 
@@ -19,11 +20,17 @@ DEFAULT_AXES = {
     "fin_length": [0.07, 0.08, 0.09],
 }
 
+SUMMARY_ROWS = 60  # a sweep of more cases has no table in the terminal, only its failures
+REASON_WIDTH = 150  # characters of a failed case's message in the terminal (one FMU message fits)
+# fmpy's words on a refused call, redundant when the FMU's message (which names the call) follows.
+FMPY_PREFIX = re.compile(r"^(fmi2\w+) failed with status \d+ \(\w+\)\. (?=\1: )")
+
 EPILOG = """\
 names: the FMU's parameters (EI [N m2], fin_length [m], drag_coefficient, tau_max, ...),
 EI_gfcm2 (EI in gf cm2), and the servo's K_P, K_D, amplitude_deg, frequency [Hz].
 Without --grid or --lhs: the default sweep (EI_gfcm2 3.14..314 in 9 steps x fin_length 0.07,
-0.08, 0.09). A table that already holds some of the cases is resumed (see --fresh).
+0.08, 0.09). A table that already holds some of the cases is resumed: its cases are not run
+again, the failed ones included (see --retry-failed and --fresh).
 """
 
 
@@ -88,6 +95,8 @@ def parser():
     where.add_argument("--scheduler-file", metavar="FILE", help="an existing Dask scheduler, by its scheduler file")
     out = p.add_argument_group("output")
     out.add_argument("--fresh", action="store_true", help="ignore the rows an earlier run left in the table")
+    out.add_argument("--retry-failed", action="store_true",
+                     help="run again the cases the table holds as failed; its other rows stay")
     out.add_argument("--parquet", action="store_true", help="also write sweep.parquet (needs pyarrow)")
     out.add_argument("--no-plots", action="store_true", help="write the table only")
     out.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -109,14 +118,36 @@ def build_sweep(args):
     return Sweep(grid(axes), fixed, args.t_end, args.step, axes)
 
 
+def reason(message, width=REASON_WIDTH):
+    """A failed case's message for the terminal, on `width` characters at most: fmpy's words on
+    the refused call ("fmi2DoStep failed with status 3 (error). ") dropped when the FMU's own,
+    which name the call, follow; the rest cut with an ellipsis. The table keeps it whole."""
+    text = FMPY_PREFIX.sub("", message)
+    return text if len(text) <= width else text[: width - 1] + "…"
+
+
 def summary(outcome, names):
-    """The table in short, for the terminal."""
+    """The table in short, for the terminal; a failed case's row ends in its reason."""
     head = [*names, "status", *FIGURES]
-    lines = ["  ".join(f"{h:>14}" for h in head)]
+    lines = ["  ".join(f"{h:>14}" for h in head) + "  reason"]
     for r in outcome.rows:
         cells = [f"{r[n]:14.6g}" for n in names] + [f"{r['status']:>14}"]
         cells += [f"{r[f]:14.6g}" for f in FIGURES]
+        if r["status"] != "ok":
+            cells.append(reason(r["message"]))
         lines.append("  ".join(cells))
+    return "\n".join(lines)
+
+
+def failures(outcome, names, limit=10):
+    """The failed cases and their reasons (the first `limit`), for a table too long to print."""
+    failed = [r for r in outcome.rows if r["status"] != "ok"]
+    lines = []
+    for r in failed[:limit]:
+        params = ", ".join(f"{n}={r[n]:g}" for n in names)
+        lines.append(f"failed: case {r['case']} ({params}): {reason(r['message'])}")
+    if len(failed) > limit:
+        lines.append(f"failed: {len(failed) - limit} more case(s), see the table's message column")
     return "\n".join(lines)
 
 
@@ -124,13 +155,16 @@ def main(argv=None):
     args = parser().parse_args(argv)
     if sum(map(bool, (args.serial, args.scheduler, args.scheduler_file))) > 1:
         parser().error("choose one of --serial, --scheduler, --scheduler-file")
+    if args.fresh and args.retry_failed:
+        parser().error("choose --fresh (every case again) or --retry-failed (the failed ones again)")
     if args.parquet and importlib.util.find_spec("pyarrow") is None:
         parser().error("--parquet needs pyarrow (pip install pyarrow)")
     start = time.perf_counter()
     try:
         sweep = build_sweep(args)
         outcome = run(args.fmu, sweep, args.out, scheduler=args.scheduler, scheduler_file=args.scheduler_file,
-                      workers=args.workers, serial=args.serial, fresh=args.fresh, progress=not args.no_progress)
+                      workers=args.workers, serial=args.serial, fresh=args.fresh, retry_failed=args.retry_failed,
+                      progress=not args.no_progress)
     except (FmuError, ValueError, FileNotFoundError) as e:
         print(f"lamfin_sweep: error: {e}", file=sys.stderr)
         return 2
@@ -140,8 +174,10 @@ def main(argv=None):
         return 130
     elapsed = time.perf_counter() - start
     swept = sweep.swept_names()
-    if len(outcome.rows) <= 60:
+    if len(outcome.rows) <= SUMMARY_ROWS:
         print(summary(outcome, swept))
+    elif outcome.failed:
+        print(failures(outcome, swept))
     print(f"{len(outcome.rows)} case(s): {outcome.ran} run, {outcome.skipped} already done, "
           f"{outcome.failed} failed; {elapsed:.1f} s")
     print(f"table: {outcome.table}")

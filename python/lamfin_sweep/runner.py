@@ -71,9 +71,10 @@ def dask_results(client, fmu_file, todo, t_end, step):
 
 
 def run(fmu_path, sweep, out_dir, *, scheduler=None, scheduler_file=None, workers=None, serial=False,
-        fresh=False, progress=True, log=print):
+        fresh=False, retry_failed=False, progress=True, log=print):
     """Run `sweep` on the FMU at `fmu_path` into out_dir/sweep.csv. Cases already in that table
-    (same parameters, horizon, step and FMU) are not run again unless `fresh`."""
+    (same parameters, horizon, step and FMU) are not run again unless `fresh`; with
+    `retry_failed`, those of them that failed are."""
     fmu_file = FmuFile.read(fmu_path)
     variables = inspect(fmu_file)
     names = sweep.parameter_names()
@@ -95,6 +96,11 @@ def run(fmu_path, sweep, out_dir, *, scheduler=None, scheduler_file=None, worker
         foreign = discarded + len(rows) - len(done)
         if foreign:
             log(f"{table.path}: {foreign} row(s) of another sweep or cut short, dropped")
+        if retry_failed:
+            retried = [key for key, r in done.items() if r["status"] != "ok"]
+            for key in retried:
+                del done[key]
+            log(f"retrying: {len(retried)} failed case(s) of {table.path}")
     table.write(sorted(done.values(), key=lambda r: r["case"]))
     todo = list({c.key: c for c in cases if c.key not in done}.values())
     skipped = len(planned) - len(todo)

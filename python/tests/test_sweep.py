@@ -1,15 +1,17 @@
 """Sweeps on the built FMU: a LocalCluster of 2 workers gives the table of a serial run, byte
 for byte; refused parameters and blow-ups are failed rows carrying the FMU's message; an
-interrupted sweep resumes without redoing finished cases; an FMU without the needed outputs is
-refused by name."""
+interrupted sweep resumes without redoing finished cases, and --retry-failed redoes the failed
+ones (only); the terminal's table gives a failed case's reason; an FMU without the needed
+outputs is refused by name."""
 
+import csv
 import math
 import zipfile
 
 import pytest
 
 from lamfin_sweep import cosim
-from lamfin_sweep.cli import main
+from lamfin_sweep.cli import main, reason
 from lamfin_sweep.design import grid
 from lamfin_sweep.fmu import FmuError
 from lamfin_sweep.runner import Sweep, run
@@ -123,3 +125,109 @@ def test_unknown_parameter_is_refused_before_any_case_runs(fmu_path, tmp_path):
     with pytest.raises(ValueError, match="EI_gfcm2 and EI name the same parameter"):
         run(fmu_path, Sweep(grid({"EI_gfcm2": [3.14]}), {"EI": 3e-6}, t_end=1.0), tmp_path, serial=True)
     assert not (tmp_path / "sweep.csv").exists()
+
+
+def test_retry_failed_runs_the_failed_cases_again_and_only_them(fmu_path, small_sweep, tmp_path, monkeypatch):
+    reference = run(fmu_path, small_sweep, tmp_path / "reference", serial=True, progress=False)
+
+    real = cosim.run_case
+    flaky = (314.0, 5.0)  # fails the first time, as a case whose worker died does
+
+    def failing_once(*args):
+        if (args[1]["EI_gfcm2"], args[1]["amplitude_deg"]) == flaky:
+            return cosim.failed_result("worker died running the case")
+        return real(*args)
+
+    monkeypatch.setattr(cosim, "run_case", failing_once)
+    out = tmp_path / "retried"
+    assert run(fmu_path, small_sweep, out, serial=True, progress=False).failed == 3
+
+    calls, logs = [], []
+    monkeypatch.setattr(cosim, "run_case", lambda *args: calls.append(args[1]) or real(*args))
+    resumed = run(fmu_path, small_sweep, out, serial=True, progress=False)
+    assert (resumed.ran, resumed.failed, calls) == (0, 3, [])  # a plain resume keeps the failed rows
+    retried = run(fmu_path, small_sweep, out, serial=True, progress=False, retry_failed=True, log=logs.append)
+    assert (retried.skipped, retried.ran, retried.failed) == (3, 3, 2)
+    assert sorted((p["EI_gfcm2"], p["amplitude_deg"]) for p in calls) == [(-3.14, 5.0), (-3.14, 10.0), flaky]
+    assert by_case(retried)[flaky]["status"] == "ok"
+    assert retried.table.read_bytes() == reference.table.read_bytes()
+    assert f"retrying: 3 failed case(s) of {retried.table}" in logs
+
+
+def terminal_rows(text):
+    """{first cell: line} of the terminal table's rows (a line per case, its parameter first)."""
+    lines = text.splitlines()
+    start = next(i for i, line in enumerate(lines) if line.split()[:2] == ["EI_gfcm2", "status"])
+    return {line.split()[0]: line for line in lines[start + 1:] if line.startswith(" ")}
+
+
+def mark_failed(table, ei, message):
+    """Edit the table: the row of EI_gfcm2 = ei becomes a failed row with `message`."""
+    with table.open() as f:
+        rows = list(csv.reader(f))
+    header = rows[0]
+    for row in rows[1:]:
+        if float(row[header.index("EI_gfcm2")]) == ei:
+            row[header.index("status")], row[header.index("message")] = "failed", message
+            for name in cosim.FIGURES:
+                row[header.index(name)] = "nan"
+    with table.open("w", newline="") as f:
+        csv.writer(f, lineterminator="\n").writerows(rows)
+
+
+def by_row_figure(out, ei, figure="rms_error_deg"):
+    """A figure of the row of EI_gfcm2 = ei in out/sweep.csv."""
+    with (out / "sweep.csv").open() as f:
+        return next(float(r[figure]) for r in csv.DictReader(f) if float(r["EI_gfcm2"]) == ei)
+
+
+def test_cli_prints_why_a_case_failed_and_retries_the_failed_ones(fmu_path, tmp_path, capsys):
+    out = tmp_path / "cli"
+    args = ["--fmu", str(fmu_path), "--serial", "--grid", "EI_gfcm2=-3.14,3.14", "--t-end", "1", "--out", str(out),
+            "--no-plots", "--no-progress"]
+    assert main(args) == 0
+    text = capsys.readouterr().out
+    assert "2 case(s): 2 run, 0 already done, 1 failed" in text
+    rows = terminal_rows(text)
+    assert rows["-3.14"].split()[1:8] == ["failed"] + ["nan"] * 6
+    assert rows["-3.14"].endswith("  fmi2SetReal: EI: must be positive (got -0.0000030792881000000003)")
+    assert rows["3.14"].split()[1] == "ok" and rows["3.14"].endswith(f"{by_row_figure(out, 3.14):14.6g}")
+    original = (out / "sweep.csv").read_bytes()
+
+    mark_failed(out / "sweep.csv", 3.14, "made to fail by the test")
+    assert main(args) == 0
+    text = capsys.readouterr().out
+    assert "2 case(s): 0 run, 2 already done, 2 failed" in text
+    assert terminal_rows(text)["3.14"].endswith("  made to fail by the test")
+
+    assert main([*args, "--retry-failed"]) == 0
+    text = capsys.readouterr().out
+    assert "retrying: 2 failed case(s)" in text
+    assert "2 case(s): 2 run, 0 already done, 1 failed" in text
+    assert terminal_rows(text)["3.14"].split()[1] == "ok"
+    assert (out / "sweep.csv").read_bytes() == original
+
+
+def test_cli_without_a_table_lists_the_failed_cases_and_why(fmu_path, tmp_path, capsys):
+    refused = ",".join(str(-i) for i in range(1, 62))  # 61 films, each refused at once
+    args = ["--fmu", str(fmu_path), "--serial", "--grid", f"EI_gfcm2={refused}", "--t-end", "1",
+            "--out", str(tmp_path), "--no-plots", "--no-progress"]
+    assert main(args) == 0
+    text = capsys.readouterr().out
+    assert "61 case(s): 61 run, 0 already done, 61 failed" in text
+    assert "status" not in text  # no table
+    assert "failed: case 0 (EI_gfcm2=-1): fmi2SetReal: EI: must be positive (got -0.00000098" in text
+    assert "failed: case 9 (EI_gfcm2=-10): fmi2SetReal: EI: must be positive" in text
+    assert "case 10 (" not in text
+    assert "failed: 51 more case(s), see the table's message column" in text
+
+
+def test_reason_drops_fmpy_words_on_the_call_and_cuts_long_messages():
+    fmu_words = "fmi2DoStep: the simulation cannot go on at t = 0.048 s"
+    assert reason(f"fmi2DoStep failed with status 3 (error). {fmu_words}") == fmu_words
+    bare = "fmi2DoStep failed with status 3 (error)."  # no words of the FMU: kept as it is
+    assert reason(bare) == bare
+    assert reason("integrator (Enumeration) cannot take 2.5") == "integrator (Enumeration) cannot take 2.5"
+    long = "x" * 200
+    assert reason(long) == "x" * 149 + "…"
+    assert reason(long, width=20) == "x" * 19 + "…"
