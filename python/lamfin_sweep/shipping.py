@@ -12,6 +12,7 @@ The plugins are pickled by value (cloudpickle), so that the scheduler and the wo
 have this package to run the plugins that install it; the module imports nothing of it.
 """
 
+import contextlib
 import hashlib
 import importlib
 import io
@@ -114,11 +115,17 @@ def ship(client, data=None):
     on_scheduler, on_workers = package_plugins(client)
     for old in on_scheduler:
         if old != name:
-            client.unregister_scheduler_plugin(old)
+            _remove(client.unregister_scheduler_plugin, old)
     for old in on_workers:
         if old != name:
-            client.unregister_worker_plugin(old)
+            _remove(client.unregister_worker_plugin, old)
     return name
+
+
+def _remove(unregister, name):
+    """Unregister a plugin; one that another sweep removed meanwhile is gone all the same."""
+    with contextlib.suppress(ValueError):
+        unregister(name)
 
 
 # Last, once everything above is defined: what this module defines is pickled by value.
