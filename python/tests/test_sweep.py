@@ -207,6 +207,10 @@ def test_cli_prints_why_a_case_failed_and_retries_the_failed_ones(fmu_path, tmp_
     assert terminal_rows(text)["3.14"].split()[1] == "ok"
     assert (out / "sweep.csv").read_bytes() == original
 
+    with pytest.raises(SystemExit):
+        main([*args, "--retry-failed", "--fresh"])
+    assert "choose --fresh (every case again) or --retry-failed" in capsys.readouterr().err
+
 
 def test_cli_without_a_table_lists_the_failed_cases_and_why(fmu_path, tmp_path, capsys):
     refused = ",".join(str(-i) for i in range(1, 62))  # 61 films, each refused at once
