@@ -171,12 +171,11 @@ fn the_same_library_instantiates_a_refined_fmu_from_its_resources() {
     let (_, uri2) = resources_saying(2);
     let t2 = table(2);
     let i = Inst::with(CS, true, &guid_c(2), Some(&uri2), t2).expect("m = 2 instantiates");
-    assert!(i
-        .logs
-        .lock()
-        .unwrap()
+    let logs = i.logs.lock().unwrap().clone();
+    assert!(logs.iter().any(|l| l.message.contains("of LaminatedFin, 83 states")));
+    assert!(logs
         .iter()
-        .any(|l| l.message.contains("83 states, refinement 2")));
+        .any(|l| l.message.contains("refinement m = 2 (from")));
     i.init();
     assert_eq!(i.get(&t2.state_vr).unwrap().len(), 83);
     // f_contact[81] exists for m = 2 only; the steps are the library's m = 2 run.
