@@ -219,7 +219,7 @@ impl Run {
     /// Performs `op`, checks its status against the model, updates the model.
     fn apply(&mut self, op: &Op) -> Result<(), TestCaseError> {
         let i = &self.inst;
-        let t = i.t;
+        let t = table();
         let m = self.model.mode;
         let ok_here = allowed(self.model.kind, op, m);
         // The status the arguments call for when the call is allowed: Some(OK / ERROR).

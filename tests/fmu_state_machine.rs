@@ -17,8 +17,7 @@
 mod fmu_common;
 
 use fmu_common::*;
-use lamfin::integrate::Simulator;
-use lamfin::model::Params;
+use lamfin::fmi2::variables::{Causality, Type};
 use std::ffi::c_char;
 
 /// A state of the machine, by the letter used in the table.
@@ -144,9 +143,9 @@ fn letter(s: M) -> char {
     format!("{s:?}").chars().next().unwrap()
 }
 
-/// A fresh instance driven into state `s`.
-fn instance_in(kind: i32, s: M) -> Inst {
-    let i = Inst::new(kind, false);
+/// A fresh instance of the FMU of `api` driven into state `s`.
+fn instance_in(api: &'static Api, kind: i32, s: M) -> Inst {
+    let i = Inst::of(api, kind, false);
     match s {
         M::I => {}
         M::N => {
@@ -176,18 +175,27 @@ fn instance_in(kind: i32, s: M) -> Inst {
 fn call(i: &Inst, name: &str, spare: C) -> St {
     let a = i.api;
     let c = i.c;
-    let theta = i.vr("theta");
-    let integrator = i.vr("integrator");
-    let tau = i.vr("tau_A");
-    let nx = i.t.n_states();
-    static X0: std::sync::OnceLock<Vec<f64>> = std::sync::OnceLock::new();
-    let x0 = X0.get_or_init(|| {
-        Simulator::new(Params::default(), i.t.refine)
-            .unwrap()
-            .state()
-            .to_vec()
-    });
-    let mut out = vec![0.0; nx.max(i.t.n_event_indicators())];
+    let t = i.t;
+    // The variables the calls use: the first output, input and enumeration (if any) and the
+    // first state derivative and state (or output and input, for a model without states).
+    let first = |f: &dyn Fn(&lamfin::fmi2::variables::Variable) -> bool| {
+        t.vars.iter().find(|v| f(v)).map(|v| v.vr)
+    };
+    let output = first(&|v| v.causality == Causality::Output).expect("an output");
+    let input = first(&|v| v.causality == Causality::Input).expect("an input");
+    let enumeration: Vec<u32> = first(&|v| matches!(v.ty, Type::Enumeration(_)))
+        .into_iter()
+        .collect();
+    let unknown = t.derivative_vr.first().copied().unwrap_or(output);
+    let known = t.state_vr.first().copied().unwrap_or(input);
+    let nx = t.n_states();
+    // Valid states: those of an initialised instance.
+    let x0 = || {
+        let h = Inst::of(i.api, ME, false);
+        h.init();
+        h.states().unwrap()
+    };
+    let mut out = vec![0.0; nx.max(i.t.n_event_indicators()).max(1)];
     let mut n: usize = 0;
     let mut int = 0;
     let mut real = 0.0;
@@ -204,11 +212,11 @@ fn call(i: &Inst, name: &str, spare: C) -> St {
             "fmi2ExitInitializationMode" => (a.exit_init)(c),
             "fmi2Terminate" => (a.terminate)(c),
             "fmi2Reset" => (a.reset)(c),
-            "fmi2GetReal" => (a.get_real)(c, &theta, 1, out.as_mut_ptr()),
-            "fmi2GetInteger" => (a.get_integer)(c, &integrator, 1, &mut int),
+            "fmi2GetReal" => (a.get_real)(c, &output, 1, out.as_mut_ptr()),
+            "fmi2GetInteger" => (a.get_integer)(c, enumeration.as_ptr(), enumeration.len(), &mut int),
             "fmi2GetBoolean" => (a.get_boolean)(c, std::ptr::null(), 0, std::ptr::null_mut()),
             "fmi2GetString" => (a.get_string)(c, std::ptr::null(), 0, std::ptr::null_mut()),
-            "fmi2SetReal" => (a.set_real)(c, &tau, 1, &0.01),
+            "fmi2SetReal" => (a.set_real)(c, &input, 1, &0.01),
             "fmi2SetInteger" => (a.set_integer)(c, std::ptr::null(), 0, std::ptr::null()),
             "fmi2SetBoolean" => (a.set_boolean)(c, std::ptr::null(), 0, std::ptr::null()),
             "fmi2SetString" => (a.set_string)(c, std::ptr::null(), 0, std::ptr::null()),
@@ -227,7 +235,7 @@ fn call(i: &Inst, name: &str, spare: C) -> St {
             }
             "fmi2DeSerializeFMUstate" => {
                 // The bytes come from the spare state, serialized through another instance.
-                let helper = Inst::new(i.kind, false);
+                let helper = Inst::of(i.api, i.kind, false);
                 let mut size = 0;
                 assert_eq!((a.serialized_size)(helper.c, spare, &mut size), OK);
                 assert_eq!(
@@ -241,8 +249,7 @@ fn call(i: &Inst, name: &str, spare: C) -> St {
                 s
             }
             "fmi2GetDirectionalDerivative" => {
-                let der = i.t.derivative_vr[0];
-                (a.directional)(c, &der, 1, &theta, 1, &1.0, out.as_mut_ptr())
+                (a.directional)(c, &unknown, 1, &known, 1, &1.0, out.as_mut_ptr())
             }
             "fmi2EnterEventMode" => (a.enter_event_mode)(c),
             "fmi2NewDiscreteStates" => (a.new_discrete_states)(c, &mut info),
@@ -252,7 +259,7 @@ fn call(i: &Inst, name: &str, spare: C) -> St {
                 (a.completed_step)(c, 1, &mut enter, &mut term)
             }
             "fmi2SetTime" => (a.set_time)(c, 0.0),
-            "fmi2SetContinuousStates" => (a.set_states)(c, x0.as_ptr(), nx),
+            "fmi2SetContinuousStates" => (a.set_states)(c, x0().as_ptr(), nx),
             "fmi2GetEventIndicators" => {
                 (a.get_event_indicators)(c, out.as_mut_ptr(), i.t.n_event_indicators())
             }
@@ -285,8 +292,8 @@ fn call(i: &Inst, name: &str, spare: C) -> St {
     }
 }
 
-fn check_kind(kind: i32, states: &[M]) -> usize {
-    let helper = Inst::new(kind, false);
+fn check_kind(api: &'static Api, kind: i32, states: &[M]) -> usize {
+    let helper = Inst::of(api, kind, false);
     let mut spare: C = std::ptr::null_mut();
     assert_eq!(helper.get_state(&mut spare), OK);
     let mut checked = 0;
@@ -294,7 +301,7 @@ fn check_kind(kind: i32, states: &[M]) -> usize {
     for r in TABLE {
         let allowed_in = if kind == ME { r.me } else { r.cs };
         for &s in states {
-            let i = instance_in(kind, s);
+            let i = instance_in(api, kind, s);
             let allowed = allowed_in.is_some_and(|a| a.contains(letter(s)));
             let want = if allowed { r.allowed } else { ERROR };
             let got = call(&i, r.name, spare);
@@ -302,7 +309,8 @@ fn check_kind(kind: i32, states: &[M]) -> usize {
             let errors = i.take_errors();
             if got != want {
                 failures.push(format!(
-                    "{} in {}: got {got}, want {want} ({errors:?})",
+                    "{}: {} in {}: got {got}, want {want} ({errors:?})",
+                    api.table.info.identifier,
                     r.name,
                     s.name()
                 ));
@@ -315,7 +323,8 @@ fn check_kind(kind: i32, states: &[M]) -> usize {
                     .any(|m| m.starts_with(r.name) && m.contains(&format!("state {}", s.name())));
                 if !named {
                     failures.push(format!(
-                        "{} in {}: refused without naming both: {errors:?}",
+                        "{}: {} in {}: refused without naming both: {errors:?}",
+                        api.table.info.identifier,
                         r.name,
                         s.name()
                     ));
@@ -339,16 +348,23 @@ fn check_kind(kind: i32, states: &[M]) -> usize {
     checked
 }
 
+/// The FMUs the library serves: the same table for each, through the one FMI layer.
+const FMUS: [&str; 3] = ["LaminatedFin", "Servo", "Hull"];
+
 #[test]
 fn model_exchange_every_function_in_every_state_answers_as_the_standard_says() {
-    let n = check_kind(ME, &ME_STATES);
-    assert_eq!(n, TABLE.len() * ME_STATES.len());
+    for id in FMUS {
+        let n = check_kind(api_of(id), ME, &ME_STATES);
+        assert_eq!(n, TABLE.len() * ME_STATES.len(), "{id}");
+    }
 }
 
 #[test]
 fn co_simulation_every_function_in_every_state_answers_as_the_standard_says() {
-    let n = check_kind(CS, &CS_STATES);
-    assert_eq!(n, TABLE.len() * CS_STATES.len());
+    for id in FMUS {
+        let n = check_kind(api_of(id), CS, &CS_STATES);
+        assert_eq!(n, TABLE.len() * CS_STATES.len(), "{id}");
+    }
 }
 
 #[test]

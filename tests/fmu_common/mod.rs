@@ -1,13 +1,16 @@
-//! The built FMU's shared library as an importer sees it, shared by the adversarial FMU tests
-//! (state machine table, misuse, property-based sequences): the `.so` is unpacked from
-//! `target/fmu/LaminatedFin.fmu` (or `LAMFIN_FMU`) with its `resources/`, loaded with
-//! libloading, and every one of the 44 functions of fmi2Functions.h is reached through a raw C
-//! function pointer. Instances get the unpacked resources' URI, as an importer passes it, so
-//! the library reads its refinement from `resources/refinement.json`.
+//! The built FMUs' shared libraries as an importer sees them, shared by the adversarial FMU
+//! tests (state machine table, misuse, property-based sequences): the `.so` is unpacked from
+//! `target/fmu/LaminatedFin.fmu` (or `LAMFIN_FMU`; `Servo.fmu` and `Hull.fmu` next to it) with
+//! its `resources/`, loaded with libloading, and every one of the 44 functions of
+//! fmi2Functions.h is reached through a raw C function pointer. Instances get the unpacked
+//! resources' URI, as an importer passes it, so the fin's library reads its refinement from
+//! `resources/refinement.json`.
 #![allow(dead_code)]
 
 use lamfin::fmi2::models::fin::refinement::{parse_resource_json, RESOURCE_FILE};
-use lamfin::fmi2::models::fin::FinTable as Table;
+use lamfin::fmi2::models::fin::FinTable;
+use lamfin::fmi2::models::{hull, servo};
+use lamfin::fmi2::variables::Table;
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::io::Read;
 use std::path::PathBuf;
@@ -56,8 +59,11 @@ macro_rules! api {
             pub guid: CString,
             /// `file://` URI of the unpacked `resources/`.
             pub resources: CString,
-            /// The table of the FMU's refinement (from its `resources/refinement.json`).
+            /// The FMU's table (the fin's: of its refinement, from its
+            /// `resources/refinement.json`).
             pub table: &'static Table,
+            /// The fin's table, for the fin's FMU.
+            pub fin: Option<&'static FinTable>,
             $( pub $field: unsafe extern "C" fn($($arg),*) $(-> $ret)?, )*
         }
         impl Api {
@@ -66,6 +72,7 @@ macro_rules! api {
                 guid: CString,
                 resources: CString,
                 table: &'static Table,
+                fin: Option<&'static FinTable>,
             ) -> Api {
                 // SAFETY: the symbols are the FMU's exported C functions with these signatures
                 // (fmi2Functions.h); the library is leaked, so the pointers stay valid.
@@ -74,6 +81,7 @@ macro_rules! api {
                         guid,
                         resources,
                         table,
+                        fin,
                         $( $field: *lib
                             .get::<unsafe extern "C" fn($($arg),*) $(-> $ret)?>(concat!($sym, "\0").as_bytes())
                             .unwrap_or_else(|e| panic!("{}: {e}", $sym)), )*
@@ -133,80 +141,119 @@ fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
-/// Builds (unless `LAMFIN_FMU` is set), unpacks and loads the FMU, once per test process.
+/// The fin's FMU (built unless `LAMFIN_FMU` is set), unpacked and loaded once per process.
 pub fn api() -> &'static Api {
     static API: OnceLock<Api> = OnceLock::new();
-    API.get_or_init(|| {
-        let fmu = match std::env::var_os("LAMFIN_FMU") {
-            Some(p) => PathBuf::from(p),
-            None => {
-                let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-                let st = std::process::Command::new(cargo)
-                    .current_dir(root())
-                    .args(["run", "--release", "-q", "-p", "fmu-build"])
-                    .stdout(std::process::Stdio::null())
-                    .status()
-                    .expect("run fmu-build");
-                assert!(st.success(), "fmu-build failed");
-                root().join("target/fmu/LaminatedFin.fmu")
-            }
-        };
-        let mut zip =
-            zip::ZipArchive::new(std::fs::File::open(&fmu).expect("open .fmu")).expect("zip");
-        let mut xml = String::new();
-        zip.by_name("modelDescription.xml")
-            .expect("modelDescription.xml in the .fmu")
-            .read_to_string(&mut xml)
-            .unwrap();
-        let guid = xml
-            .split("guid=\"")
-            .nth(1)
-            .and_then(|s| s.split('"').next())
-            .expect("guid attribute")
-            .to_string();
-        let exe = std::env::current_exe().unwrap();
-        let tag = exe.file_stem().unwrap().to_string_lossy().into_owned();
-        let dir = std::env::temp_dir().join(format!("lamfin-{tag}-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
-        let so = dir.join("LaminatedFin.so");
-        let mut bytes = Vec::new();
-        zip.by_name("binaries/linux64/LaminatedFin.so")
-            .expect("binaries/linux64/LaminatedFin.so in the .fmu")
-            .read_to_end(&mut bytes)
-            .unwrap();
-        std::fs::write(&so, bytes).unwrap();
-        let resources = dir.join("resources");
-        for k in 0..zip.len() {
-            let mut f = zip.by_index(k).unwrap();
-            if let Some(rel) = f.name().strip_prefix("resources/").map(str::to_string) {
-                if !rel.is_empty() && !f.is_dir() {
-                    let path = resources.join(rel);
-                    std::fs::create_dir_all(path.parent().unwrap()).unwrap();
-                    let mut data = Vec::new();
-                    f.read_to_end(&mut data).unwrap();
-                    std::fs::write(path, data).unwrap();
-                }
-            }
-        }
-        let text = std::fs::read_to_string(resources.join(RESOURCE_FILE))
-            .expect("resources/refinement.json in the .fmu");
-        let m = parse_resource_json(&text).expect("refinement.json parses");
-        let table: &'static Table = Box::leak(Box::new(Table::new(m)));
-        let uri = CString::new(format!("file://{}", resources.display())).unwrap();
-        // SAFETY: loading the FMU's library runs no initialisers beyond Rust's std.
-        let lib = unsafe { libloading::Library::new(&so) }.expect("load LaminatedFin.so");
-        Api::load(
-            Box::leak(Box::new(lib)),
-            CString::new(guid).unwrap(),
-            uri,
-            table,
-        )
-    })
+    API.get_or_init(|| load("LaminatedFin"))
 }
 
-/// The variable table of the FMU under test.
-pub fn table() -> &'static Table {
-    api().table
+/// The FMU of model `id` (`LaminatedFin`, `Servo`, `Hull`), loaded once per process.
+pub fn api_of(id: &str) -> &'static Api {
+    static SERVO: OnceLock<Api> = OnceLock::new();
+    static HULL: OnceLock<Api> = OnceLock::new();
+    match id {
+        "LaminatedFin" => api(),
+        "Servo" => SERVO.get_or_init(|| load(id)),
+        "Hull" => HULL.get_or_init(|| load(id)),
+        other => panic!("no FMU {other}"),
+    }
+}
+
+/// Where the fin's FMU is: `LAMFIN_FMU`, or target/fmu/LaminatedFin.fmu built by fmu-build.
+fn fin_fmu() -> PathBuf {
+    static PATH: OnceLock<PathBuf> = OnceLock::new();
+    PATH.get_or_init(|| match std::env::var_os("LAMFIN_FMU") {
+        Some(p) => PathBuf::from(p),
+        None => {
+            let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+            let st = std::process::Command::new(cargo)
+                .current_dir(root())
+                .args(["run", "--release", "-q", "-p", "fmu-build"])
+                .stdout(std::process::Stdio::null())
+                .status()
+                .expect("run fmu-build");
+            assert!(st.success(), "fmu-build failed");
+            root().join("target/fmu/LaminatedFin.fmu")
+        }
+    })
+    .clone()
+}
+
+/// Unpacks and loads the FMU of model `id`.
+fn load(id: &str) -> Api {
+    let fin = fin_fmu();
+    let fmu = if id == "LaminatedFin" {
+        fin
+    } else {
+        fin.with_file_name(format!("{id}.fmu"))
+    };
+    let mut zip = zip::ZipArchive::new(
+        std::fs::File::open(&fmu).unwrap_or_else(|e| panic!("open {}: {e}", fmu.display())),
+    )
+    .expect("zip");
+    let mut xml = String::new();
+    zip.by_name("modelDescription.xml")
+        .expect("modelDescription.xml in the .fmu")
+        .read_to_string(&mut xml)
+        .unwrap();
+    let guid = xml
+        .split("guid=\"")
+        .nth(1)
+        .and_then(|s| s.split('"').next())
+        .expect("guid attribute")
+        .to_string();
+    let exe = std::env::current_exe().unwrap();
+    let tag = exe.file_stem().unwrap().to_string_lossy().into_owned();
+    let dir = std::env::temp_dir().join(format!("lamfin-{tag}-{id}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let so = dir.join(format!("{id}.so"));
+    let mut bytes = Vec::new();
+    let entry = format!("binaries/linux64/{id}.so");
+    zip.by_name(&entry)
+        .unwrap_or_else(|e| panic!("{entry} in the .fmu: {e}"))
+        .read_to_end(&mut bytes)
+        .unwrap();
+    std::fs::write(&so, bytes).unwrap();
+    let resources = dir.join("resources");
+    std::fs::create_dir_all(&resources).unwrap();
+    for k in 0..zip.len() {
+        let mut f = zip.by_index(k).unwrap();
+        if let Some(rel) = f.name().strip_prefix("resources/").map(str::to_string) {
+            if !rel.is_empty() && !f.is_dir() {
+                let path = resources.join(rel);
+                std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+                let mut data = Vec::new();
+                f.read_to_end(&mut data).unwrap();
+                std::fs::write(path, data).unwrap();
+            }
+        }
+    }
+    let (table, fin): (&'static Table, _) = match id {
+        "LaminatedFin" => {
+            let text = std::fs::read_to_string(resources.join(RESOURCE_FILE))
+                .expect("resources/refinement.json in the .fmu");
+            let m = parse_resource_json(&text).expect("refinement.json parses");
+            let t: &'static FinTable = Box::leak(Box::new(FinTable::new(m)));
+            (t, Some(t))
+        }
+        "Servo" => (&servo::table().table, None),
+        _ => (&hull::table().table, None),
+    };
+    let uri = CString::new(format!("file://{}", resources.display())).unwrap();
+    // SAFETY: loading the FMU's library runs no initialisers beyond Rust's std.
+    let lib = unsafe { libloading::Library::new(&so) }.expect("load the FMU's library");
+    Api::load(
+        Box::leak(Box::new(lib)),
+        CString::new(guid).unwrap(),
+        uri,
+        table,
+        fin,
+    )
+}
+
+/// The fin's variable table (of the FMU under test).
+pub fn table() -> &'static FinTable {
+    api().fin.expect("the fin's FMU")
 }
 
 /// One logged message.
@@ -258,8 +305,12 @@ impl Inst {
     /// A new instance (loggingOn as given) of the FMU under test, given its unpacked
     /// resources; panics if refused.
     pub fn new(kind: c_int, logging_on: bool) -> Inst {
-        let api = api();
-        Inst::with(kind, logging_on, &api.guid, Some(&api.resources), api.table)
+        Inst::of(api(), kind, logging_on)
+    }
+
+    /// A new instance of the FMU of `api`.
+    pub fn of(api: &'static Api, kind: c_int, logging_on: bool) -> Inst {
+        Inst::with_api(api, kind, logging_on, &api.guid, Some(&api.resources), api.table)
             .unwrap_or_else(|logs| panic!("instantiate: {logs:?}"))
     }
 
@@ -272,7 +323,18 @@ impl Inst {
         resources: Option<&CStr>,
         t: &'static Table,
     ) -> Result<Inst, Vec<Log>> {
-        let api = api();
+        Inst::with_api(api(), kind, logging_on, guid, resources, t)
+    }
+
+    /// As [`Inst::with`], through the library of `api`.
+    pub fn with_api(
+        api: &'static Api,
+        kind: c_int,
+        logging_on: bool,
+        guid: &CStr,
+        resources: Option<&CStr>,
+        t: &'static Table,
+    ) -> Result<Inst, Vec<Log>> {
         let logs = Arc::new(Logs::default());
         let callbacks = Box::new(Callbacks {
             logger: Some(collect),
