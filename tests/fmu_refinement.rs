@@ -172,7 +172,9 @@ fn the_same_library_instantiates_a_refined_fmu_from_its_resources() {
     let t2 = table(2);
     let i = Inst::with(CS, true, &guid_c(2), Some(&uri2), t2).expect("m = 2 instantiates");
     let logs = i.logs.lock().unwrap().clone();
-    assert!(logs.iter().any(|l| l.message.contains("of LaminatedFin, 83 states")));
+    assert!(logs
+        .iter()
+        .any(|l| l.message.contains("of LaminatedFin, 83 states")));
     assert!(logs
         .iter()
         .any(|l| l.message.contains("refinement m = 2 (from")));

@@ -213,7 +213,9 @@ fn call(i: &Inst, name: &str, spare: C) -> St {
             "fmi2Terminate" => (a.terminate)(c),
             "fmi2Reset" => (a.reset)(c),
             "fmi2GetReal" => (a.get_real)(c, &output, 1, out.as_mut_ptr()),
-            "fmi2GetInteger" => (a.get_integer)(c, enumeration.as_ptr(), enumeration.len(), &mut int),
+            "fmi2GetInteger" => {
+                (a.get_integer)(c, enumeration.as_ptr(), enumeration.len(), &mut int)
+            }
             "fmi2GetBoolean" => (a.get_boolean)(c, std::ptr::null(), 0, std::ptr::null_mut()),
             "fmi2GetString" => (a.get_string)(c, std::ptr::null(), 0, std::ptr::null_mut()),
             "fmi2SetReal" => (a.set_real)(c, &input, 1, &0.01),

@@ -310,8 +310,15 @@ impl Inst {
 
     /// A new instance of the FMU of `api`.
     pub fn of(api: &'static Api, kind: c_int, logging_on: bool) -> Inst {
-        Inst::with_api(api, kind, logging_on, &api.guid, Some(&api.resources), api.table)
-            .unwrap_or_else(|logs| panic!("instantiate: {logs:?}"))
+        Inst::with_api(
+            api,
+            kind,
+            logging_on,
+            &api.guid,
+            Some(&api.resources),
+            api.table,
+        )
+        .unwrap_or_else(|logs| panic!("instantiate: {logs:?}"))
     }
 
     /// An instance with this GUID and resource location (None: NULL), whose variables are
