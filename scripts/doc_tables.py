@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
-"""Renders the interface and parameter tables of docs/fmu.md from modelDescription.xml (which
-is itself rendered from the one variable table in src/fmi2/variables.rs), between the page's
-`<!-- interface-table -->` and `<!-- parameter-table -->` markers.
+"""Renders the interface and parameter tables of docs/fmu.md from the committed
+modelDescription.xml of each FMU (themselves rendered from the variable tables of
+src/fmi2/models), between the page's `<!-- interface-table -->` and `<!-- parameter-table -->`
+markers (the fin's), `<!-- servo-interface-table -->` ... (Servo.fmu's) and
+`<!-- hull-interface-table -->` ... (Hull.fmu's).
 
     python3 scripts/doc_tables.py          # rewrite the tables in docs/fmu.md
     python3 scripts/doc_tables.py --check  # exit 1 if docs/fmu.md is stale
@@ -17,11 +19,16 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 PAGE = ROOT / "docs" / "fmu.md"
-XML = ROOT / "modelDescription" / "modelDescription.xml"
+# (marker prefix, committed modelDescription.xml of the FMU)
+SOURCES = (
+    ("", ROOT / "modelDescription" / "modelDescription.xml"),
+    ("servo-", ROOT / "modelDescription" / "Servo.xml"),
+    ("hull-", ROOT / "modelDescription" / "Hull.xml"),
+)
 
 
-def variables():
-    root = ET.parse(XML).getroot()
+def variables(xml):
+    root = ET.parse(xml).getroot()
     display = {}
     for unit in root.iter("Unit"):
         for d in unit.iter("DisplayUnit"):
@@ -79,9 +86,10 @@ def interface_table(vars_):
     for r in grouped([v for v in vars_ if v["causality"] in ("input", "output")]):
         lines.append(f"| `{r['name']}` | {r['causality']} | {esc(r['unit']) or '1'} | {esc(r['description'])} |")
     states = grouped([v for v in vars_ if v["causality"] == "local"])
-    names = ", ".join(f"`{r['name']}`" for r in states)
-    lines.append("")
-    lines.append(f"Model Exchange states and derivatives (local): {names}.")
+    if states:
+        names = ", ".join(f"`{r['name']}`" for r in states)
+        lines.append("")
+        lines.append(f"Model Exchange states and derivatives (local): {names}.")
     return "\n".join(lines)
 
 
@@ -98,8 +106,12 @@ def parameter_table(vars_):
 
 
 def render(text):
-    vars_ = variables()
-    for marker, table in (("interface-table", interface_table(vars_)), ("parameter-table", parameter_table(vars_))):
+    blocks = []
+    for prefix, xml in SOURCES:
+        vars_ = variables(xml)
+        blocks += [(prefix + "interface-table", interface_table(vars_)),
+                   (prefix + "parameter-table", parameter_table(vars_))]
+    for marker, table in blocks:
         pattern = re.compile(rf"(<!-- {marker} -->\n)(?:.*?\n)?(<!-- /{marker} -->)", re.S)
         if not pattern.search(text):
             sys.exit(f"docs/fmu.md has no <!-- {marker} --> ... <!-- /{marker} --> block")

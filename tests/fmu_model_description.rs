@@ -41,6 +41,26 @@ fn committed_model_description_is_not_stale() {
     );
 }
 
+/// Servo.fmu's and Hull.fmu's, as `modelDescription/Servo.xml` and `Hull.xml`.
+#[test]
+fn committed_model_descriptions_of_the_servo_and_the_hull_are_not_stale() {
+    use lamfin::fmi2::models::{hull, servo};
+    for b in [servo::table(), hull::table()] {
+        let want = render(&b.table);
+        assert_eq!(attrs(&want, "guid"), [b.guid.as_str()]);
+        let path = committed_path().with_file_name(format!("{}.xml", b.table.info.identifier));
+        if std::env::var_os("LAMFIN_BLESS").is_some() {
+            std::fs::write(&path, &want).unwrap();
+        }
+        let got = std::fs::read_to_string(&path).unwrap_or_default();
+        assert!(
+            got == want,
+            "{} is stale: regenerate it with `LAMFIN_BLESS=1 cargo test --test fmu_model_description`",
+            path.display()
+        );
+    }
+}
+
 #[test]
 fn value_references_are_unique() {
     let xml = render(table(1).unwrap());
