@@ -99,22 +99,16 @@ fn variable_rows(t: &Table) -> String {
     rows
 }
 
-/// The page of a small FMU (Servo, Hull): what it is, its equations and its variables.
-pub fn small_index_html(t: &Table, binary: &str) -> String {
-    let id = t.info.identifier;
+/// A documentation page: `title`, then `body`, then the table of the variables of `t`.
+fn page(title: &str, body: &str, t: &Table) -> String {
     format!(
         r#"<!DOCTYPE html>
 <html lang="en">
-<head><meta charset="utf-8"><title>{id}</title>
+<head><meta charset="utf-8"><title>{title}</title>
 <style>body{{font-family:sans-serif;max-width:60em;margin:2em auto}} table{{border-collapse:collapse}} td,th{{border:1px solid #ccc;padding:2px 6px;font-size:90%}}</style>
 </head>
 <body>
-<h1>{id} (FMI 2.0, Model Exchange and Co-Simulation)</h1>
-<p>{description}.</p>
-<p>Part of the laminated fin robot's swimming system: LaminatedFin.fmu (the fin and its film),
-Servo.fmu (the chapter's PD servo) and Hull.fmu (the body in surge), wired in the project's
-examples/swim.ssd. This FMU carries one binary, <code>{binary}</code>, the same library as the
-fin's. All units SI.</p>
+{body}
 <h2>Variables</h2>
 <table>
 <tr><th>vr</th><th>name</th><th>causality</th><th>variability</th><th>unit</th><th>start</th><th>description</th></tr>
@@ -122,25 +116,33 @@ fin's. All units SI.</p>
 </body>
 </html>
 "#,
-        description = esc(&t.info.description),
-        binary = esc(binary),
+        title = esc(title),
         rows = variable_rows(t),
     )
+}
+
+/// The page of a small FMU (Servo, Hull): what it is, its equations and its variables.
+pub fn small_index_html(t: &Table, binary: &str) -> String {
+    let id = t.info.identifier;
+    let body = format!(
+        r#"<h1>{id} (FMI 2.0, Model Exchange and Co-Simulation)</h1>
+<p>{description}.</p>
+<p>Part of the laminated fin robot's swimming system: LaminatedFin.fmu (the fin and its film),
+Servo.fmu (the chapter's PD servo) and Hull.fmu (the body in surge), wired in the project's
+swimming example (examples/swim). This FMU carries one binary, <code>{binary}</code>, the same
+library as the fin's. All units SI.</p>"#,
+        description = esc(&t.info.description),
+        binary = esc(binary),
+    );
+    page(id, &body, t)
 }
 
 /// The page; `binary` is the library's path inside the FMU (`binaries/<platform>/<id>.<ext>`).
 pub fn index_html(t: &FinTable, binary: &str) -> Result<String, String> {
     let example_out = example_output(t.refine)?;
     let fmu_name = fmu_file_name(t.refine);
-    let rows = variable_rows(t);
-    Ok(format!(
-        r#"<!DOCTYPE html>
-<html lang="en">
-<head><meta charset="utf-8"><title>{id}: the laminated fin robot</title>
-<style>body{{font-family:sans-serif;max-width:60em;margin:2em auto}} table{{border-collapse:collapse}} td,th{{border:1px solid #ccc;padding:2px 6px;font-size:90%}}</style>
-</head>
-<body>
-<h1>{id}: the laminated fin robot (FMI 2.0, Model Exchange and Co-Simulation)</h1>
+    let body = format!(
+        r#"<h1>{id}: the laminated fin robot (FMI 2.0, Model Exchange and Co-Simulation)</h1>
 
 <h2>What the model is</h2>
 <figure style="float:right;margin:0 0 1em 1em;text-align:center">
@@ -274,13 +276,6 @@ another m with <code>cargo run --release -p fmu-build -- --refine m</code>.</li>
 unpacked FMU:
 <code>simulate_fmu("{fmu_name}", start_values=json.load(open("resources/film_EI_314_gfcm2.json")), ...)</code>.</li>
 </ul>
-
-<h2>Variables</h2>
-<table>
-<tr><th>vr</th><th>name</th><th>causality</th><th>variability</th><th>unit</th><th>start</th><th>description</th></tr>
-{rows}</table>
-</body>
-</html>
 "#,
         id = MODEL_IDENTIFIER,
         links = 2 * t.n,
@@ -295,5 +290,10 @@ unpacked FMU:
         stop = EXAMPLE_STOP,
         torque = EXAMPLE_TORQUE,
         binary = esc(binary),
+    );
+    Ok(page(
+        &format!("{MODEL_IDENTIFIER}: the laminated fin robot"),
+        &body,
+        t,
     ))
 }

@@ -890,8 +890,20 @@ impl Instance {
         if let Some(d) = dv.iter().find(|d| !d.is_finite()) {
             return Err(FmiError::error(format!("seed {d} is not finite")));
         }
-        self.model
-            .directional_derivative(&unknowns, &knowns, dv, out)
+        let mut dx = vec![0.0; self.table.n_states()];
+        let mut du = vec![0.0; self.table.input_vr.len()];
+        for (v, d) in knowns.iter().zip(dv) {
+            match v.role {
+                Role::State(i) => dx[i] += d,
+                Role::Input(k) => du[k] += d,
+                _ => unreachable!("checked above"),
+            }
+        }
+        if dx.iter().chain(&du).all(|d| *d == 0.0) {
+            out.fill(0.0);
+            return Ok(());
+        }
+        self.model.directional_derivative(&unknowns, &dx, &du, out)
     }
 }
 

@@ -92,14 +92,14 @@ pub trait FmuModel: Send {
     /// Checks bytes as [`Self::restore`] would, without restoring them (fmi2DeSerializeFMUstate).
     fn check_saved(&self, bytes: &[u8]) -> FmiResult;
 
-    /// d unknowns / d knowns . dv at the current point (the layer checked that each unknown is
-    /// an output or a state derivative, each known a state or an input, the seeds finite and
-    /// not all zero).
+    /// The directional derivative of each unknown (an output or a state derivative, the layer
+    /// checked) at the current point, for the seeds `dx` of the states and `du` of the inputs
+    /// (the layer summed the importer's seeds by state and input; not all zero).
     fn directional_derivative(
         &mut self,
         unknowns: &[&Variable],
-        knowns: &[&Variable],
-        dv: &[f64],
+        dx: &[f64],
+        du: &[f64],
         out: &mut [f64],
     ) -> FmiResult;
 

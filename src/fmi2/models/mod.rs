@@ -4,17 +4,18 @@
 //! - [`fin`]: the laminated fin (`LaminatedFin.fmu`), one table per film refinement.
 //! - [`servo`]: the chapter's PD servo with its reference (`Servo.fmu`).
 //! - [`hull`]: a one-degree-of-freedom hull in surge (`Hull.fmu`).
+//! - [`small`]: what the small models share.
 //!
-//! The two small models describe their parameters with [`Param`] and keep them in arrays.
+//! The two small models are their equations ([`small::Equations`]) on a shared core
+//! ([`small::Small`]); they describe their parameters with [`Param`].
 
 pub mod fin;
 pub mod hull;
 pub mod servo;
+pub mod small;
 
 use super::instance::{FmiError, FmiResult, Resolved};
-use super::model_description::guid;
 use super::variables::{Role, Table, Type, FIXED, TUNABLE};
-use std::sync::OnceLock;
 
 /// The identifiers of the FMUs this library serves.
 pub const IDENTIFIERS: [&str; 3] = [fin::MODEL_IDENTIFIER, servo::IDENTIFIER, hull::IDENTIFIER];
@@ -74,48 +75,12 @@ pub fn push_params(t: &mut Table, params: &[Param]) {
     }
 }
 
-/// The start values of parameters.
-pub fn starts<const N: usize>(params: &[Param; N]) -> [f64; N] {
-    params.map(|p| p.start)
-}
-
-/// A copy of `values` with a batch of parameter values set, each checked ([`Param::check`]);
-/// None in `inputs` for each input set (the caller applies them).
-pub fn set_batch<const N: usize>(
-    specs: &[Param; N],
-    values: &[f64; N],
-    batch: &[(&super::variables::Variable, f64)],
-    inputs: &mut [f64],
-) -> FmiResult<[f64; N]> {
-    let mut new = *values;
-    for &(v, x) in batch {
-        match v.role {
-            Role::Param(k) => {
-                specs[k].check(x)?;
-                new[k] = x;
-            }
-            Role::Input(k) => inputs[k] = x,
-            _ => unreachable!("the layer sets parameters and inputs only"),
-        }
-    }
-    Ok(new)
-}
-
 /// A small model's table and GUID, built once.
 pub struct Built {
     /// The table.
     pub table: Table,
     /// Its GUID.
     pub guid: String,
-}
-
-/// Builds a table once per process and keeps it with its GUID.
-pub fn built(cell: &'static OnceLock<Built>, make: fn() -> Table) -> &'static Built {
-    cell.get_or_init(|| {
-        let table = make();
-        let guid = guid(&table);
-        Built { table, guid }
-    })
 }
 
 /// The model and table of the FMU being instantiated with `fmu_guid` and `location` (the

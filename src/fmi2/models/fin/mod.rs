@@ -514,25 +514,13 @@ impl FmuModel for FinModel {
     fn directional_derivative(
         &mut self,
         unknowns: &[&Variable],
-        knowns: &[&Variable],
-        dv: &[f64],
+        dx: &[f64],
+        du: &[f64],
         out: &mut [f64],
     ) -> FmiResult {
         self.ensure_evaluated()?;
-        if dv.iter().all(|d| *d == 0.0) {
-            out.fill(0.0);
-            return Ok(());
-        }
         let model = self.sim.model();
-        let mut dir = vec![0.0; model.state_len()];
-        let mut dtau = 0.0;
-        for (v, d) in knowns.iter().zip(dv) {
-            match v.role {
-                Role::State(i) => dir[i] += d,
-                Role::Input(_) => dtau += d,
-                _ => unreachable!("the layer checked the knowns"),
-            }
-        }
+        let (dir, dtau) = (dx, du[0]);
         let t = match &mut self.tangent {
             Some(t) if t.fits(model) => t,
             slot => slot.insert(Tangent::new(model)),
@@ -542,7 +530,7 @@ impl FmuModel for FinModel {
             self.sim.state(),
             self.sim.input(),
             &mut self.ws,
-            &dir,
+            dir,
             dtau,
             t,
         )
