@@ -1425,6 +1425,8 @@ pub mod serial {
                 params: sp,
                 t,
                 input,
+                // Not serialized: the FMU has no swim-speed input yet (still water).
+                swim_speed: 0.0,
                 h_next,
                 y,
                 warm,

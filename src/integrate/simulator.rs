@@ -7,7 +7,8 @@ use super::tableau::{Tableau, DOPRI5, RK4, RK_GILL};
 use crate::model::contact::{contact_geometries, ContactGeom};
 use crate::model::film::{closure_norm, closure_residual, film_kinematics, Kinematics};
 use crate::model::{
-    derivatives, Integrator, Model, ModelError, ParamError, Params, State, Workspace,
+    derivatives, Inputs, Integrator, Model, ModelError, ParamError, Params, Powers, State,
+    Workspace,
 };
 use std::fmt;
 
@@ -16,7 +17,7 @@ pub const CLOSURE_LIMIT: f64 = 1e-5;
 /// Smallest step the adaptive integrator may take before it gives up [s].
 pub const MIN_STEP: f64 = 1e-10;
 /// Number of integrated energy terms appended to the state (see [`Energy`]).
-const N_ENERGY: usize = 6;
+const N_ENERGY: usize = 7;
 
 /// Energy integrated over the run [J], term by term as in [`crate::model::Powers`].
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -33,6 +34,24 @@ pub struct Energy {
     pub inertia_change: f64,
     /// Work of the Baumgarte closure correction.
     pub closure: f64,
+    /// Useful work delivered to the swimming body, the integral of U * thrust.
+    pub thrust: f64,
+}
+
+impl Energy {
+    /// The powers integrated into the energy account, in the order the simulator stores them
+    /// after the state: every term of [`Powers`] but the stored energy's rate.
+    fn rates(p: &Powers) -> [f64; N_ENERGY] {
+        [
+            p.actuator,
+            p.joint_damping,
+            p.contact_damping,
+            p.drag,
+            p.inertia_change,
+            p.closure,
+            p.thrust,
+        ]
+    }
 }
 
 /// Counters of the integration.
@@ -106,6 +125,8 @@ pub struct Snapshot {
     pub t: f64,
     /// Input torque held [N m].
     pub input: f64,
+    /// Swimming speed held [m/s].
+    pub swim_speed: f64,
     /// Next adaptive step [s].
     pub h_next: f64,
     /// State and energy accumulators.
@@ -134,6 +155,7 @@ pub struct Simulator {
     y: Vec<f64>,
     t: f64,
     input: f64,
+    swim_speed: f64,
     rk: ExplicitRk,
     y_new: Vec<f64>,
     err: Vec<f64>,
@@ -166,6 +188,7 @@ impl Simulator {
             y,
             t: 0.0,
             input: 0.0,
+            swim_speed: 0.0,
             y_new: vec![0.0; n],
             err: vec![0.0; n],
             h_next: 0.0,
@@ -223,6 +246,23 @@ impl Simulator {
         self.input
     }
 
+    /// Swimming speed U of the body (toward -y) held over the next steps [m/s]; 0, the body
+    /// held in still water, until set. Negative for a body backing up. A non-finite speed is
+    /// held too, and refused by the next evaluation ([`ModelError::NonFiniteSwimSpeed`]).
+    pub fn set_swim_speed(&mut self, u: f64) {
+        self.swim_speed = u;
+    }
+
+    /// The swimming speed held [m/s].
+    pub fn swim_speed(&self) -> f64 {
+        self.swim_speed
+    }
+
+    /// The inputs held: the torque and the swimming speed.
+    pub fn inputs(&self) -> Inputs {
+        Inputs::new(self.input, self.swim_speed)
+    }
+
     /// The state `[theta, omega, film angles]`.
     pub fn state(&self) -> &[f64] {
         &self.y[..self.model.state_len()]
@@ -244,6 +284,7 @@ impl Simulator {
             drag: e[3],
             inertia_change: e[4],
             closure: e[5],
+            thrust: e[6],
         }
     }
 
@@ -267,7 +308,8 @@ impl Simulator {
     pub fn evaluate_into(&mut self, dy: &mut [f64]) -> Result<&Workspace, SimError> {
         let ns = self.model.state_len();
         self.stats.evaluations += 1;
-        derivatives(&self.model, &self.y[..ns], self.input, &mut self.ws, dy)
+        let inputs = self.inputs();
+        derivatives(&self.model, &self.y[..ns], inputs, &mut self.ws, dy)
             .map_err(|cause| SimError::Model { t: self.t, cause })?;
         Ok(&self.ws)
     }
@@ -383,16 +425,17 @@ impl Simulator {
             y_new,
             err,
             input,
+            swim_speed,
             stats,
             t,
             ..
         } = self;
-        let input = *input;
+        let inputs = Inputs::new(*input, *swim_speed);
         let mut f = |_t: f64, yy: &[f64], dy: &mut [f64]| -> Result<(), ModelError> {
             stats.evaluations += 1;
-            derivatives(model, &yy[..ns], input, ws, &mut dy[..ns])?;
+            derivatives(model, &yy[..ns], inputs, ws, &mut dy[..ns])?;
             // The integrated terms: all but the stored energy's rate.
-            dy[ns..].copy_from_slice(&ws.powers.terms()[..N_ENERGY]);
+            dy[ns..].copy_from_slice(&Energy::rates(&ws.powers));
             Ok(())
         };
         rk.step(&mut f, *t, y, h, y_new, err)
@@ -519,6 +562,7 @@ impl Simulator {
             params: self.model.params.clone(),
             t: self.t,
             input: self.input,
+            swim_speed: self.swim_speed,
             h_next: self.h_next,
             y: self.y.clone(),
             warm: self.ws.film_rates().to_vec(),
@@ -539,6 +583,7 @@ impl Simulator {
         self.set_params(s.params.clone())?;
         self.t = s.t;
         self.input = s.input;
+        self.swim_speed = s.swim_speed;
         self.h_next = s.h_next;
         self.y.copy_from_slice(&s.y);
         self.ws.solver.u.as_mut_slice().copy_from_slice(&s.warm);

@@ -1,8 +1,10 @@
 //! Hydrodynamic drag on the film links only (Eqs. 12-14): one-sided, outward motion only.
 //!
 //! Each physical link (right links 1..n+1, left links 1..n-1; left link n is right link n+1)
-//! takes `f = -c v_perp |v_perp| n_out` at its midpoint when `v_perp = v . n_out > 0`, and no
-//! force when it moves inward (the enclosed fluid moves with it), `c = 1/2 C_d rho_w d l`.
+//! takes `f = -c v_perp |v_perp| n_out` at its midpoint when `v_perp = (v - w) . n_out > 0`,
+//! and no force when it moves inward relative to the water (the enclosed fluid moves with
+//! it), `c = 1/2 C_d rho_w d l`. `w = (0, U)` is the water streaming past a body that swims
+//! toward -y at speed U (zero for a body held in still water).
 
 use super::film::{FilmLayout, Kinematics};
 use super::vec2::{add, scale, sub, V2};
@@ -48,6 +50,16 @@ pub fn drag_links(f: &FilmLayout, kin: &Kinematics, out: &mut [DragLink]) {
             last_joint: n + 1 + k,
         };
     }
+}
+
+/// The constant part of a link's normal speed relative to the water, `-w . n_out` with the
+/// stream `w = (0, U)` past a body swimming toward -y at `swim_speed` U [m/s].
+///
+/// Written `0 - U n_y` so that it is +0 at U = 0 whatever the sign of n_y, the offset the
+/// drag rows had before the stream was modelled: at U = 0 every row value keeps every bit
+/// (`-U n_y` alone would be -0 for n_y > 0, and -0 + -0 keeps the sign that -0 + 0 drops).
+pub fn stream_offset(swim_speed: f64, n_out: V2) -> f64 {
+    0.0 - swim_speed * n_out[1]
 }
 
 /// Drag force magnitude along -n_out for an outward normal speed `v_perp` [N].

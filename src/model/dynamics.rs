@@ -1,4 +1,4 @@
-//! `derivatives(model, y, tau, ws, dy)`: the stages in order, and the energy account.
+//! `derivatives(model, y, inputs, ws, dy)`: the stages in order, and the energy account.
 //!
 //! 1. film kinematics and closure (film.rs)   2. contact geometry (contact.rs)
 //! 3. drag links (drag.rs)                    4. the consistent rate solve (rates.rs)
@@ -8,7 +8,7 @@
 //! Each stage's results stay in the [`Workspace`] so that they can be read as outputs.
 
 use super::contact::{contact_geometries, fin_rate_factor, ContactGeom, Penalty};
-use super::drag::{drag_force, drag_links, DragLink};
+use super::drag::{drag_force, drag_links, stream_offset, DragLink};
 use super::film::{
     closure_jacobian, closure_norm, closure_residual, film_kinematics, FilmLayout, Kinematics,
 };
@@ -51,10 +51,40 @@ impl Model {
     }
 }
 
+/// The inputs of an evaluation: the actuator torque and the body's swimming speed.
+///
+/// A bare torque converts into inputs at swim speed 0 (`Inputs::from(tau)`), so the model in
+/// still water is called as before with the torque alone.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Inputs {
+    /// Actuator torque tau_A asked for (clamped to +-tau_max in the plant) [N m].
+    pub tau: f64,
+    /// Swimming speed U of the body toward -y [m/s]: in the body's frame the water streams
+    /// past at (0, U). Negative for a body backing up.
+    pub swim_speed: f64,
+}
+
+impl Inputs {
+    /// The torque `tau` at swimming speed `swim_speed`.
+    pub fn new(tau: f64, swim_speed: f64) -> Self {
+        Inputs { tau, swim_speed }
+    }
+}
+
+impl From<f64> for Inputs {
+    /// The torque alone: the body held in still water (swim speed 0).
+    fn from(tau: f64) -> Self {
+        Inputs {
+            tau,
+            swim_speed: 0.0,
+        }
+    }
+}
+
 /// Power flows at one instant [W]. With `stored_rate` the rate of change of fin kinetic +
 /// film elastic + contact elastic energy, they balance exactly (up to the rate solve's
 /// tolerance): `actuator + inertia_change + closure = stored_rate + joint_damping +
-/// contact_damping + drag`.
+/// contact_damping + drag + thrust`.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Powers {
     /// Actuator power tau_applied * omega.
@@ -64,7 +94,8 @@ pub struct Powers {
     /// Dissipated by contact damping, sum (F - K_p D) dD/dt over touching joints (>= 0): the
     /// damper's B_p (dD/dt)^2, or the spring energy lost where the force law clips at zero.
     pub contact_damping: f64,
-    /// Dissipated by drag, sum c max(0, v_perp)^3 (>= 0).
+    /// Dissipated by drag, sum c max(0, v_perp)^3 (>= 0), with v_perp the outward normal
+    /// speed of a link relative to the water.
     pub drag: f64,
     /// 1/2 dI_F/dt omega^2: the kinetic energy change the chapter's fin equation leaves
     /// unbalanced by neglecting dI_F/dt (the fin equation is the chapter's; this term is
@@ -74,11 +105,14 @@ pub struct Powers {
     pub closure: f64,
     /// d/dt of stored energy (fin kinetic + film elastic + contact elastic).
     pub stored_rate: f64,
+    /// Useful power delivered to the swimming body, U * thrust (zero at U = 0): the rest of
+    /// the film's power into the water once the drag's dissipation is taken out.
+    pub thrust: f64,
 }
 
 impl Powers {
     /// Names of the terms, in the order of [`Powers::terms`].
-    pub const NAMES: [&'static str; 7] = [
+    pub const NAMES: [&'static str; 8] = [
         "actuator",
         "joint_damping",
         "contact_damping",
@@ -86,10 +120,11 @@ impl Powers {
         "inertia_change",
         "closure",
         "stored_rate",
+        "thrust",
     ];
 
     /// The terms in a fixed order (see [`Powers::NAMES`]) [W].
-    pub fn terms(&self) -> [f64; 7] {
+    pub fn terms(&self) -> [f64; 8] {
         [
             self.actuator,
             self.joint_damping,
@@ -98,6 +133,7 @@ impl Powers {
             self.inertia_change,
             self.closure,
             self.stored_rate,
+            self.thrust,
         ]
     }
 }
@@ -137,6 +173,13 @@ pub struct Loads {
     pub base_left: V2,
 }
 
+impl Loads {
+    /// Thrust on the body along its swimming direction -y, `-hydro_y` [N].
+    pub fn thrust(&self) -> f64 {
+        -self.hydro[1]
+    }
+}
+
 /// Scratch and per-stage results; reusable, sized once for a layout.
 #[derive(Debug, Clone)]
 pub struct Workspace {
@@ -161,7 +204,8 @@ pub struct Workspace {
     pub contact_force: Vec<f64>,
     /// Stage 5: penetration rate at every joint (0 where D <= 0) [m/s].
     pub depth_rate: Vec<f64>,
-    /// Stage 5: outward normal speed of every link [m/s].
+    /// Stage 5: outward normal speed of every link relative to the water, `(v_mid - w) .
+    /// n_out` with the stream `w = (0, U)` [m/s].
     pub link_speed: Vec<f64>,
     /// Stage 5: drag force magnitude on every link [N].
     pub drag_force: Vec<f64>,
@@ -213,6 +257,8 @@ pub enum ModelError {
     },
     /// The input torque is not finite.
     NonFiniteInput,
+    /// The input swimming speed is not finite.
+    NonFiniteSwimSpeed,
     /// The film rate solve failed.
     Rates(RateError),
     /// A film joint is bent to +-180 degrees from rest (its spring torque is infinite).
@@ -227,6 +273,7 @@ impl fmt::Display for ModelError {
         match self {
             ModelError::NonFiniteState { index } => write!(f, "state entry {index} is not finite"),
             ModelError::NonFiniteInput => write!(f, "input torque tau_A is not finite"),
+            ModelError::NonFiniteSwimSpeed => write!(f, "input swim speed U is not finite"),
             ModelError::Rates(e) => write!(f, "{e}"),
             ModelError::Folded { joint } => {
                 write!(f, "film joint {joint} is folded to 180 degrees from rest")
@@ -254,24 +301,42 @@ fn chain_velocities(pts: &[V2], u: &[f64], out: &mut [V2]) {
     }
 }
 
-/// Evaluates the state derivative `dy` at state `y` with input torque `tau_in`.
+/// Evaluates the state derivative `dy` at state `y` with the `inputs`: an [`Inputs`], or a
+/// bare torque tau_A (swim speed 0).
 ///
 /// Stage results are left in `ws`; the previous film rates in `ws` are the warm start.
 pub fn derivatives(
     model: &Model,
     y: &[f64],
-    tau_in: f64,
+    inputs: impl Into<Inputs>,
+    ws: &mut Workspace,
+    dy: &mut [f64],
+) -> Result<(), ModelError> {
+    evaluate(model, y, inputs.into(), ws, dy)
+}
+
+fn evaluate(
+    model: &Model,
+    y: &[f64],
+    inputs: Inputs,
     ws: &mut Workspace,
     dy: &mut [f64],
 ) -> Result<(), ModelError> {
     let p = &model.params;
     let f = &model.film;
     let n = f.n;
+    let Inputs {
+        tau: tau_in,
+        swim_speed,
+    } = inputs;
     if let Some(index) = y.iter().position(|v| !v.is_finite()) {
         return Err(ModelError::NonFiniteState { index });
     }
     if !tau_in.is_finite() {
         return Err(ModelError::NonFiniteInput);
+    }
+    if !swim_speed.is_finite() {
+        return Err(ModelError::NonFiniteSwimSpeed);
     }
     let st = State::view(y);
     let (theta, omega, q) = (st.theta(), st.omega(), st.film());
@@ -322,11 +387,12 @@ pub fn derivatives(
     }
     solver.clear_rows();
     for link in ws.links.iter() {
+        // The row's value is the speed relative to the water: the stream enters as a constant.
         solver.push_row(Row {
             kind: RowKind::Drag,
             last: Some(link.last_joint),
             psi: row_features(link.mid, link.n_out, 1.0),
-            offset: 0.0,
+            offset: stream_offset(swim_speed, link.n_out),
             depth: 0.0,
         });
     }
@@ -421,6 +487,7 @@ pub fn derivatives(
         base_right: [on_chain[0][0] + lambda[0], on_chain[0][1] + lambda[1]],
         base_left: [on_chain[1][0] - lambda[0], on_chain[1][1] - lambda[1]],
     };
+    let thrust = ws.loads.thrust();
 
     // 8. Power flows.
     let elastic_rate: f64 = solver.kappa.iter().zip(u).map(|(k, v)| k * v).sum();
@@ -442,6 +509,9 @@ pub fn derivatives(
             + 0.5 * i_f_rate * omega * omega
             + elastic_rate
             + contact_stored_rate,
+        // The film's power into the water, -sum f_D . v_mid, less the drag's dissipation
+        // sum f_D v_perp: the stream's share, U sum c v_perp^2 n_out,y = U thrust.
+        thrust: swim_speed * thrust,
     };
 
     dy[0] = omega;

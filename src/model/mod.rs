@@ -12,7 +12,9 @@ pub mod state;
 pub mod tangent;
 pub mod vec2;
 
-pub use dynamics::{derivatives, stored_energy, Loads, Model, ModelError, Powers, Workspace};
+pub use dynamics::{
+    derivatives, stored_energy, Inputs, Loads, Model, ModelError, Powers, Workspace,
+};
 pub use params::{Integrator, ParamError, Params, GF_CM2, REAL_PARAMS};
 pub use state::State;
 pub use tangent::{tangent, Tangent};

@@ -1,7 +1,7 @@
 //! The film's joint rates: the consistent solve of the massless film's rate equations.
 //!
 //! With the fin's state known, the film rates u minimise the strictly convex
-//! `Phi(u) = 1/2 b |u|^2 + kappa . u + sum_drag (c/3) max(0, a.u)^3
+//! `Phi(u) = 1/2 b |u|^2 + kappa . u + sum_drag (c/3) max(0, a.u + e)^3
 //!          + sum_contact 1/(2 B_p) max(0, K_p D + B_p (a.u + e))^2`
 //! under the closure constraint `G u = -beta g`. Its stationarity conditions are the rate
 //! equations `B u + K tan(Dtheta/2) = tau(u) + G^T lambda`, so the minimiser is the unique
@@ -42,7 +42,8 @@ pub struct Row {
     pub last: Option<usize>,
     /// Row features `psi`: entry j of the row is `phi_j . psi`.
     pub psi: [f64; 3],
-    /// Constant part of the row's value (the fin's share of dD/dt; 0 for drag) [m/s].
+    /// Constant part of the row's value (the fin's share of dD/dt; for drag, the water's
+    /// stream seen along the link's normal, `-U n_out,y`, 0 in still water) [m/s].
     pub offset: f64,
     /// Penetration D of a contact row (0 for drag) [m].
     pub depth: f64,

@@ -22,7 +22,7 @@
 //! contributes nothing.
 
 use super::contact::fin_rate_factor;
-use super::dynamics::{FinResult, Loads, Model, ModelError, Powers, Workspace};
+use super::dynamics::{FinResult, Inputs, Loads, Model, ModelError, Powers, Workspace};
 use super::film::{FilmLayout, Kinematics};
 use super::fin::applied_torque;
 use super::fluid::fluid_inertia_tangent;
@@ -30,7 +30,7 @@ use super::rates::RowKind;
 use super::state::State;
 use super::vec2::{add, cross, dot, norm, rot90, scale, sub, V2};
 
-/// The directional derivatives of one evaluation along a direction of the state and the input,
+/// The directional derivatives of one evaluation along a direction of the state and the inputs,
 /// field by field as in [`Workspace`]: each field is the derivative of the field of the same
 /// name there. Reusable, sized once for a layout.
 #[derive(Debug, Clone)]
@@ -191,23 +191,44 @@ fn prefix_sums(split: usize, w: &[f64], feature: impl Fn(usize) -> [f64; 3], out
 }
 
 /// The directional derivative of [`derivatives`](super::dynamics::derivatives) at state `y`
-/// and input `tau_in` along the state direction `dir` and the input direction `dtau`, into
-/// `t` (`t.dy` is the derivative of the state derivative; every other field the derivative
-/// of the [`Workspace`] field of the same name).
+/// and `inputs` along the state direction `dir` and the input direction `dinputs` (each an
+/// [`Inputs`], or a bare torque for swim speed 0 and no change of it), into `t` (`t.dy` is
+/// the derivative of the state derivative; every other field the derivative of the
+/// [`Workspace`] field of the same name).
 ///
-/// `ws` must hold a successful evaluation at exactly `(y, tau_in)` (the rate solver's
+/// `ws` must hold a successful evaluation at exactly `(y, inputs)` (the rate solver's
 /// solution is the linearisation point); only its rate solver's scratch is changed, never the
 /// solution or any result. O(n) per direction: one KKT solve with the solver's articulated-
 /// body factorisation at the solution.
 pub fn tangent(
     model: &Model,
     y: &[f64],
-    tau_in: f64,
+    inputs: impl Into<Inputs>,
     ws: &mut Workspace,
     dir: &[f64],
-    dtau: f64,
+    dinputs: impl Into<Inputs>,
     t: &mut Tangent,
 ) -> Result<(), ModelError> {
+    tangent_at(model, y, inputs.into(), ws, dir, dinputs.into(), t)
+}
+
+fn tangent_at(
+    model: &Model,
+    y: &[f64],
+    inputs: Inputs,
+    ws: &mut Workspace,
+    dir: &[f64],
+    dinputs: Inputs,
+    t: &mut Tangent,
+) -> Result<(), ModelError> {
+    let Inputs {
+        tau: tau_in,
+        swim_speed,
+    } = inputs;
+    let Inputs {
+        tau: dtau,
+        swim_speed: dswim,
+    } = dinputs;
     let p = &model.params;
     let f = &model.film;
     let n = f.n;
@@ -318,7 +339,9 @@ pub fn tangent(
                 let link = &ws.links[r];
                 let (m, nv) = (link.mid, link.n_out);
                 let (dm, dn) = (t.link_mid[r], t.link_normal[r]);
-                ([cross(dm, nv) + cross(m, dn), -dn[1], dn[0]], 0.0, 0.0)
+                // The stream's offset -U n_y: d = -(dU n_y + U dn_y) (+0 when both vanish).
+                let doffset = 0.0 - (dswim * nv[1] + swim_speed * dn[1]);
+                ([cross(dm, nv) + cross(m, dn), -dn[1], dn[0]], doffset, 0.0)
             }
             RowKind::Contact => {
                 let (j, c) = contact_joints
@@ -501,6 +524,7 @@ pub fn tangent(
         base_right: add(on_chain[0], lambda),
         base_left: sub(on_chain[1], lambda),
     };
+    let (thrust, dthrust) = (ws.loads.thrust(), t.loads.thrust());
 
     // 8. Power flows.
     let elastic_rate: f64 = (0..nj)
@@ -529,6 +553,7 @@ pub fn tangent(
             + i_f_rate * omega * omega_dir
             + elastic_rate
             + contact_stored_rate,
+        thrust: dswim * thrust + swim_speed * dthrust,
     };
 
     t.dy[0] = omega_dir;
