@@ -43,9 +43,12 @@ pub struct Experiment {
     pub t_end: f64,
     /// Servo period: the torque is computed at these instants and held [s] (0.001).
     pub control_period: f64,
-    /// Start of the window the amplitude, tracking and saturation figures are taken over [s]
-    /// (0.5: the motion is periodic from the second cycle at 2 Hz).
+    /// Start of the window the amplitude, tracking, saturation and thrust figures are taken
+    /// over [s] (0.5: the motion is periodic from the second cycle at 2 Hz).
     pub window_start: f64,
+    /// Swimming speed of the body toward -y, held over the run [m/s] (0: held in still
+    /// water; negative: backing up).
+    pub swim_speed: f64,
 }
 
 impl Default for Experiment {
@@ -57,6 +60,7 @@ impl Default for Experiment {
             t_end: 3.0,
             control_period: 1e-3,
             window_start: 0.5,
+            swim_speed: 0.0,
         }
     }
 }
@@ -82,6 +86,8 @@ pub struct Sample {
     pub inertia_fluid: f64,
     /// Largest joint contact force now [N].
     pub contact_force_max: f64,
+    /// Thrust on the body, `-F_hydro_y` [N].
+    pub thrust: f64,
     /// Closure residual [m].
     pub closure: f64,
     /// Power flows [W].
@@ -101,6 +107,9 @@ pub struct Summary {
     pub rms_tracking_error_deg: f64,
     /// Fraction of control instants in the window at which the torque saturates.
     pub saturation_fraction: f64,
+    /// Time mean of the thrust over the window (trapezoidal rule on the control instants;
+    /// over whole cycles, the cycle mean) [N].
+    pub mean_thrust: f64,
     /// Largest joint contact force over the run [N].
     pub peak_contact_force: f64,
     /// Smallest I_F over the run [kg m^2].
@@ -109,8 +118,9 @@ pub struct Summary {
     pub inertia_fluid_max: f64,
     /// Largest closure residual over the run (every internal step) [m].
     pub closure_max: f64,
-    /// Start of the window the amplitude, tracking and saturation figures were taken over [s]:
-    /// [`Experiment::window_start`], or 0 (the whole run) for a run that ends before it.
+    /// Start of the window the amplitude, tracking, saturation and thrust figures were taken
+    /// over [s]: [`Experiment::window_start`], or 0 (the whole run) for a run that ends before
+    /// it.
     pub window_start: f64,
     /// Energy account at the end [J].
     pub energy: Energy,
@@ -281,7 +291,14 @@ impl Experiment {
                 self.control_period
             )));
         }
+        if !self.swim_speed.is_finite() {
+            return Err(RunError::Settings(format!(
+                "swim speed = {} must be finite",
+                self.swim_speed
+            )));
+        }
         let mut sim = Simulator::new(self.params.clone(), self.refine).map_err(RunError::Params)?;
+        sim.set_swim_speed(self.swim_speed);
         let steps = self.control_steps();
         let mut samples = Vec::with_capacity(steps + 1);
         let mut stored = (0.0, 0.0);
@@ -302,6 +319,7 @@ impl Experiment {
                 tau_p: ws.fin.tau_p,
                 inertia_fluid: ws.fin.inertia_fluid,
                 contact_force_max: ws.contact_force.iter().cloned().fold(0.0, f64::max),
+                thrust: ws.loads.thrust(),
                 closure: ws.closure_norm,
                 powers: ws.powers,
             };
@@ -356,6 +374,15 @@ pub fn summarise(
         window_start
     };
     let nw = win.len().max(1) as f64;
+    // Trapezoidal time mean (the samples are the control instants, equally spaced).
+    let mean_thrust = match win.as_slice() {
+        [] => 0.0,
+        [only] => only.thrust,
+        [first, inner @ .., last] => {
+            (0.5 * (first.thrust + last.thrust) + inner.iter().map(|s| s.thrust).sum::<f64>())
+                / (inner.len() + 1) as f64
+        }
+    };
     let mean_sq_err = win
         .iter()
         .map(|s| (s.theta_d - s.theta).powi(2))
@@ -367,6 +394,7 @@ pub fn summarise(
         amplitude_min_deg: (min(&mut win.iter().map(|s| s.theta)) - c).to_degrees(),
         rms_tracking_error_deg: mean_sq_err.sqrt().to_degrees(),
         saturation_fraction: win.iter().filter(|s| s.saturated).count() as f64 / nw,
+        mean_thrust,
         peak_contact_force: max(&mut samples.iter().map(|s| s.contact_force_max)).max(0.0),
         inertia_fluid_min: min(&mut samples.iter().map(|s| s.inertia_fluid)),
         inertia_fluid_max: max(&mut samples.iter().map(|s| s.inertia_fluid)),

@@ -1,7 +1,7 @@
 //! `lamfin`: runs the chapter's experiment on the laminated fin model and prints its figures.
 //!
-//! `lamfin run` (EI = 3.14 gf cm^2, 3 s, RK-Gill 1 ms), `lamfin run --all-films` (the
-//! chapter's three films, one row each), `lamfin params` (the defaults as JSON, keyed by the
+//! `lamfin run` (EI = 3.14 gf cm^2, 3 s, RK-Gill 1 ms, the body held in still water; `--swim-speed`
+//! sets the body swimming), `lamfin run --all-films` (the chapter's three films, one row each), `lamfin params` (the defaults as JSON, keyed by the
 //! FMU's variable names: the file is a dictionary of FMU start values).
 //!
 //! Every numeric flag takes a value that starts with a hyphen (`--t-end -1` reaches the check
@@ -65,6 +65,11 @@ struct RunArgs {
     /// Run the chapter's three films (3.14, 31.4, 314 gf cm^2) and print one table.
     #[arg(long)]
     all_films: bool,
+    /// Swimming speed U of the body [m/s]: it moves toward -y (the fin points to +y, pivot to
+    /// tail), so the water streams past at (0, U) and the film's drag acts on its speed
+    /// relative to the water. 0 holds the body in still water; negative backs it up.
+    #[arg(long, default_value = "0", allow_hyphen_values = true, value_parser = number)]
+    swim_speed: Number,
 }
 
 /// A number given on the command line, with the text typed (for the error messages).
@@ -129,6 +134,12 @@ fn check_flags(args: &RunArgs) -> Result<(), String> {
     if args.refine == 0 {
         return Err("--refine 0: must be at least 1".into());
     }
+    if !args.swim_speed.value.is_finite() {
+        return Err(format!(
+            "--swim-speed {}: must be finite",
+            args.swim_speed.text
+        ));
+    }
     Ok(())
 }
 
@@ -175,6 +186,7 @@ fn run(args: RunArgs) -> Result<(), String> {
         params: base.clone(),
         refine: args.refine,
         t_end: args.t_end.value,
+        swim_speed: args.swim_speed.value,
         ..Experiment::default()
     };
     let mut rows = Vec::new();
@@ -209,17 +221,18 @@ fn run(args: RunArgs) -> Result<(), String> {
         .map_or(setup.window_start, |r| r.0.window_start);
     if window < setup.window_start {
         println!(
-            "window for amplitude, tracking and saturation: the whole run (it ends before \
+            "window for amplitude, tracking, saturation and thrust: the whole run (it ends before \
              t = {} s, where the periodic motion starts: these figures include the start-up \
              transient); other figures: whole run",
             setup.window_start
         );
     } else {
         println!(
-            "window for amplitude, tracking and saturation: t >= {window} s; other figures: whole run"
+            "window for amplitude, tracking, saturation and thrust: t >= {window} s; other figures: whole run"
         );
     }
     print_table(&rows);
+    print_thrust(&rows, setup.swim_speed);
     Ok(())
 }
 
@@ -295,12 +308,30 @@ fn print_table(rows: &[(Summary, f64)]) {
     }
 }
 
+/// The thrust on the body over the figures' window, and the useful power at the swim speed.
+fn print_thrust(rows: &[(Summary, f64)], swim_speed: f64) {
+    println!(
+        "thrust on the body (-F_hydro_y), time mean over the window, swimming at U = {} m/s:",
+        shortest(swim_speed)
+    );
+    println!("{:>9} {:>11} {:>11}", "EI", "thrust", "U thrust");
+    println!("{:>9} {:>11} {:>11}", "gf.cm2", "N", "W");
+    for (s, _) in rows {
+        println!(
+            "{:>9} {:>11.4e} {:>11.4e}",
+            shortest(s.ei_gfcm2),
+            s.mean_thrust,
+            swim_speed * s.mean_thrust
+        );
+    }
+}
+
 fn write_csv(path: &Path, run: &Run) -> std::io::Result<()> {
     let mut w = std::io::BufWriter::new(std::fs::File::create(path)?);
     let powers: Vec<String> = Powers::NAMES.iter().map(|n| format!("P_{n}")).collect();
     writeln!(
         w,
-        "t,theta,omega,theta_d,tau_A,tau_p,I_F,{}",
+        "t,theta,omega,theta_d,tau_A,tau_p,I_F,{},thrust",
         powers.join(",")
     )?;
     for s in &run.samples {
@@ -315,6 +346,7 @@ fn write_csv(path: &Path, run: &Run) -> std::io::Result<()> {
         ]
         .iter()
         .chain(s.powers.terms().iter())
+        .chain([s.thrust].iter())
         .map(|&v| shortest(v))
         .collect::<Vec<_>>()
         .join(",");
