@@ -187,6 +187,7 @@ fn csv_numbers_are_the_shortest_exact_ones() {
         ]
         .into_iter()
         .chain(s.powers.terms())
+        .chain([s.thrust])
         .collect();
         let cells: Vec<&str> = line.split(',').collect();
         assert_eq!(cells.len(), want.len(), "{line}");
@@ -206,9 +207,10 @@ fn csv_numbers_are_the_shortest_exact_ones() {
             n += 1;
         }
     }
-    assert_eq!(n, run.samples.len() * 14);
-    // 3001 rows of 14 numbers: 838,561 bytes with `{}` (up to 68 characters a number), now
-    // 780,440; most numbers are 17 significant digits either way, the tiny powers are not.
+    assert_eq!(n, run.samples.len() * 16);
+    // 3001 rows of 16 numbers: 915,911 bytes with `{}` (up to 68 characters a number), 850,012
+    // as written (of 14 numbers, before the thrust and its power: 838,561 and 780,440); most
+    // numbers are 17 significant digits either way, the tiny powers are not.
     eprintln!(
         "CSV of 3 s at the defaults: {} bytes ({plain_bytes} with plain digits), longest number {longest} characters",
         text.len()
@@ -371,4 +373,52 @@ fn refine_reaches_the_run_and_all_films_writes_one_csv_per_film() {
         assert_eq!(text.lines().count(), 12, "{}", f.display());
     }
     assert!(!csv.exists(), "the un-suffixed name is not written");
+}
+
+/// `--swim-speed`: refused unless finite (by flag and value), negative values reach the model,
+/// and the thrust table prints the library's window mean and U times it.
+#[test]
+fn swim_speed_reaches_the_run_and_the_thrust_table_prints_the_librarys_figure() {
+    for bad in ["nan", "inf", "-inf"] {
+        let err = failure(&["run", "--t-end", "0.05", "--swim-speed", bad]);
+        assert!(
+            err.contains("--swim-speed") && err.contains(bad) && err.contains("must be finite"),
+            "{err}"
+        );
+    }
+    for u in [0.05, -0.05] {
+        let text = stdout(&lamfin(&[
+            "run",
+            "--t-end",
+            "0.75",
+            "--swim-speed",
+            &u.to_string(),
+        ]));
+        assert!(text.contains(&format!("swimming at U = {u} m/s")), "{text}");
+        let row: Vec<f64> = text
+            .lines()
+            .skip_while(|l| !l.starts_with("thrust on the body"))
+            .filter_map(|l| {
+                l.split_whitespace()
+                    .map(|w| w.parse::<f64>().ok())
+                    .collect::<Option<Vec<_>>>()
+            })
+            .find(|r| r.len() == 3)
+            .unwrap_or_else(|| panic!("no thrust row in\n{text}"));
+        let want = Experiment {
+            t_end: 0.75,
+            swim_speed: u,
+            ..Experiment::default()
+        }
+        .run()
+        .unwrap()
+        .summary
+        .mean_thrust;
+        assert_eq!(row[0], 3.14);
+        assert!(
+            (row[1] - want).abs() <= 5e-5 * want.abs(),
+            "{row:?} vs {want}"
+        );
+        assert!((row[2] - u * want).abs() <= 5e-5 * want.abs(), "{row:?}");
+    }
 }

@@ -93,12 +93,7 @@ fn midpoint_velocities(f: &FilmLayout, q: &[f64], u: &[f64]) -> Vec<V2> {
 }
 
 /// The one-sided law on independent data: (normal speeds, drag magnitudes, water force).
-fn independent_drag(
-    m: &Model,
-    y: &[f64],
-    u: &[f64],
-    swim_speed: f64,
-) -> (Vec<f64>, Vec<f64>, V2) {
+fn independent_drag(m: &Model, y: &[f64], u: &[f64], swim_speed: f64) -> (Vec<f64>, Vec<f64>, V2) {
     let f = &m.film;
     let mut kin = Kinematics::new(f);
     film_kinematics(f, &y[2..], &mut kin);
@@ -147,8 +142,8 @@ fn drag_is_the_one_sided_law_on_each_links_speed_relative_to_the_water() {
                 }
             }
             let hmax = hydro[0].abs().max(hydro[1].abs()).max(1e-15);
-            for i in 0..2 {
-                worst.2 = worst.2.max((ws.loads.hydro[i] - hydro[i]).abs() / hmax);
+            for (got, want) in ws.loads.hydro.iter().zip(hydro) {
+                worst.2 = worst.2.max((got - want).abs() / hmax);
             }
             worst.3 = worst.3.max((ws.loads.thrust() + hydro[1]).abs() / hmax);
         }
@@ -157,13 +152,28 @@ fn drag_is_the_one_sided_law_on_each_links_speed_relative_to_the_water() {
             worst.0, worst.1, worst.2, worst.3
         );
         // Measured: at most 2.2e-10, 4.6e-10, 4.6e-10 and 8.3e-11 (the differences' error).
-        assert!(worst.0 < 1e-8, "U = {swim_speed}: link speeds {:e}", worst.0);
-        assert!(worst.1 < 1e-8, "U = {swim_speed}: drag forces {:e}", worst.1);
-        assert!(worst.2 < 1e-8, "U = {swim_speed}: water force {:e}", worst.2);
+        assert!(
+            worst.0 < 1e-8,
+            "U = {swim_speed}: link speeds {:e}",
+            worst.0
+        );
+        assert!(
+            worst.1 < 1e-8,
+            "U = {swim_speed}: drag forces {:e}",
+            worst.1
+        );
+        assert!(
+            worst.2 < 1e-8,
+            "U = {swim_speed}: water force {:e}",
+            worst.2
+        );
         assert!(worst.3 < 1e-8, "U = {swim_speed}: thrust {:e}", worst.3);
     }
     // Both branches of the law were met, many times.
-    assert!(outward > 200 && inward > 200, "{outward} outward, {inward} inward");
+    assert!(
+        outward > 200 && inward > 200,
+        "{outward} outward, {inward} inward"
+    );
 }
 
 /// A film held still (joint damping 1e6 times the chapter's: rates of order 1e-9 rad/s) in a
@@ -219,7 +229,11 @@ fn a_still_film_in_a_stream_takes_c_u_squared_on_the_faces_the_stream_meets() {
     }
     // In still water the still film feels nothing.
     let (ws, _) = eval(&m, &y, Inputs::new(0.0, 0.0));
-    assert!(ws.drag_force.iter().all(|&d| d < 1e-12 * c), "{:?}", ws.drag_force);
+    assert!(
+        ws.drag_force.iter().all(|&d| d < 1e-12 * c),
+        "{:?}",
+        ws.drag_force
+    );
 }
 
 /// Mirror-exact rest angles and the mirrored servo reference, in a stream that is its own
@@ -274,5 +288,8 @@ fn mirrored_runs_give_mirrored_drag_link_by_link() {
     // Measured: 5.7e-10 N of 2.0e-2 N (the closure drift is not mirrored: model_symmetry.rs).
     assert!(fmax > 1e-3, "no drag to compare: {fmax:e} N");
     assert!(worst < 1e-6 * fmax, "drag not mirrored: {worst:e} N");
-    assert!(worst_thrust < 1e-6 * fmax, "water force not mirrored: {worst_thrust:e} N");
+    assert!(
+        worst_thrust < 1e-6 * fmax,
+        "water force not mirrored: {worst_thrust:e} N"
+    );
 }

@@ -68,8 +68,8 @@ struct RunArgs {
     /// Swimming speed U of the body [m/s]: it moves toward -y (the fin points to +y, pivot to
     /// tail), so the water streams past at (0, U) and the film's drag acts on its speed
     /// relative to the water. 0 holds the body in still water; negative backs it up.
-    #[arg(long, default_value = "0", allow_hyphen_values = true, value_parser = number)]
-    swim_speed: Number,
+    #[arg(long, default_value = "0", allow_hyphen_values = true, value_parser = finite)]
+    swim_speed: f64,
 }
 
 /// A number given on the command line, with the text typed (for the error messages).
@@ -85,6 +85,16 @@ fn number(s: &str) -> Result<Number, String> {
         text: s.to_string(),
         value,
     })
+}
+
+/// A finite number (clap names the flag and the value it refuses).
+fn finite(s: &str) -> Result<f64, String> {
+    let value = number(s)?.value;
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err("must be finite".into())
+    }
 }
 
 fn main() -> ExitCode {
@@ -134,12 +144,6 @@ fn check_flags(args: &RunArgs) -> Result<(), String> {
     if args.refine == 0 {
         return Err("--refine 0: must be at least 1".into());
     }
-    if !args.swim_speed.value.is_finite() {
-        return Err(format!(
-            "--swim-speed {}: must be finite",
-            args.swim_speed.text
-        ));
-    }
     Ok(())
 }
 
@@ -186,7 +190,7 @@ fn run(args: RunArgs) -> Result<(), String> {
         params: base.clone(),
         refine: args.refine,
         t_end: args.t_end.value,
-        swim_speed: args.swim_speed.value,
+        swim_speed: args.swim_speed,
         ..Experiment::default()
     };
     let mut rows = Vec::new();
