@@ -293,3 +293,38 @@ fn mirrored_runs_give_mirrored_drag_link_by_link() {
         "water force not mirrored: {worst_thrust:e} N"
     );
 }
+
+/// Each link's joint range is the set of joints whose angle moves its midpoint (a chain's link
+/// k is carried by the chain's joints up to its own first joint): perturbing one joint at a
+/// time in the kinematics alone says which.
+#[test]
+fn each_links_joint_range_is_the_joints_that_move_it() {
+    let (m, states) = servo_states(Params::default(), 1, 0.3, 100);
+    let f = &m.film;
+    for (y, tau) in &states {
+        let (ws, _) = eval(&m, y, Inputs::new(*tau, 0.05));
+        let mids = |q: &[f64]| {
+            let mut kin = Kinematics::new(f);
+            film_kinematics(f, q, &mut kin);
+            link_ends(f, &kin)
+                .into_iter()
+                .map(|(a, b)| [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])])
+                .collect::<Vec<V2>>()
+        };
+        let base = mids(&y[2..]);
+        for j in 0..f.joints() {
+            let mut q = y[2..].to_vec();
+            q[j] += 1e-6;
+            for (k, (a, b)) in mids(&q).iter().zip(&base).enumerate() {
+                let moved = (a[0] - b[0]).hypot(a[1] - b[1]) > 1e-10;
+                let link = &ws.links[k];
+                let in_range = link.first_joint <= j && j <= link.last_joint;
+                assert_eq!(
+                    moved, in_range,
+                    "link {k} ({}..={}), joint {j}",
+                    link.first_joint, link.last_joint
+                );
+            }
+        }
+    }
+}
