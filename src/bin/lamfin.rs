@@ -1,8 +1,9 @@
 //! `lamfin`: runs the chapter's experiment on the laminated fin model and prints its figures.
 //!
-//! `lamfin run` (EI = 3.14 gf cm^2, 3 s, RK-Gill 1 ms, the body held in still water; `--swim-speed`
-//! sets the body swimming), `lamfin run --all-films` (the chapter's three films, one row each), `lamfin params` (the defaults as JSON, keyed by the
-//! FMU's variable names: the file is a dictionary of FMU start values).
+//! `lamfin run` (EI = 3.14 gf cm^2, 3 s, RK-Gill 1 ms, the body held in still water;
+//! `--swim-speed` sets it swimming), `lamfin run --all-films` (the chapter's three films, one
+//! row each), `lamfin params` (the defaults as JSON, keyed by the FMU's variable names: the
+//! file is a dictionary of FMU start values).
 //!
 //! Every numeric flag takes a value that starts with a hyphen (`--t-end -1` reaches the check
 //! and is refused by flag and value, instead of clap reading `-1` as an unknown flag). clap's
