@@ -9,11 +9,11 @@
 
 mod model_common;
 
-use lamfin::experiment::{Experiment, RunError};
-use lamfin::integrate::{SimError, Simulator};
+use lamfin::experiment::{summarise, Experiment, RunError, Sample};
+use lamfin::integrate::{Energy, SimError, Simulator, Stats};
 use lamfin::model::params::PROTOTYPE_EI_GFCM2;
 use lamfin::model::{
-    derivatives, tangent, Inputs, Integrator, Model, ModelError, Params, Tangent, Workspace,
+    derivatives, tangent, Inputs, Integrator, Model, ModelError, Params, Powers, Tangent, Workspace,
 };
 use lamfin::servo::Servo;
 use model_common::servo_states;
@@ -553,4 +553,51 @@ fn the_tangent_along_the_swim_speed_matches_differences() {
     }
     eprintln!("tangent along U: worst normwise relative error {worst:e} over {checked} states");
     assert!(checked >= 12, "{checked} states checked");
+}
+
+/// The summary's thrust is the trapezoidal time mean over the window: exact for a thrust linear
+/// in time (the mean of its ends), whatever the number of samples.
+#[test]
+fn the_summarys_thrust_is_the_trapezoidal_mean_over_the_window() {
+    let sample = |t: f64, thrust: f64| Sample {
+        t,
+        theta: std::f64::consts::FRAC_PI_2,
+        omega: 0.0,
+        theta_d: std::f64::consts::FRAC_PI_2,
+        tau_a: 0.0,
+        saturated: false,
+        tau_p: 0.0,
+        inertia_fluid: 1e-4,
+        contact_force_max: 0.0,
+        thrust,
+        closure: 0.0,
+        powers: Powers::default(),
+    };
+    let summary = |samples: &[Sample], window: f64| {
+        summarise(
+            samples,
+            window,
+            3.14,
+            0.0,
+            Energy::default(),
+            Stats::default(),
+        )
+        .mean_thrust
+    };
+    for (count, window) in [(11, 0.5), (1001, 0.5), (8, 0.0)] {
+        let dt = 1.0 / (count - 1) as f64;
+        let samples: Vec<Sample> = (0..count)
+            .map(|k| {
+                let t = k as f64 * dt;
+                sample(t, 2.0 + 3.0 * t)
+            })
+            .collect();
+        let want = 2.0 + 3.0 * 0.5 * (window + 1.0);
+        let got = summary(&samples, window);
+        assert!(
+            (got - want).abs() < 1e-13,
+            "{count} samples from {window}: {got} vs {want}"
+        );
+    }
+    assert_eq!(summary(&[sample(0.0, 0.7)], 0.0), 0.7);
 }
