@@ -577,7 +577,7 @@ fn the_summarys_thrust_is_the_trapezoidal_mean_over_the_window() {
         summarise(
             samples,
             window,
-            3.14,
+            PROTOTYPE_EI_GFCM2,
             0.0,
             Energy::default(),
             Stats::default(),
