@@ -414,7 +414,7 @@ fn swim_speed_reaches_the_run_and_the_thrust_table_prints_the_librarys_figure() 
         .unwrap()
         .summary
         .mean_thrust;
-        assert_eq!(row[0], 3.14);
+        assert_eq!(row[0], lamfin::model::params::PROTOTYPE_EI_GFCM2);
         assert!(
             (row[1] - want).abs() <= 5e-5 * want.abs(),
             "{row:?} vs {want}"
