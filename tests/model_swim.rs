@@ -11,7 +11,9 @@ mod model_common;
 
 use lamfin::experiment::{summarise, Experiment, RunError, Sample};
 use lamfin::integrate::{Energy, SimError, Simulator, Stats};
+use lamfin::model::contact::side_sign;
 use lamfin::model::params::PROTOTYPE_EI_GFCM2;
+use lamfin::model::vec2::{dot, unit};
 use lamfin::model::{
     derivatives, tangent, Inputs, Integrator, Model, ModelError, Params, Powers, Tangent, Workspace,
 };
@@ -410,18 +412,35 @@ fn groups(
     ]
 }
 
-/// Which smooth piece a point is on, as far as U can move it: the drag rows' signs, the
-/// contact set and the clipped contact forces.
-fn piece(ws: &Workspace) -> Vec<bool> {
-    let mut key: Vec<bool> = ws.link_speed.iter().map(|v| *v > 0.0).collect();
-    key.extend(ws.contacts.iter().map(|c| c.depth > 0.0));
-    key.extend(ws.contact_fn.iter().map(|f| *f > 0.0));
+/// Which smooth piece of the model a point is on (as tests/model_tangent.rs tells them): the
+/// contact set, clipped contact forces, the plate and cap regions, the drag rows' signs and
+/// the torque's saturation.
+fn piece(m: &Model, y: &[f64], tau: f64, ws: &Workspace) -> Vec<u8> {
+    let (f, p) = (&m.film, &m.params);
+    let e = unit(y[0]);
+    let mut key = Vec::new();
+    for j in 0..f.joints() {
+        let pj = ws.kin.joint(f, j);
+        let (s, v) = (dot(pj, e), side_sign(f, j) * (pj[1] * e[0] - pj[0] * e[1]));
+        let region = if s < 0.0 {
+            1 + u8::from(v < 0.0)
+        } else if s > p.fin_length {
+            3 + u8::from(v < 0.0)
+        } else {
+            0
+        };
+        let c = &ws.contacts[j];
+        key.push(u8::from(c.depth > 0.0) + 2 * u8::from(ws.contact_fn[j] > 0.0) + 4 * region);
+    }
+    key.extend(ws.link_speed.iter().map(|v| u8::from(*v > 0.0)));
+    key.push(u8::from(tau.abs() < p.tau_max));
     key
 }
 
 /// The tangent along the swim speed against Richardson differences (as tests/model_tangent.rs
-/// does along the state and the torque), at U = 0 and U = 0.05; and the tangent along a mixed
-/// direction of the state, the torque and U is the sum of its parts.
+/// does along the state and the torque), and along a mixed direction of the state, the torque
+/// and U, at U = 0 and U = 0.05 (the stream's offset moves with the links' normals too); and
+/// the mixed direction's tangent is the sum of its parts.
 #[test]
 fn the_tangent_along_the_swim_speed_matches_differences() {
     let (m, mut states) = servo_states(Params::default(), 1, 1.0, 100);
@@ -432,115 +451,100 @@ fn the_tangent_along_the_swim_speed_matches_differences() {
         derivatives(&m, y, inputs, &mut ws, &mut dy).unwrap();
         (ws, dy)
     };
+    let of_ws = |ws: &Workspace, dy: &[f64]| {
+        groups(
+            dy,
+            &ws.link_speed,
+            &ws.drag_force,
+            ws.loads.hydro,
+            ws.powers.terms(),
+        )
+    };
+    let of_t = |t: &Tangent| {
+        groups(
+            &t.dy,
+            &t.link_speed,
+            &t.drag_force,
+            t.loads.hydro,
+            t.powers.terms(),
+        )
+    };
     let mut t = Tangent::new(&m);
-    let (mut worst, mut checked) = (0.0f64, 0);
+    let (mut worst, mut checked) = (0.0f64, [0, 0]);
     for u0 in [0.0, 0.05] {
         for (y, tau) in &states {
             let (mut ws, _) = eval(y, Inputs::new(*tau, u0));
-            let base = piece(&ws);
-            let mut smooth = true;
-            let mut diff = |h: f64| {
-                let (wp, dp) = eval(y, Inputs::new(*tau, u0 + h));
-                let (wm, dm) = eval(y, Inputs::new(*tau, u0 - h));
-                smooth &= piece(&wp) == base && piece(&wm) == base;
-                let gp = groups(
-                    &dp,
-                    &wp.link_speed,
-                    &wp.drag_force,
-                    wp.loads.hydro,
-                    wp.powers.terms(),
-                );
-                let gm = groups(
-                    &dm,
-                    &wm.link_speed,
-                    &wm.drag_force,
-                    wm.loads.hydro,
-                    wm.powers.terms(),
-                );
-                gp.iter()
-                    .zip(&gm)
-                    .map(|(a, b)| a.iter().zip(b).map(|(x, z)| (x - z) / (2.0 * h)).collect())
-                    .collect::<Vec<Vec<f64>>>()
-            };
-            let h = 1e-5;
-            let (d1, d2) = (diff(h), diff(0.5 * h));
-            if !smooth {
-                continue;
-            }
-            checked += 1;
-            let zero = vec![0.0; y.len()];
-            tangent(
-                &m,
-                y,
-                Inputs::new(*tau, u0),
-                &mut ws,
-                &zero,
-                Inputs::new(0.0, 1.0),
-                &mut t,
-            )
-            .unwrap();
-            let exact = groups(
-                &t.dy,
-                &t.link_speed,
-                &t.drag_force,
-                t.loads.hydro,
-                t.powers.terms(),
-            );
-            for (g, ((a, b), e)) in d1.iter().zip(&d2).zip(&exact).enumerate() {
-                let (mut num, mut den) = (0.0f64, 0.0f64);
-                for ((ai, bi), ei) in a.iter().zip(b).zip(e) {
-                    let rich = (4.0 * bi - ai) / 3.0;
-                    num = num.max((ei - rich).abs());
-                    den = den.max(rich.abs()).max(ei.abs());
-                }
-                let err = if den > 1e-9 { num / den } else { num };
-                assert!(err < 1e-6, "U = {u0}, group {g}: {err:e}");
-                worst = worst.max(err);
-            }
-            // The thrust's own tangent: d(U T) = T dU + U dT.
-            assert_eq!(t.powers.thrust, ws.loads.thrust() + u0 * t.loads.thrust());
-
-            // Linearity in the direction: (dir, dtau, dU) is the sum of (dir, dtau, 0) and
-            // (0, 0, dU).
-            let dir: Vec<f64> = (0..y.len())
+            let base = piece(&m, y, *tau, &ws);
+            let mixed: Vec<f64> = (0..y.len())
                 .map(|i| ((i * 3 % 5) as f64 - 2.0) * 0.1)
                 .collect();
-            let along_u = exact;
+            let zero = vec![0.0; y.len()];
+            let directions = [
+                (&zero, Inputs::new(0.0, 1.0)),
+                (&mixed, Inputs::new(0.2, 0.5)),
+            ];
+            let mut exact_of = Vec::new();
+            for (d, (dir, din)) in directions.iter().enumerate() {
+                let mut smooth = true;
+                let mut diff = |h: f64| {
+                    let mut res: Vec<Vec<f64>> = Vec::new();
+                    for sgn in [1.0, -1.0] {
+                        let s = sgn * h;
+                        let ys: Vec<f64> =
+                            y.iter().zip(dir.iter()).map(|(a, b)| a + s * b).collect();
+                        let inputs = Inputs::new(tau + s * din.tau, u0 + s * din.swim_speed);
+                        let (w, dy) = eval(&ys, inputs);
+                        smooth &= piece(&m, &ys, inputs.tau, &w) == base;
+                        let g = of_ws(&w, &dy);
+                        if res.is_empty() {
+                            res = g;
+                        } else {
+                            for (a, b) in res.iter_mut().zip(g) {
+                                for (ai, bi) in a.iter_mut().zip(b) {
+                                    *ai = (*ai - bi) / (2.0 * h);
+                                }
+                            }
+                        }
+                    }
+                    res
+                };
+                let h = 1e-5;
+                let (d1, d2) = (diff(h), diff(0.5 * h));
+                tangent(&m, y, Inputs::new(*tau, u0), &mut ws, dir, *din, &mut t).unwrap();
+                let exact = of_t(&t);
+                exact_of.push(exact.clone());
+                if d == 0 {
+                    // The thrust's own tangent along U: d(U T) = T dU + U dT.
+                    assert_eq!(t.powers.thrust, ws.loads.thrust() + u0 * t.loads.thrust());
+                }
+                if !smooth {
+                    continue;
+                }
+                checked[d] += 1;
+                for (g, ((a, b), e)) in d1.iter().zip(&d2).zip(&exact).enumerate() {
+                    let (mut num, mut den) = (0.0f64, 0.0f64);
+                    for ((ai, bi), ei) in a.iter().zip(b).zip(e) {
+                        let rich = (4.0 * bi - ai) / 3.0;
+                        num = num.max((ei - rich).abs());
+                        den = den.max(rich.abs()).max(ei.abs());
+                    }
+                    let err = if den > 1e-9 { num / den } else { num };
+                    assert!(err < 1e-6, "U = {u0}, direction {d}, group {g}: {err:e}");
+                    worst = worst.max(err);
+                }
+            }
+            // Linearity in the direction: (dir, dtau, dU) is (dir, dtau, 0) plus (0, 0, dU).
             tangent(
                 &m,
                 y,
                 Inputs::new(*tau, u0),
                 &mut ws,
-                &dir,
+                &mixed,
                 Inputs::new(0.2, 0.0),
                 &mut t,
             )
             .unwrap();
-            let parts = groups(
-                &t.dy,
-                &t.link_speed,
-                &t.drag_force,
-                t.loads.hydro,
-                t.powers.terms(),
-            );
-            tangent(
-                &m,
-                y,
-                Inputs::new(*tau, u0),
-                &mut ws,
-                &dir,
-                Inputs::new(0.2, 0.5),
-                &mut t,
-            )
-            .unwrap();
-            let mixed = groups(
-                &t.dy,
-                &t.link_speed,
-                &t.drag_force,
-                t.loads.hydro,
-                t.powers.terms(),
-            );
-            for ((p, a), mx) in parts.iter().zip(&along_u).zip(&mixed) {
+            for ((p, a), mx) in of_t(&t).iter().zip(&exact_of[0]).zip(&exact_of[1]) {
                 for ((pi, ai), mi) in p.iter().zip(a).zip(mx) {
                     let want = pi + 0.5 * ai;
                     assert!(
@@ -551,8 +555,14 @@ fn the_tangent_along_the_swim_speed_matches_differences() {
             }
         }
     }
-    eprintln!("tangent along U: worst normwise relative error {worst:e} over {checked} states");
-    assert!(checked >= 12, "{checked} states checked");
+    eprintln!(
+        "tangent: worst normwise relative error {worst:e}; {} states along U, {} along a mixed direction",
+        checked[0], checked[1]
+    );
+    assert!(
+        checked[0] >= 12 && checked[1] >= 12,
+        "{checked:?} states checked"
+    );
 }
 
 /// The summary's thrust is the trapezoidal time mean over the window: exact for a thrust linear
