@@ -23,9 +23,9 @@ use crate::model::film::{
     closure_norm, closure_residual, film_kinematics, project_closure, FilmLayout, Kinematics,
 };
 use crate::model::state::PROJECTION_TOL;
-use crate::model::{derivatives, tangent, Params, Tangent, Workspace, REAL_PARAMS};
+use crate::model::{derivatives, tangent, Inputs, Params, Tangent, Workspace, REAL_PARAMS};
 use std::fmt;
-use table::{integrator_from_value, integrator_value, param_fmi_name, INTEGRATOR_PARAM, POWERS};
+use table::{integrator_from_value, integrator_value, param_fmi_name, INTEGRATOR_PARAM};
 
 /// Largest film loop closure residual of a state a Model Exchange importer may accept [m]: a
 /// fifth of a link. fmi2CompletedIntegratorStep and fmi2NewDiscreteStates refuse a state past
@@ -114,7 +114,7 @@ impl FinModel {
         if !self.rebuild {
             return Ok(());
         }
-        let (t, input) = (self.sim.time(), self.sim.input());
+        let (t, inputs) = (self.sim.time(), self.sim.inputs());
         let sim = Simulator::new(self.params.clone(), self.table.refine)
             .map_err(|e| FmiError::error(e.to_string()))?;
         // Each shape parameter may be valid alone and the loop still not close (a rest angle
@@ -127,7 +127,8 @@ impl FinModel {
         }
         self.sim = sim;
         self.sim.set_time(t);
-        self.sim.set_input(input);
+        self.sim.set_input(inputs.tau);
+        self.sim.set_swim_speed(inputs.swim_speed);
         self.ws = self.sim.workspace().clone();
         self.rebuild = false;
         self.evaluated = false;
@@ -187,7 +188,7 @@ impl FinModel {
                 derivatives(
                     self.sim.model(),
                     self.sim.state(),
-                    self.sim.input(),
+                    self.sim.inputs(),
                     &mut self.ws,
                     &mut self.dy,
                 )
@@ -289,7 +290,8 @@ impl FmuModel for FinModel {
     fn get_real(&mut self, v: &Variable) -> FmiResult<f64> {
         Ok(match v.role {
             Role::Param(i) => (REAL_PARAMS[i].get)(&self.params),
-            Role::Input(_) => self.sim.input(),
+            Role::Input(0) => self.sim.input(),
+            Role::Input(_) => self.sim.swim_speed(),
             Role::State(i) => {
                 self.ensure_sim()?;
                 self.sim.state()[i]
@@ -312,7 +314,7 @@ impl FmuModel for FinModel {
     fn set_reals(&mut self, values: &[(&Variable, f64)], in_setup: bool) -> FmiResult {
         let mut new = self.params.clone();
         let mut changed = false;
-        let mut input = None;
+        let mut inputs = [None; 2];
         for &(v, x) in values {
             match v.role {
                 Role::Param(i) => {
@@ -327,15 +329,19 @@ impl FmuModel for FinModel {
                     (info.set)(&mut new, x);
                     changed = true;
                 }
-                Role::Input(_) => input = Some(x),
+                Role::Input(k) => inputs[k] = Some(x),
                 _ => unreachable!("the layer sets parameters and inputs only"),
             }
         }
         if changed {
             self.apply_params(new, in_setup)?;
         }
-        if let Some(x) = input {
+        if let Some(x) = inputs[0] {
             self.sim.set_input(x);
+            self.evaluated = false;
+        }
+        if let Some(u) = inputs[1] {
+            self.sim.set_swim_speed(u);
             self.evaluated = false;
         }
         Ok(())
@@ -520,7 +526,7 @@ impl FmuModel for FinModel {
     ) -> FmiResult {
         self.ensure_evaluated()?;
         let model = self.sim.model();
-        let (dir, dtau) = (dx, du[0]);
+        let (dir, dinputs) = (dx, Inputs::new(du[0], du[1]));
         let t = match &mut self.tangent {
             Some(t) if t.fits(model) => t,
             slot => slot.insert(Tangent::new(model)),
@@ -528,10 +534,10 @@ impl FmuModel for FinModel {
         tangent(
             model,
             self.sim.state(),
-            self.sim.input(),
+            self.sim.inputs(),
             &mut self.ws,
             dir,
-            dtau,
+            dinputs,
             t,
         )
         .map_err(|e| FmiError::error(format!("model evaluation failed: {e}")))?;
@@ -576,7 +582,8 @@ fn output_tangent(t: &Tangent, f: &FilmLayout, o: Output) -> f64 {
         Output::ContactForce(j) => t.contact_force[j],
         Output::JointX(j) => t.kin.joint(f, j)[0],
         Output::JointY(j) => t.kin.joint(f, j)[1],
-        Output::Power(k) => t.powers.terms()[k.min(POWERS.len() - 1)],
+        Output::Power(k) => t.powers.terms()[k],
+        Output::Thrust => -t.loads.hydro[1],
         Output::ClosureResidual => t.closure_norm,
         Output::Load(k) => {
             let l = &t.loads;
@@ -596,7 +603,8 @@ fn output_value(ws: &Workspace, f: &FilmLayout, o: Output) -> f64 {
         Output::ContactForce(j) => ws.contact_force[j],
         Output::JointX(j) => ws.kin.joint(f, j)[0],
         Output::JointY(j) => ws.kin.joint(f, j)[1],
-        Output::Power(k) => ws.powers.terms()[k.min(POWERS.len() - 1)],
+        Output::Power(k) => ws.powers.terms()[k],
+        Output::Thrust => ws.loads.thrust(),
         Output::ClosureResidual => ws.closure_norm,
         Output::Load(k) => {
             let l = &ws.loads;
@@ -653,7 +661,7 @@ pub mod serial {
         params(&mut w, &s.params);
         w.u8(s.rebuild as u8);
         w.u8(s.evaluated as u8);
-        for x in [sn.t, sn.input, sn.h_next, sn.closure_max] {
+        for x in [sn.t, sn.input, sn.swim_speed, sn.h_next, sn.closure_max] {
             w.f64(x);
         }
         for x in [sn.stats.steps, sn.stats.rejected, sn.stats.evaluations] {
@@ -677,7 +685,8 @@ pub mod serial {
         let params = read_params(&mut r)?;
         let rebuild = r.u8()? != 0;
         let evaluated = r.u8()? != 0;
-        let (t, input, h_next) = (r.finite("t")?, r.finite("input")?, r.finite("h_next")?);
+        let (t, input) = (r.finite("t")?, r.finite("input")?);
+        let (swim_speed, h_next) = (r.finite("swim_speed")?, r.finite("h_next")?);
         let closure_max = r.f64()?;
         let stats = Stats {
             steps: r.u64()?,
@@ -708,6 +717,7 @@ pub mod serial {
                 params: sp,
                 t,
                 input,
+                swim_speed,
                 h_next,
                 y,
                 warm,

@@ -16,7 +16,7 @@ pub const MODEL_IDENTIFIER: &str = "LaminatedFin";
 pub const INTEGRATOR_PARAM: usize = REAL_PARAMS.len();
 
 /// The inputs, in the order of [`Role::Input`].
-pub const INPUTS: [&str; 1] = ["tau_A"];
+pub const INPUTS: [&str; 2] = ["tau_A", "swim_speed"];
 
 /// A computed output of the plant (read from the workspace of an evaluation).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -39,6 +39,8 @@ pub enum Output {
     JointY(usize),
     /// Power term k of [`POWERS`] [W].
     Power(usize),
+    /// Thrust on the body along its swimming direction, `-F_hydro_y` [N].
+    Thrust,
     /// Loop closure residual [m].
     ClosureResidual,
     /// Load term k of [`LOADS`]: a force on the body [N].
@@ -46,7 +48,7 @@ pub enum Output {
 }
 
 /// The power terms of the physics library, in the order of [`Output::Power`]: (name, meaning).
-pub const POWERS: [(&str, &str); 7] = [
+pub const POWERS: [(&str, &str); 8] = [
     ("P_actuator", "Actuator power tau_applied * omega"),
     ("P_joint_damping", "Power dissipated by film joint damping"),
     ("P_contact_damping", "Power dissipated by contact damping"),
@@ -66,7 +68,14 @@ pub const POWERS: [(&str, &str); 7] = [
         "P_stored_rate",
         "Rate of change of stored energy (kinetic + elastic)",
     ),
+    (
+        "P_thrust",
+        "Useful power delivered to the swimming body, swim_speed * thrust",
+    ),
 ];
+
+// One name for each term of the physics library's power account, in its order.
+const _: () = assert!(POWERS.len() == crate::model::Powers::NAMES.len());
 
 /// The forces on the body, in the order of [`Output::Load`]: (name, meaning).
 pub const LOADS: [(&str, &str); 8] = [
@@ -212,6 +221,14 @@ impl FinTable {
             "N.m",
             Some(0.0),
         );
+        t.push_real(
+            INPUTS[1],
+            "Swimming speed U of the body toward -y: the water streams past the film at (0, U) (0: still water; negative: backing up)",
+            Role::Input(1),
+            INPUT,
+            "m/s",
+            Some(0.0),
+        );
         let ns = 2 + joints;
         let all = 0..ns;
         let film = 2..ns;
@@ -236,19 +253,19 @@ impl FinTable {
         let mut o = |t: &mut Table, name: &str, desc: &str, which: Output, unit: &'static str| {
             let vr = t.push_real(name, desc, Role::Output(outputs.len()), OUTPUT, unit, None);
             outputs.push(which);
-            // (state entries, depends on the input torque)
-            let (states, torque) = match which {
-                Output::TauApplied => (0..0, true),
-                Output::InertiaFluid | Output::ClosureResidual => (film.clone(), false),
+            // (state entries, inputs: 0 the torque, 1 the swimming speed). What moves with
+            // the film's rates (contact damping, drag, powers, forces) feels the stream.
+            let (states, inputs): (_, &[usize]) = match which {
+                Output::TauApplied => (0..0, &[0]),
+                Output::InertiaFluid | Output::ClosureResidual => (film.clone(), &[]),
                 Output::JointX(j) | Output::JointY(j) => {
                     let first = if j <= n { 0 } else { n + 1 };
-                    (2 + first..2 + j, false)
+                    (2 + first..2 + j, &[])
                 }
-                Output::Power(0) => (1..2, true),
-                Output::Power(6) => (all.clone(), true),
-                _ => (all.clone(), false),
+                Output::Power(0) => (1..2, &[0]),
+                Output::Power(6) => (all.clone(), &[0, 1]),
+                _ => (all.clone(), &[1]),
             };
-            let inputs: &[usize] = if torque { &[0] } else { &[] };
             t.depends(vr, Deps::on(states, inputs));
         };
         o(
@@ -327,6 +344,13 @@ impl FinTable {
         for (k, (name, desc)) in LOADS.iter().enumerate() {
             o(&mut t, name, desc, Output::Load(k), "N");
         }
+        o(
+            &mut t,
+            "thrust",
+            "Thrust on the body along its swimming direction (-y): -F_hydro_y",
+            Output::Thrust,
+            "N",
+        );
         for j in 0..joints {
             t.push(
                 &format!("q[{}]", j + 1),
@@ -354,8 +378,8 @@ impl FinTable {
             );
             let deps = match i {
                 0 => Deps::on(1..2, &[]),
-                1 => Deps::on(all.clone(), &[0]),
-                _ => Deps::on(all.clone(), &[]),
+                1 => Deps::on(all.clone(), &[0, 1]),
+                _ => Deps::on(all.clone(), &[1]),
             };
             t.depends(vr, deps);
         }
