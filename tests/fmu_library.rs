@@ -520,6 +520,52 @@ fn co_simulation_matches_the_library_bit_for_bit() {
     assert_eq!(fmu.get1("tau_applied"), 0.0588);
 }
 
+/// The chapter's servo loop through the FMU's Co-Simulation with the body swimming at U: the
+/// cycle-mean thrust over [0.5, 1] s (trapezoidal, as the library's summary takes it) equals the
+/// library's to 1e-9 relative, and falls as U rises.
+#[test]
+fn swimming_thrust_matches_the_library_and_falls_with_speed() {
+    let servo = lamfin::servo::Servo::default();
+    let h = 1e-3;
+    let mut means = Vec::new();
+    for u in [0.0, 0.03, 0.06, 0.1] {
+        let fmu = Inst::new(CS, false);
+        fmu.init();
+        let (tau, speed) = (fmu.vr("tau_A"), fmu.vr("swim_speed"));
+        let (theta, omega) = (fmu.vr("theta"), fmu.vr("omega"));
+        assert_eq!(fmu.set(&[speed], &[u]), OK);
+        let mut samples = Vec::new();
+        for k in 0..=1000 {
+            let t = k as f64 * h;
+            let x = fmu.get(&[theta, omega]).unwrap();
+            assert_eq!(fmu.set(&[tau], &[servo.torque(t, x[0], x[1])]), OK);
+            if k >= 500 {
+                samples.push(fmu.get1("thrust"));
+            }
+            if k < 1000 {
+                assert_eq!(fmu.step(t, h), OK);
+            }
+        }
+        let n = samples.len() - 1;
+        let mean = (samples.iter().sum::<f64>() - 0.5 * (samples[0] + samples[n])) / n as f64;
+        let run = lamfin::experiment::Experiment {
+            t_end: 1.0,
+            swim_speed: u,
+            ..Default::default()
+        }
+        .run()
+        .unwrap();
+        let want = run.summary.mean_thrust;
+        assert!(
+            ((mean - want) / want).abs() < 1e-9,
+            "U = {u}: FMU {mean} N vs library {want} N"
+        );
+        means.push(mean);
+    }
+    assert!(means[0] > 1e-3, "{means:?}");
+    assert!(means.windows(2).all(|w| w[1] < w[0]), "{means:?}");
+}
+
 #[test]
 fn model_exchange_with_our_own_rk4_loop_matches_the_library() {
     let fmu = Inst::new(ME, false);
