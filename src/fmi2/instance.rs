@@ -982,3 +982,481 @@ pub mod serial {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fmi2::models::{fin, hull, servo};
+    use std::sync::{Arc, Mutex};
+
+    /// An instance of `resolved` whose error messages are collected.
+    fn with_log(kind: Kind, resolved: Resolved) -> (Instance, Arc<Mutex<Vec<String>>>) {
+        let logs = Arc::new(Mutex::new(Vec::new()));
+        let sink = logs.clone();
+        let logger: Logger = Box::new(move |status, _, message| {
+            if status >= Status::Discard {
+                sink.lock().unwrap().push(message.to_string());
+            }
+        });
+        (
+            Instance::new(kind, "t", resolved, false, logger).unwrap(),
+            logs,
+        )
+    }
+
+    fn hull(kind: Kind) -> (Instance, Arc<Mutex<Vec<String>>>) {
+        with_log(kind, hull::resolved())
+    }
+
+    fn init(i: &mut Instance) {
+        i.call(Func::SetupExperiment, |i| {
+            i.setup_experiment(0.0, Some(1.0))
+        })
+        .unwrap();
+        i.call(Func::EnterInitializationMode, |i| {
+            i.enter_initialization_mode()
+        })
+        .unwrap();
+        i.call(Func::ExitInitializationMode, |i| {
+            i.exit_initialization_mode()
+        })
+        .unwrap();
+    }
+
+    fn vr(i: &Instance, name: &str) -> u32 {
+        i.table().by_name(name).unwrap().vr
+    }
+
+    /// Calls `func` and expects fmi2Error with a logged message holding every piece.
+    fn refused<T: fmt::Debug>(
+        i: &mut Instance,
+        logs: &Mutex<Vec<String>>,
+        func: Func,
+        body: impl FnOnce(&mut Instance) -> FmiResult<T>,
+        pieces: &[&str],
+    ) {
+        assert_eq!(i.call(func, body).unwrap_err(), Status::Error, "{pieces:?}");
+        let last = logs.lock().unwrap().pop().unwrap_or_default();
+        assert!(
+            last.starts_with(func.name()) && pieces.iter().all(|p| last.contains(p)),
+            "{last:?} lacks {pieces:?}"
+        );
+        assert_eq!(i.mode(), Mode::Error);
+        i.call(Func::Reset, |i| i.reset()).unwrap();
+        assert_eq!(i.mode(), Mode::Instantiated);
+        init(i);
+    }
+
+    #[test]
+    fn the_state_machine_refuses_and_resets() {
+        let (mut i, logs) = hull(Kind::CoSimulation);
+        assert_eq!(
+            i.call(Func::DoStep, |i| i.do_step(0.0, 1e-3)),
+            Err(Status::Error)
+        );
+        let m = logs.lock().unwrap().pop().unwrap();
+        assert_eq!(m, "fmi2DoStep: not allowed in state Instantiated");
+        assert_eq!(i.mode(), Mode::Error);
+        // In Error, the refusal names the call that led there.
+        assert!(i.call(Func::EnterInitializationMode, |_| Ok(())).is_err());
+        let m = logs.lock().unwrap().pop().unwrap();
+        assert!(m.contains("since \"fmi2DoStep: not allowed"), "{m}");
+        i.call(Func::Reset, |i| i.reset()).unwrap();
+        assert_eq!(i.mode(), Mode::Instantiated);
+        // A Model Exchange function in a Co-Simulation instance.
+        assert!(i.call(Func::GetDerivatives, |_| Ok(())).is_err());
+        let m = logs.lock().unwrap().pop().unwrap();
+        assert!(
+            m.contains("not available in a CoSimulation instance"),
+            "{m}"
+        );
+        i.call(Func::Reset, |i| i.reset()).unwrap();
+        init(&mut i);
+        assert_eq!(i.mode(), Mode::StepComplete);
+        let (mut me, _) = hull(Kind::ModelExchange);
+        init(&mut me);
+        assert_eq!(me.mode(), Mode::EventMode);
+        me.call(Func::Terminate, |i| i.terminate()).unwrap();
+        assert_eq!(me.mode(), Mode::Terminated);
+    }
+
+    #[test]
+    fn values_are_checked_against_the_table_and_the_state() {
+        let (mut i, logs) = hull(Kind::CoSimulation);
+        init(&mut i);
+        let (thrust, speed, m, u0) = (
+            vr(&i, "thrust"),
+            vr(&i, "swim_speed"),
+            vr(&i, "M"),
+            vr(&i, "U_start"),
+        );
+        let l = &logs;
+        refused(
+            &mut i,
+            l,
+            Func::SetReal,
+            |i| i.set_real(&[thrust], &[f64::NAN]),
+            &["thrust = NaN is not finite"],
+        );
+        refused(
+            &mut i,
+            l,
+            Func::SetReal,
+            |i| i.set_real(&[m], &[f64::INFINITY]),
+            &["M: must be finite (got inf)"],
+        );
+        refused(
+            &mut i,
+            l,
+            Func::SetReal,
+            |i| i.set_real(&[speed], &[1.0]),
+            &["swim_speed", "causality Output", "cannot be set"],
+        );
+        refused(
+            &mut i,
+            l,
+            Func::SetReal,
+            |i| i.set_real(&[u0], &[1.0]),
+            &["parameter U_start (Fixed) cannot be set in state StepComplete"],
+        );
+        refused(
+            &mut i,
+            l,
+            Func::SetReal,
+            |i| i.set_real(&[99], &[1.0]),
+            &["unknown value reference 99"],
+        );
+        refused(
+            &mut i,
+            l,
+            Func::GetInteger,
+            |i| i.get_integer(&[m], &mut [0]),
+            &["value reference", "(M) is not of type Enumeration"],
+        );
+        refused(
+            &mut i,
+            l,
+            Func::GetBoolean,
+            |i| i.no_variables(&[m], "Boolean"),
+            &["no Boolean variables"],
+        );
+        assert!(i.no_variables(&[], "Boolean").is_ok());
+        refused(
+            &mut i,
+            l,
+            Func::SetDebugLogging,
+            |i| i.set_debug_logging(true, &["logNothing"]),
+            &["unknown log category \"logNothing\""],
+        );
+        // Tunable parameters and inputs may be set while stepping.
+        i.call(Func::SetReal, |i| i.set_real(&[m, thrust], &[0.5, 0.002]))
+            .unwrap();
+        let mut out = [0.0; 2];
+        i.call(Func::GetReal, |i| i.get_real(&[m, thrust], &mut out))
+            .unwrap();
+        assert_eq!(out, [0.5, 0.002]);
+        // Before initialisation, a fixed parameter may be set.
+        i.call(Func::Reset, |i| i.reset()).unwrap();
+        i.call(Func::SetReal, |i| i.set_real(&[u0], &[0.25]))
+            .unwrap();
+        init(&mut i);
+        i.call(Func::GetReal, |i| i.get_real(&[speed], &mut out[..1]))
+            .unwrap();
+        assert_eq!(out[0], 0.25);
+        // Model Exchange: in continuous-time mode only inputs.
+        let (mut me, logs) = hull(Kind::ModelExchange);
+        init(&mut me);
+        me.call(Func::EnterContinuousTimeMode, |i| {
+            i.enter_continuous_time_mode()
+        })
+        .unwrap();
+        me.call(Func::SetReal, |i| i.set_real(&[thrust], &[0.001]))
+            .unwrap();
+        assert!(me
+            .call(Func::SetReal, |i| i.set_real(&[m], &[1.0]))
+            .is_err());
+        let msg = logs.lock().unwrap().pop().unwrap();
+        assert!(
+            msg.contains("cannot be set in state ContinuousTimeMode"),
+            "{msg}"
+        );
+    }
+
+    #[test]
+    fn continuous_states_and_steps_are_checked() {
+        let (mut me, logs) = hull(Kind::ModelExchange);
+        init(&mut me);
+        me.call(Func::EnterContinuousTimeMode, |i| {
+            i.enter_continuous_time_mode()
+        })
+        .unwrap();
+        let l = &logs;
+        refused(
+            &mut me,
+            l,
+            Func::SetContinuousStates,
+            |i| i.set_continuous_states(&[0.0]),
+            &["nx = 1, the FMU has 2"],
+        );
+        me.call(Func::EnterContinuousTimeMode, |i| {
+            i.enter_continuous_time_mode()
+        })
+        .unwrap();
+        refused(
+            &mut me,
+            l,
+            Func::SetContinuousStates,
+            |i| i.set_continuous_states(&[0.0, f64::NAN]),
+            &["x[1] (distance) = NaN is not finite"],
+        );
+        refused(
+            &mut me,
+            l,
+            Func::SetTime,
+            |i| i.set_time(f64::INFINITY),
+            &["time inf is not finite"],
+        );
+        refused(
+            &mut me,
+            l,
+            Func::GetDerivatives,
+            |i| i.get_derivatives(&mut [0.0; 3]),
+            &["nx = 3"],
+        );
+        refused(
+            &mut me,
+            l,
+            Func::GetEventIndicators,
+            |i| i.get_event_indicators(&mut [0.0]),
+            &["ni = 1, the FMU has 0"],
+        );
+        let mut d = [0.0; 2];
+        me.call(Func::GetNominalsOfContinuousStates, |i| {
+            i.get_nominals(&mut d)
+        })
+        .unwrap();
+        assert_eq!(d, [1.0, 1.0]);
+        // A derivative that is not finite is named, never handed out.
+        let m = vr(&me, "M");
+        me.call(Func::SetReal, |i| i.set_real(&[m], &[1e-320]))
+            .unwrap();
+        let th = vr(&me, "thrust");
+        me.call(Func::SetReal, |i| i.set_real(&[th], &[1.0]))
+            .unwrap();
+        refused(
+            &mut me,
+            l,
+            Func::GetDerivatives,
+            |i| i.get_derivatives(&mut d),
+            &["der(swim_speed) = inf is not finite"],
+        );
+
+        let (mut cs, logs) = hull(Kind::CoSimulation);
+        init(&mut cs);
+        let l = &logs;
+        refused(
+            &mut cs,
+            l,
+            Func::DoStep,
+            |i| i.do_step(0.0, 0.0),
+            &["communicationStepSize 0 must be positive"],
+        );
+        refused(
+            &mut cs,
+            l,
+            Func::DoStep,
+            |i| i.do_step(0.0, f64::NAN),
+            &["must be positive"],
+        );
+        refused(
+            &mut cs,
+            l,
+            Func::DoStep,
+            |i| i.do_step(0.5, 0.1),
+            &["currentCommunicationPoint 0.5 differs from the FMU's time 0"],
+        );
+        refused(
+            &mut cs,
+            l,
+            Func::DoStep,
+            |i| i.do_step(0.0, 1.5),
+            &["goes past stopTime 1"],
+        );
+        // Within the drift tolerance, the step goes.
+        cs.call(Func::DoStep, |i| i.do_step(1e-13, 0.5)).unwrap();
+        assert_eq!(cs.last_successful_time(), 0.5 + 1e-13);
+        refused(
+            &mut cs,
+            l,
+            Func::SetupExperiment,
+            |i| i.setup_experiment(0.0, Some(1.0)),
+            &["not allowed in state StepComplete"],
+        );
+        cs.call(Func::Reset, |i| i.reset()).unwrap();
+        refused(
+            &mut cs,
+            l,
+            Func::SetupExperiment,
+            |i| i.setup_experiment(f64::NAN, None),
+            &["startTime NaN is not finite"],
+        );
+        cs.call(Func::Reset, |i| i.reset()).unwrap();
+        refused(
+            &mut cs,
+            l,
+            Func::SetupExperiment,
+            |i| i.setup_experiment(1.0, Some(0.5)),
+            &["stopTime 0.5 is before startTime 1"],
+        );
+    }
+
+    #[test]
+    fn fmu_states_belong_to_their_fmu_and_interface() {
+        let (mut cs, logs) = hull(Kind::CoSimulation);
+        init(&mut cs);
+        let th = vr(&cs, "thrust");
+        cs.call(Func::SetReal, |i| i.set_real(&[th], &[0.004]))
+            .unwrap();
+        cs.call(Func::DoStep, |i| i.do_step(0.0, 0.1)).unwrap();
+        let s = cs.call(Func::GetFMUstate, |i| i.get_state()).unwrap();
+        assert_eq!((s.mode, s.guid.as_str()), (Mode::StepComplete, cs.guid()));
+        let bytes = serial::to_bytes(&s);
+        assert_eq!(serial::from_bytes(&bytes).unwrap(), s);
+        assert!(serial::from_bytes(&bytes[..bytes.len() - 1]).is_err());
+        assert!(serial::from_bytes(&[bytes.as_slice(), &[0]].concat()).is_err());
+        assert!(serial::from_bytes(b"LAMFMU02 and more").is_err());
+        cs.call(Func::DoStep, |i| i.do_step(0.1, 0.1)).unwrap();
+        cs.call(Func::SetFMUstate, |i| i.set_state(&s)).unwrap();
+        assert_eq!(cs.last_successful_time(), 0.1);
+        // From the Error state, a saved state is the way back.
+        assert!(cs.call(Func::DoStep, |i| i.do_step(5.0, 0.1)).is_err());
+        assert_eq!(cs.mode(), Mode::Error);
+        cs.call(Func::SetFMUstate, |i| i.set_state(&s)).unwrap();
+        assert_eq!(cs.mode(), Mode::StepComplete);
+        // Another FMU's state, or a Co-Simulation state in Model Exchange, is refused.
+        let (mut servo, slogs) = with_log(Kind::CoSimulation, servo::resolved());
+        init(&mut servo);
+        refused(
+            &mut servo,
+            &slogs,
+            Func::SetFMUstate,
+            |i| i.set_state(&s),
+            &["FMU state of another FMU"],
+        );
+        assert!(servo
+            .check_state(&s)
+            .unwrap_err()
+            .message
+            .contains("of another FMU"));
+        let (mut me, mlogs) = hull(Kind::ModelExchange);
+        init(&mut me);
+        refused(
+            &mut me,
+            &mlogs,
+            Func::SetFMUstate,
+            |i| i.set_state(&s),
+            &["saved in state StepComplete, not one of a ModelExchange instance"],
+        );
+        assert!(me.check_state(&s).is_ok(), "the bytes themselves are fine");
+        let mut bad = s.clone();
+        bad.data.truncate(3);
+        assert!(cs.check_state(&bad).is_err());
+        let _ = logs;
+    }
+
+    #[test]
+    fn directional_derivative_seeds_go_to_their_states_and_inputs() {
+        let (mut me, logs) = hull(Kind::ModelExchange);
+        init(&mut me);
+        let [du, dx, u, th, drag, m] = [
+            "der(swim_speed)",
+            "der(distance)",
+            "swim_speed",
+            "thrust",
+            "hull_drag",
+            "M",
+        ]
+        .map(|n| vr(&me, n));
+        let mut out = [0.0; 2];
+        // Seeds on the same known add up; all-zero seeds give zeros.
+        me.call(Func::GetDirectionalDerivative, |i| {
+            i.directional_derivative(&[du, dx], &[th, th], &[1.0, 1.0], &mut out)
+        })
+        .unwrap();
+        assert_eq!(out, [2.0 / 0.4, 0.0]);
+        me.call(Func::GetDirectionalDerivative, |i| {
+            i.directional_derivative(&[du, dx], &[u], &[0.0], &mut out)
+        })
+        .unwrap();
+        assert_eq!(out, [0.0, 0.0]);
+        me.call(Func::GetDirectionalDerivative, |i| {
+            i.directional_derivative(&[dx, drag], &[u], &[3.0], &mut out)
+        })
+        .unwrap();
+        assert_eq!(out, [3.0, 0.0], "at rest the drag is flat");
+        let l = &logs;
+        refused(
+            &mut me,
+            l,
+            Func::GetDirectionalDerivative,
+            |i| i.directional_derivative(&[m], &[u], &[1.0], &mut out[..1]),
+            &["unknown M is neither an output nor a state derivative"],
+        );
+        refused(
+            &mut me,
+            l,
+            Func::GetDirectionalDerivative,
+            |i| i.directional_derivative(&[du], &[m], &[1.0], &mut out[..1]),
+            &["known M is neither a state nor an input"],
+        );
+        refused(
+            &mut me,
+            l,
+            Func::GetDirectionalDerivative,
+            |i| i.directional_derivative(&[du], &[u], &[f64::NAN], &mut out[..1]),
+            &["seed NaN is not finite"],
+        );
+    }
+
+    #[test]
+    fn enumerations_are_range_checked_by_their_items() {
+        let (mut i, logs) = with_log(
+            Kind::CoSimulation,
+            fin::refinement::resolved_bare(1).unwrap(),
+        );
+        let e = vr(&i, "integrator");
+        init(&mut i);
+        refused(
+            &mut i,
+            &logs,
+            Func::SetInteger,
+            |i| i.set_integer(&[e], &[9]),
+            &["integrator = 9: must be 1 (rk_gill), 2 (rk4) or 3 (dopri5)"],
+        );
+        refused(
+            &mut i,
+            &logs,
+            Func::SetInteger,
+            |i| i.set_integer(&[e], &[0]),
+            &["integrator = 0"],
+        );
+        i.call(Func::SetInteger, |i| i.set_integer(&[e], &[3]))
+            .unwrap();
+        let mut out = [0];
+        i.call(Func::GetInteger, |i| i.get_integer(&[e], &mut out))
+            .unwrap();
+        assert_eq!(out, [3]);
+        let theta = vr(&i, "theta");
+        refused(
+            &mut i,
+            &logs,
+            Func::GetReal,
+            |i| i.get_real(&[e], &mut [0.0]),
+            &["(integrator) is not of type Real"],
+        );
+        assert!(i.get_real(&[theta], &mut [0.0]).is_ok());
+        assert_eq!(or_list(&[]), "");
+        assert_eq!(or_list(&["a".into()]), "a");
+        assert_eq!(or_list(&["a".into(), "b".into(), "c".into()]), "a, b or c");
+    }
+}
