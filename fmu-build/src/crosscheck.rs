@@ -1,7 +1,7 @@
 //! Reference results in the FMI Cross-Check layout, written next to the FMU:
-//! `<Model>_in.csv` (the input tau_A over time), `<Model>_ref.csv` (time and outputs) and
-//! `<Model>_ref.opt` (start, stop, step, relative tolerance), so that another importer can check
-//! itself against ours.
+//! `<Model>_in.csv` (the inputs over time: tau_A, and swim_speed 0), `<Model>_ref.csv` (time
+//! and outputs) and `<Model>_ref.opt` (start, stop, step, relative tolerance), so that another
+//! importer can check itself against ours.
 //!
 //! The reference is the physics library's [`Simulator`] with the FMU's default parameters, run
 //! the way the FMU runs in Co-Simulation at a 1 ms communication step: at each communication
@@ -58,14 +58,15 @@ pub fn reference(refine: usize) -> Result<Files, String> {
     let steps = ((STOP_TIME - START_TIME) / STEP_SIZE).round() as usize;
     let time = |k: usize| START_TIME + k as f64 * STEP_SIZE;
 
-    let mut input_csv = String::from("\"time\",\"tau_A\"\n");
+    // Every input has a column: the body is held in still water (swim_speed 0).
+    let mut input_csv = String::from("\"time\",\"tau_A\",\"swim_speed\"\n");
     for k in 0..=steps {
         let t = time(k);
         let (before, after) = (input(t, false), input(t, true));
         if before != after {
-            let _ = writeln!(input_csv, "{t:?},{before:?}");
+            let _ = writeln!(input_csv, "{t:?},{before:?},0");
         }
-        let _ = writeln!(input_csv, "{t:?},{after:?}");
+        let _ = writeln!(input_csv, "{t:?},{after:?},0");
     }
 
     let mut sim = Simulator::new(Params::default(), refine).map_err(|e| e.to_string())?;

@@ -57,7 +57,8 @@ def test_reference_files_follow_the_cross_check_rules(crosscheck):
     opts, inp, ref = crosscheck["opts"], crosscheck["input"], crosscheck["ref"]
     assert (opts["StartTime"], opts["StopTime"], opts["StepSize"]) == (0.0, 2.0, 0.001)
     assert 0 < opts["RelTol"] <= 1e-3
-    assert inp.dtype.names == ("time", "tau_A")
+    assert inp.dtype.names == ("time", "tau_A", "swim_speed")
+    assert (inp["swim_speed"] == 0).all()
     assert ref.dtype.names == ("time", "theta", "omega", "tau_p", "I_F")
     assert ref["time"][0] == opts["StartTime"] and ref["time"][-1] == opts["StopTime"]
     assert np.all(np.diff(inp["time"]) >= 0) and np.all(np.diff(ref["time"]) > 0)
