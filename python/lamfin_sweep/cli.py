@@ -6,7 +6,7 @@ import re
 import sys
 import time
 
-from . import plots
+from . import cosim, plots, swim
 from .cosim import FIGURES
 from .design import Range, grid, latin_hypercube
 from .fmu import FmuError
@@ -31,6 +31,10 @@ EI_gfcm2 (EI in gf cm2), and the servo's K_P, K_D, amplitude_deg, frequency [Hz]
 Without --grid or --lhs: the default sweep (EI_gfcm2 3.14..314 in 9 steps x fin_length 0.07,
 0.08, 0.09). A table that already holds some of the cases is resumed: its cases are not run
 again, the failed ones included (see --retry-failed and --fresh).
+--swim: each case is the swimming robot of examples/swim (servo, fin and hull FMUs, coupled
+through the swimming speed) run until it swims steadily; names also take the hull's M, C_hull,
+A_hull, rho_w (the water, also the fin's), U_start, any component.parameter, and amplitude_deg;
+the default is EI_gfcm2 3.14, 31.4, 314 x fin_length 0.07, 0.08, 0.09 (docs/swim.md).
 """
 
 
@@ -85,9 +89,15 @@ def parser():
     design.add_argument("--seed", type=int, default=0, help="the Latin hypercube's seed (default: %(default)s)")
     design.add_argument("--set", type=_setting, action="append", default=[], metavar="NAME=VALUE",
                         help="a setting for every case")
-    design.add_argument("--t-end", type=float, default=3.0, help="horizon of each case [s] (default: %(default)s)")
-    design.add_argument("--step", type=float, default=1e-3,
-                        help="servo sample and communication step [s] (default: %(default)s)")
+    design.add_argument("--t-end", type=float,
+                        help="horizon of each case [s] (default: 3; --swim: the .ssd's stopTime, at most)")
+    design.add_argument("--step", type=float,
+                        help="servo sample and communication step [s] (default: 0.001; --swim: the .ssd's)")
+    swimming = p.add_argument_group("the swimming robot (docs/swim.md)")
+    swimming.add_argument("--swim", action="store_true",
+                          help="run the coupled servo + fin + hull system per case, to steady swimming")
+    swimming.add_argument("--ssp", metavar="FILE",
+                          help="the system (default: target/ssp/swim.ssp, packed from examples/swim and target/fmu)")
     where = p.add_argument_group("where the cases run (default: a local Dask cluster, one worker per core)")
     where.add_argument("--workers", type=int, help="local workers (default: the number of cores)")
     where.add_argument("--serial", action="store_true", help="run in this process, one case after another")
@@ -103,7 +113,7 @@ def parser():
     return p
 
 
-def build_sweep(args):
+def build_sweep(args, default_axes=DEFAULT_AXES):
     if args.lhs is not None and args.grid:
         raise ValueError("choose --grid or --lhs, not both")
     fixed = dict(args.set)
@@ -114,7 +124,7 @@ def build_sweep(args):
         return Sweep(points, fixed, args.t_end, args.step)
     if args.range:
         raise ValueError("--range belongs to --lhs")
-    axes = dict(args.grid) if args.grid else DEFAULT_AXES
+    axes = dict(args.grid) if args.grid else default_axes
     return Sweep(grid(axes), fixed, args.t_end, args.step, axes)
 
 
@@ -126,13 +136,13 @@ def reason(message, width=REASON_WIDTH):
     return text if len(text) <= width else text[: width - 1] + "…"
 
 
-def summary(outcome, names):
+def summary(outcome, names, figures=FIGURES):
     """The table in short, for the terminal; a failed case's row ends in its reason."""
-    head = [*names, "status", *FIGURES]
+    head = [*names, "status", *figures]
     lines = ["  ".join(f"{h:>14}" for h in head) + "  reason"]
     for r in outcome.rows:
         cells = [f"{r[n]:14.6g}" for n in names] + [f"{r['status']:>14}"]
-        cells += [f"{r[f]:14.6g}" for f in FIGURES]
+        cells += [f"{r[f]:14.6g}" for f in figures]
         if r["status"] != "ok":
             cells.append(reason(r["message"]))
         lines.append("  ".join(cells))
@@ -160,11 +170,16 @@ def main(argv=None):
     if args.parquet and importlib.util.find_spec("pyarrow") is None:
         parser().error("--parquet needs pyarrow (pip install pyarrow)")
     start = time.perf_counter()
+    engine, path, default_axes = cosim, args.fmu, DEFAULT_AXES
     try:
-        sweep = build_sweep(args)
-        outcome = run(args.fmu, sweep, args.out, scheduler=args.scheduler, scheduler_file=args.scheduler_file,
+        if args.swim:
+            engine, path, default_axes = swim, swim.prepare(args), swim.DEFAULT_AXES
+        args.t_end = 3.0 if args.t_end is None else args.t_end
+        args.step = 1e-3 if args.step is None else args.step
+        sweep = build_sweep(args, default_axes)
+        outcome = run(path, sweep, args.out, scheduler=args.scheduler, scheduler_file=args.scheduler_file,
                       workers=args.workers, serial=args.serial, fresh=args.fresh, retry_failed=args.retry_failed,
-                      progress=not args.no_progress)
+                      progress=not args.no_progress, engine=engine)
     except (FmuError, ValueError, FileNotFoundError) as e:
         print(f"lamfin_sweep: error: {e}", file=sys.stderr)
         return 2
@@ -175,7 +190,7 @@ def main(argv=None):
     elapsed = time.perf_counter() - start
     swept = sweep.swept_names()
     if len(outcome.rows) <= SUMMARY_ROWS:
-        print(summary(outcome, swept))
+        print(summary(outcome, swept, engine.FIGURES))
     elif outcome.failed:
         print(failures(outcome, swept))
     print(f"{len(outcome.rows)} case(s): {outcome.ran} run, {outcome.skipped} already done, "
@@ -185,6 +200,9 @@ def main(argv=None):
         print(f"table: {write_parquet_table(outcome)}")
     if not args.no_plots and swept:
         title = f"laminated fin, PD servo, {sweep.t_end:g} s per case, whole cycles after the first"
-        for path in plots.plot_sweep(outcome.rows, swept, sweep.axes is not None, args.out, title):
+        figures = FIGURES
+        if args.swim:
+            title, figures = swim.TITLE.format(t_end=sweep.t_end), swim.PLOTTED
+        for path in plots.plot_sweep(outcome.rows, swept, sweep.axes is not None, args.out, title, figures):
             print(f"plot: {path}")
     return 0

@@ -16,7 +16,7 @@ import math
 import numpy as np
 from fmpy.fmi1 import FMICallException
 
-from .fmu import Instance, unpack
+from .fmu import Instance, inspect, unpack  # noqa: F401  (inspect: the sweep's engine call)
 
 GF_CM2 = 9.80665e-7  # N m^2 per gf cm^2
 
@@ -60,6 +60,12 @@ def check_names(names, variables):
     for alias, (target, _) in ALIASES.items():
         if alias in names and target in names:
             raise ValueError(f"{alias} and {target} name the same parameter; give one of them")
+
+
+def check_case(params, t_end, step, _variables):
+    """Refuse a case whose horizon holds too few cycles, before any case runs."""
+    servo, _ = split_parameters(params)
+    window(t_end, servo["frequency"], step)
 
 
 def window(t_end, frequency, step):

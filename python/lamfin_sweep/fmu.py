@@ -127,9 +127,10 @@ def unpack(fmu_file):
 
 
 class Instance:
-    """A Co-Simulation instance whose log messages are collected in `messages`."""
+    """A Co-Simulation instance whose log messages are collected in `messages` (of the fin FMU
+    unless another model identifier is given)."""
 
-    def __init__(self, unpacked, name):
+    def __init__(self, unpacked, name, model_identifier=MODEL_IDENTIFIER):
         self.messages = []
         self._callbacks = fmi2CallbackFunctions()
         self._callbacks.logger = fmi2CallbackLoggerTYPE(self._log)
@@ -139,7 +140,7 @@ class Instance:
         self.slave = FMU2Slave(
             guid=unpacked.variables.guid,
             unzipDirectory=unpacked.directory,
-            modelIdentifier=MODEL_IDENTIFIER,
+            modelIdentifier=model_identifier,
             instanceName=name,
         )
         self.slave.instantiate(callbacks=self._callbacks)

@@ -32,6 +32,17 @@ QUANTITIES = {
     "peak_torque": ("peak |actuator torque|", "mN m", 1e3),
     "achieved_amplitude_deg": ("achieved fin amplitude", "deg", 1.0),
     "rms_error_deg": ("RMS tracking error", "deg", 1.0),
+    # The swimming robot's figures (swim.FIGURES; mean_thrust and mean_power as above).
+    "steady_speed": ("steady swimming speed", "mm/s", 1e3),
+    "efficiency": ("propulsive efficiency mean(U T) / mean(P)", "%", 100.0),
+    "cost_of_transport": ("cost of transport P / (M g U)", "–", 1.0),
+    "t_steady": ("time to steady swimming", "s", 1.0),
+    # The hull's parameters (swim).
+    "M": ("hull mass with its added mass", "kg", 1.0),
+    "C_hull": ("hull drag coefficient", "–", 1.0),
+    "A_hull": ("hull frontal area", "cm²", 1e4),
+    "rho_w": ("water density", "kg/m³", 1.0),
+    "U_start": ("initial swimming speed", "mm/s", 1e3),
     # The servo's settings.
     "K_P": ("servo proportional gain", "N m/rad", 1.0),
     "K_D": ("servo derivative gain", "N m s/rad", 1.0),
@@ -134,12 +145,12 @@ def _panels(title, width=15):
     return fig, axes.ravel()
 
 
-def lines_figure(rows, x, group, title):
+def lines_figure(rows, x, group, title, figures=FIGURES):
     """The six figures against parameter x; one line per value of `group` (or None)."""
     fig, axes = _panels(title)
     groups = sorted({r[group] for r in rows}) if group else [None]
     log_x = _log_scale([r[x] for r in rows])
-    for ax, figure in zip(axes, FIGURES):
+    for ax, figure in zip(axes, figures):
         for g in groups:
             sel = sorted((r for r in rows if group is None or r[group] == g), key=lambda r: r[x])
             xs = [shown(x, r[x]) for r in sel]
@@ -161,12 +172,12 @@ def lines_figure(rows, x, group, title):
     return fig
 
 
-def heatmaps_figure(rows, x, y, title):
+def heatmaps_figure(rows, x, y, title, figures=FIGURES):
     """The six figures as heat maps over a grid of x (columns) and y (rows), values printed."""
     xs = sorted({r[x] for r in rows})
     ys = sorted({r[y] for r in rows})
     fig, axes = _panels(title, width=max(15, 1.6 * len(xs) + 3))
-    for ax, figure in zip(axes, FIGURES):
+    for ax, figure in zip(axes, figures):
         z = np.full((len(ys), len(xs)), np.nan)
         for r in rows:
             z[ys.index(r[y]), xs.index(r[x])] = shown(figure, r[figure])
@@ -194,26 +205,26 @@ def _save(fig, path):
     plt.close(fig)
 
 
-def lines(rows, x, group, title, path):
-    _save(lines_figure(rows, x, group, title), path)
+def lines(rows, x, group, title, path, figures=FIGURES):
+    _save(lines_figure(rows, x, group, title, figures), path)
 
 
-def heatmaps(rows, x, y, title, path):
-    _save(heatmaps_figure(rows, x, y, title), path)
+def heatmaps(rows, x, y, title, path, figures=FIGURES):
+    _save(heatmaps_figure(rows, x, y, title, figures), path)
 
 
-def plot_sweep(rows, swept, is_grid, out_dir, title):
-    """The sweep's PNGs in out_dir; returns their paths."""
+def plot_sweep(rows, swept, is_grid, out_dir, title, figures=FIGURES):
+    """The sweep's PNGs in out_dir (the six `figures`, cosim's by default); returns their paths."""
     out_dir = Path(out_dir)
     paths = []
     pair = is_grid and len(swept) == 2
     for x in swept:
         group = next(n for n in swept if n != x) if pair else None
         path = out_dir / f"figures_vs_{x}.png"
-        lines(rows, x, group, title, path)
+        lines(rows, x, group, title, path, figures)
         paths.append(path)
     if pair:
         path = out_dir / "heatmaps.png"
-        heatmaps(rows, swept[0], swept[1], title, path)
+        heatmaps(rows, swept[0], swept[1], title, path, figures)
         paths.append(path)
     return paths

@@ -9,7 +9,7 @@ from pathlib import Path
 from tqdm import tqdm
 
 from . import cosim, design
-from .fmu import FmuFile, inspect
+from .fmu import FmuFile
 from .table import Table, columns, write_parquet
 
 @dataclass
@@ -43,13 +43,13 @@ class Outcome:
     failed: int
 
 
-def serial_results(fmu_file, todo, t_end, step):
+def serial_results(fmu_file, todo, t_end, step, engine=cosim):
     """(case, result) for each case, one after the other in this process."""
     for case in todo:
-        yield case, cosim.run_case(fmu_file, case.params, t_end, step, f"case-{case.index}")
+        yield case, engine.run_case(fmu_file, case.params, t_end, step, f"case-{case.index}")
 
 
-def dask_results(client, fmu_file, todo, t_end, step):
+def dask_results(client, fmu_file, todo, t_end, step, engine=cosim):
     """(case, result) as the cluster behind `client` finishes them. The FMU's bytes go to
     every worker once; a case whose worker died (the FMU crashed the process) is a failed case."""
     from distributed import as_completed
@@ -57,13 +57,13 @@ def dask_results(client, fmu_file, todo, t_end, step):
 
     shipped = client.scatter(fmu_file, broadcast=True)
     futures = {
-        client.submit(cosim.run_case, shipped, c.params, t_end, step, f"case-{c.index}", pure=False): c for c in todo
+        client.submit(engine.run_case, shipped, c.params, t_end, step, f"case-{c.index}", pure=False): c for c in todo
     }
     try:
         for future in as_completed(futures):
             case = futures.pop(future)
             if future.status == "error" and isinstance(future.exception(), KilledWorker):
-                yield case, cosim.failed_result(f"worker died running the case: {future.exception()}")
+                yield case, engine.failed_result(f"worker died running the case: {future.exception()}")
             else:
                 yield case, future.result()
     finally:
@@ -71,20 +71,20 @@ def dask_results(client, fmu_file, todo, t_end, step):
 
 
 def run(fmu_path, sweep, out_dir, *, scheduler=None, scheduler_file=None, workers=None, serial=False,
-        fresh=False, retry_failed=False, progress=True, log=print):
+        fresh=False, retry_failed=False, progress=True, log=print, engine=cosim):
     """Run `sweep` on the FMU at `fmu_path` into out_dir/sweep.csv. Cases already in that table
     (same parameters, horizon, step and FMU) are not run again unless `fresh`; with
-    `retry_failed`, those of them that failed are."""
+    `retry_failed`, those of them that failed are. `engine` runs the cases: cosim (the fin
+    under the servo) or swim (the coupled swimmer; fmu_path is then an .ssp)."""
     fmu_file = FmuFile.read(fmu_path)
-    variables = inspect(fmu_file)
+    variables = engine.inspect(fmu_file)
     names = sweep.parameter_names()
-    cosim.check_names(names, variables)
-    header = columns(names)
+    engine.check_names(names, variables)
+    header = columns(names, engine.FIGURES)
     if len(set(header)) < len(header):
         raise ValueError(f"a parameter name is also a column of the table: {', '.join(names)}")
     for point in sweep.points:
-        servo, _ = cosim.split_parameters({**sweep.fixed, **point})
-        cosim.window(sweep.t_end, servo["frequency"], sweep.step)
+        engine.check_case({**sweep.fixed, **point}, sweep.t_end, sweep.step, variables)
     cases = design.cases(sweep.points, sweep.fixed, sweep.t_end, sweep.step, fmu_file.sha256)
 
     table = Table(Path(out_dir) / "sweep.csv", header)
@@ -116,7 +116,7 @@ def run(fmu_path, sweep, out_dir, *, scheduler=None, scheduler_file=None, worker
                 bar.update()
 
     if todo and serial:
-        record(serial_results(fmu_file, todo, sweep.t_end, sweep.step))
+        record(serial_results(fmu_file, todo, sweep.t_end, sweep.step, engine))
     elif todo and (scheduler or scheduler_file):
         from distributed import Client
 
@@ -124,14 +124,14 @@ def run(fmu_path, sweep, out_dir, *, scheduler=None, scheduler_file=None, worker
 
         with Client(scheduler, scheduler_file=scheduler_file) as client:
             ship(client)  # the workers need not have this package installed
-            record(dask_results(client, fmu_file, todo, sweep.t_end, sweep.step))
+            record(dask_results(client, fmu_file, todo, sweep.t_end, sweep.step, engine))
     elif todo:
         from distributed import Client, LocalCluster
 
         n = workers or os.cpu_count()
         with LocalCluster(n_workers=n, threads_per_worker=1, processes=True, host="127.0.0.1",
                           dashboard_address=None) as cluster, Client(cluster) as client:
-            record(dask_results(client, fmu_file, todo, sweep.t_end, sweep.step))
+            record(dask_results(client, fmu_file, todo, sweep.t_end, sweep.step, engine))
 
     rows = [{**done[c.key], "case": c.index} for c in cases]
     table.write(rows)

@@ -10,8 +10,8 @@ from pathlib import Path
 from .cosim import FIGURES
 
 
-def columns(param_names):
-    return ["case", "key", *param_names, "status", *FIGURES, "message"]
+def columns(param_names, figures=FIGURES):
+    return ["case", "key", *param_names, "status", *figures, "message"]
 
 
 def _text(value):
