@@ -328,19 +328,27 @@ class SwimRun:
     cycle means, steadiness, the figures and the hull's parameters as the FMU holds them."""
 
     series: dict
-    cycles: dict  # "t_end", "U", "thrust", "P_actuator", "P_thrust": one value per whole cycle
+    cycles: dict  # "t_end", "U", "thrust", "drag", "P_actuator", "P_thrust": one mean per whole cycle
     steady: bool
     t_steady: float
     figures: dict
     hull: dict = field(default_factory=dict)
     frequency: float = math.nan
+    n_cycle: int = 0  # samples per stroke cycle
 
 
-def _cycle_means(series, n_cycle, cycles):
-    shape = (cycles, n_cycle)
-    pick = {"U": "hull.swim_speed", "thrust": "fin.thrust", "P_actuator": "fin.P_actuator", "P_thrust": "fin.P_thrust"}
-    out = {key: series[name][: cycles * n_cycle].reshape(shape).mean(axis=1) for key, name in pick.items()}
-    out["t_end"] = np.arange(1, cycles + 1) * n_cycle * (series["t"][1] - series["t"][0])
+def hull_drag(hull, u):
+    """The hull's drag 1/2 rho_w C_hull A_hull U|U| [N] at speed(s) u."""
+    return 0.5 * hull["rho_w"] * hull["C_hull"] * hull["A_hull"] * u * np.abs(u)
+
+
+def _cycle_means(series, hull, n_cycle, step):
+    """The mean of each whole stroke cycle (samples k n_cycle .. (k+1) n_cycle - 1)."""
+    cycles = (len(series["t"]) - 1) // n_cycle
+    columns = {"U": series["hull.swim_speed"], "thrust": series["fin.thrust"], "P_actuator": series["fin.P_actuator"],
+               "P_thrust": series["fin.P_thrust"], "drag": hull_drag(hull, series["hull.swim_speed"])}
+    out = {key: v[: cycles * n_cycle].reshape(cycles, n_cycle).mean(axis=1) for key, v in columns.items()}
+    out["t_end"] = np.arange(1, cycles + 1) * n_cycle * step
     return out
 
 
@@ -421,11 +429,11 @@ def simulate(system, params=None, t_end=None, step=None, tolerance=None, name="s
     series.update({name_: data[: stop + 1, i] for i, name_ in enumerate(columns)})
     if not np.all(np.isfinite(data[: stop + 1])):
         raise CaseError("non-finite outputs")
-    cycles = _cycle_means(series, n_cycle, stop // n_cycle)
+    cycles = _cycle_means(series, read["hull"], n_cycle, step)
     last_cycle = {key: v[-1] for key, v in cycles.items()}
     t_steady = stop * step
     return SwimRun(series, cycles, steady, t_steady, swim_figures(last_cycle, read["hull"], steady, t_steady),
-                   read["hull"], frequency)
+                   read["hull"], frequency, n_cycle)
 
 
 # The sweep's engine (runner.run(..., engine=swim)): the same calls as cosim's.

@@ -1,0 +1,148 @@
+#!/usr/bin/env python3
+"""The swimming robot: the chapter's PD servo drives the laminated fin, the fin's thrust pushes
+a rigid hull, and the hull's speed is the flow the fin swims in. Three FMUs (Servo, LaminatedFin,
+Hull) wired by examples/swim/SystemStructure.ssd with its parameter set resources/swim.ssv,
+packed with the FMUs of target/fmu into target/ssp/swim.ssp, and run from rest until the
+swimming is steady (the cycle-mean speed changes by less than 0.1 % from one stroke cycle to the
+next) by lamfin_sweep.swim, the master the sweep's --swim mode uses (docs/swim.md says why it
+is not fmpy.ssp's).
+
+Prints the steady speed, mean thrust, mean actuator power, propulsive efficiency and cost of
+transport, and writes into --out (out/swim):
+
+  swim.png     swimming speed, thrust (with the hull's drag) and efficiency against time
+  cycles.csv   the means of every stroke cycle: end time, U, thrust, hull drag, P_actuator,
+               U*thrust, efficiency
+"""
+
+import argparse
+import csv
+import math
+import sys
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "python"))
+from lamfin_sweep import swim  # noqa: E402
+from lamfin_sweep.fmu import FmuError, FmuFile  # noqa: E402
+from lamfin_sweep.cosim import CaseError, GF_CM2  # noqa: E402
+
+
+def setting(text):
+    name, sep, value = text.partition("=")
+    try:
+        if not (sep and name):
+            raise ValueError
+        return name, float(value)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--set wants NAME=NUMBER, got {text!r}") from None
+
+
+def parser():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--ssp", help="the system (default: target/ssp/swim.ssp, packed afresh from examples/swim "
+                                 "and target/fmu)")
+    p.add_argument("--t-end", type=float, help="longest run [s] (default: the .ssd's stopTime)")
+    p.add_argument("--set", type=setting, action="append", default=[], metavar="NAME=VALUE",
+                   help="a parameter over the parameter set's: EI_gfcm2, fin_length, M, C_hull, A_hull, rho_w, "
+                        "U_start, amplitude_deg, K_P, ..., or component.parameter (repeat for more)")
+    p.add_argument("--out", default="out/swim", help="output folder (default: %(default)s)")
+    p.add_argument("--no-plot", action="store_true", help="print the figures only")
+    return p
+
+
+def report(system, run, params):
+    values = {**system.structure.parameters, **swim.resolve(params, system)}
+    f, h = run.figures, run.hull
+    last = {k: v[-1] for k, v in run.cycles.items()}
+    state = (f"steady after {run.t_steady:g} s ({len(run.cycles['U'])} cycles)" if run.steady
+             else f"NOT steady by {run.t_steady:g} s: the figures are those of the last cycle")
+    lines = [
+        f"film EI {values[('fin', 'EI')] / GF_CM2:g} gf cm2, fin {values[('fin', 'fin_length')] * 1e3:g} mm; "
+        f"hull M {h['M']:g} kg, C_hull {h['C_hull']:g}, A_hull {h['A_hull'] * 1e4:g} cm2, rho_w {h['rho_w']:g} kg/m3, "
+        f"U_start {h['U_start']:g} m/s",
+        state,
+        f"steady swimming speed U    {f['steady_speed'] * 1e3:10.4g} mm/s   ({f['steady_speed'] / values[('fin', 'fin_length')]:.3g} fin lengths/s)",
+        f"mean thrust T              {f['mean_thrust'] * 1e3:10.4g} mN     (hull drag 1/2 rho C A U|U|: {last['drag'] * 1e3:.4g} mN)",
+        f"mean actuator power P      {f['mean_power'] * 1e3:10.4g} mW",
+        f"propulsive efficiency      {f['efficiency'] * 100:10.4g} %      mean(U T) / mean(P) = "
+        f"{last['P_thrust'] * 1e3:.4g} mW / {last['P_actuator'] * 1e3:.4g} mW",
+        f"cost of transport          {f['cost_of_transport']:10.4g}        mean(P) / (M g U), M = {h['M']:g} kg",
+        f"distance swum              {run.series['hull.distance'][-1]:10.4g} m",
+    ]
+    return "\n".join(lines)
+
+
+def write_cycles(run, path):
+    c = run.cycles
+    with open(path, "w", newline="") as f:
+        w = csv.writer(f, lineterminator="\n")
+        w.writerow(["t_end [s]", "U [m/s]", "thrust [N]", "hull_drag [N]", "P_actuator [W]", "U_thrust [W]",
+                    "efficiency [1]"])
+        for i in range(len(c["U"])):
+            eta = c["P_thrust"][i] / c["P_actuator"][i] if c["P_actuator"][i] > 0 else math.nan
+            w.writerow([repr(float(x)) for x in (c["t_end"][i], c["U"][i], c["thrust"][i], c["drag"][i],
+                                                 c["P_actuator"][i], c["P_thrust"][i], eta)])
+
+
+def plot(run, title, path):
+    s, c = run.series, run.cycles
+    t_mid = c["t_end"] - 0.5 / run.frequency
+    fig, (ax_u, ax_t, ax_e) = plt.subplots(3, 1, figsize=(9, 9), sharex=True, layout="constrained")
+    fig.suptitle(title, fontsize=10)
+    ax_u.plot(s["t"], s["hull.swim_speed"] * 1e3, lw=0.8, label="U(t)")
+    ax_u.plot(t_mid, c["U"] * 1e3, "o", ms=3, label="mean of each stroke cycle")
+    ax_u.set_ylabel("swimming speed U [mm/s]")
+    ax_t.plot(s["t"], s["fin.thrust"] * 1e3, lw=0.4, color="0.6", label="thrust T(t)")
+    ax_t.plot(t_mid, c["thrust"] * 1e3, "o", ms=3, color="C0", label="mean thrust of each cycle")
+    ax_t.plot(s["t"], swim.hull_drag(run.hull, s["hull.swim_speed"]) * 1e3, color="C3", lw=1.2, label="hull drag ½ ρ C A U|U|")
+    ax_t.set_ylabel("force [mN]")
+    eta = np.where(c["P_actuator"] > 0, c["P_thrust"] / np.where(c["P_actuator"] > 0, c["P_actuator"], 1), np.nan)
+    ax_e.plot(t_mid, eta * 100, "o-", ms=3, label="mean(U T) / mean(P_actuator), per cycle")
+    ax_e.set_ylabel("propulsive efficiency [%]")
+    ax_e.set_xlabel("time t [s]")
+    for ax in (ax_u, ax_t, ax_e):
+        if run.steady:
+            ax.axvline(run.t_steady, color="k", ls=":", lw=0.8)
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize="small", loc="best")
+        ax.ticklabel_format(style="plain", useOffset=False)  # no offsets, no 1e-3 factors
+    if run.steady:
+        ax_u.text(run.t_steady, 0, " steady ", ha="right", va="bottom", fontsize=8)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def main(argv=None):
+    args = parser().parse_args(argv)
+    params = dict(args.set)
+    try:
+        path = Path(args.ssp) if args.ssp else swim.build_ssp()
+        system = swim.load(FmuFile.read(path))
+        run = swim.simulate(system, params, args.t_end, name="swim")
+    except (FmuError, ValueError, FileNotFoundError, CaseError) as e:
+        print(f"swim.py: error: {e}", file=sys.stderr)
+        return 2
+    print(report(system, run, params))
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    write_cycles(run, out / "cycles.csv")
+    print(f"table: {out / 'cycles.csv'}")
+    if not args.no_plot:
+        f = run.figures
+        title = (f"swimming robot from rest: U = {f['steady_speed'] * 1e3:.3g} mm/s, T = {f['mean_thrust'] * 1e3:.3g} mN, "
+                 f"P = {f['mean_power'] * 1e3:.3g} mW, efficiency {f['efficiency'] * 100:.3g} %"
+                 + ("" if run.steady else " (not steady)"))
+        plot(run, title, out / "swim.png")
+        print(f"plot: {out / 'swim.png'}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

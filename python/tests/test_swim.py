@@ -1,0 +1,250 @@
+"""The swimming robot (lamfin_sweep.swim, examples/swim): the .ssd is valid SSP 1.0 and the
+master propagates exactly its connections, in feedthrough order; the hull alone follows the
+closed form; the coupled run from rest becomes steady with figures that agree with each other
+(thrust against hull drag, momentum, efficiency, power); the example script and a two-case
+--swim sweep (serial, command line, and on a LocalCluster) run."""
+
+import math
+import shutil
+import subprocess
+import sys
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from conftest import ROOT
+from lamfin_sweep import cosim, swim
+from lamfin_sweep.cli import main
+from lamfin_sweep.design import grid
+from lamfin_sweep.fmu import FmuError, FmuFile, Instance, unpack
+from lamfin_sweep.runner import Sweep, run
+
+SOURCE = ROOT / "examples" / "swim"
+SCHEMA = Path(__import__("fmpy").__file__).parent / "ssp" / "schema"
+
+# The wiring of issue 12, in the order the master must propagate it at every step.
+EXPECTED_PLAN = [
+    "fin.theta -> servo.theta",
+    "fin.omega -> servo.omega",
+    "servo.tau_A -> fin.tau_A",
+    "hull.swim_speed -> fin.swim_speed",
+    "fin.thrust -> hull.thrust",
+]
+
+
+@pytest.fixture(scope="session")
+def fmu_dir(fmu_path):
+    """The folder of the built FMUs: the fin's (built if missing), the servo's and the hull's."""
+    missing = [n for n in ("Servo.fmu", "Hull.fmu") if not (fmu_path.parent / n).exists()]
+    if missing:
+        pytest.fail(f"{', '.join(missing)} missing from {fmu_path.parent}: build them (cargo run --release -p fmu-build)")
+    return fmu_path.parent
+
+
+@pytest.fixture(scope="session")
+def ssp_path(fmu_dir, tmp_path_factory):
+    return swim.build_ssp(SOURCE, fmu_dir, tmp_path_factory.mktemp("ssp") / "swim.ssp")
+
+
+@pytest.fixture(scope="session")
+def system(ssp_path):
+    return swim.load(FmuFile.read(ssp_path))
+
+
+@pytest.fixture(scope="session")
+def steady_run(system):
+    """The parameter set's robot from rest, until steady (or the .ssd's stopTime)."""
+    return swim.simulate(system, name="steady")
+
+
+def variant(tmp_path, fmu_dir, old, new):
+    """An .ssp whose .ssd has `old` replaced by `new` (once)."""
+    source = tmp_path / "source"
+    shutil.copytree(SOURCE, source)
+    ssd = source / "SystemStructure.ssd"
+    text = ssd.read_text()
+    assert text.count(old) == 1
+    ssd.write_text(text.replace(old, new))
+    return swim.build_ssp(source, fmu_dir, tmp_path / "variant.ssp")
+
+
+def test_the_ssd_and_its_parameter_set_are_valid_ssp_1_0(ssp_path):
+    from lxml import etree
+    from fmpy.ssp.ssd import read_ssd
+
+    for path, xsd in ((SOURCE / "SystemStructure.ssd", "SystemStructureDescription.xsd"),
+                      (SOURCE / "resources" / "swim.ssv", "SystemStructureParameterValues.xsd")):
+        schema = etree.XMLSchema(file=str(SCHEMA / xsd))
+        assert schema.validate(etree.parse(str(path))), f"{path.name}: {schema.error_log}"
+    ssd = read_ssd(str(ssp_path))  # fmpy's reader, which validates too and reads the bound .ssv
+    theirs = {f"{c.startElement}.{c.startConnector} -> {c.endElement}.{c.endConnector}" for c in ssd.system.connections}
+    assert theirs == set(EXPECTED_PLAN)
+    (binding,) = ssd.system.parameterBindings
+    (parameter_set,) = binding.parameterValues
+    ours = swim.read_structure(ssp_path).parameters
+    assert {p.name: float(p.value) for p in parameter_set.parameters} == {f"{c}.{n}": v for (c, n), v in ours.items()}
+    assert ours[("fin", "EI")] == pytest.approx(31.4 * cosim.GF_CM2, rel=1e-12)
+
+
+def test_the_master_propagates_the_ssd_connections_in_feedthrough_order(system, ssp_path):
+    root = ET.fromstring(__import__("zipfile").ZipFile(ssp_path).read("SystemStructure.ssd"))
+    in_file = [f"{c.get('startElement')}.{c.get('startConnector')} -> {c.get('endElement')}.{c.get('endConnector')}"
+               for c in root.iter("{http://ssp-standard.org/SSP1/SystemStructureDescription}Connection")]
+    plan = [str(c) for c in system.plan]
+    assert sorted(plan) == sorted(in_file)
+    assert plan == EXPECTED_PLAN
+
+
+def test_a_connection_taken_out_of_the_ssd_is_not_made(tmp_path, fmu_dir, system):
+    cut = variant(tmp_path, fmu_dir, '<ssd:Connection startElement="hull" startConnector="swim_speed" '
+                  'endElement="fin" endConnector="swim_speed"/>', "")
+    without = swim.load(FmuFile.read(cut))
+    assert "hull.swim_speed -> fin.swim_speed" not in [str(c) for c in without.plan]
+    still = swim.simulate(without, t_end=1.5, stop_when_steady=False)
+    coupled = swim.simulate(system, t_end=1.5, stop_when_steady=False)
+    assert still.series["hull.swim_speed"][-1] > 0.005 and coupled.series["hull.swim_speed"][-1] > 0.005
+    assert np.all(still.series["fin.P_thrust"] == 0)  # the fin never saw the hull's speed
+    assert np.all(coupled.series["fin.P_thrust"][1:] != 0)
+
+
+def test_without_the_flow_the_fin_moves_as_under_the_sweeps_servo(tmp_path, fmu_dir, fmu_path):
+    """The Servo FMU, read after its inputs are set, is the chapter's ZOH servo of cosim."""
+    cut = variant(tmp_path, fmu_dir, '<ssd:Connection startElement="hull" startConnector="swim_speed" '
+                  'endElement="fin" endConnector="swim_speed"/>', "")
+    r = swim.simulate(swim.load(FmuFile.read(cut)), t_end=1.0, stop_when_steady=False)
+    s = cosim.servo_run(unpack(FmuFile.read(fmu_path)), {"EI_gfcm2": 31.4, "fin_length": 0.08}, 1.0, 1e-3,
+                        ["P_actuator"])
+    assert np.max(np.abs(r.series["fin.theta"] - s["theta"])) < 1e-12
+    assert np.max(np.abs(r.series["servo.theta_ref"] - s["theta_d"])) < 1e-12
+    assert np.max(np.abs(r.series["fin.P_actuator"] - s["P_actuator"])) < 1e-12
+
+
+def test_an_algebraic_loop_is_refused(tmp_path, fmu_dir):
+    looped = variant(tmp_path, fmu_dir, 'startElement="fin" startConnector="theta"',
+                     'startElement="fin" startConnector="tau_applied"')
+    with pytest.raises(FmuError, match="algebraic loop: .*servo.tau_A -> fin.tau_A"):
+        swim.load(FmuFile.read(looped))
+
+
+def test_the_hull_alone_follows_the_closed_form(fmu_dir):
+    """Constant thrust T from rest: U = sqrt(T/k) tanh(t sqrt(T k) / M), k = 1/2 rho C A, and
+    distance = (M/k) ln cosh(t sqrt(T k) / M)."""
+    unpacked = unpack(FmuFile.read(fmu_dir / "Hull.fmu"))
+    v = unpacked.variables
+    hull = Instance(unpacked, "hull", "Hull")
+    m, c, a, rho, thrust, h = 0.5, 0.4, 0.003, 1020.0, 3e-3, 1e-3
+    try:
+        s = hull.slave
+        s.setupExperiment(startTime=0.0)
+        s.setReal([v.vr(n) for n in ("M", "C_hull", "A_hull", "rho_w")], [m, c, a, rho])
+        s.enterInitializationMode()
+        s.exitInitializationMode()
+        s.setReal([v.vr("thrust")], [thrust])
+        n = 20000
+        u, x = np.empty(n + 1), np.empty(n + 1)
+        for k in range(n + 1):
+            u[k], x[k] = s.getReal([v.vr("swim_speed"), v.vr("distance")])
+            if k < n:
+                s.doStep(currentCommunicationPoint=k * h, communicationStepSize=h)
+    finally:
+        hull.free()
+    k_drag = 0.5 * rho * c * a
+    t = np.arange(n + 1) * h
+    arg = t * math.sqrt(thrust * k_drag) / m
+    u_exact = math.sqrt(thrust / k_drag) * np.tanh(arg)
+    x_exact = m / k_drag * np.log(np.cosh(arg))
+    assert u[0] == 0 and x[0] == 0
+    assert np.max(np.abs(u - u_exact)) < 1e-9 * u_exact[-1]
+    assert np.max(np.abs(x - x_exact)) < 1e-9 * x_exact[-1]
+    assert u_exact[-1] > 0.9 * math.sqrt(thrust / k_drag)  # the run reaches the terminal speed's range
+
+
+def test_the_coupled_run_becomes_steady_with_consistent_figures(steady_run):
+    r, f = steady_run, steady_run.figures
+    s, c = r.series, r.cycles
+    u = s["hull.swim_speed"]
+    print({k: round(v, 6) for k, v in f.items()}, f"{len(c['U'])} cycles")
+    # From rest, the cycle-mean speed rises every cycle until it settles.
+    assert u[0] == 0 == r.hull["U_start"]
+    assert np.all(np.diff(c["U"]) > 0)
+    assert r.steady and f["steady"] == 1.0 and f["t_steady"] == r.t_steady == c["t_end"][-1]
+    assert abs(c["U"][-1] - c["U"][-2]) < 1e-3 * c["U"][-1]  # steady at the last cycle,
+    assert abs(c["U"][-2] - c["U"][-3]) >= 1e-3 * c["U"][-2]  # and not at the one before
+    # The figures are the last cycle's means.
+    n = r.n_cycle
+    window = slice(len(u) - 1 - n, len(u) - 1)
+    assert f["steady_speed"] == pytest.approx(np.mean(u[window]), rel=1e-12)
+    assert f["mean_thrust"] == pytest.approx(np.mean(s["fin.thrust"][window]), rel=1e-12)
+    assert f["mean_power"] == pytest.approx(np.mean(s["fin.P_actuator"][window]), rel=1e-12)
+    # The fin's useful power is the hull's speed times the fin's thrust at every sample.
+    assert np.allclose(s["fin.P_thrust"], u * s["fin.thrust"], rtol=1e-12, atol=1e-15)
+    # Steady: the mean thrust balances the hull's drag within 3 %; the rest is the hull's
+    # momentum gain over the cycle, M (U_end - U_start) / cycle, to 1 % of the thrust.
+    drag = swim.hull_drag(r.hull, u[window])
+    assert abs(f["mean_thrust"] - np.mean(drag)) < 0.03 * f["mean_thrust"]
+    momentum = r.hull["M"] * (u[-1] - u[window.start]) * r.frequency
+    assert f["mean_thrust"] - np.mean(drag) == pytest.approx(momentum, abs=0.01 * f["mean_thrust"])
+    # Power and efficiency.
+    assert 0 < f["efficiency"] < 1
+    assert f["efficiency"] == pytest.approx(np.mean(s["fin.P_thrust"][window]) / f["mean_power"], rel=1e-12)
+    assert f["cost_of_transport"] == pytest.approx(f["mean_power"] / (r.hull["M"] * swim.G * f["steady_speed"]),
+                                                   rel=1e-12)
+    assert s["hull.distance"][-1] == pytest.approx(np.sum(u[:-1]) * 1e-3, rel=2e-3)
+
+
+def test_a_short_run_is_not_steady_and_the_example_says_so(ssp_path, tmp_path):
+    done = subprocess.run([sys.executable, str(ROOT / "examples" / "swim.py"), "--ssp", str(ssp_path), "--t-end", "2",
+                           "--set", "EI_gfcm2=3.14", "--out", str(tmp_path)], capture_output=True, text=True,
+                          timeout=120)
+    assert done.returncode == 0, done.stderr
+    print(done.stdout)
+    assert "film EI 3.14 gf cm2, fin 80 mm" in done.stdout
+    assert "NOT steady by 2 s" in done.stdout
+    assert (tmp_path / "swim.png").stat().st_size > 10_000
+    rows = (tmp_path / "cycles.csv").read_text().splitlines()
+    assert len(rows) == 1 + 4  # header and the four cycles of 2 s at 2 Hz
+    bad = subprocess.run([sys.executable, str(ROOT / "examples" / "swim.py"), "--ssp", str(ssp_path), "--t-end", "2",
+                          "--set", "C_hul=0.3", "--no-plot", "--out", str(tmp_path)], capture_output=True, text=True,
+                         timeout=120)
+    assert bad.returncode == 2 and "unknown parameter C_hul" in bad.stderr
+
+
+def test_names_resolve_to_the_components_parameters(system):
+    resolved = swim.resolve({"EI_gfcm2": 3.14, "tau_max": 0.05, "rho_w": 1025.0, "hull.M": 0.5,
+                             "amplitude_deg": 5.0}, system)
+    assert resolved == {("fin", "EI"): pytest.approx(3.14 * cosim.GF_CM2), ("fin", "tau_max"): 0.05,
+                        ("servo", "tau_max"): 0.05, ("hull", "rho_w"): 1025.0, ("fin", "water_density"): 1025.0,
+                        ("hull", "M"): 0.5, ("servo", "amplitude"): pytest.approx(math.radians(5))}
+    with pytest.raises(ValueError, match="EI_gfcm2 and fin.EI name the same parameter"):
+        swim.resolve({"EI_gfcm2": 3.14, "fin.EI": 1e-6}, system)
+    with pytest.raises(ValueError, match="unknown parameter hull.EI"):
+        swim.resolve({"hull.EI": 1.0}, system)
+
+
+def test_a_two_case_swim_sweep_runs_serially_and_on_dask(ssp_path, tmp_path, capsys):
+    args = ["--swim", "--ssp", str(ssp_path), "--grid", "EI_gfcm2=3.14,314", "--t-end", "1.5", "--no-progress"]
+    assert main([*args, "--serial", "--out", str(tmp_path / "serial")]) == 0
+    printed = capsys.readouterr().out
+    assert "2 case(s): 2 run, 0 already done, 0 failed" in printed
+    assert (tmp_path / "serial" / "figures_vs_EI_gfcm2.png").exists()
+    sweep = Sweep(grid({"EI_gfcm2": [3.14, 314.0]}), t_end=1.5, step=1e-3)
+    local = run(ssp_path, sweep, tmp_path / "dask", workers=2, progress=False, engine=swim)
+    serial_table = (tmp_path / "serial" / "sweep.csv").read_bytes()
+    assert local.table.read_bytes() == serial_table
+    assert local.header[-len(swim.FIGURES) - 1:-1] == list(swim.FIGURES)
+    for r in local.rows:
+        assert r["status"] == "ok" and r["steady"] == 0.0 and math.isnan(r["t_steady"])  # 1.5 s: not steady
+        assert r["steady_speed"] > 0 and r["mean_thrust"] > 0 and 0 < r["efficiency"] < 1
+    again = run(ssp_path, sweep, tmp_path / "dask", serial=True, progress=False, engine=swim)
+    assert (again.skipped, again.ran) == (2, 0)  # resumed: nothing to do
+
+
+def test_a_refused_case_is_a_failed_row_with_the_fmu_message(ssp_path, tmp_path):
+    sweep = Sweep(grid({"EI_gfcm2": [-3.14]}), t_end=1.0, step=1e-3)
+    (row,) = run(ssp_path, sweep, tmp_path, serial=True, progress=False, engine=swim).rows
+    assert row["status"] == "failed" and "EI: must be positive" in row["message"]
+    assert all(math.isnan(row[k]) for k in swim.FIGURES)
+    with pytest.raises(ValueError, match="unknown parameter"):
+        run(ssp_path, Sweep(grid({"C_hul": [0.3]}), t_end=1.0), tmp_path / "x", serial=True, engine=swim)
