@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# The swimming robot (docs/swim.md): builds the three FMUs (target/fmu/LaminatedFin.fmu, Servo.fmu,
+# Hull.fmu), packs them with examples/swim/SystemStructure.ssd and its parameter set into
+# target/ssp/swim.ssp, and runs it from rest until it swims steadily (examples/swim.py): prints
+# the figures and writes out/swim/swim.png and out/swim/cycles.csv.
+# Arguments go to examples/swim.py: e.g. --set EI_gfcm2=314, --t-end 5 (see --help).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cargo run --release -q -p fmu-build >/dev/null  # its listing of the .fmu files; errors still show
+PY="${PYTHON:-python3}"
+if [ ! -x venv/bin/python ]; then
+    "$PY" -m venv venv
+fi
+venv/bin/python -m pip install -q --disable-pip-version-check -r python/requirements.txt
+venv/bin/python examples/swim.py "$@"
