@@ -36,7 +36,7 @@ QUANTITIES = {
     "steady_speed": ("steady swimming speed", "mm/s", 1e3),
     "efficiency": ("propulsive efficiency mean(U T) / mean(P)", "%", 100.0),
     "cost_of_transport": ("cost of transport P / (M g U)", "–", 1.0),
-    "t_steady": ("time to steady swimming", "s", 1.0),
+    "t_steady": ("time to steady swimming (blank: not steady)", "s", 1.0),
     # The hull's parameters (swim).
     "M": ("hull mass with its added mass", "kg", 1.0),
     "C_hull": ("hull drag coefficient", "–", 1.0),
@@ -134,7 +134,7 @@ def _log_scale(values):
 def _digits(lo, hi):
     """Significant digits that tell apart values spread over lo..hi (3 at least)."""
     big = max(abs(lo), abs(hi))
-    if hi <= lo or big == 0:
+    if not hi > lo or big == 0:  # also when either is NaN
         return 3
     return max(3, math.ceil(math.log10(big / (hi - lo))) + 2)
 
@@ -182,7 +182,7 @@ def heatmaps_figure(rows, x, y, title, figures=FIGURES):
         for r in rows:
             z[ys.index(r[y]), xs.index(r[x])] = shown(figure, r[figure])
         im = ax.imshow(z, origin="lower", aspect="auto", cmap="viridis")
-        lo, hi = np.nanmin(z), np.nanmax(z)
+        lo, hi = (np.nanmin(z), np.nanmax(z)) if np.isfinite(z).any() else (math.nan, math.nan)  # all failed: blank
         fmt = f".{_digits(lo, hi)}g"
         for (i, j), v in np.ndenumerate(z):
             if not math.isnan(v):

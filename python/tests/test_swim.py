@@ -248,3 +248,21 @@ def test_a_refused_case_is_a_failed_row_with_the_fmu_message(ssp_path, tmp_path)
     assert all(math.isnan(row[k]) for k in swim.FIGURES)
     with pytest.raises(ValueError, match="unknown parameter"):
         run(ssp_path, Sweep(grid({"C_hul": [0.3]}), t_end=1.0), tmp_path / "x", serial=True, engine=swim)
+
+
+def test_swim_plots_label_every_figure_and_leave_a_figure_no_case_has_blank(tmp_path):
+    """A 2 x 2 --swim grid whose cases did not become steady: t_steady is NaN in every case, and
+    its heat map stays blank instead of failing."""
+    from lamfin_sweep import plots
+
+    rows = [{"case": i, "status": "ok", "EI_gfcm2": ei, "fin_length": fl, "steady_speed": 0.05 + fl - 0.07,
+             "mean_thrust": 0.002 * ei ** 0.1, "mean_power": 0.006, "efficiency": 0.1 + 0.01 * i,
+             "cost_of_transport": 0.3, "t_steady": math.nan, "steady": 0.0}
+            for i, (ei, fl) in enumerate([(3.14, 0.07), (3.14, 0.09), (314.0, 0.07), (314.0, 0.09)])]
+    paths = plots.plot_sweep(rows, ["EI_gfcm2", "fin_length"], True, tmp_path, swim.TITLE.format(t_end=2),
+                             swim.PLOTTED)
+    assert [p.name for p in paths] == ["figures_vs_EI_gfcm2.png", "figures_vs_fin_length.png", "heatmaps.png"]
+    fig = plots.heatmaps_figure(rows, "EI_gfcm2", "fin_length", "t", swim.PLOTTED)
+    titles = [ax.get_title() for ax in fig.axes if ax.get_title()]
+    assert titles == [plots.label(f) for f in swim.PLOTTED]
+    assert "[mm/s]" in titles[0] and "[%]" in titles[3] and "not steady" in titles[5]
