@@ -334,7 +334,7 @@ class SwimRun:
     figures: dict
     hull: dict = field(default_factory=dict)
     frequency: float = math.nan
-    n_cycle: int = 0  # samples per stroke cycle
+    bounds: list = field(default_factory=list)  # sample index where each stroke cycle starts and ends
 
 
 def hull_drag(hull, u):
@@ -342,13 +342,12 @@ def hull_drag(hull, u):
     return 0.5 * hull["rho_w"] * hull["C_hull"] * hull["A_hull"] * u * np.abs(u)
 
 
-def _cycle_means(series, hull, n_cycle, step):
-    """The mean of each whole stroke cycle (samples k n_cycle .. (k+1) n_cycle - 1)."""
-    cycles = (len(series["t"]) - 1) // n_cycle
+def _cycle_means(series, hull, bounds, step):
+    """The mean of each whole stroke cycle j, over samples bounds[j] .. bounds[j + 1] - 1."""
     columns = {"U": series["hull.swim_speed"], "thrust": series["fin.thrust"], "P_actuator": series["fin.P_actuator"],
                "P_thrust": series["fin.P_thrust"], "drag": hull_drag(hull, series["hull.swim_speed"])}
-    out = {key: v[: cycles * n_cycle].reshape(cycles, n_cycle).mean(axis=1) for key, v in columns.items()}
-    out["t_end"] = np.arange(1, cycles + 1) * n_cycle * step
+    out = {key: np.array([np.mean(v[a:b]) for a, b in zip(bounds, bounds[1:])]) for key, v in columns.items()}
+    out["t_end"] = np.array(bounds[1:]) * step
     return out
 
 
@@ -392,22 +391,24 @@ def simulate(system, params=None, t_end=None, step=None, tolerance=None, name="s
                 for comp, names in READ_BACK.items()}
         frequency = read["servo"]["frequency"]
         _, last = window(t_end, frequency, step)  # whole cycles, two at least
-        n_cycle = round(1.0 / (frequency * step))
+        # Cycle j ends at sample round(j / (f h)): whole cycles even when 1/(f h) is not whole.
+        ends = [round(j / (frequency * step)) for j in range(1, round(last * frequency * step) + 1)]
         links = [(slaves[c.start].getReal, [vr[c.start](c.output)], slaves[c.end].setReal, [vr[c.end](c.input)])
                  for c in system.plan]
         recorders = [(slaves[comp].getReal, [vr[comp](n) for n in names]) for comp, names in RECORD.items()]
         columns = [f"{comp}.{n}" for comp, names in RECORD.items() for n in names]
         ui = columns.index("hull.swim_speed")
         data = np.empty((last + 1, len(columns)))
-        stop, steady, previous = last, False, math.nan
+        stop, steady, previous, cycle, start = last, False, math.nan, 0, 0
         for k in range(last + 1):
             t = k * step
             for get, vr_out, set_, vr_in in links:
                 set_(vr_in, get(vr_out))
             data[k] = [v for get, vrs in recorders for v in get(vrs)]
-            if k and k % n_cycle == 0:
-                cycle = k // n_cycle
-                mean_u = float(np.mean(data[k - n_cycle: k, ui]))
+            if k == ends[cycle]:
+                cycle += 1
+                mean_u = float(np.mean(data[start:k, ui]))
+                start = k
                 if cycle >= 3 and abs(mean_u - previous) < tolerance * abs(mean_u):
                     steady = True
                     if stop_when_steady:
@@ -429,11 +430,12 @@ def simulate(system, params=None, t_end=None, step=None, tolerance=None, name="s
     series.update({name_: data[: stop + 1, i] for i, name_ in enumerate(columns)})
     if not np.all(np.isfinite(data[: stop + 1])):
         raise CaseError("non-finite outputs")
-    cycles = _cycle_means(series, read["hull"], n_cycle, step)
+    bounds = [0] + [e for e in ends if e <= stop]
+    cycles = _cycle_means(series, read["hull"], bounds, step)
     last_cycle = {key: v[-1] for key, v in cycles.items()}
     t_steady = stop * step
     return SwimRun(series, cycles, steady, t_steady, swim_figures(last_cycle, read["hull"], steady, t_steady),
-                   read["hull"], frequency, n_cycle)
+                   read["hull"], frequency, bounds)
 
 
 # The sweep's engine (runner.run(..., engine=swim)): the same calls as cosim's.

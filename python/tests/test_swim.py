@@ -173,8 +173,8 @@ def test_the_coupled_run_becomes_steady_with_consistent_figures(steady_run):
     assert abs(c["U"][-1] - c["U"][-2]) < 1e-3 * c["U"][-1]  # steady at the last cycle,
     assert abs(c["U"][-2] - c["U"][-3]) >= 1e-3 * c["U"][-2]  # and not at the one before
     # The figures are the last cycle's means.
-    n = r.n_cycle
-    window = slice(len(u) - 1 - n, len(u) - 1)
+    window = slice(r.bounds[-2], r.bounds[-1])
+    assert r.bounds[-1] == len(u) - 1 and r.bounds[-1] - r.bounds[-2] == round(1 / (r.frequency * 1e-3))
     assert f["steady_speed"] == pytest.approx(np.mean(u[window]), rel=1e-12)
     assert f["mean_thrust"] == pytest.approx(np.mean(s["fin.thrust"][window]), rel=1e-12)
     assert f["mean_power"] == pytest.approx(np.mean(s["fin.P_actuator"][window]), rel=1e-12)
