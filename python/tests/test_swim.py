@@ -266,3 +266,34 @@ def test_swim_plots_label_every_figure_and_leave_a_figure_no_case_has_blank(tmp_
     titles = [ax.get_title() for ax in fig.axes if ax.get_title()]
     assert titles == [plots.label(f) for f in swim.PLOTTED]
     assert "[mm/s]" in titles[0] and "[%]" in titles[3] and "not steady" in titles[5]
+
+
+def test_a_swim_sweep_through_a_scheduler_equals_the_serial_run(ssp_path, tmp_path):
+    """--swim --scheduler: a scheduler and two workers as processes, without this package on
+    their path (it is shipped); the table is the serial run's, byte for byte."""
+    from distributed import Client
+
+    from conftest import PYTHON_DIR
+    from test_cluster import START_TIMEOUT, Cluster
+
+    sweep = Sweep(grid({"EI_gfcm2": [3.14, 314.0]}), t_end=1.5, step=1e-3)
+    serial = run(ssp_path, sweep, tmp_path / "serial", serial=True, progress=False, engine=swim)
+    cluster = Cluster(tmp_path)
+    try:
+        cluster.start_scheduler()
+        for name in ("worker0", "worker1"):
+            cluster.start_worker(name)
+        with Client(cluster.address, timeout=START_TIMEOUT) as client:
+            client.wait_for_workers(2, timeout=START_TIMEOUT)
+        cli = subprocess.run([sys.executable, "-m", "lamfin_sweep", "--swim", "--ssp", str(ssp_path), "--scheduler",
+                              cluster.address, "--grid", "EI_gfcm2=3.14,314", "--t-end", "1.5", "--no-plots",
+                              "--no-progress", "--out", str(tmp_path / "cluster")],
+                             cwd=PYTHON_DIR, capture_output=True, text=True, timeout=300)
+        assert cli.returncode == 0, cli.stderr
+        with Client(cluster.address) as client:
+            ran = client.run(lambda: sorted(m for m in sys.modules if m.startswith("lamfin_sweep")))
+    finally:
+        cluster.stop()
+    assert "2 case(s): 2 run, 0 already done, 0 failed" in cli.stdout
+    assert (tmp_path / "cluster" / "sweep.csv").read_bytes() == serial.table.read_bytes()
+    assert any("lamfin_sweep.swim" in modules for modules in ran.values())
