@@ -2,7 +2,7 @@
 master propagates exactly its connections, in feedthrough order; the hull alone follows the
 closed form; the coupled run from rest becomes steady with figures that agree with each other
 (thrust against hull drag, momentum, efficiency, power); the example script and a two-case
---swim sweep (serial, command line, and on a LocalCluster) run."""
+--swim sweep (serial, command line, on a LocalCluster and through a scheduler) run."""
 
 import math
 import shutil
