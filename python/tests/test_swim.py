@@ -70,7 +70,7 @@ def variant(tmp_path, fmu_dir, old, new):
     return swim.build_ssp(source, fmu_dir, tmp_path / "variant.ssp")
 
 
-def test_the_ssd_and_its_parameter_set_are_valid_ssp_1_0(ssp_path):
+def test_the_ssd_and_its_parameter_set_are_valid_ssp_1_0(ssp_path, fmu_dir):
     from lxml import etree
     from fmpy.ssp.ssd import read_ssd
 
@@ -86,6 +86,8 @@ def test_the_ssd_and_its_parameter_set_are_valid_ssp_1_0(ssp_path):
     ours = swim.read_structure(ssp_path).parameters
     assert {p.name: float(p.value) for p in parameter_set.parameters} == {f"{c}.{n}": v for (c, n), v in ours.items()}
     assert ours[("fin", "EI")] == pytest.approx(31.4 * cosim.GF_CM2, rel=1e-12)
+    # Packed again from the same FMUs, the same bytes: the sweep's case keys (which hash them) hold.
+    assert swim.build_ssp(SOURCE, fmu_dir, ssp_path.with_name("again.ssp")).read_bytes() == ssp_path.read_bytes()
 
 
 def test_the_master_propagates_the_ssd_connections_in_feedthrough_order(system, ssp_path):
