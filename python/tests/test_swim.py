@@ -99,6 +99,18 @@ def test_the_master_propagates_the_ssd_connections_in_feedthrough_order(system, 
     assert plan == EXPECTED_PLAN
 
 
+def test_the_order_comes_from_the_feedthrough_not_from_the_file(tmp_path, fmu_dir):
+    """The connections written in reverse: the servo's torque is still read after its inputs
+    are set, and the fin's thrust after its swimming speed."""
+    ssd = (SOURCE / "SystemStructure.ssd").read_text()
+    lines = [line for line in ssd.splitlines() if "<ssd:Connection " in line]
+    block = "\n".join(lines)
+    reversed_ssp = variant(tmp_path, fmu_dir, block, "\n".join(reversed(lines)))
+    plan = [str(c) for c in swim.load(FmuFile.read(reversed_ssp)).plan]
+    assert plan == ["hull.swim_speed -> fin.swim_speed", "fin.thrust -> hull.thrust", "fin.omega -> servo.omega",
+                    "fin.theta -> servo.theta", "servo.tau_A -> fin.tau_A"]
+
+
 def test_a_connection_taken_out_of_the_ssd_is_not_made(tmp_path, fmu_dir, system):
     cut = variant(tmp_path, fmu_dir, '<ssd:Connection startElement="hull" startConnector="swim_speed" '
                   'endElement="fin" endConnector="swim_speed"/>', "")
