@@ -522,13 +522,14 @@ fn co_simulation_matches_the_library_bit_for_bit() {
 
 /// The chapter's servo loop through the FMU's Co-Simulation with the body swimming at U: the
 /// cycle-mean thrust over [0.5, 1] s (trapezoidal, as the library's summary takes it) equals the
-/// library's to 1e-9 relative, and falls as U rises.
+/// library's to 1e-9 relative, and falls as U rises (from a body backing up, U < 0, which is
+/// allowed: a body pushed backwards, whose fin then pulls harder).
 #[test]
 fn swimming_thrust_matches_the_library_and_falls_with_speed() {
     let servo = lamfin::servo::Servo::default();
     let h = 1e-3;
     let mut means = Vec::new();
-    for u in [0.0, 0.03, 0.06, 0.1] {
+    for u in [-0.03, 0.0, 0.03, 0.06, 0.1] {
         let fmu = Inst::new(CS, false);
         fmu.init();
         let (tau, speed) = (fmu.vr("tau_A"), fmu.vr("swim_speed"));
@@ -562,7 +563,7 @@ fn swimming_thrust_matches_the_library_and_falls_with_speed() {
         );
         means.push(mean);
     }
-    assert!(means[0] > 1e-3, "{means:?}");
+    assert!(means[1] > 1e-3, "{means:?}");
     assert!(means.windows(2).all(|w| w[1] < w[0]), "{means:?}");
 }
 
