@@ -379,7 +379,11 @@ fn non_finite_and_out_of_range_values_are_refused_with_the_reason() {
         ("tau_A", f64::NAN, "tau_A = NaN is not finite"),
         ("tau_A", f64::INFINITY, "tau_A = inf is not finite"),
         ("swim_speed", f64::NAN, "swim_speed = NaN is not finite"),
-        ("swim_speed", f64::NEG_INFINITY, "swim_speed = -inf is not finite"),
+        (
+            "swim_speed",
+            f64::NEG_INFINITY,
+            "swim_speed = -inf is not finite",
+        ),
         ("EI", f64::NAN, "must be finite"),
         ("fluid_density", f64::NEG_INFINITY, "must be finite"),
         ("theta_start", f64::NAN, "must be finite"),

@@ -1459,4 +1459,159 @@ mod tests {
         assert_eq!(or_list(&["a".into()]), "a");
         assert_eq!(or_list(&["a".into(), "b".into(), "c".into()]), "a, b or c");
     }
+
+    #[test]
+    fn common_functions_are_allowed_in_every_state_they_are_in_the_standard() {
+        for kind in [Kind::CoSimulation, Kind::ModelExchange] {
+            for state in 0..6 {
+                let (mut i, logs) = hull(kind);
+                match state {
+                    0 => {}
+                    1 => {
+                        i.call(Func::EnterInitializationMode, |i| {
+                            i.enter_initialization_mode()
+                        })
+                        .unwrap();
+                    }
+                    2 => init(&mut i),
+                    3 => {
+                        init(&mut i);
+                        i.call(Func::Terminate, |i| i.terminate()).unwrap();
+                        assert_eq!(i.mode(), Mode::Terminated);
+                    }
+                    4 => {
+                        let _ = i.call(Func::ExitInitializationMode, |i| {
+                            i.exit_initialization_mode()
+                        });
+                        assert_eq!(i.mode(), Mode::Error);
+                    }
+                    _ if kind == Kind::ModelExchange => {
+                        init(&mut i);
+                        i.call(Func::EnterContinuousTimeMode, |i| {
+                            i.enter_continuous_time_mode()
+                        })
+                        .unwrap();
+                    }
+                    _ => continue,
+                }
+                let mode = i.mode();
+                logs.lock().unwrap().clear();
+                i.call(Func::SetDebugLogging, |i| i.set_debug_logging(false, &[]))
+                    .unwrap();
+                if mode != Mode::Instantiated {
+                    let mut out = [0.0];
+                    i.call(Func::GetReal, |i| i.get_real(&[0], &mut out))
+                        .unwrap_or_else(|_| panic!("GetReal in {mode:?}"));
+                }
+                i.call(Func::GetFMUstate, |i| i.get_state())
+                    .unwrap_or_else(|_| panic!("GetFMUstate in {mode:?}"));
+                i.call(Func::Reset, |i| i.reset())
+                    .unwrap_or_else(|_| panic!("Reset in {mode:?}"));
+                assert_eq!(i.mode(), Mode::Instantiated, "{kind:?} from {mode:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn log_categories_filter_the_messages() {
+        let logs = Arc::new(Mutex::new(Vec::new()));
+        let sink = logs.clone();
+        let logger: Logger = Box::new(move |status, category, message| {
+            sink.lock()
+                .unwrap()
+                .push((status, category.to_string(), message.to_string()));
+        });
+        let mut i =
+            Instance::new(Kind::CoSimulation, "t", hull::resolved(), false, logger).unwrap();
+        let take = |logs: &Mutex<Vec<(Status, String, String)>>| {
+            std::mem::take(&mut *logs.lock().unwrap())
+        };
+        // loggingOn false: only errors (logStatusError is on unless switched off).
+        init(&mut i);
+        assert!(take(&logs).is_empty());
+        assert!(!i.logs(Category::Events) && i.logs(Category::StatusError));
+        let _ = i.call(Func::DoStep, |i| i.do_step(0.0, -1.0));
+        let got = take(&logs);
+        assert_eq!(got.len(), 1, "{got:?}");
+        assert_eq!(
+            (got[0].0, got[0].1.as_str()),
+            (Status::Error, "logStatusError")
+        );
+        i.call(Func::Reset, |i| i.reset()).unwrap();
+        // logEvents only.
+        i.call(Func::SetDebugLogging, |i| {
+            i.set_debug_logging(true, &["logEvents"])
+        })
+        .unwrap();
+        assert!(i.logs(Category::Events) && !i.logs(Category::All));
+        init(&mut i);
+        let got = take(&logs);
+        assert!(
+            got.iter().all(|l| l.1 == "logEvents" && l.0 == Status::Ok),
+            "{got:?}"
+        );
+        assert!(
+            got.iter()
+                .any(|l| l.2.starts_with("initialized at t = 0: swim_speed = 0")),
+            "{got:?}"
+        );
+        i.call(Func::DoStep, |i| i.do_step(0.0, 0.5)).unwrap();
+        assert_eq!(take(&logs).last().unwrap().2, "step 0 -> 0.5 done");
+        // logAll: every call by its name.
+        i.call(Func::SetDebugLogging, |i| {
+            i.set_debug_logging(true, &["logAll"])
+        })
+        .unwrap();
+        let mut out = [0.0];
+        i.call(Func::GetReal, |i| i.get_real(&[0], &mut out))
+            .unwrap();
+        assert!(take(&logs)
+            .iter()
+            .any(|l| l.2 == "fmi2GetReal" && l.1 == "logAll"));
+        // Everything off: not even errors.
+        i.call(Func::SetDebugLogging, |i| i.set_debug_logging(false, &[]))
+            .unwrap();
+        assert!(!i.logs(Category::StatusError));
+        // (the call itself was logged under logAll, which was still on when it came)
+        assert_eq!(take(&logs).last().unwrap().2, "fmi2SetDebugLogging");
+        let _ = i.call(Func::DoStep, |i| i.do_step(0.0, -1.0));
+        assert!(take(&logs).is_empty());
+        // Reset restores the filter of instantiation.
+        i.call(Func::Reset, |i| i.reset()).unwrap();
+        assert!(i.logs(Category::StatusError) && !i.logs(Category::Events));
+        assert!(
+            take(&logs).is_empty(),
+            "reset logs an event only, filtered out"
+        );
+        assert_eq!(
+            [
+                Category::Events,
+                Category::StatusWarning,
+                Category::StatusError,
+                Category::All
+            ]
+            .map(Category::name),
+            ["logEvents", "logStatusWarning", "logStatusError", "logAll"]
+        );
+        // The instance and the error say what they are.
+        assert!(format!("{i:?}").contains("Hull") && format!("{i:?}").contains("CoSimulation"));
+        let e = FmiError::error("no");
+        assert_eq!(e.to_string(), "Error: no");
+        let r = hull::resolved();
+        assert!(format!("{r:?}").contains(&r.guid));
+    }
+
+    #[test]
+    fn the_resources_directory_is_kept() {
+        let dir = std::env::temp_dir();
+        let r = Resolved {
+            resources: Some(dir.clone()),
+            ..hull::resolved()
+        };
+        let (i, _) = with_log(Kind::CoSimulation, r);
+        assert_eq!(i.resources(), Some(&dir));
+        let (i, _) = hull(Kind::CoSimulation);
+        assert_eq!(i.resources(), None);
+        assert_eq!(i.kind(), Kind::CoSimulation);
+    }
 }
