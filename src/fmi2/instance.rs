@@ -1614,4 +1614,108 @@ mod tests {
         assert_eq!(i.resources(), None);
         assert_eq!(i.kind(), Kind::CoSimulation);
     }
+
+    #[test]
+    fn boundaries_of_the_checks() {
+        // A stop time equal to the start is an experiment of no length, allowed.
+        let (mut i, _) = hull(Kind::CoSimulation);
+        i.call(Func::SetupExperiment, |i| {
+            i.setup_experiment(1.0, Some(1.0))
+        })
+        .unwrap();
+        // The communication point's tolerance scales with the step: 1e-9 of h = 2 s.
+        let (mut i, _) = hull(Kind::CoSimulation);
+        i.call(Func::SetupExperiment, |i| i.setup_experiment(0.0, None))
+            .unwrap();
+        i.call(Func::EnterInitializationMode, |i| {
+            i.enter_initialization_mode()
+        })
+        .unwrap();
+        i.call(Func::ExitInitializationMode, |i| {
+            i.exit_initialization_mode()
+        })
+        .unwrap();
+        i.call(Func::DoStep, |i| i.do_step(1e-9, 2.0)).unwrap();
+        assert!(i
+            .call(Func::DoStep, |i| i.do_step(2.0 + 1e-6, 0.1))
+            .is_err());
+        // A warning is logged under logStatusWarning and leaves the state as it was.
+        let (mut w, _) = hull(Kind::CoSimulation);
+        w.set_debug_logging(true, &[]).unwrap();
+        let seen = Arc::new(Mutex::new(Vec::new()));
+        let sink = seen.clone();
+        w.log.logger = Box::new(move |status, category, _| {
+            sink.lock().unwrap().push((status, category.to_string()));
+        });
+        let warning = FmiError {
+            status: Status::Warning,
+            message: "careful".into(),
+        };
+        w.fail(Func::SetReal, &warning);
+        assert_eq!(w.mode(), Mode::Instantiated);
+        assert_eq!(
+            seen.lock().unwrap().pop(),
+            Some((Status::Warning, "logStatusWarning".to_string()))
+        );
+        // logStatusError switched off while logging stays on: errors are not logged.
+        w.set_debug_logging(false, &["logStatusError", "logAll"])
+            .unwrap();
+        assert!(w.logs(Category::Events) && !w.logs(Category::StatusError));
+    }
+
+    #[test]
+    fn setting_parameters_while_stepping_keeps_the_states_and_setup_sets_them() {
+        let (mut i, _) = hull(Kind::CoSimulation);
+        let [u0, m, th, u] = ["U_start", "M", "thrust", "swim_speed"].map(|n| vr(&i, n));
+        i.call(Func::SetReal, |i| i.set_real(&[u0], &[0.02]))
+            .unwrap();
+        i.call(Func::EnterInitializationMode, |i| {
+            i.enter_initialization_mode()
+        })
+        .unwrap();
+        let mut out = [0.0];
+        i.call(Func::GetReal, |i| i.get_real(&[u], &mut out))
+            .unwrap();
+        assert_eq!(out[0], 0.02, "the start speed, before initialisation ends");
+        i.call(Func::ExitInitializationMode, |i| {
+            i.exit_initialization_mode()
+        })
+        .unwrap();
+        i.call(Func::SetReal, |i| i.set_real(&[th], &[0.004]))
+            .unwrap();
+        i.call(Func::DoStep, |i| i.do_step(0.0, 1.0)).unwrap();
+        i.call(Func::GetReal, |i| i.get_real(&[u], &mut out))
+            .unwrap();
+        let moving = out[0];
+        assert!(moving > 0.02);
+        i.call(Func::SetReal, |i| i.set_real(&[m], &[0.8])).unwrap();
+        i.call(Func::GetReal, |i| i.get_real(&[u], &mut out))
+            .unwrap();
+        assert_eq!(
+            out[0], moving,
+            "a tunable parameter does not restart the hull"
+        );
+    }
+
+    #[test]
+    fn a_restored_state_keeps_the_state_machine_where_it_is() {
+        let (mut cs, _) = hull(Kind::CoSimulation);
+        let early = cs.call(Func::GetFMUstate, |i| i.get_state()).unwrap();
+        assert_eq!(early.mode, Mode::Instantiated);
+        init(&mut cs);
+        cs.call(Func::SetFMUstate, |i| i.set_state(&early)).unwrap();
+        assert_eq!(cs.mode(), Mode::StepComplete);
+        // A Model Exchange state in a Co-Simulation instance is refused.
+        let (mut me, _) = hull(Kind::ModelExchange);
+        init(&mut me);
+        let s = me.call(Func::GetFMUstate, |i| i.get_state()).unwrap();
+        assert_eq!(s.mode, Mode::EventMode);
+        let e = cs.set_state(&s).unwrap_err();
+        assert!(
+            e.message
+                .contains("saved in state EventMode, not one of a CoSimulation instance"),
+            "{}",
+            e.message
+        );
+    }
 }
