@@ -1639,6 +1639,25 @@ mod tests {
         assert!(i
             .call(Func::DoStep, |i| i.do_step(2.0 + 1e-6, 0.1))
             .is_err());
+        // A step may land on the stop time, within a drift of 1e-9 of it (of the stop time).
+        let (mut i, _) = hull(Kind::CoSimulation);
+        i.call(Func::SetupExperiment, |i| {
+            i.setup_experiment(0.0, Some(4.0))
+        })
+        .unwrap();
+        i.call(Func::EnterInitializationMode, |i| {
+            i.enter_initialization_mode()
+        })
+        .unwrap();
+        i.call(Func::ExitInitializationMode, |i| {
+            i.exit_initialization_mode()
+        })
+        .unwrap();
+        i.call(Func::DoStep, |i| i.do_step(0.0, 4.0 + 2e-9))
+            .unwrap();
+        let (mut i, _) = hull(Kind::CoSimulation);
+        init(&mut i);
+        i.call(Func::DoStep, |i| i.do_step(0.0, 1.0)).unwrap();
         // A warning is logged under logStatusWarning and leaves the state as it was.
         let (mut w, _) = hull(Kind::CoSimulation);
         w.set_debug_logging(true, &[]).unwrap();
