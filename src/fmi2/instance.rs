@@ -899,10 +899,6 @@ impl Instance {
                 _ => unreachable!("checked above"),
             }
         }
-        if dx.iter().chain(&du).all(|d| *d == 0.0) {
-            out.fill(0.0);
-            return Ok(());
-        }
         self.model.directional_derivative(&unknowns, &dx, &du, out)
     }
 }
@@ -1322,8 +1318,10 @@ mod tests {
         assert_eq!((s.mode, s.guid.as_str()), (Mode::StepComplete, cs.guid()));
         let bytes = serial::to_bytes(&s);
         assert_eq!(serial::from_bytes(&bytes).unwrap(), s);
-        assert!(serial::from_bytes(&bytes[..bytes.len() - 1]).is_err());
-        assert!(serial::from_bytes(&[bytes.as_slice(), &[0]].concat()).is_err());
+        let short = serial::from_bytes(&bytes[..bytes.len() - 1]).unwrap_err();
+        assert_eq!(short.message, "serialized FMU state is truncated");
+        let long = serial::from_bytes(&[bytes.as_slice(), &[0]].concat()).unwrap_err();
+        assert_eq!(long.message, "serialized FMU state has trailing bytes");
         assert!(serial::from_bytes(b"LAMFMU02 and more").is_err());
         cs.call(Func::DoStep, |i| i.do_step(0.1, 0.1)).unwrap();
         cs.call(Func::SetFMUstate, |i| i.set_state(&s)).unwrap();

@@ -94,7 +94,7 @@ pub trait FmuModel: Send {
 
     /// The directional derivative of each unknown (an output or a state derivative, the layer
     /// checked) at the current point, for the seeds `dx` of the states and `du` of the inputs
-    /// (the layer summed the importer's seeds by state and input; not all zero).
+    /// (the layer summed the importer's seeds by state and input).
     fn directional_derivative(
         &mut self,
         unknowns: &[&Variable],
