@@ -201,9 +201,11 @@ mod tests {
         let thrust = 0.004;
         m.set_reals(&[(v("thrust"), thrust)], false).unwrap();
         let log = Log::quiet();
+        // Communication steps of 0.5 s: the internal steps of at most 1 ms keep RK4 exact to
+        // rounding (one RK4 step of 0.5 s would be off by some 1e-7).
         let mut t = 0.0;
-        for _ in 0..400 {
-            m.do_step(t, 0.025, &log).unwrap();
+        for _ in 0..20 {
+            m.do_step(t, 0.5, &log).unwrap();
             t = m.time();
         }
         let k = 0.5 * 1000.0 * 0.3 * 0.004;
@@ -212,8 +214,8 @@ mod tests {
         let x = 0.4 / k * (s * t).cosh().ln();
         assert!((t - 10.0).abs() < 1e-12);
         let got = &m.core.x;
-        assert!((got[0] / u - 1.0).abs() < 1e-10, "{} vs {u}", got[0]);
-        assert!((got[1] / x - 1.0).abs() < 1e-10, "{} vs {x}", got[1]);
+        assert!((got[0] / u - 1.0).abs() < 1e-12, "{} vs {u}", got[0]);
+        assert!((got[1] / x - 1.0).abs() < 1e-12, "{} vs {x}", got[1]);
         // Backing up: the drag opposes the motion, whatever its sign.
         m.set_states(&[-0.1, 0.0]).unwrap();
         m.set_reals(&[(v("thrust"), 0.0)], false).unwrap();
