@@ -235,5 +235,11 @@ mod tests {
             0.0588,
             "refused, not applied"
         );
+        // No states, before and after initialisation.
+        assert!(m.core.x.is_empty());
+        m.initialize().unwrap();
+        m.states(&mut []).unwrap();
+        m.derivatives(&mut []).unwrap();
+        assert!(m.core.x.is_empty());
     }
 }
