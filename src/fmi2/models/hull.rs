@@ -262,4 +262,19 @@ mod tests {
             .unwrap();
         assert_eq!(dthrust[0], 1.0 / 0.4);
     }
+
+    #[test]
+    fn the_drag_output_the_state_seeds_and_a_backward_start() {
+        let mut m = HullModel::new();
+        // A body that starts backing up is allowed.
+        m.set_reals(&[(v("U_start"), -0.05)], true).unwrap();
+        m.initialize().unwrap();
+        let k = 0.5 * 1000.0 * 0.3 * 0.004;
+        assert_eq!(m.get_real(v("hull_drag")).unwrap(), -k * 0.05 * 0.05);
+        let unknowns = [v("swim_speed"), v("distance")];
+        let mut d = [0.0; 2];
+        m.directional_derivative(&unknowns, &[2.0, 3.0], &[0.0], &mut d)
+            .unwrap();
+        assert_eq!(d, [2.0, 3.0]);
+    }
 }

@@ -242,4 +242,38 @@ mod tests {
         m.derivatives(&mut []).unwrap();
         assert!(m.core.x.is_empty());
     }
+
+    #[test]
+    fn the_command_follows_its_parameters_and_its_exact_derivatives() {
+        let mut m = ServoModel::new();
+        let t = &table().table;
+        let v = |n: &str| t.by_name(n).unwrap();
+        let s = Servo {
+            kp: 5.0,
+            kd: 0.2,
+            ..Servo::default()
+        };
+        // Near the reference: inside the torque limit.
+        let theta = s.reference(0.05) + 0.001;
+        m.set_reals(
+            &[(v("K_P"), 5.0), (v("K_D"), 0.2), (v("theta"), theta)],
+            true,
+        )
+        .unwrap();
+        assert!(m.initialize().unwrap().starts_with("tau_A = "));
+        m.set_time(0.05).unwrap();
+        assert!(!s.saturates(0.05, theta, 0.0));
+        assert_eq!(m.get_real(v("tau_A")).unwrap(), s.torque(0.05, theta, 0.0));
+        let unknowns = [v("tau_A"), v("theta_ref")];
+        let mut d = [9.0; 2];
+        m.directional_derivative(&unknowns, &[], &[1.0, 3.0], &mut d)
+            .unwrap();
+        assert_eq!(d, [-5.0 * 1.0 - 0.2 * 3.0, 0.0]);
+        // Saturated: the command does not move.
+        m.set_reals(&[(v("theta"), 0.0)], false).unwrap();
+        assert!(s.saturates(0.05, 0.0, 0.0));
+        m.directional_derivative(&unknowns, &[], &[1.0, 3.0], &mut d)
+            .unwrap();
+        assert_eq!(d, [0.0, 0.0]);
+    }
 }
