@@ -266,9 +266,9 @@ mod tests {
         assert_eq!(m.get_real(v("tau_A")).unwrap(), s.torque(0.05, theta, 0.0));
         let unknowns = [v("tau_A"), v("theta_ref")];
         let mut d = [9.0; 2];
-        m.directional_derivative(&unknowns, &[], &[1.0, 3.0], &mut d)
+        m.directional_derivative(&unknowns, &[], &[2.0, 3.0], &mut d)
             .unwrap();
-        assert_eq!(d, [-5.0 * 1.0 - 0.2 * 3.0, 0.0]);
+        assert_eq!(d, [-5.0 * 2.0 - 0.2 * 3.0, 0.0]);
         // Saturated: the command does not move.
         m.set_reals(&[(v("theta"), 0.0)], false).unwrap();
         assert!(s.saturates(0.05, 0.0, 0.0));
