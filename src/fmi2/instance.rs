@@ -1004,11 +1004,15 @@ mod tests {
         with_log(kind, hull::resolved())
     }
 
+    /// Initialises with a stop time of 1 s.
     fn init(i: &mut Instance) {
-        i.call(Func::SetupExperiment, |i| {
-            i.setup_experiment(0.0, Some(1.0))
-        })
-        .unwrap();
+        init_until(i, Some(1.0));
+    }
+
+    /// Initialises from t = 0 with stop time `stop`.
+    fn init_until(i: &mut Instance, stop: Option<f64>) {
+        i.call(Func::SetupExperiment, |i| i.setup_experiment(0.0, stop))
+            .unwrap();
         i.call(Func::EnterInitializationMode, |i| {
             i.enter_initialization_mode()
         })
@@ -1623,34 +1627,14 @@ mod tests {
         .unwrap();
         // The communication point's tolerance scales with the step: 1e-9 of h = 2 s.
         let (mut i, _) = hull(Kind::CoSimulation);
-        i.call(Func::SetupExperiment, |i| i.setup_experiment(0.0, None))
-            .unwrap();
-        i.call(Func::EnterInitializationMode, |i| {
-            i.enter_initialization_mode()
-        })
-        .unwrap();
-        i.call(Func::ExitInitializationMode, |i| {
-            i.exit_initialization_mode()
-        })
-        .unwrap();
+        init_until(&mut i, None);
         i.call(Func::DoStep, |i| i.do_step(1e-9, 2.0)).unwrap();
         assert!(i
             .call(Func::DoStep, |i| i.do_step(2.0 + 1e-6, 0.1))
             .is_err());
         // A step may land on the stop time, within a drift of 1e-9 of it (of the stop time).
         let (mut i, _) = hull(Kind::CoSimulation);
-        i.call(Func::SetupExperiment, |i| {
-            i.setup_experiment(0.0, Some(4.0))
-        })
-        .unwrap();
-        i.call(Func::EnterInitializationMode, |i| {
-            i.enter_initialization_mode()
-        })
-        .unwrap();
-        i.call(Func::ExitInitializationMode, |i| {
-            i.exit_initialization_mode()
-        })
-        .unwrap();
+        init_until(&mut i, Some(4.0));
         i.call(Func::DoStep, |i| i.do_step(0.0, 4.0 + 2e-9))
             .unwrap();
         let (mut i, _) = hull(Kind::CoSimulation);
