@@ -30,6 +30,13 @@ with zipfile.ZipFile(sys.argv[1]) as z:
 PY
 GUID=$(grep -o 'guid="[^"]*"' "$OUT/modelDescription.xml" | head -1 | cut -d'"' -f2)
 NZ=$(grep -o 'numberOfEventIndicators="[0-9]*"' "$OUT/modelDescription.xml" | head -1 | cut -d'"' -f2)
+# The driver names its variables by value reference: check them against the XML.
+for v in 'tau_A" valueReference="26"' 'theta" valueReference="28"'; do
+    if ! grep -q "name=\"$v" "$OUT/modelDescription.xml"; then
+        echo "memcheck: tests/memcheck/driver.c's value references are stale (no name=\"$v in modelDescription.xml)" >&2
+        exit 1
+    fi
+done
 cc -std=c99 -Wall -Wextra -O1 -g -o "$OUT/driver" tests/memcheck/driver.c -ldl
 valgrind --tool=memcheck --leak-check=full --show-leak-kinds=definite \
     --errors-for-leak-kinds=definite --error-exitcode=1 \

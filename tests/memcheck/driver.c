@@ -146,13 +146,13 @@ int main(int argc, char **argv) {
                       double *) = sym("fmi2GetDirectionalDerivative");
 
     Callbacks cb = {logger, NULL, NULL, NULL, NULL};
-    /* Value references (modelDescription.xml): 0..24 real parameters, 25 the integrator
-     * enumeration, 26 tau_A, 27 theta, 28 omega, then outputs; a block of 64 reals from 26 is
-     * read back. */
+    /* Value references (modelDescription.xml; scripts/memcheck.sh checks them): 0..24 real
+     * parameters, 25 the integrator enumeration, 26 tau_A, 27 swim_speed, 28 theta, 29 omega,
+     * then outputs; a block of 64 reals from 26 is read back. */
     unsigned vrs[64];
     for (unsigned k = 0; k < 64; k++) vrs[k] = 26 + k;
     double values[64];
-    const unsigned tau_a = 26, theta = 27;
+    const unsigned tau_a = 26, theta = 28;
     const char *all[] = {"logEvents", "logStatusWarning", "logStatusError", "logAll"};
 
     for (int cycle = 0; cycle < cycles; cycle++) {
