@@ -41,7 +41,7 @@ cc -std=c99 -Wall -Wextra -O1 -g -o "$OUT/driver" tests/memcheck/driver.c -ldl
 valgrind --tool=memcheck --leak-check=full --show-leak-kinds=definite \
     --errors-for-leak-kinds=definite --error-exitcode=1 \
     "$OUT/driver" "$PWD/$OUT/LaminatedFin.so" "$GUID" "$NZ" "${LAMFIN_MEMCHECK_CYCLES:-20}" \
-    2>&1 | tee "$OUT/valgrind.log" | grep -v '^LaminatedFin: ' || true
+    2>&1 | tee "$OUT/valgrind.log" | grep -v '^lamfin FMU: ' || true
 # tee hides valgrind's exit status: read the verdict from its summary.
 grep -q "ERROR SUMMARY: 0 errors" "$OUT/valgrind.log"
 grep -Eq "definitely lost: 0 bytes|All heap blocks were freed|no leaks are possible" "$OUT/valgrind.log" \

@@ -160,10 +160,12 @@ fn instance<'a>(c: fmi2Component) -> Option<&'a mut Instance> {
     }
 }
 
-/// Where a refusal goes when there is no instance, hence no logger: standard error.
+/// Where a refusal goes when there is no instance, hence no logger: standard error. The
+/// prefix names the library, not a model: the same library is every FMU's (LaminatedFin,
+/// Servo, Hull), and without an instance it does not know which one it was loaded as.
 fn complain(message: &str) {
     use std::io::Write;
-    let _ = writeln!(std::io::stderr(), "LaminatedFin: {message}");
+    let _ = writeln!(std::io::stderr(), "lamfin FMU: {message}");
 }
 
 /// Runs `body` as `func` on the instance `c` inside the panic boundary.

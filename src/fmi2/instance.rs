@@ -569,13 +569,9 @@ impl Instance {
 
     fn var(&self, vr: u32, ty: Type) -> FmiResult<&'static Variable> {
         let table: &'static Table = self.table;
+        // The base type, whichever enumeration type an Enumeration is declared as.
         match table.get(vr) {
-            Some(v)
-                if v.ty == ty
-                    || matches!((v.ty, ty), (Type::Enumeration(_), Type::Enumeration(_))) =>
-            {
-                Ok(v)
-            }
+            Some(v) if std::mem::discriminant(&v.ty) == std::mem::discriminant(&ty) => Ok(v),
             Some(v) => Err(FmiError::error(format!(
                 "value reference {vr} ({}) is not of type {}",
                 v.name,

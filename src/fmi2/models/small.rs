@@ -4,8 +4,7 @@
 //! derivatives are. Co-Simulation integrates the rates with classical Runge-Kutta at steps of at
 //! most [`MAX_STEP`], the inputs held.
 
-#[allow(unused_imports)] // push_params: named by the docs
-use super::{push_params, Built, Param};
+use super::{Built, Param};
 use crate::fmi2::instance::{FmiError, FmiResult, Kind, Log, Resolved};
 use crate::fmi2::model::{FmuModel, Reader, Writer};
 use crate::fmi2::model_description::guid;
@@ -105,8 +104,9 @@ pub trait Equations: Send + 'static {
     /// Its variables besides the outputs.
     fn spec() -> &'static Spec;
 
-    /// Its table (built once, see [`table`]): the parameters first ([`push_params`]), then
-    /// the inputs, states, outputs and derivatives.
+    /// Its table (built once, see [`table`]): the parameters first
+    /// ([`push_params`](super::push_params)), then the inputs, states, outputs and
+    /// derivatives.
     fn make_table() -> Table;
 
     /// The states at initialisation (from the parameters).

@@ -98,16 +98,6 @@ impl FinModel {
         })
     }
 
-    /// The simulator (read-only; for tests and diagnostics).
-    pub fn simulator(&self) -> &Simulator {
-        &self.sim
-    }
-
-    /// The integration counters.
-    pub fn stats(&self) -> Stats {
-        self.sim.stats()
-    }
-
     /// Rebuilds the simulator if parameters changed during setup (the initial state depends on
     /// the fixed ones).
     fn ensure_sim(&mut self) -> FmiResult {
@@ -275,6 +265,8 @@ impl FmuModel for FinModel {
 
     fn set_time(&mut self, t: f64) -> FmiResult {
         self.sim.set_time(t);
+        // Model Exchange's evaluations start cold and do not depend on t: fmi2SetTime keeps
+        // them. Co-Simulation sets its time only at fmi2SetupExperiment, a new start.
         if self.kind == Kind::CoSimulation {
             self.evaluated = false;
         }
