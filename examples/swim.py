@@ -101,7 +101,7 @@ def plot(run, title, path):
     ax_u.set_ylabel("swimming speed U [mm/s]")
     ax_t.plot(s["t"], s["fin.thrust"] * 1e3, lw=0.4, color="0.6", label="thrust T(t)")
     ax_t.plot(t_mid, c["thrust"] * 1e3, "o", ms=3, color="C0", label="mean thrust of each cycle")
-    ax_t.plot(s["t"], swim.hull_drag(run.hull, s["hull.swim_speed"]) * 1e3, color="C3", lw=1.2, label="hull drag ½ ρ C A U|U|")
+    ax_t.plot(s["t"], s["hull.hull_drag"] * 1e3, color="C3", lw=1.2, label="hull drag ½ ρ C A U|U|")
     ax_t.set_ylabel("force [mN]")
     eta = np.where(c["P_actuator"] > 0, c["P_thrust"] / np.where(c["P_actuator"] > 0, c["P_actuator"], 1), np.nan)
     ax_e.plot(t_mid, eta * 100, "o-", ms=3, label="mean(U T) / mean(P_actuator), per cycle")

@@ -180,10 +180,10 @@ def simulate(unpacked, params, t_end, step, name="case"):
     return row
 
 
-def failed_result(message):
-    """The result of a case that did not finish: the message on one line, figures NaN."""
+def failed_result(message, figures=FIGURES):
+    """The result of a case that did not finish: the message on one line, `figures` NaN."""
     row = {"status": "failed", "message": " ".join(message.split())}
-    row.update(dict.fromkeys(FIGURES, math.nan))
+    row.update(dict.fromkeys(figures, math.nan))
     return row
 
 

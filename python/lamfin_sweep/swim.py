@@ -44,6 +44,7 @@ import numpy as np
 from fmpy import read_model_description
 from fmpy.fmi1 import FMICallException
 
+from . import cosim
 from .cosim import GF_CM2, CaseError, _set_parameters, window
 from .fmu import FmuError, FmuFile, Instance, unpack
 
@@ -62,9 +63,10 @@ ROLES = {"servo": "Servo", "fin": "LaminatedFin", "hull": "Hull"}
 RECORD = {
     "servo": ("theta_ref",),
     "fin": ("theta", "omega", "tau_applied", "thrust", "P_thrust", "P_actuator"),
-    "hull": ("swim_speed", "distance"),
+    "hull": ("swim_speed", "distance", "hull_drag"),
 }
-# Parameters read back after initialisation: the cycle (servo frequency) and the hull's drag.
+# Parameters read back after initialisation: the cycle (servo frequency) and the hull (its mass
+# for the cost of transport; the rest says which hull the figures are of).
 READ_BACK = {"servo": ("frequency",), "hull": ("M", "C_hull", "A_hull", "rho_w", "U_start")}
 
 FIGURES = {
@@ -337,15 +339,10 @@ class SwimRun:
     bounds: list = field(default_factory=list)  # sample index where each stroke cycle starts and ends
 
 
-def hull_drag(hull, u):
-    """The hull's drag 1/2 rho_w C_hull A_hull U|U| [N] at speed(s) u."""
-    return 0.5 * hull["rho_w"] * hull["C_hull"] * hull["A_hull"] * u * np.abs(u)
-
-
-def _cycle_means(series, hull, bounds, step):
+def _cycle_means(series, bounds, step):
     """The mean of each whole stroke cycle j, over samples bounds[j] .. bounds[j + 1] - 1."""
     columns = {"U": series["hull.swim_speed"], "thrust": series["fin.thrust"], "P_actuator": series["fin.P_actuator"],
-               "P_thrust": series["fin.P_thrust"], "drag": hull_drag(hull, series["hull.swim_speed"])}
+               "P_thrust": series["fin.P_thrust"], "drag": series["hull.hull_drag"]}
     out = {key: np.array([np.mean(v[a:b]) for a, b in zip(bounds, bounds[1:])]) for key, v in columns.items()}
     out["t_end"] = np.array(bounds[1:]) * step
     return out
@@ -431,7 +428,7 @@ def simulate(system, params=None, t_end=None, step=None, tolerance=None, name="s
     if not np.all(np.isfinite(data[: stop + 1])):
         raise CaseError("non-finite outputs")
     bounds = [0] + [e for e in ends if e <= stop]
-    cycles = _cycle_means(series, read["hull"], bounds, step)
+    cycles = _cycle_means(series, bounds, step)
     last_cycle = {key: v[-1] for key, v in cycles.items()}
     t_steady = stop * step
     return SwimRun(series, cycles, steady, t_steady, swim_figures(last_cycle, read["hull"], steady, t_steady),
@@ -457,9 +454,8 @@ def check_case(params, t_end, step, system):
 
 
 def failed_result(message):
-    row = {"status": "failed", "message": " ".join(message.split())}
-    row.update(dict.fromkeys(FIGURES, math.nan))
-    return row
+    """The result of a case that did not finish (cosim's, with the swim figures)."""
+    return cosim.failed_result(message, FIGURES)
 
 
 def run_case(ssp_file, params, t_end, step, name="case"):

@@ -196,7 +196,9 @@ def test_the_coupled_run_becomes_steady_with_consistent_figures(steady_run):
     assert np.allclose(s["fin.P_thrust"], u * s["fin.thrust"], rtol=1e-12, atol=1e-15)
     # Steady: the mean thrust balances the hull's drag within 3 %; the rest is the hull's
     # momentum gain over the cycle, M (U_end - U_start) / cycle, to 1 % of the thrust.
-    drag = swim.hull_drag(r.hull, u[window])
+    # (the hull's law, computed here, not read from the FMU)
+    h = r.hull
+    drag = 0.5 * h["rho_w"] * h["C_hull"] * h["A_hull"] * u[window] * np.abs(u[window])
     assert abs(f["mean_thrust"] - np.mean(drag)) < 0.03 * f["mean_thrust"]
     momentum = r.hull["M"] * (u[-1] - u[window.start]) * r.frequency
     assert f["mean_thrust"] - np.mean(drag) == pytest.approx(momentum, abs=0.01 * f["mean_thrust"])
