@@ -20,7 +20,7 @@
 
 use super::contact::Penalty;
 use super::drag::{drag_force, drag_potential, drag_slope};
-use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
+use nalgebra::{DMatrix, DVector};
 use std::fmt;
 
 /// What a row stands for.
@@ -89,22 +89,146 @@ impl std::error::Error for RateError {}
 pub const MAX_ITERATIONS: usize = 60;
 /// Newton stops after a full step no larger than this, relative to (1 + max |u|).
 pub const STEP_TOL: f64 = 1e-10;
+/// Simplified-Newton steps (with the last factorisation) taken after a full Newton step before
+/// the Hessian is factored again.
+pub const MAX_CHORD_STEPS: usize = 3;
+/// A simplified-Newton step is followed by another only if it is at most this fraction of the
+/// step before it (the iteration contracts fast: the Hessian has hardly moved).
+pub const CHORD_CONTRACTION: f64 = 0.1;
 /// Newton also stops when its decrement computed as `-grad . du` and as `du^T H du` differ by
 /// more than this fraction of the latter: the two agree to rounding for any step that is not
 /// itself rounding noise, so a disagreement is a round-off floor (the gradient's terms cancel
 /// to rounding and so does the step), where no further step can improve the rates.
 pub const DECREMENT_AGREEMENT: f64 = 0.5;
 
-type M3 = [[f64; 3]; 3];
-
 #[inline]
 fn dot3(a: &[f64; 3], b: &[f64; 3]) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
+/// `max |v_i|` (0 for an empty slice), NaN if any entry is NaN.
 #[inline]
-fn mul3(m: &M3, v: &[f64; 3]) -> [f64; 3] {
-    [dot3(&m[0], v), dot3(&m[1], v), dot3(&m[2], v)]
+fn amax(v: &[f64]) -> f64 {
+    v.iter().fold(0.0f64, |m, x| {
+        let a = x.abs();
+        if a > m || a.is_nan() {
+            a
+        } else {
+            m
+        }
+    })
+}
+
+/// `a . b`.
+#[inline]
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// `y += t x`.
+#[inline]
+fn axpy(t: f64, x: &[f64], y: &mut [f64]) {
+    for (y, x) in y.iter_mut().zip(x) {
+        *y += t * x;
+    }
+}
+
+/// Every entry finite.
+#[inline]
+fn all_finite(v: &[f64]) -> bool {
+    v.iter().all(|x| x.is_finite())
+}
+
+/// A symmetric 3x3 matrix by its upper triangle `[m00, m01, m02, m11, m12, m22]`.
+type Sym3 = [f64; 6];
+
+/// `m v` for a symmetric `m`.
+#[inline]
+fn sym_mul(m: &Sym3, v: &[f64; 3]) -> [f64; 3] {
+    [
+        m[0] * v[0] + m[1] * v[1] + m[2] * v[2],
+        m[1] * v[0] + m[3] * v[1] + m[4] * v[2],
+        m[2] * v[0] + m[4] * v[1] + m[5] * v[2],
+    ]
+}
+
+/// The `L D L^T` factorisation of a symmetric positive definite 3x3 matrix, as
+/// `[1/d0, l10, l20, 1/d1, l21, 1/d2]`; `None` where a pivot is not positive and finite (the
+/// matrix is singular or indefinite to rounding).
+fn ldl3(m: &Sym3) -> Option<Sym3> {
+    let pivot = |d: f64| (d > 0.0 && d.is_finite()).then(|| 1.0 / d);
+    let d0 = m[0];
+    let i0 = pivot(d0)?;
+    let (l10, l20) = (m[1] * i0, m[2] * i0);
+    let d1 = m[3] - l10 * m[1];
+    let i1 = pivot(d1)?;
+    let l21 = (m[4] - l20 * m[1]) * i1;
+    let d2 = m[5] - l20 * m[2] - l21 * l21 * d1;
+    let i2 = pivot(d2)?;
+    Some([i0, l10, l20, i1, l21, i2])
+}
+
+/// Solves `m x = b` with the factorisation of [`ldl3`].
+fn ldl3_solve(f: &Sym3, b: [f64; 3]) -> [f64; 3] {
+    let [i0, l10, l20, i1, l21, i2] = *f;
+    // L z = b, then L^T x = D^-1 z.
+    let z1 = b[1] - l10 * b[0];
+    let z2 = b[2] - l20 * b[0] - l21 * z1;
+    let x2 = z2 * i2;
+    let x1 = z1 * i1 - l21 * x2;
+    let x0 = b[0] * i0 - l10 * x1 - l20 * x2;
+    [x0, x1, x2]
+}
+
+/// The articulated-body solve of `H x = v` along one chain, for N right-hand sides
+/// interleaved per joint (`x[k]` holds joint k's entries, replaced by the solution), with the
+/// chain's factorisation `art_u`, `inv_d` from [`RateSolver::factor`]. `back` is scratch.
+fn chain_solve<const N: usize>(
+    phi: &[[f64; 3]],
+    art_u: &[[f64; 3]],
+    inv_d: &[f64],
+    x: &mut [[f64; N]],
+    back: &mut [[f64; N]],
+) {
+    // Backward: g_k = v_k + phi_k . beta_(k+1), beta_k = beta_(k+1) - U_k g_k / D_k
+    // (the cost-to-go from joint k on is 1/2 V^T A_k V - beta_k . V).
+    let mut beta = [[0.0; N]; 3];
+    for (((p, uk), id), (v, g)) in phi
+        .iter()
+        .zip(art_u)
+        .zip(inv_d)
+        .zip(x.iter().zip(back.iter_mut()))
+        .rev()
+    {
+        let mut gk = [0.0; N];
+        for c in 0..N {
+            gk[c] = v[c] + p[0] * beta[0][c] + p[1] * beta[1][c] + p[2] * beta[2][c];
+        }
+        *g = gk;
+        for (ba, ua) in beta.iter_mut().zip(uk) {
+            let ua = ua * id;
+            for c in 0..N {
+                ba[c] -= ua * gk[c];
+            }
+        }
+    }
+    // Forward: x_k = (g_k - U_k . V) / D_k, V += phi_k x_k (V: twist before joint k).
+    let mut tw = [[0.0; N]; 3];
+    for (((p, uk), id), (xk, g)) in phi
+        .iter()
+        .zip(art_u)
+        .zip(inv_d)
+        .zip(x.iter_mut().zip(back.iter()))
+    {
+        for c in 0..N {
+            xk[c] = (g[c] - uk[0] * tw[0][c] - uk[1] * tw[1][c] - uk[2] * tw[2][c]) * id;
+        }
+        for (ta, pa) in tw.iter_mut().zip(p) {
+            for c in 0..N {
+                ta[c] += pa * xk[c];
+            }
+        }
+    }
 }
 
 /// The rate problem at one configuration and its solution. Reused between evaluations: the
@@ -144,20 +268,33 @@ pub struct RateSolver {
     pub iterations: usize,
     /// Newton iterations of every solve since construction.
     pub total_iterations: u64,
+    /// Simplified-Newton steps (solves with an earlier factorisation) of every solve since
+    /// construction.
+    pub total_chord_steps: u64,
     // scratch
     /// The factorisation is the one of [`RateSolver::prepare_tangent`] at the solution.
     tangent_ready: bool,
+    /// `H^-1 G^T` (in `rhs4`'s last three columns) and the Schur complement's factorisation
+    /// (`schur`) are those of the current factorisation of H.
+    kkt_ready: bool,
+    /// The Hessian weights of the factorisation.
     weight: Vec<f64>,
+    /// The rows' force slopes at the current rates (the next factorisation's weights).
+    slope: Vec<f64>,
     dz: Vec<f64>,
     grad: DVector<f64>,
     du: DVector<f64>,
     prefix: Vec<[f64; 3]>,
     bucket: Vec<[f64; 3]>,
-    link_q: Vec<M3>,
+    link_q: Vec<Sym3>,
     art_u: Vec<[f64; 3]>,
     art_inv_d: Vec<f64>,
     rhs4: Vec<[f64; 4]>,
     back4: Vec<[f64; 4]>,
+    rhs1: Vec<[f64; 1]>,
+    back1: Vec<[f64; 1]>,
+    /// `L D L^T` of the Schur complement `G H^-1 G^T` (see [`ldl3`]).
+    schur: Sym3,
     hess: DMatrix<f64>,
     dense_rows: Vec<f64>,
 }
@@ -184,18 +321,24 @@ impl RateSolver {
             force: vec![0.0; max_rows],
             iterations: 0,
             total_iterations: 0,
+            total_chord_steps: 0,
             tangent_ready: false,
+            kkt_ready: false,
             weight: vec![0.0; max_rows],
+            slope: vec![0.0; max_rows],
             dz: vec![0.0; max_rows],
             grad: DVector::zeros(nj),
             du: DVector::zeros(nj),
             prefix: vec![[0.0; 3]; nj],
             bucket: vec![[0.0; 3]; nj],
-            link_q: vec![[[0.0; 3]; 3]; nj],
+            link_q: vec![[0.0; 6]; nj],
             art_u: vec![[0.0; 3]; nj],
             art_inv_d: vec![0.0; nj],
             rhs4: vec![[0.0; 4]; nj],
             back4: vec![[0.0; 4]; nj],
+            rhs1: vec![[0.0; 1]; nj],
+            back1: vec![[0.0; 1]; nj],
+            schur: [0.0; 6],
             hess: DMatrix::zeros(0, 0),
             dense_rows: Vec::new(),
         }
@@ -240,25 +383,22 @@ impl RateSolver {
         }
     }
 
-    /// Values `a_r . v` of every row (without offsets) into `out`, in O(n + rows).
+    /// Values `a_r . v` of every row (without offsets) into `dz` (`out_dz`) or `value`, in
+    /// O(n + rows).
     fn row_values(&mut self, v: &DVector<f64>, out_dz: bool) {
-        for range in [0..self.split, self.split..self.nj] {
-            let mut s = [0.0; 3];
-            for j in range {
-                let w = v[j];
-                let p = &self.phi[j];
-                s = [s[0] + w * p[0], s[1] + w * p[1], s[2] + w * p[2]];
-                self.prefix[j] = s;
-            }
-        }
         let out = if out_dz {
             &mut self.dz
         } else {
             &mut self.value
         };
-        for (r, row) in self.rows.iter().enumerate() {
-            out[r] = row.last.map_or(0.0, |k| dot3(&self.prefix[k], &row.psi));
-        }
+        row_values_into(
+            self.split,
+            &self.phi,
+            &self.rows,
+            v.as_slice(),
+            &mut self.prefix,
+            out,
+        );
     }
 
     /// Phi at the rates `v` (the function the solution minimises; for tests: the solution
@@ -288,36 +428,32 @@ impl RateSolver {
 
     /// Force of a row at value `z`, and its Hessian weight (d force / d z).
     fn row_force(&self, row: &Row, z: f64) -> (f64, f64) {
-        match row.kind {
-            RowKind::Drag => (drag_force(self.drag_c, z), drag_slope(self.drag_c, z)),
-            RowKind::Contact => (
-                self.penalty.force(row.depth, z),
-                self.penalty.slope(row.depth, z),
-            ),
-        }
-    }
-
-    fn g_dot(&self, i: usize, v: &[f64]) -> f64 {
-        self.g[i * self.nj..(i + 1) * self.nj]
-            .iter()
-            .zip(v)
-            .map(|(a, b)| a * b)
-            .sum()
+        row_law(self.drag_c, self.penalty, row, z)
     }
 
     /// Makes the warm start satisfy the closure constraint exactly (minimal change).
     fn make_feasible(&mut self) -> Result<(), RateError> {
         let nj = self.nj;
-        let mut m = Matrix3::zeros();
-        for i in 0..3 {
-            for j in 0..3 {
-                m[(i, j)] = self.g_dot(i, &self.g[j * nj..(j + 1) * nj]);
-            }
-        }
-        let r = Vector3::from_fn(|i, _| self.g_dot(i, self.u.as_slice()) - self.rhs[i]);
-        let y = m.lu().solve(&r).ok_or(RateError::SingularClosure)?;
-        for j in 0..nj {
-            self.u[j] -= (0..3).map(|i| self.g[i * nj + j] * y[i]).sum::<f64>();
+        let (g0, rest) = self.g.split_at(nj);
+        let (g1, g2) = rest.split_at(nj);
+        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+        let m = [
+            dot(g0, g0),
+            dot(g0, g1),
+            dot(g0, g2),
+            dot(g1, g1),
+            dot(g1, g2),
+            dot(g2, g2),
+        ];
+        let u = self.u.as_slice();
+        let r = [
+            dot(g0, u) - self.rhs[0],
+            dot(g1, u) - self.rhs[1],
+            dot(g2, u) - self.rhs[2],
+        ];
+        let y = ldl3_solve(&ldl3(&m).ok_or(RateError::SingularClosure)?, r);
+        for (((uj, a), b), c) in self.u.iter_mut().zip(g0).zip(g1).zip(g2) {
+            *uj -= a * y[0] + b * y[1] + c * y[2];
         }
         Ok(())
     }
@@ -325,104 +461,92 @@ impl RateSolver {
     /// Factors the Hessian `b I + sum_r weight_r a_r a_r^T`.
     fn factor(&mut self) -> Result<(), RateError> {
         self.tangent_ready = false;
+        self.kkt_ready = false;
         if self.dense {
             return self.factor_dense();
         }
-        for q in self.link_q.iter_mut() {
-            *q = [[0.0; 3]; 3];
-        }
-        for (r, row) in self.rows.iter().enumerate() {
-            let (w, Some(k)) = (self.weight[r], row.last) else {
-                continue;
-            };
-            if w > 0.0 {
+        self.link_q.fill([0.0; 6]);
+        for (row, &w) in self.rows.iter().zip(&self.weight) {
+            if let (Some(k), true) = (row.last, w > 0.0) {
+                let p = &row.psi;
+                let wp = [w * p[0], w * p[1], w * p[2]];
                 let q = &mut self.link_q[k];
-                for (a, qa) in q.iter_mut().enumerate() {
-                    let wa = w * row.psi[a];
-                    for (b, qab) in qa.iter_mut().enumerate() {
-                        *qab += wa * row.psi[b];
-                    }
-                }
+                q[0] += wp[0] * p[0];
+                q[1] += wp[0] * p[1];
+                q[2] += wp[0] * p[2];
+                q[3] += wp[1] * p[1];
+                q[4] += wp[1] * p[2];
+                q[5] += wp[2] * p[2];
             }
         }
         // Backward pass per chain: articulated matrix A (3x3) from the tip to the base.
-        for range in [0..self.split, self.split..self.nj] {
-            let mut art: M3 = [[0.0; 3]; 3];
-            for k in range.rev() {
-                let q = &self.link_q[k];
-                for a in 0..3 {
-                    for b in 0..3 {
-                        art[a][b] += q[a][b];
-                    }
+        let b = self.b;
+        let split = self.split;
+        let (phi, q, art_u, inv_d) = (
+            &self.phi[..],
+            &self.link_q[..],
+            &mut self.art_u[..],
+            &mut self.art_inv_d[..],
+        );
+        let (phi_r, phi_l) = phi.split_at(split);
+        let (q_r, q_l) = q.split_at(split);
+        let (u_r, u_l) = art_u.split_at_mut(split);
+        let (d_r, d_l) = inv_d.split_at_mut(split);
+        for (phi, q, art_u, inv_d) in [(phi_r, q_r, u_r, d_r), (phi_l, q_l, u_l, d_l)] {
+            let mut art: Sym3 = [0.0; 6];
+            for ((phi, q), (uo, io)) in phi
+                .iter()
+                .zip(q)
+                .zip(art_u.iter_mut().zip(inv_d.iter_mut()))
+                .rev()
+            {
+                for (a, qa) in art.iter_mut().zip(q) {
+                    *a += qa;
                 }
-                let phi = &self.phi[k];
-                let uk = mul3(&art, phi);
-                let d = self.b + dot3(phi, &uk);
+                let uk = sym_mul(&art, phi);
+                let d = b + dot3(phi, &uk);
                 if !(d > 0.0 && d.is_finite()) {
                     return Err(RateError::NotPositiveDefinite);
                 }
-                for a in 0..3 {
-                    for b in 0..3 {
-                        art[a][b] -= uk[a] * uk[b] / d;
-                    }
-                }
-                self.art_u[k] = uk;
-                self.art_inv_d[k] = 1.0 / d;
+                let id = 1.0 / d;
+                let w = [uk[0] * id, uk[1] * id, uk[2] * id];
+                art[0] -= w[0] * uk[0];
+                art[1] -= w[0] * uk[1];
+                art[2] -= w[0] * uk[2];
+                art[3] -= w[1] * uk[1];
+                art[4] -= w[1] * uk[2];
+                art[5] -= w[2] * uk[2];
+                *uo = uk;
+                *io = id;
             }
         }
         Ok(())
     }
 
-    /// Solves `H x = v` for the four right-hand sides interleaved in `rhs4` (one `[f64; 4]`
-    /// per joint), in place, with the factorisation of [`RateSolver::factor`].
-    fn solve4(&mut self) {
-        if self.dense {
-            for c in 0..4 {
-                let mut v = DVector::from_fn(self.nj, |j, _| self.rhs4[j][c]);
-                self.solve_dense(&mut v);
-                for (r, x) in self.rhs4.iter_mut().zip(v.iter()) {
-                    r[c] = *x;
+    /// Solves `H x = v` for the N right-hand sides interleaved in `x` (one `[f64; N]` per
+    /// joint), in place, with the factorisation of [`RateSolver::factor`].
+    fn solve_n<const N: usize>(
+        dense: Option<&DMatrix<f64>>,
+        split: usize,
+        (phi, art_u, inv_d): (&[[f64; 3]], &[[f64; 3]], &[f64]),
+        x: &mut [[f64; N]],
+        back: &mut [[f64; N]],
+    ) {
+        if let Some(l) = dense {
+            for c in 0..N {
+                let mut v = DVector::from_fn(x.len(), |j, _| x[j][c]);
+                l.solve_lower_triangular_mut(&mut v);
+                l.tr_solve_lower_triangular_mut(&mut v);
+                for (r, y) in x.iter_mut().zip(v.iter()) {
+                    r[c] = *y;
                 }
             }
             return;
         }
-        for range in [0..self.split, self.split..self.nj] {
-            // Backward: g_k = v_k + phi_k . beta_(k+1), beta_k = beta_(k+1) - U_k g_k / D_k
-            // (the cost-to-go from joint k on is 1/2 V^T A_k V - beta_k . V).
-            let mut beta = [[0.0; 4]; 3];
-            for k in range.clone().rev() {
-                let (phi, uk, inv_d) = (&self.phi[k], &self.art_u[k], self.art_inv_d[k]);
-                let v = &self.rhs4[k];
-                let mut gk = [0.0; 4];
-                for c in 0..4 {
-                    gk[c] = v[c] + phi[0] * beta[0][c] + phi[1] * beta[1][c] + phi[2] * beta[2][c];
-                }
-                self.back4[k] = gk;
-                for (a, ba) in beta.iter_mut().enumerate() {
-                    let ua = uk[a] * inv_d;
-                    for c in 0..4 {
-                        ba[c] -= ua * gk[c];
-                    }
-                }
-            }
-            // Forward: x_k = (g_k - U_k . V) / D_k, V += phi_k x_k (V: twist before joint k).
-            let mut tw = [[0.0; 4]; 3];
-            for k in range {
-                let (phi, uk, inv_d) = (&self.phi[k], &self.art_u[k], self.art_inv_d[k]);
-                let gk = &self.back4[k];
-                let mut xk = [0.0; 4];
-                for c in 0..4 {
-                    xk[c] =
-                        (gk[c] - uk[0] * tw[0][c] - uk[1] * tw[1][c] - uk[2] * tw[2][c]) * inv_d;
-                }
-                self.rhs4[k] = xk;
-                for (a, ta) in tw.iter_mut().enumerate() {
-                    for c in 0..4 {
-                        ta[c] += phi[a] * xk[c];
-                    }
-                }
-            }
-        }
+        let (x_r, x_l) = x.split_at_mut(split);
+        let (b_r, b_l) = back.split_at_mut(split);
+        chain_solve(&phi[..split], &art_u[..split], &inv_d[..split], x_r, b_r);
+        chain_solve(&phi[split..], &art_u[split..], &inv_d[split..], x_l, b_l);
     }
 
     fn factor_dense(&mut self) -> Result<(), RateError> {
@@ -455,23 +579,17 @@ impl RateSolver {
         Ok(())
     }
 
-    fn solve_dense(&mut self, v: &mut DVector<f64>) {
-        let l = &self.hess;
-        l.solve_lower_triangular_mut(v);
-        l.tr_solve_lower_triangular_mut(v);
-    }
-
     /// Solves `(b I + sum_r w_r a_r a_r^T) x = v` in place for given row weights (one per
     /// row): the linear solve inside each Newton iteration, exposed to test the O(n)
     /// recursion against the dense oracle.
     pub fn solve_linear(&mut self, weights: &[f64], v: &mut DVector<f64>) -> Result<(), RateError> {
         self.weight[..weights.len()].copy_from_slice(weights);
         self.factor()?;
-        for (r, x) in self.rhs4.iter_mut().zip(v.iter()) {
-            *r = [*x, 0.0, 0.0, 0.0];
+        for (r, x) in self.rhs1.iter_mut().zip(v.iter()) {
+            *r = [*x];
         }
-        self.solve4();
-        for (x, r) in v.iter_mut().zip(&self.rhs4) {
+        self.solve_rhs1();
+        for (x, r) in v.iter_mut().zip(&self.rhs1) {
             *x = r[0];
         }
         Ok(())
@@ -492,40 +610,33 @@ impl RateSolver {
     /// seen: the tests probe for it).
     pub fn solve(&mut self) -> Result<(), RateError> {
         self.tangent_ready = false;
-        if !self.u.iter().all(|v| v.is_finite()) {
+        if !all_finite(self.u.as_slice()) {
             self.u.fill(0.0);
         }
         self.make_feasible()?;
+        self.gradient();
         let mut last_step = 0.0;
         for it in 1..=MAX_ITERATIONS {
             self.iterations = it;
             self.total_iterations += 1;
-            self.gradient();
-            if !self.grad.iter().all(|g| g.is_finite()) {
+            if !all_finite(self.grad.as_slice()) {
                 return Err(RateError::NonFinite);
             }
             // Newton direction on the constraint's null space:
-            // H du + G^T mu = -grad, G du = 0.
+            // H du + G^T mu = -grad, G du = 0, with H at the current rates.
+            std::mem::swap(&mut self.weight, &mut self.slope);
             self.factor()?;
-            let mut du = std::mem::replace(&mut self.du, DVector::zeros(0));
-            du.copy_from(&self.grad);
-            let mu = self.solve_kkt(du.as_mut_slice(), [0.0; 3]);
-            self.du = du;
-            self.mu = mu?;
-            let step = self.du.amax();
-            if !step.is_finite() {
-                return Err(RateError::NonFinite);
-            }
+            let step = self.newton_direction()?;
             last_step = step;
-            let scale = 1.0 + self.u.amax();
+            let scale = 1.0 + amax(self.u.as_slice());
             // The Newton decrement two ways: -grad . du, and du^T H du = b |du|^2 +
             // sum_r w_r (a_r . du)^2 (a sum of squares, free of cancellation). They are equal
             // in exact arithmetic (G du = 0); where they are not, du is rounding noise.
             let du = std::mem::replace(&mut self.du, DVector::zeros(0));
             self.row_values(&du, true);
             self.du = du;
-            let slope = self.grad.dot(&self.du);
-            let dhd = self.b * self.du.dot(&self.du)
+            let slope = dot(self.grad.as_slice(), self.du.as_slice());
+            let dhd = self.b * dot(self.du.as_slice(), self.du.as_slice())
                 + self
                     .weight
                     .iter()
@@ -534,12 +645,54 @@ impl RateSolver {
                     .map(|(w, z)| w * z * z)
                     .sum::<f64>();
             if step <= STEP_TOL * scale || (slope + dhd).abs() > DECREMENT_AGREEMENT * dhd {
-                self.u += &self.du;
+                axpy(1.0, self.du.as_slice(), self.u.as_mut_slice());
                 self.finish();
                 return Ok(());
             }
             let t = self.line_search(slope);
-            self.u.axpy(t, &self.du, 1.0);
+            axpy(t, self.du.as_slice(), self.u.as_mut_slice());
+            // The rows are linear in u: their values move by t dz.
+            for (z, dz) in self.value.iter_mut().zip(&self.dz).take(self.rows.len()) {
+                *z += t * dz;
+            }
+            self.forces_and_gradient();
+            if t == 1.0 {
+                // A full step: go on with the factorisation just used (simplified Newton,
+                // which needs no new factorisation and reuses the closure's columns), while
+                // its steps shrink fast. Near the solution and away from kinks the Hessian
+                // hardly moves, so each such step is the Newton step to first order in the
+                // remaining error; where one is negligible, it ends the solve as a Newton step
+                // would. Where they stall (a row's kink crossed, or still far), refactor.
+                let mut previous = step;
+                for _ in 0..MAX_CHORD_STEPS {
+                    if !all_finite(self.grad.as_slice()) {
+                        break;
+                    }
+                    let step = self.newton_direction()?;
+                    last_step = step;
+                    self.total_chord_steps += 1;
+                    if step <= STEP_TOL * (1.0 + amax(self.u.as_slice())) {
+                        let du = std::mem::replace(&mut self.du, DVector::zeros(0));
+                        self.row_values(&du, true);
+                        axpy(1.0, du.as_slice(), self.u.as_mut_slice());
+                        self.du = du;
+                        self.finish();
+                        return Ok(());
+                    }
+                    if step > CHORD_CONTRACTION * previous {
+                        break;
+                    }
+                    previous = step;
+                    let du = std::mem::replace(&mut self.du, DVector::zeros(0));
+                    self.row_values(&du, true);
+                    axpy(1.0, du.as_slice(), self.u.as_mut_slice());
+                    self.du = du;
+                    for (z, dz) in self.value.iter_mut().zip(&self.dz).take(self.rows.len()) {
+                        *z += dz;
+                    }
+                    self.forces_and_gradient();
+                }
+            }
         }
         Err(RateError::NotConverged {
             iterations: MAX_ITERATIONS,
@@ -547,34 +700,69 @@ impl RateSolver {
         })
     }
 
-    /// Row values, forces and Hessian weights at `u`, and the gradient of Phi into `grad`.
+    /// The KKT step `du` (and the multipliers `mu`) for the current gradient with the current
+    /// factorisation: `H du + G^T mu = -grad`, `G du = 0`. Returns `max |du|`.
+    fn newton_direction(&mut self) -> Result<f64, RateError> {
+        let mut du = std::mem::replace(&mut self.du, DVector::zeros(0));
+        du.copy_from(&self.grad);
+        let mu = self.solve_kkt(du.as_mut_slice(), [0.0; 3]);
+        self.du = du;
+        self.mu = mu?;
+        let step = amax(self.du.as_slice());
+        if !step.is_finite() {
+            return Err(RateError::NonFinite);
+        }
+        Ok(step)
+    }
+
+    /// Row values, forces and force slopes at `u`, and the gradient of Phi into `grad`.
     fn gradient(&mut self) {
         let u = std::mem::replace(&mut self.u, DVector::zeros(0));
         self.row_values(&u, false);
         self.u = u;
-        for b in self.bucket.iter_mut() {
-            *b = [0.0; 3];
+        for (z, row) in self.value.iter_mut().zip(&self.rows) {
+            *z += row.offset;
         }
-        for r in 0..self.rows.len() {
-            let row = self.rows[r];
-            let z = self.value[r] + row.offset;
-            self.value[r] = z;
-            let (f, w) = self.row_force(&row, z);
-            self.force[r] = f;
-            self.weight[r] = w;
+        self.forces_and_gradient();
+    }
+
+    /// Forces and force slopes from the row values (offsets included) in `value`, and the
+    /// gradient of Phi at `u` into `grad`.
+    fn forces_and_gradient(&mut self) {
+        self.bucket.fill([0.0; 3]);
+        let nr = self.rows.len();
+        for (((row, &z), f), w) in self
+            .rows
+            .iter()
+            .zip(&self.value[..nr])
+            .zip(&mut self.force[..nr])
+            .zip(&mut self.slope[..nr])
+        {
+            let (force, slope) = row_law(self.drag_c, self.penalty, row, z);
+            *f = force;
+            *w = slope;
             if let Some(k) = row.last {
-                for (c, p) in self.bucket[k].iter_mut().zip(&row.psi) {
-                    *c += f * p;
-                }
+                let c = &mut self.bucket[k];
+                c[0] += force * row.psi[0];
+                c[1] += force * row.psi[1];
+                c[2] += force * row.psi[2];
             }
         }
         // grad_j = b u_j + kappa_j + phi_j . (sum of f psi over rows reaching j).
-        for range in [0..self.split, self.split..self.nj] {
+        let b = self.b;
+        let split = self.split;
+        for range in [0..split, split..self.nj] {
             let mut t = [0.0; 3];
-            for j in range.rev() {
-                let bj = &self.bucket[j];
+            for ((((g, bj), u), kappa), phi) in self.grad.as_mut_slice()[range.clone()]
+                .iter_mut()
+                .zip(&self.bucket[range.clone()])
+                .zip(&self.u.as_slice()[range.clone()])
+                .zip(&self.kappa[range.clone()])
+                .zip(&self.phi[range])
+                .rev()
+            {
                 t = [t[0] + bj[0], t[1] + bj[1], t[2] + bj[2]];
-                self.grad[j] = self.b * self.u[j] + self.kappa[j] + dot3(&self.phi[j], &t);
+                *g = b * u + kappa + dot3(phi, &t);
             }
         }
     }
@@ -598,14 +786,14 @@ impl RateSolver {
     /// plain bisection stops at the first point with half the descent left, often mid-way to
     /// a minimiser near the full step, and took up to 31 Newton iterations where this takes 6.)
     fn line_search(&mut self, slope: f64) -> f64 {
-        let base = self.b * self.u.dot(&self.du)
+        let base = self.b * dot(self.u.as_slice(), self.du.as_slice())
             + self
                 .kappa
                 .iter()
-                .zip(self.du.iter())
+                .zip(self.du.as_slice())
                 .map(|(a, b)| a * b)
                 .sum::<f64>();
-        let dudu = self.du.dot(&self.du);
+        let dudu = dot(self.du.as_slice(), self.du.as_slice());
         let d1 = self.line_slope(1.0, base, dudu);
         if d1 <= 0.0 {
             return 1.0;
@@ -686,45 +874,124 @@ impl RateSolver {
     /// sides (r1 and the three closure columns), then the 3x3 Schur complement
     /// `S y = r2 - G H^-1 r1` with `S = G H^-1 G^T`.
     fn solve_kkt(&mut self, r1: &mut [f64], r2: [f64; 3]) -> Result<[f64; 3], RateError> {
+        if self.kkt_ready {
+            return Ok(self.solve_kkt_again(r1, r2));
+        }
         let nj = self.nj;
         for (j, (x, &v)) in self.rhs4.iter_mut().zip(r1.iter()).enumerate() {
             *x = [v, self.g[j], self.g[nj + j], self.g[2 * nj + j]];
         }
-        self.solve4();
+        self.solve_rhs4();
         // rhs4[j] = [(H^-1 r1)_j, (H^-1 G^T)_j0, _j1, _j2]
-        let mut s = Matrix3::zeros();
-        let mut b = Vector3::zeros();
-        for i in 0..3 {
-            let gi = &self.g[i * nj..(i + 1) * nj];
-            let mut acc = [0.0; 4];
-            for (gij, x) in gi.iter().zip(&self.rhs4) {
+        let mut s = [[0.0; 4]; 3];
+        for (i, si) in s.iter_mut().enumerate() {
+            for (gij, x) in self.g[i * nj..(i + 1) * nj].iter().zip(&self.rhs4) {
                 for c in 0..4 {
-                    acc[c] += gij * x[c];
+                    si[c] += gij * x[c];
                 }
             }
-            b[i] = r2[i] - acc[0];
-            for k in 0..3 {
-                s[(i, k)] = acc[1 + k];
-            }
         }
-        let y = s.lu().solve(&b).ok_or(RateError::SingularClosure)?;
+        // S is symmetric: its upper triangle.
+        let schur = [s[0][1], s[0][2], s[0][3], s[1][2], s[1][3], s[2][3]];
+        self.schur = ldl3(&schur).ok_or(RateError::SingularClosure)?;
+        self.kkt_ready = true;
+        let y = ldl3_solve(
+            &self.schur,
+            [r2[0] - s[0][0], r2[1] - s[1][0], r2[2] - s[2][0]],
+        );
         for (d, x) in r1.iter_mut().zip(&self.rhs4) {
             *d = -x[0] - x[1] * y[0] - x[2] * y[1] - x[3] * y[2];
         }
-        Ok([y[0], y[1], y[2]])
+        Ok(y)
     }
 
-    /// Row values and forces at the final u.
-    fn finish(&mut self) {
-        let u = std::mem::replace(&mut self.u, DVector::zeros(0));
-        self.row_values(&u, false);
-        self.u = u;
-        for r in 0..self.rows.len() {
-            let row = self.rows[r];
-            let z = self.value[r] + row.offset;
-            self.value[r] = z;
-            self.force[r] = self.row_force(&row, z).0;
+    /// [`RateSolver::solve_kkt`] once `H^-1 G^T` and the Schur complement are known for the
+    /// current factorisation: one right-hand side instead of four.
+    fn solve_kkt_again(&mut self, r1: &mut [f64], r2: [f64; 3]) -> [f64; 3] {
+        let nj = self.nj;
+        for (x, &v) in self.rhs1.iter_mut().zip(r1.iter()) {
+            *x = [v];
         }
+        self.solve_rhs1();
+        let mut gx = [0.0; 3];
+        for (i, gi) in gx.iter_mut().enumerate() {
+            *gi = self.g[i * nj..(i + 1) * nj]
+                .iter()
+                .zip(&self.rhs1)
+                .map(|(a, x)| a * x[0])
+                .sum();
+        }
+        let y = ldl3_solve(&self.schur, [r2[0] - gx[0], r2[1] - gx[1], r2[2] - gx[2]]);
+        for ((d, x1), x) in r1.iter_mut().zip(&self.rhs1).zip(&self.rhs4) {
+            *d = -x1[0] - x[1] * y[0] - x[2] * y[1] - x[3] * y[2];
+        }
+        y
+    }
+
+    /// [`RateSolver::solve_n`] on `rhs4`.
+    fn solve_rhs4(&mut self) {
+        let dense = self.dense.then_some(&self.hess);
+        let f = (&self.phi[..], &self.art_u[..], &self.art_inv_d[..]);
+        Self::solve_n(dense, self.split, f, &mut self.rhs4, &mut self.back4);
+    }
+
+    /// [`RateSolver::solve_n`] on `rhs1`.
+    fn solve_rhs1(&mut self) {
+        let dense = self.dense.then_some(&self.hess);
+        let f = (&self.phi[..], &self.art_u[..], &self.art_inv_d[..]);
+        Self::solve_n(dense, self.split, f, &mut self.rhs1, &mut self.back1);
+    }
+
+    /// Row values and forces at the final `u`, once the last step `du` (whose row values
+    /// are in `dz`) has been added to it: the rows are linear in u.
+    fn finish(&mut self) {
+        let nr = self.rows.len();
+        for (((row, z), dz), f) in self
+            .rows
+            .iter()
+            .zip(&mut self.value[..nr])
+            .zip(&self.dz[..nr])
+            .zip(&mut self.force[..nr])
+        {
+            *z += dz;
+            *f = row_law(self.drag_c, self.penalty, row, *z).0;
+        }
+    }
+}
+
+/// Force of `row` at value `z` and its slope d force / d z, with the drag factor `drag_c` and
+/// the contact law `penalty`.
+#[inline]
+fn row_law(drag_c: f64, penalty: Penalty, row: &Row, z: f64) -> (f64, f64) {
+    match row.kind {
+        RowKind::Drag => (drag_force(drag_c, z), drag_slope(drag_c, z)),
+        RowKind::Contact => (penalty.force(row.depth, z), penalty.slope(row.depth, z)),
+    }
+}
+
+/// Values `a_r . v` of every row (without offsets) into `out`: prefix sums of `v_j phi_j`
+/// per chain (into `prefix`), then one dot product per row.
+fn row_values_into(
+    split: usize,
+    phi: &[[f64; 3]],
+    rows: &[Row],
+    v: &[f64],
+    prefix: &mut [[f64; 3]],
+    out: &mut [f64],
+) {
+    for range in [0..split, split..phi.len()] {
+        let mut s = [0.0; 3];
+        for ((pre, p), w) in prefix[range.clone()]
+            .iter_mut()
+            .zip(&phi[range.clone()])
+            .zip(&v[range])
+        {
+            s = [s[0] + w * p[0], s[1] + w * p[1], s[2] + w * p[2]];
+            *pre = s;
+        }
+    }
+    for (o, row) in out.iter_mut().zip(rows) {
+        *o = row.last.map_or(0.0, |k| dot3(&prefix[k], &row.psi));
     }
 }
 
