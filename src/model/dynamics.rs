@@ -369,17 +369,17 @@ fn evaluate(
     solver.b = f.b;
     solver.drag_c = f.drag_c;
     solver.penalty = Penalty { kp: f.kp, bp: f.bp };
-    for (j, (kappa, (qj, rest))) in solver
-        .kappa
-        .iter_mut()
-        .zip(q.iter().zip(&f.rest))
-        .enumerate()
+    // The folded check comes first: the kinematics' half-angle tangents are only the spring's
+    // for |q - rest| < pi.
+    if let Some(joint) = q
+        .iter()
+        .zip(&f.rest)
+        .position(|(qj, rest)| (qj - rest).abs() >= std::f64::consts::PI)
     {
-        let d = qj - rest;
-        if d.abs() >= std::f64::consts::PI {
-            return Err(ModelError::Folded { joint: j });
-        }
-        *kappa = f.k * (0.5 * d).tan();
+        return Err(ModelError::Folded { joint });
+    }
+    for (kappa, t) in solver.kappa.iter_mut().zip(&ws.kin.half_tan) {
+        *kappa = f.k * t;
     }
     for (j, phi) in solver.phi.iter_mut().enumerate() {
         let p = ws.kin.joint(f, j);

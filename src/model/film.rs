@@ -22,6 +22,9 @@ pub struct FilmLayout {
     pub l: f64,
     /// Rest angle of every joint [rad] (Eq. 18 at the refined indices; zero elsewhere).
     pub rest: Vec<f64>,
+    /// `(cos, sin)` of every joint's rest angle: the rest rotation the kinematics composes
+    /// with each joint's bend from rest (`(1, 0)` where the rest angle is zero).
+    pub rest_rot: Vec<V2>,
     /// Joint stiffness k = 2 EI / l [N m/rad] (scales as 1/l).
     pub k: f64,
     /// Joint damping b = b_chapter * (l_chapter / l) [N m s/rad] (scales as 1/l).
@@ -53,11 +56,19 @@ impl FilmLayout {
         rest[n] = p.rest_r21;
         rest[n + 1] = p.rest_l1;
         rest[n + 1 + 16 * m] = p.rest_l17;
+        let rest_rot = rest
+            .iter()
+            .map(|&r: &f64| {
+                let (s, c) = r.sin_cos();
+                [c, s]
+            })
+            .collect();
         FilmLayout {
             refine: m,
             n,
             l,
             rest,
+            rest_rot,
             k: 2.0 * p.ei / l,
             b: p.joint_damping / scale,
             kp: p.contact_stiffness * scale,
@@ -94,6 +105,10 @@ pub struct Kinematics {
     pub phi_right: Vec<f64>,
     /// Absolute link angles of the left chain, phiL_1..phiL_n [rad].
     pub phi_left: Vec<f64>,
+    /// `tan(d_j / 2)` of every joint's bend from rest `d_j = q_j - rest_j` (film indexing,
+    /// 2n+1 entries): the joint's rotation and its spring torque `k tan(d_j / 2)` both come
+    /// from it. Meaningful for |d_j| < pi (a bend of pi is a folded joint).
+    pub half_tan: Vec<f64>,
 }
 
 impl Kinematics {
@@ -104,6 +119,7 @@ impl Kinematics {
             left: vec![[0.0; 2]; f.n + 1],
             phi_right: vec![0.0; f.n + 1],
             phi_left: vec![0.0; f.n],
+            half_tan: vec![0.0; f.joints()],
         }
     }
 
@@ -118,20 +134,72 @@ impl Kinematics {
 }
 
 /// Forward kinematics of both chains from the joint angles `q` (2n+1 of them).
+///
+/// No sine or cosine of an absolute angle: each joint's bend from rest `d = q - rest` gives
+/// `t = tan(d / 2)` (kept in [`Kinematics::half_tan`]) and the bend's rotation
+/// `(cos d, sin d) = ((1 - t^2), 2 t) / (1 + t^2)`, composed with the rest angle's rotation;
+/// the link directions are the products of these along the chain (complex multiplication).
+/// The absolute angles `phi` are still the prefix sums of `q` (the closure residual reads them).
 pub fn film_kinematics(f: &FilmLayout, q: &[f64], kin: &mut Kinematics) {
     let n = f.n;
-    let walk = |base: V2, angles: &[f64], pts: &mut [V2], phis: &mut [f64]| {
+    let l = f.l;
+    let walk = |base: V2,
+                angles: &[f64],
+                rest: &[f64],
+                rest_rot: &[V2],
+                half_tan: &mut [f64],
+                pts: &mut [V2],
+                phis: &mut [f64]| {
+        let m = angles.len();
+        let (rest, rest_rot, half_tan) = (&rest[..m], &rest_rot[..m], &mut half_tan[..m]);
+        let (pts, phis) = (&mut pts[..=m], &mut phis[..m]);
         let mut phi = 0.0;
-        pts[0] = base;
-        for (k, &a) in angles.iter().enumerate() {
+        let mut dir = [1.0, 0.0];
+        let mut p = base;
+        pts[0] = p;
+        for k in 0..m {
+            let (a, r) = (angles[k], rest[k]);
             phi += a;
             phis[k] = phi;
-            let (s, c) = phi.sin_cos();
-            pts[k + 1] = [pts[k][0] + f.l * c, pts[k][1] + f.l * s];
+            let t = (0.5 * (a - r)).tan();
+            half_tan[k] = t;
+            let t2 = t * t;
+            let inv = 1.0 / (1.0 + t2);
+            let mut rel = [(1.0 - t2) * inv, 2.0 * t * inv];
+            if r != 0.0 {
+                let rr = rest_rot[k];
+                rel = [
+                    rr[0] * rel[0] - rr[1] * rel[1],
+                    rr[0] * rel[1] + rr[1] * rel[0],
+                ];
+            }
+            dir = [
+                dir[0] * rel[0] - dir[1] * rel[1],
+                dir[0] * rel[1] + dir[1] * rel[0],
+            ];
+            p = [p[0] + l * dir[0], p[1] + l * dir[1]];
+            pts[k + 1] = p;
         }
     };
-    walk(f.base[0], &q[..=n], &mut kin.right, &mut kin.phi_right);
-    walk(f.base[1], &q[n + 1..], &mut kin.left, &mut kin.phi_left);
+    let (ht_right, ht_left) = kin.half_tan.split_at_mut(n + 1);
+    walk(
+        f.base[0],
+        &q[..=n],
+        &f.rest[..=n],
+        &f.rest_rot[..=n],
+        ht_right,
+        &mut kin.right,
+        &mut kin.phi_right,
+    );
+    walk(
+        f.base[1],
+        &q[n + 1..],
+        &f.rest[n + 1..],
+        &f.rest_rot[n + 1..],
+        ht_left,
+        &mut kin.left,
+        &mut kin.phi_left,
+    );
 }
 
 /// Wraps an angle to (-pi, pi].
