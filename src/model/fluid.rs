@@ -7,13 +7,14 @@
 use super::film::{FilmLayout, Kinematics};
 use super::vec2::{add, cross, dot, V2};
 
-/// `A |c|^2` of a polygon and its rate of change, given vertex velocities.
-fn area_moment(p: &[V2], v: &[V2]) -> (f64, f64) {
-    let m = p.len();
+/// `A |c|^2` of a polygon of `M` vertices and its rate of change, given vertex velocities.
+#[inline]
+fn area_moment<const M: usize>(p: &[V2; M], v: &[V2; M]) -> (f64, f64) {
     let (mut a, mut ad) = (0.0, 0.0);
     let (mut s, mut sd) = ([0.0; 2], [0.0; 2]);
-    for i in 0..m {
-        let j = (i + 1) % m;
+    for i in 0..M {
+        // The next vertex, without a division: the last edge closes back to vertex 0.
+        let j = if i + 1 == M { 0 } else { i + 1 };
         let w = cross(p[i], p[j]);
         let wd = cross(v[i], p[j]) + cross(p[i], v[j]);
         a += 0.5 * w;
@@ -66,12 +67,17 @@ pub fn fluid_inertia(
 
 /// Directional derivatives of [`area_moment`]'s `(A |c|^2, d/dt A |c|^2)` when the vertices
 /// move by `dp` and their velocities by `dv` (forward mode, by hand).
-fn area_moment_tangent(p: &[V2], v: &[V2], dp: &[V2], dv: &[V2]) -> (f64, f64) {
-    let m = p.len();
+#[inline]
+fn area_moment_tangent<const M: usize>(
+    p: &[V2; M],
+    v: &[V2; M],
+    dp: &[V2; M],
+    dv: &[V2; M],
+) -> (f64, f64) {
     let (mut a, mut ad, mut da, mut dad) = (0.0, 0.0, 0.0, 0.0);
     let (mut s, mut sd, mut ds, mut dsd) = ([0.0; 2], [0.0; 2], [0.0; 2], [0.0; 2]);
-    for i in 0..m {
-        let j = (i + 1) % m;
+    for i in 0..M {
+        let j = if i + 1 == M { 0 } else { i + 1 };
         let w = cross(p[i], p[j]);
         let wd = cross(v[i], p[j]) + cross(p[i], v[j]);
         let dw = cross(dp[i], p[j]) + cross(p[i], dp[j]);
@@ -117,26 +123,28 @@ pub fn fluid_inertia_tangent(
     let n = f.n;
     let (r, l) = (|k: usize| k, |k: usize| n + 1 + k);
     let (mut i, mut id) = (0.0, 0.0);
-    let mut slice = |idx: &[usize], p: &[V2]| {
-        let mut v = [[0.0; 2]; 4];
-        let mut dp = [[0.0; 2]; 4];
-        let mut dv = [[0.0; 2]; 4];
-        for (c, &j) in idx.iter().enumerate() {
-            v[c] = vel[j];
-            dp[c] = dpos[j];
-            dv[c] = dvel[j];
-        }
-        let m = idx.len();
-        let (a, b) = area_moment_tangent(p, &v[..m], &dp[..m], &dv[..m]);
-        i += a;
-        id += b;
-    };
+    fn slice<const M: usize>(
+        idx: [usize; M],
+        p: &[V2; M],
+        vel: &[V2],
+        dpos: &[V2],
+        dvel: &[V2],
+    ) -> (f64, f64) {
+        let v = idx.map(|j| vel[j]);
+        let dp = idx.map(|j| dpos[j]);
+        let dv = idx.map(|j| dvel[j]);
+        area_moment_tangent(p, &v, &dp, &dv)
+    }
     for k in 0..n - 1 {
         let p = [kin.right[k], kin.right[k + 1], kin.left[k + 1], kin.left[k]];
-        slice(&[r(k), r(k + 1), l(k + 1), l(k)], &p);
+        let (a, b) = slice([r(k), r(k + 1), l(k + 1), l(k)], &p, vel, dpos, dvel);
+        i += a;
+        id += b;
     }
     let p = [kin.right[n - 1], kin.right[n], kin.left[n - 1]];
-    slice(&[r(n - 1), r(n), l(n - 1)], &p);
+    let (a, b) = slice([r(n - 1), r(n), l(n - 1)], &p, vel, dpos, dvel);
+    i += a;
+    id += b;
     (density * depth * i, density * depth * id)
 }
 
