@@ -46,8 +46,10 @@ struct Local {
 }
 
 /// The stadium's penetration in fin-frame coordinates: `s` along the fin from the pivot, `v`
-/// across it toward the joint's own side.
-fn stadium(s: f64, v: f64, fin_length: f64, h: f64) -> Local {
+/// across it toward the joint's own side. The second derivatives are computed only where
+/// `SECOND` holds or the joint touches (D > 0); they are zero otherwise.
+#[inline]
+fn stadium<const SECOND: bool>(s: f64, v: f64, fin_length: f64, h: f64) -> Local {
     // Past the tip, u = s - L grows with s (du/ds = +1); behind the pivot u = -s (du/ds = -1).
     let (u, du_ds) = if s > fin_length {
         (s - fin_length, 1.0)
@@ -66,24 +68,45 @@ fn stadium(s: f64, v: f64, fin_length: f64, h: f64) -> Local {
     // u > 0 strictly here (s > L implies s - L > 0 in floating point), so r > 0.
     let r = u.hypot(v);
     // g(u, v) with D = h - g, and g's derivatives in (u, v).
-    let (g, g_u, g_v, g_uu, g_uv, g_vv) = if v >= 0.0 {
+    let (g, g_u, g_v, second) = if v >= 0.0 {
         // Own side: the round cap, g = r.
-        let r3 = r * r * r;
-        (r, u / r, v / r, v * v / r3, -u * v / r3, u * u / r3)
+        let g = r;
+        let second = || {
+            let r3 = r * r * r;
+            (v * v / r3, -u * v / r3, u * u / r3)
+        };
+        let (g_uu, g_uv, g_vv) = if SECOND || h - g > 0.0 {
+            second()
+        } else {
+            (0.0, 0.0, 0.0)
+        };
+        (g, u / r, v / r, (g_uu, g_uv, g_vv))
     } else {
         // Far side (v < 0, so r > 0): g = (u^2 - v^2) / r = r cos 2a.
         let (u2, v2) = (u * u, v * v);
         let r3 = r * r * r;
-        let r5 = r3 * r * r;
+        let g = (u2 - v2) / r;
+        let second = || {
+            let r5 = r3 * r * r;
+            (
+                3.0 * v2 * (v2 - u2) / r5,
+                3.0 * u * v * (u2 - v2) / r5,
+                3.0 * u2 * (v2 - u2) / r5,
+            )
+        };
+        let (g_uu, g_uv, g_vv) = if SECOND || h - g > 0.0 {
+            second()
+        } else {
+            (0.0, 0.0, 0.0)
+        };
         (
-            (u2 - v2) / r,
+            g,
             u * (u2 + 3.0 * v2) / r3,
             -v * (3.0 * u2 + v2) / r3,
-            3.0 * v2 * (v2 - u2) / r5,
-            3.0 * u * v * (u2 - v2) / r5,
-            3.0 * u2 * (v2 - u2) / r5,
+            (g_uu, g_uv, g_vv),
         )
     };
+    let (g_uu, g_uv, g_vv) = second;
     Local {
         d: h - g,
         d_s: -du_ds * g_u,
@@ -97,18 +120,34 @@ fn stadium(s: f64, v: f64, fin_length: f64, h: f64) -> Local {
 /// Penetration, normal and normal Jacobian of a joint at `p`, side sign `sigma`, fin at
 /// angle `theta`.
 pub fn contact_geometry(p: V2, sigma: f64, theta: f64, fin_length: f64, h: f64) -> ContactGeom {
-    contact_geometry_along(p, sigma, unit(theta), fin_length, h)
+    contact_geometry_along::<true>(p, sigma, unit(theta), fin_length, h)
 }
 
 /// As [`contact_geometry`], with the fin's unit vector `e = (cos theta, sin theta)` given.
-fn contact_geometry_along(p: V2, sigma: f64, e: V2, fin_length: f64, h: f64) -> ContactGeom {
+/// Without `SECOND`, the normal Jacobian is computed only where the joint touches (D > 0)
+/// and is zero elsewhere.
+#[inline]
+fn contact_geometry_along<const SECOND: bool>(
+    p: V2,
+    sigma: f64,
+    e: V2,
+    fin_length: f64,
+    h: f64,
+) -> ContactGeom {
     // Unit vectors of s and v in the plane: grad s = e, grad v = w = sigma nn.
     let w = [-sigma * e[1], sigma * e[0]];
-    let loc = stadium(dot(p, e), dot(p, w), fin_length, h);
+    let loc = stadium::<SECOND>(dot(p, e), dot(p, w), fin_length, h);
     let normal = [
         -(loc.d_s * e[0] + loc.d_v * w[0]),
         -(loc.d_s * e[1] + loc.d_v * w[1]),
     ];
+    if !SECOND && loc.d <= 0.0 {
+        return ContactGeom {
+            depth: loc.d,
+            normal,
+            normal_jacobian: [[0.0; 2]; 2],
+        };
+    }
     // -Hess_p D = -(D_ss e e^T + D_sv (e w^T + w e^T) + D_vv w w^T).
     let jac = |a: usize, b: usize| {
         -(loc.d_ss * e[a] * e[b] + loc.d_sv * (e[a] * w[b] + w[a] * e[b]) + loc.d_vv * w[a] * w[b])
@@ -130,7 +169,8 @@ pub fn side_sign(f: &FilmLayout, j: usize) -> f64 {
     }
 }
 
-/// The geometry of every joint (film indexing) into `out`.
+/// The geometry of every joint (film indexing) into `out`: depth and normal everywhere, the
+/// normal Jacobian where the joint touches (D > 0; zero elsewhere, where nothing reads it).
 pub fn contact_geometries(
     f: &FilmLayout,
     kin: &Kinematics,
@@ -140,8 +180,13 @@ pub fn contact_geometries(
     out: &mut [ContactGeom],
 ) {
     let e = unit(theta);
-    for (j, g) in out.iter_mut().enumerate() {
-        *g = contact_geometry_along(kin.joint(f, j), side_sign(f, j), e, fin_length, h);
+    let n = f.n;
+    let (right, left) = out.split_at_mut(n + 1);
+    for (g, &p) in right.iter_mut().zip(&kin.right[..=n]) {
+        *g = contact_geometry_along::<false>(p, -1.0, e, fin_length, h);
+    }
+    for (g, &p) in left.iter_mut().zip(&kin.left[..n]) {
+        *g = contact_geometry_along::<false>(p, 1.0, e, fin_length, h);
     }
 }
 
