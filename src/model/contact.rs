@@ -48,7 +48,7 @@ struct Local {
 /// The stadium's penetration in fin-frame coordinates: `s` along the fin from the pivot, `v`
 /// across it toward the joint's own side. The second derivatives are computed only where
 /// `SECOND` holds or the joint touches (D > 0); they are zero otherwise.
-#[inline]
+#[inline(always)]
 fn stadium<const SECOND: bool>(s: f64, v: f64, fin_length: f64, h: f64) -> Local {
     // Past the tip, u = s - L grows with s (du/ds = +1); behind the pivot u = -s (du/ds = -1).
     let (u, du_ds) = if s > fin_length {
@@ -126,7 +126,7 @@ pub fn contact_geometry(p: V2, sigma: f64, theta: f64, fin_length: f64, h: f64) 
 /// As [`contact_geometry`], with the fin's unit vector `e = (cos theta, sin theta)` given.
 /// Without `SECOND`, the normal Jacobian is computed only where the joint touches (D > 0)
 /// and is zero elsewhere.
-#[inline]
+#[inline(always)]
 fn contact_geometry_along<const SECOND: bool>(
     p: V2,
     sigma: f64,

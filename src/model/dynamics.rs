@@ -418,9 +418,10 @@ fn evaluate(
     chain_velocities(&ws.kin.right[..=n], &u[..=n], &mut ws.vel[..=n]);
     chain_velocities(&ws.kin.left[..n], &u[n + 1..], &mut ws.vel[n + 1..]);
     let n_links = ws.links.len();
-    for k in 0..n_links {
-        ws.link_speed[k] = solver.value[k];
-        ws.drag_force[k] = drag_force(f.drag_c, solver.value[k]);
+    let link_values = &solver.value[..n_links];
+    ws.link_speed.copy_from_slice(link_values);
+    for (d, &v) in ws.drag_force.iter_mut().zip(link_values) {
+        *d = drag_force(f.drag_c, v);
     }
     ws.contact_fn.fill(0.0);
     ws.contact_force.fill(0.0);
@@ -467,18 +468,38 @@ fn evaluate(
 
     // Forces on the body: each chain's base carries the chain's external forces and the
     // closure reaction at the cut (lambda = -mu: on the right chain's end, its opposite on Ln).
+    // Chain by chain (right joints and links first); a joint out of contact (fn = 0) adds
+    // nothing, so only the touching ones are summed.
     let mut on_chain = [[0.0; 2]; 2];
     let mut hydro = [0.0; 2];
-    for (j, c) in ws.contacts.iter().enumerate() {
-        let side = usize::from(!f.is_right(j));
-        let fj = scale(ws.contact_fn[j], c.normal);
-        on_chain[side] = [on_chain[side][0] + fj[0], on_chain[side][1] + fj[1]];
+    let (contacts_r, contacts_l) = ws.contacts.split_at(n + 1);
+    let (fn_r, fn_l) = ws.contact_fn.split_at(n + 1);
+    for (side, (contacts, fns)) in [(contacts_r, fn_r), (contacts_l, fn_l)]
+        .into_iter()
+        .enumerate()
+    {
+        let mut sum = on_chain[side];
+        for (c, &fj) in contacts.iter().zip(fns) {
+            if c.depth > 0.0 {
+                let fj = scale(fj, c.normal);
+                sum = [sum[0] + fj[0], sum[1] + fj[1]];
+            }
+        }
+        on_chain[side] = sum;
     }
-    for (link, drag) in ws.links.iter().zip(&ws.drag_force) {
-        let side = usize::from(link.first_joint != 0);
-        let fk = scale(-drag, link.n_out);
-        on_chain[side] = [on_chain[side][0] + fk[0], on_chain[side][1] + fk[1]];
-        hydro = [hydro[0] + fk[0], hydro[1] + fk[1]];
+    let (links_r, links_l) = ws.links.split_at(n + 1);
+    let (drag_r, drag_l) = ws.drag_force.split_at(n + 1);
+    for (side, (links, drags)) in [(links_r, drag_r), (links_l, drag_l)]
+        .into_iter()
+        .enumerate()
+    {
+        let mut sum = on_chain[side];
+        for (link, drag) in links.iter().zip(drags) {
+            let fk = scale(-drag, link.n_out);
+            sum = [sum[0] + fk[0], sum[1] + fk[1]];
+            hydro = [hydro[0] + fk[0], hydro[1] + fk[1]];
+        }
+        on_chain[side] = sum;
     }
     let lambda = [-solver.mu[0], -solver.mu[1]];
     ws.loads = Loads {
