@@ -7,38 +7,100 @@
 use super::film::{FilmLayout, Kinematics};
 use super::vec2::{add, cross, dot, V2};
 
+/// One directed edge's terms of a polygon's sums: `A` (`w / 2` with `w = p_i x p_j`), `dA/dt`,
+/// `S = sum (p_i + p_j) w` and `dS/dt`. The reversed edge's terms are exactly the negatives
+/// (IEEE products and sums are commutative), so a slice shares its rungs with its
+/// neighbours.
+#[derive(Clone, Copy)]
+struct Edge {
+    a: f64,
+    ad: f64,
+    s: V2,
+    sd: V2,
+}
+
+impl Edge {
+    /// The edge from `pi` (moving at `vi`) to `pj` (moving at `vj`).
+    #[inline(always)]
+    fn new(pi: V2, pj: V2, vi: V2, vj: V2) -> Self {
+        let w = cross(pi, pj);
+        let wd = cross(vi, pj) + cross(pi, vj);
+        let ps = add(pi, pj);
+        let vs = add(vi, vj);
+        Edge {
+            a: 0.5 * w,
+            ad: 0.5 * wd,
+            s: [ps[0] * w, ps[1] * w],
+            sd: [vs[0] * w + ps[0] * wd, vs[1] * w + ps[1] * wd],
+        }
+    }
+}
+
+/// The running sums of a polygon's edges, from zero.
+#[derive(Clone, Copy, Default)]
+struct Sums {
+    a: f64,
+    ad: f64,
+    s: V2,
+    sd: V2,
+}
+
+impl Sums {
+    /// Adds the edge traversed forward.
+    #[inline(always)]
+    fn add(&mut self, e: &Edge) {
+        self.a += e.a;
+        self.ad += e.ad;
+        for c in 0..2 {
+            self.s[c] += e.s[c];
+            self.sd[c] += e.sd[c];
+        }
+    }
+
+    /// Adds the edge traversed backward (its terms negated: `x - y` is `x + (-y)` exactly).
+    #[inline(always)]
+    fn sub(&mut self, e: &Edge) {
+        self.a -= e.a;
+        self.ad -= e.ad;
+        for c in 0..2 {
+            self.s[c] -= e.s[c];
+            self.sd[c] -= e.sd[c];
+        }
+    }
+
+    /// `A |c|^2` and its rate of change.
+    #[inline(always)]
+    fn moment(&self) -> (f64, f64) {
+        let (a, ad, s, sd) = (self.a, self.ad, self.s, self.sd);
+        if a.abs() < 1e-30 {
+            return (0.0, 0.0);
+        }
+        // A |c|^2 = |S|^2 / (36 A), c = S / (6 A)
+        let s2 = dot(s, s);
+        (
+            s2 / (36.0 * a),
+            (2.0 * dot(s, sd) * a - s2 * ad) / (36.0 * a * a),
+        )
+    }
+}
+
 /// `A |c|^2` of a polygon of `M` vertices and its rate of change, given vertex velocities.
-#[inline]
+#[cfg(test)]
 fn area_moment<const M: usize>(p: &[V2; M], v: &[V2; M]) -> (f64, f64) {
-    let (mut a, mut ad) = (0.0, 0.0);
-    let (mut s, mut sd) = ([0.0; 2], [0.0; 2]);
+    let mut sums = Sums::default();
     for i in 0..M {
         // The next vertex, without a division: the last edge closes back to vertex 0.
         let j = if i + 1 == M { 0 } else { i + 1 };
-        let w = cross(p[i], p[j]);
-        let wd = cross(v[i], p[j]) + cross(p[i], v[j]);
-        a += 0.5 * w;
-        ad += 0.5 * wd;
-        let ps = add(p[i], p[j]);
-        let vs = add(v[i], v[j]);
-        for c in 0..2 {
-            s[c] += ps[c] * w;
-            sd[c] += vs[c] * w + ps[c] * wd;
-        }
+        sums.add(&Edge::new(p[i], p[j], v[i], v[j]));
     }
-    if a.abs() < 1e-30 {
-        return (0.0, 0.0);
-    }
-    // A |c|^2 = |S|^2 / (36 A), c = S / (6 A)
-    let s2 = dot(s, s);
-    (
-        s2 / (36.0 * a),
-        (2.0 * dot(s, sd) * a - s2 * ad) / (36.0 * a * a),
-    )
+    sums.moment()
 }
 
 /// Fluid inertia `I_F` [kg m^2] and its rate `dI_F/dt` [kg m^2/s] from joint positions and
 /// velocities (film indexing, `vel[j]` the velocity of joint j).
+///
+/// Each slice's sums run over its edges in the order (Rk, Rk+1, Lk+1, Lk); the rung
+/// Rk -> Lk is computed once and enters slice k-1 forward and slice k backward.
 pub fn fluid_inertia(
     f: &FilmLayout,
     kin: &Kinematics,
@@ -47,19 +109,29 @@ pub fn fluid_inertia(
     depth: f64,
 ) -> (f64, f64) {
     let n = f.n;
-    let vr = |k: usize| vel[k];
-    let vl = |k: usize| vel[n + 1 + k];
+    let (right, left) = (&kin.right[..=n], &kin.left[..n]);
+    let (vr, vl) = (&vel[..=n], &vel[n + 1..2 * n + 1]);
     let (mut i, mut id) = (0.0, 0.0);
+    // The rung Rk -> Lk.
+    let mut rung = Edge::new(right[0], left[0], vr[0], vl[0]);
     for k in 0..n - 1 {
-        let p = [kin.right[k], kin.right[k + 1], kin.left[k + 1], kin.left[k]];
-        let v = [vr(k), vr(k + 1), vl(k + 1), vl(k)];
-        let (m, md) = area_moment(&p, &v);
+        let next = Edge::new(right[k + 1], left[k + 1], vr[k + 1], vl[k + 1]);
+        let mut sums = Sums::default();
+        sums.add(&Edge::new(right[k], right[k + 1], vr[k], vr[k + 1]));
+        sums.add(&next);
+        sums.add(&Edge::new(left[k + 1], left[k], vl[k + 1], vl[k]));
+        sums.sub(&rung);
+        let (m, md) = sums.moment();
         i += m;
         id += md;
+        rung = next;
     }
-    let p = [kin.right[n - 1], kin.right[n], kin.left[n - 1]];
-    let v = [vr(n - 1), vr(n), vl(n - 1)];
-    let (m, md) = area_moment(&p, &v);
+    // The apex triangle (Rn, Rn+1, Ln): its last edge is the rung Rn -> Ln backward.
+    let mut sums = Sums::default();
+    sums.add(&Edge::new(right[n - 1], right[n], vr[n - 1], vr[n]));
+    sums.add(&Edge::new(right[n], left[n - 1], vr[n], vl[n - 1]));
+    sums.sub(&rung);
+    let (m, md) = sums.moment();
     i += m;
     id += md;
     (density * depth * i, density * depth * id)
