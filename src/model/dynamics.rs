@@ -294,10 +294,10 @@ fn row_features(p: V2, normal: V2, sign: f64) -> [f64; 3] {
 /// `v_k = z x (U_k p_k - W_k)`, `U_k = sum_{j<k} u_j`, `W_k = sum_{j<k} u_j p_j`.
 fn chain_velocities(pts: &[V2], u: &[f64], out: &mut [V2]) {
     let (mut su, mut sw) = (0.0, [0.0, 0.0]);
-    for (k, v) in out.iter_mut().enumerate() {
-        *v = rot90(sub(scale(su, pts[k]), sw));
-        su += u[k];
-        sw = [sw[0] + u[k] * pts[k][0], sw[1] + u[k] * pts[k][1]];
+    for ((v, &p), &uk) in out.iter_mut().zip(pts).zip(u) {
+        *v = rot90(sub(scale(su, p), sw));
+        su += uk;
+        sw = [sw[0] + uk * p[0], sw[1] + uk * p[1]];
     }
 }
 
@@ -381,8 +381,8 @@ fn evaluate(
     for (kappa, t) in solver.kappa.iter_mut().zip(&ws.kin.half_tan) {
         *kappa = f.k * t;
     }
-    for (j, phi) in solver.phi.iter_mut().enumerate() {
-        let p = ws.kin.joint(f, j);
+    let joints = ws.kin.right[..=n].iter().chain(&ws.kin.left[..n]);
+    for (phi, p) in solver.phi.iter_mut().zip(joints) {
         *phi = [1.0, p[0], p[1]];
     }
     solver.clear_rows();

@@ -236,26 +236,39 @@ pub fn closure_jacobian(f: &FilmLayout, kin: &Kinematics, jac: &mut [f64]) {
     let nj = f.joints();
     let n = f.n;
     debug_assert_eq!(jac.len(), 3 * nj);
-    jac.fill(0.0);
+    // Every entry is written once (no fill): the rows split at the chains.
+    let (gx, rest) = jac.split_at_mut(nj);
+    let (gy, ga) = rest.split_at_mut(nj);
+    let (gx_r, gx_l) = gx.split_at_mut(n + 1);
+    let (gy_r, gy_l) = gy.split_at_mut(n + 1);
+    let (ga_r, ga_l) = ga[..nj].split_at_mut(n + 1);
     let end = kin.right[n + 1];
-    for j in 0..=n {
+    for (((x, y), a), &pj) in gx_r
+        .iter_mut()
+        .zip(gy_r.iter_mut())
+        .zip(ga_r.iter_mut())
+        .zip(&kin.right[..=n])
+    {
         // d(end)/d(thetaR_j) = z x (end - R_j)
-        let d = rot90(sub(end, kin.right[j]));
-        jac[j] = d[0];
-        jac[nj + j] = d[1];
-        jac[2 * nj + j] = 1.0;
+        let d = rot90(sub(end, pj));
+        *x = d[0];
+        *y = d[1];
+        *a = 1.0;
     }
     let ln = kin.left[n - 1];
-    for k in 0..n {
-        let j = n + 1 + k;
-        if k + 1 < n {
-            // Ln depends on thetaL_1..thetaL_(n-1) only.
-            let d = rot90(sub(ln, kin.left[k]));
-            jac[j] = -d[0];
-            jac[nj + j] = -d[1];
-        }
-        jac[2 * nj + j] = -1.0;
+    // Ln depends on thetaL_1..thetaL_(n-1) only.
+    for ((x, y), &pk) in gx_l[..n - 1]
+        .iter_mut()
+        .zip(gy_l[..n - 1].iter_mut())
+        .zip(&kin.left[..n - 1])
+    {
+        let d = rot90(sub(ln, pk));
+        *x = -d[0];
+        *y = -d[1];
     }
+    gx_l[n - 1] = 0.0;
+    gy_l[n - 1] = 0.0;
+    ga_l.fill(-1.0);
 }
 
 /// Projects `q` onto the closure manifold: the nearest closed configuration in the joint
