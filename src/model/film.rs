@@ -143,30 +143,38 @@ impl Kinematics {
 pub fn film_kinematics(f: &FilmLayout, q: &[f64], kin: &mut Kinematics) {
     let n = f.n;
     let l = f.l;
+    // The half-angle tangents first, in a loop of their own: the walk below then makes no
+    // calls, so its running direction and point stay in registers.
+    let nj = f.joints();
+    for ((t, &a), &r) in kin.half_tan[..nj]
+        .iter_mut()
+        .zip(&q[..nj])
+        .zip(&f.rest[..nj])
+    {
+        *t = (0.5 * (a - r)).tan();
+    }
     let walk = |base: V2,
                 angles: &[f64],
                 rest: &[f64],
                 rest_rot: &[V2],
-                half_tan: &mut [f64],
+                half_tan: &[f64],
                 pts: &mut [V2],
                 phis: &mut [f64]| {
         let m = angles.len();
-        let (rest, rest_rot, half_tan) = (&rest[..m], &rest_rot[..m], &mut half_tan[..m]);
+        let (rest, rest_rot, half_tan) = (&rest[..m], &rest_rot[..m], &half_tan[..m]);
         let (pts, phis) = (&mut pts[..=m], &mut phis[..m]);
         let mut phi = 0.0;
         let mut dir = [1.0, 0.0];
         let mut p = base;
         pts[0] = p;
         for k in 0..m {
-            let (a, r) = (angles[k], rest[k]);
-            phi += a;
+            phi += angles[k];
             phis[k] = phi;
-            let t = (0.5 * (a - r)).tan();
-            half_tan[k] = t;
+            let t = half_tan[k];
             let t2 = t * t;
             let inv = 1.0 / (1.0 + t2);
             let mut rel = [(1.0 - t2) * inv, 2.0 * t * inv];
-            if r != 0.0 {
+            if rest[k] != 0.0 {
                 let rr = rest_rot[k];
                 rel = [
                     rr[0] * rel[0] - rr[1] * rel[1],
@@ -181,7 +189,7 @@ pub fn film_kinematics(f: &FilmLayout, q: &[f64], kin: &mut Kinematics) {
             pts[k + 1] = p;
         }
     };
-    let (ht_right, ht_left) = kin.half_tan.split_at_mut(n + 1);
+    let (ht_right, ht_left) = kin.half_tan.split_at(n + 1);
     walk(
         f.base[0],
         &q[..=n],
