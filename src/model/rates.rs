@@ -22,6 +22,8 @@ use super::contact::Penalty;
 use super::drag::{drag_force, drag_potential, drag_slope};
 use nalgebra::{DMatrix, DVector};
 use std::fmt;
+use std::iter::Zip;
+use std::slice::Iter;
 
 /// What a row stands for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -180,29 +182,60 @@ fn ldl3_solve(f: &Sym3, b: [f64; 3]) -> [f64; 3] {
     [x0, x1, x2]
 }
 
-/// The articulated-body solve of `H x = v` along one chain, for N right-hand sides
-/// interleaved per joint (`x[k]` holds joint k's entries, replaced by the solution), with the
-/// chain's factorisation `art_u`, `inv_d` from [`RateSolver::factor`]. `back` is scratch.
+/// Runs `fa` over `a` and `fb` over `b` in lockstep, one item of each per turn, then the rest
+/// of the longer one. The film's two chains are independent serial recursions, each step
+/// waiting on the one before: walking them together lets the processor overlap the two
+/// dependency chains instead of running one after the other.
+#[inline(always)]
+fn lockstep<A: Iterator, B: Iterator>(
+    mut a: A,
+    mut b: B,
+    mut fa: impl FnMut(A::Item),
+    mut fb: impl FnMut(B::Item),
+) {
+    loop {
+        match (a.next(), b.next()) {
+            (Some(x), Some(y)) => {
+                fa(x);
+                fb(y);
+            }
+            (Some(x), None) => {
+                fa(x);
+                a.for_each(fa);
+                return;
+            }
+            (None, Some(y)) => {
+                fb(y);
+                b.for_each(fb);
+                return;
+            }
+            (None, None) => return,
+        }
+    }
+}
+
+/// One chain's factorisation as read by the solve: joint features, `U_k` and `1/D_k`.
+type ChainFactor<'a> = (&'a [[f64; 3]], &'a [[f64; 3]], &'a [f64]);
+
+/// The articulated-body solve of `H x = v` along the two chains, for N right-hand sides
+/// interleaved per joint (`x[k]` holds joint k's entries, replaced by the solution), with each
+/// chain's factorisation from [`RateSolver::factor`]. `back` is scratch of x's shape.
 fn chain_solve<const N: usize>(
-    phi: &[[f64; 3]],
-    art_u: &[[f64; 3]],
-    inv_d: &[f64],
-    x: &mut [[f64; N]],
-    back: &mut [[f64; N]],
+    (right, left): (ChainFactor, ChainFactor),
+    (x_r, x_l): (&mut [[f64; N]], &mut [[f64; N]]),
+    (b_r, b_l): (&mut [[f64; N]], &mut [[f64; N]]),
 ) {
     // Backward: g_k = v_k + phi_k . beta_(k+1), beta_k = beta_(k+1) - U_k g_k / D_k
     // (the cost-to-go from joint k on is 1/2 V^T A_k V - beta_k . V).
-    let mut beta = [[0.0; N]; 3];
-    for (((p, uk), id), (v, g)) in phi
-        .iter()
-        .zip(art_u)
-        .zip(inv_d)
-        .zip(x.iter().zip(back.iter_mut()))
-        .rev()
-    {
+    #[inline(always)]
+    fn back<const N: usize>(
+        beta: &mut [[f64; N]; 3],
+        (((p, uk), id), (v, g)): (((&[f64; 3], &[f64; 3]), &f64), (&[f64; N], &mut [f64; N])),
+    ) {
         let mut gk = [0.0; N];
         for c in 0..N {
-            gk[c] = v[c] + p[0] * beta[0][c] + p[1] * beta[1][c] + p[2] * beta[2][c];
+            // Summed as a tree: the recursion waits on beta, through two additions, not three.
+            gk[c] = (v[c] + p[0] * beta[0][c]) + (p[1] * beta[1][c] + p[2] * beta[2][c]);
         }
         *g = gk;
         for (ba, ua) in beta.iter_mut().zip(uk) {
@@ -213,15 +246,13 @@ fn chain_solve<const N: usize>(
         }
     }
     // Forward: x_k = (g_k - U_k . V) / D_k, V += phi_k x_k (V: twist before joint k).
-    let mut tw = [[0.0; N]; 3];
-    for (((p, uk), id), (xk, g)) in phi
-        .iter()
-        .zip(art_u)
-        .zip(inv_d)
-        .zip(x.iter_mut().zip(back.iter()))
-    {
+    #[inline(always)]
+    fn forth<const N: usize>(
+        tw: &mut [[f64; N]; 3],
+        (((p, uk), id), (xk, g)): (((&[f64; 3], &[f64; 3]), &f64), (&mut [f64; N], &[f64; N])),
+    ) {
         for c in 0..N {
-            xk[c] = (g[c] - uk[0] * tw[0][c] - uk[1] * tw[1][c] - uk[2] * tw[2][c]) * id;
+            xk[c] = ((g[c] - uk[0] * tw[0][c]) - (uk[1] * tw[1][c] + uk[2] * tw[2][c])) * id;
         }
         for (ta, pa) in tw.iter_mut().zip(p) {
             for c in 0..N {
@@ -229,6 +260,24 @@ fn chain_solve<const N: usize>(
             }
         }
     }
+    type Factors<'a> = Zip<Zip<Iter<'a, [f64; 3]>, Iter<'a, [f64; 3]>>, Iter<'a, f64>>;
+    fn factors((phi, art_u, inv_d): ChainFactor<'_>) -> Factors<'_> {
+        phi.iter().zip(art_u).zip(inv_d)
+    }
+    let (mut beta_r, mut beta_l) = ([[0.0; N]; 3], [[0.0; N]; 3]);
+    lockstep(
+        factors(right).zip(x_r.iter().zip(b_r.iter_mut())).rev(),
+        factors(left).zip(x_l.iter().zip(b_l.iter_mut())).rev(),
+        |j| back(&mut beta_r, j),
+        |j| back(&mut beta_l, j),
+    );
+    let (mut tw_r, mut tw_l) = ([[0.0; N]; 3], [[0.0; N]; 3]);
+    lockstep(
+        factors(right).zip(x_r.iter_mut().zip(b_r.iter())),
+        factors(left).zip(x_l.iter_mut().zip(b_l.iter())),
+        |j| forth(&mut tw_r, j),
+        |j| forth(&mut tw_l, j),
+    );
 }
 
 /// The rate problem at one configuration and its solution. Reused between evaluations: the
@@ -492,33 +541,51 @@ impl RateSolver {
         let (q_r, q_l) = q.split_at(split);
         let (u_r, u_l) = art_u.split_at_mut(split);
         let (d_r, d_l) = inv_d.split_at_mut(split);
-        for (phi, q, art_u, inv_d) in [(phi_r, q_r, u_r, d_r), (phi_l, q_l, u_l, d_l)] {
-            let mut art: Sym3 = [0.0; 6];
-            for ((phi, q), (uo, io)) in phi
-                .iter()
-                .zip(q)
-                .zip(art_u.iter_mut().zip(inv_d.iter_mut()))
-                .rev()
-            {
-                for (a, qa) in art.iter_mut().zip(q) {
-                    *a += qa;
-                }
-                let uk = sym_mul(&art, phi);
-                let d = b + dot3(phi, &uk);
-                if !(d > 0.0 && d.is_finite()) {
-                    return Err(RateError::NotPositiveDefinite);
-                }
-                let id = 1.0 / d;
-                let w = [uk[0] * id, uk[1] * id, uk[2] * id];
-                art[0] -= w[0] * uk[0];
-                art[1] -= w[0] * uk[1];
-                art[2] -= w[0] * uk[2];
-                art[3] -= w[1] * uk[1];
-                art[4] -= w[1] * uk[2];
-                art[5] -= w[2] * uk[2];
-                *uo = uk;
-                *io = id;
+        // One step from joint k + 1 to joint k: A += Q_k, U_k = A phi_k, D_k = b + phi_k . U_k,
+        // A -= U_k U_k^T / D_k. A zero or non-finite D_k is remembered and reported after.
+        let mut bad = false;
+        #[inline(always)]
+        fn step(
+            art: &mut Sym3,
+            b: f64,
+            bad: &mut bool,
+            ((phi, q), (uo, io)): ((&[f64; 3], &Sym3), (&mut [f64; 3], &mut f64)),
+        ) {
+            for (a, qa) in art.iter_mut().zip(q) {
+                *a += qa;
             }
+            let uk = sym_mul(art, phi);
+            let d = (b + phi[0] * uk[0]) + (phi[1] * uk[1] + phi[2] * uk[2]);
+            *bad |= !(d > 0.0 && d.is_finite());
+            let id = 1.0 / d;
+            let w = [uk[0] * id, uk[1] * id, uk[2] * id];
+            art[0] -= w[0] * uk[0];
+            art[1] -= w[0] * uk[1];
+            art[2] -= w[0] * uk[2];
+            art[3] -= w[1] * uk[1];
+            art[4] -= w[1] * uk[2];
+            art[5] -= w[2] * uk[2];
+            *uo = uk;
+            *io = id;
+        }
+        let (mut art_r, mut art_l): (Sym3, Sym3) = ([0.0; 6], [0.0; 6]);
+        let mut bad_r = false;
+        lockstep(
+            phi_r
+                .iter()
+                .zip(q_r)
+                .zip(u_r.iter_mut().zip(d_r.iter_mut()))
+                .rev(),
+            phi_l
+                .iter()
+                .zip(q_l)
+                .zip(u_l.iter_mut().zip(d_l.iter_mut()))
+                .rev(),
+            |j| step(&mut art_r, b, &mut bad_r, j),
+            |j| step(&mut art_l, b, &mut bad, j),
+        );
+        if bad || bad_r {
+            return Err(RateError::NotPositiveDefinite);
         }
         Ok(())
     }
@@ -543,10 +610,13 @@ impl RateSolver {
             }
             return;
         }
-        let (x_r, x_l) = x.split_at_mut(split);
-        let (b_r, b_l) = back.split_at_mut(split);
-        chain_solve(&phi[..split], &art_u[..split], &inv_d[..split], x_r, b_r);
-        chain_solve(&phi[split..], &art_u[split..], &inv_d[split..], x_l, b_l);
+        let right = (&phi[..split], &art_u[..split], &inv_d[..split]);
+        let left = (&phi[split..], &art_u[split..], &inv_d[split..]);
+        chain_solve(
+            (right, left),
+            x.split_at_mut(split),
+            back.split_at_mut(split),
+        );
     }
 
     fn factor_dense(&mut self) -> Result<(), RateError> {
@@ -656,7 +726,7 @@ impl RateSolver {
                 *z += t * dz;
             }
             self.forces_and_gradient();
-            if t == 1.0 {
+            if t > 0.5 {
                 // A full step: go on with the factorisation just used (simplified Newton,
                 // which needs no new factorisation and reuses the closure's columns), while
                 // its steps shrink fast. Near the solution and away from kinks the Hessian
