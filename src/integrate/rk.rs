@@ -32,18 +32,29 @@ impl ExplicitRk {
     }
 
     /// One step of size `h` from `(t, y)`: `y_out` gets the solution and, for an embedded
-    /// tableau, `err` the error estimate (untouched otherwise). `f(t, y, dy)` is the ODE.
+    /// tableau, `err` the error estimate (untouched otherwise). `f(t, y, dy)` is the ODE;
+    /// `first`, if given, is `f(t, y)` already evaluated (the first stage, then not asked
+    /// of f).
+    #[allow(clippy::too_many_arguments)]
     pub fn step<E>(
         &mut self,
         f: &mut impl FnMut(f64, &[f64], &mut [f64]) -> Result<(), E>,
         t: f64,
         y: &[f64],
         h: f64,
+        first: Option<&[f64]>,
         y_out: &mut [f64],
         err: &mut [f64],
     ) -> Result<(), E> {
         let tab = self.tab;
-        for s in 0..tab.b.len() {
+        let skip = match first {
+            Some(k0) => {
+                self.k[0].copy_from_slice(k0);
+                1
+            }
+            None => 0,
+        };
+        for s in skip..tab.b.len() {
             self.tmp.copy_from_slice(y);
             for (j, &a) in tab.a[s].iter().enumerate() {
                 if a != 0.0 {

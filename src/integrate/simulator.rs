@@ -170,6 +170,11 @@ pub struct Simulator {
     y_interp: Vec<f64>,
     geo: Vec<ContactGeom>,
     onsets: u64,
+    /// The derivative (state and energy terms) of the last [`Simulator::evaluate_into`] when
+    /// it is still that of the current state and inputs (`first_stage_valid`): the next
+    /// step's first stage, which would solve the same problem from the same warm start.
+    first_stage: Vec<f64>,
+    first_stage_valid: bool,
 }
 
 impl Simulator {
@@ -199,6 +204,8 @@ impl Simulator {
             y_interp: Vec::new(),
             geo: Vec::new(),
             onsets: 0,
+            first_stage: vec![0.0; n],
+            first_stage_valid: false,
         };
         let nj = sim.model.film.joints();
         sim.depth_start = vec![0.0; nj];
@@ -219,6 +226,7 @@ impl Simulator {
     pub fn set_params(&mut self, params: Params) -> Result<(), ParamError> {
         let integrator_changed = params.integrator != self.model.params.integrator;
         self.model.set_params(params)?;
+        self.first_stage_valid = false;
         if integrator_changed {
             self.rk = ExplicitRk::new(tableau(self.model.params.integrator), self.y.len());
         }
@@ -239,6 +247,7 @@ impl Simulator {
     /// Input torque tau_A held over the next steps [N m] (clamped to +-tau_max in the plant).
     pub fn set_input(&mut self, tau_a: f64) {
         self.input = tau_a;
+        self.first_stage_valid = false;
     }
 
     /// The input torque held [N m].
@@ -251,6 +260,7 @@ impl Simulator {
     /// held too, and refused by the next evaluation ([`ModelError::NonFiniteSwimSpeed`]).
     pub fn set_swim_speed(&mut self, u: f64) {
         self.swim_speed = u;
+        self.first_stage_valid = false;
     }
 
     /// The swimming speed held [m/s].
@@ -272,6 +282,7 @@ impl Simulator {
     pub fn set_state(&mut self, state: &[f64]) {
         let ns = self.model.state_len();
         self.y[..ns].copy_from_slice(state);
+        self.first_stage_valid = false;
     }
 
     /// Energy integrated since the start [J].
@@ -305,12 +316,19 @@ impl Simulator {
 
     /// Evaluates the model at the current state and input; the workspace then holds every
     /// output (positions, forces, I_F, powers). `dy` receives the state derivative.
+    ///
+    /// The next step reuses this evaluation as its first stage while the state and the inputs
+    /// stay as they are: an output read at a communication point costs no extra evaluation.
     pub fn evaluate_into(&mut self, dy: &mut [f64]) -> Result<&Workspace, SimError> {
         let ns = self.model.state_len();
         self.stats.evaluations += 1;
         let inputs = self.inputs();
+        self.first_stage_valid = false;
         derivatives(&self.model, &self.y[..ns], inputs, &mut self.ws, dy)
             .map_err(|cause| SimError::Model { t: self.t, cause })?;
+        self.first_stage[..ns].copy_from_slice(&dy[..ns]);
+        self.first_stage[ns..].copy_from_slice(&Energy::rates(&self.ws.powers));
+        self.first_stage_valid = true;
         Ok(&self.ws)
     }
 
@@ -327,6 +345,7 @@ impl Simulator {
     /// O(n) chain recursion.
     pub fn use_dense_rate_solver(&mut self, dense: bool) {
         self.ws.solver.dense = dense;
+        self.first_stage_valid = false;
     }
 
     /// The workspace of the last evaluation.
@@ -428,6 +447,8 @@ impl Simulator {
             swim_speed,
             stats,
             t,
+            first_stage,
+            first_stage_valid,
             ..
         } = self;
         let inputs = Inputs::new(*input, *swim_speed);
@@ -438,7 +459,8 @@ impl Simulator {
             dy[ns..].copy_from_slice(&Energy::rates(&ws.powers));
             Ok(())
         };
-        rk.step(&mut f, *t, y, h, y_new, err)
+        let first = first_stage_valid.then_some(&first_stage[..]);
+        rk.step(&mut f, *t, y, h, first, y_new, err)
             .map_err(|cause| SimError::Model { t: *t, cause })
     }
 
@@ -460,6 +482,7 @@ impl Simulator {
             return Err(SimError::ClosureDrift { t: t_new, residual });
         }
         std::mem::swap(&mut self.y, &mut self.y_new);
+        self.first_stage_valid = false;
         self.t = t_new;
         self.stats.steps += 1;
         self.closure_max = self.closure_max.max(residual);
@@ -587,6 +610,7 @@ impl Simulator {
         self.h_next = s.h_next;
         self.y.copy_from_slice(&s.y);
         self.ws.solver.u.as_mut_slice().copy_from_slice(&s.warm);
+        self.first_stage_valid = false;
         self.stats = s.stats;
         self.closure_max = s.closure_max;
         Ok(())
