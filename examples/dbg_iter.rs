@@ -11,5 +11,11 @@ fn main() {
         sim.advance(1e-3).unwrap();
     }
     let s = &sim.workspace().solver;
-    println!("evals {} its {} chord tried {} ok {}", sim.stats().evaluations, s.total_iterations, s.total_chord_steps, 0);
+    println!(
+        "evals {} its {} factorisations {} chords {}",
+        sim.stats().evaluations,
+        s.total_iterations,
+        s.total_factorisations,
+        s.total_chord_steps,
+    );
 }

@@ -2,8 +2,9 @@
 //! (`scripts/instructions.sh`): `instructions evaluation|step M COUNT` does COUNT derivative
 //! evaluations (warm-started, as within a step) or COUNT RK-Gill steps of 1 ms from the state
 //! the criterion benchmarks use (t = 0.25 s of the chapter's experiment, the fin pressing the
-//! film), at film refinement M. The difference between two counts, divided by the difference
-//! in COUNT, is the cost of one, without the set-up.
+//! film), at film refinement M; `instructions experiment M COUNT` runs the chapter's
+//! experiment (servo at every 1 ms step) for COUNT steps. The difference between two counts,
+//! divided by the difference in COUNT, is the cost of one, without the set-up.
 
 use lamfin::model::{derivatives, Workspace};
 use std::hint::black_box;
@@ -24,7 +25,7 @@ fn main() -> ExitCode {
         _ => None,
     };
     let Some((what, m, count)) = parsed else {
-        eprintln!("usage: instructions evaluation|step M COUNT");
+        eprintln!("usage: instructions evaluation|step|experiment M COUNT");
         return ExitCode::FAILURE;
     };
     let (mut sim, tau) = common::in_contact(m);
@@ -42,6 +43,17 @@ fn main() -> ExitCode {
                 black_box(&dy);
             }
         }
+        "experiment" => {
+            let exp = lamfin::experiment::Experiment {
+                refine: m,
+                t_end: count as f64 * 1e-3,
+                ..lamfin::experiment::Experiment::default()
+            };
+            if let Err(e) = exp.run() {
+                eprintln!("instructions: {e}");
+                return ExitCode::FAILURE;
+            }
+        }
         "step" => {
             for _ in 0..count {
                 if let Err(e) = sim.advance(black_box(1e-3)) {
@@ -51,7 +63,7 @@ fn main() -> ExitCode {
             }
         }
         other => {
-            eprintln!("instructions: {other:?}: evaluation or step");
+            eprintln!("instructions: {other:?}: evaluation, step or experiment");
             return ExitCode::FAILURE;
         }
     }

@@ -91,8 +91,8 @@ impl std::error::Error for RateError {}
 pub const MAX_ITERATIONS: usize = 60;
 /// Newton stops after a full step no larger than this, relative to (1 + max |u|).
 pub const STEP_TOL: f64 = 1e-10;
-/// Simplified-Newton steps (with the last factorisation) taken after a full Newton step before
-/// the Hessian is factored again.
+/// Simplified-Newton steps (with the last factorisation) taken after a full Newton step, and
+/// then one more that only checks convergence, before the Hessian is factored again.
 pub const MAX_CHORD_STEPS: usize = 3;
 /// A simplified-Newton step is followed by another only if it is at most this fraction of the
 /// step before it (the iteration contracts fast: the Hessian has hardly moved).
@@ -320,6 +320,8 @@ pub struct RateSolver {
     /// Simplified-Newton steps (solves with an earlier factorisation) of every solve since
     /// construction.
     pub total_chord_steps: u64,
+    /// Factorisations of the Hessian since construction.
+    pub total_factorisations: u64,
     // scratch
     /// The factorisation is the one of [`RateSolver::prepare_tangent`] at the solution.
     tangent_ready: bool,
@@ -371,6 +373,7 @@ impl RateSolver {
             iterations: 0,
             total_iterations: 0,
             total_chord_steps: 0,
+            total_factorisations: 0,
             tangent_ready: false,
             kkt_ready: false,
             weight: vec![0.0; max_rows],
@@ -509,6 +512,7 @@ impl RateSolver {
 
     /// Factors the Hessian `b I + sum_r weight_r a_r a_r^T`.
     fn factor(&mut self) -> Result<(), RateError> {
+        self.total_factorisations += 1;
         self.tangent_ready = false;
         self.kkt_ready = false;
         if self.dense {
@@ -734,7 +738,7 @@ impl RateSolver {
                 // remaining error; where one is negligible, it ends the solve as a Newton step
                 // would. Where they stall (a row's kink crossed, or still far), refactor.
                 let mut previous = step;
-                for _ in 0..MAX_CHORD_STEPS {
+                for chord in 0..=MAX_CHORD_STEPS {
                     if !all_finite(self.grad.as_slice()) {
                         break;
                     }
@@ -749,7 +753,8 @@ impl RateSolver {
                         self.finish();
                         return Ok(());
                     }
-                    if step > CHORD_CONTRACTION * previous {
+                    // The last one only checks: past it, a new factorisation.
+                    if chord == MAX_CHORD_STEPS || step > CHORD_CONTRACTION * previous {
                         break;
                     }
                     previous = step;
