@@ -922,7 +922,7 @@ pub mod serial {
     use super::super::model::{Reader, Writer};
     use super::*;
 
-    const MAGIC: &[u8; 8] = b"LAMFMU03";
+    const MAGIC: &[u8; 8] = b"LAMFMU04";
 
     const MODES: [Mode; 9] = [
         Mode::Instantiated,
@@ -1322,7 +1322,7 @@ mod tests {
         assert_eq!(short.message, "serialized FMU state is truncated");
         let long = serial::from_bytes(&[bytes.as_slice(), &[0]].concat()).unwrap_err();
         assert_eq!(long.message, "serialized FMU state has trailing bytes");
-        assert!(serial::from_bytes(b"LAMFMU02 and more").is_err());
+        assert!(serial::from_bytes(b"LAMFMU03 and more").is_err());
         cs.call(Func::DoStep, |i| i.do_step(0.1, 0.1)).unwrap();
         cs.call(Func::SetFMUstate, |i| i.set_state(&s)).unwrap();
         assert_eq!(cs.last_successful_time(), 0.1);

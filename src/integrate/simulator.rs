@@ -133,6 +133,8 @@ pub struct Snapshot {
     pub y: Vec<f64>,
     /// Warm start of the rate solve (film rates) [rad/s].
     pub warm: Vec<f64>,
+    /// The rates the next stages' warm starts are extrapolated from.
+    pub history: RateHistory,
     /// Counters.
     pub stats: Stats,
     /// Largest closure residual seen at a step end [m].
@@ -175,6 +177,75 @@ pub struct Simulator {
     /// step's first stage, which would solve the same problem from the same warm start.
     first_stage: Vec<f64>,
     first_stage_valid: bool,
+    history: RateHistory,
+}
+
+/// The film rates solved at the two latest distinct stage times, newest first: the warm start
+/// of the next stage's rate solve is their linear extrapolation to its time. The rates follow
+/// the state smoothly between kinks, so the extrapolation starts Newton closer than the last
+/// solution does (a tenth fewer instructions in the chapter's run).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct RateHistory {
+    /// Stage times [s]; NaN where no solve is recorded.
+    pub times: [f64; 2],
+    /// The film rates solved at `times` [rad/s] (empty where none).
+    pub rates: [Vec<f64>; 2],
+}
+
+impl RateHistory {
+    /// No solve recorded.
+    pub fn empty() -> Self {
+        RateHistory {
+            times: [f64::NAN; 2],
+            rates: [Vec::new(), Vec::new()],
+        }
+    }
+
+    /// No solve recorded, with room for `n` rates each (recording then allocates nothing).
+    fn with_capacity(n: usize) -> Self {
+        RateHistory {
+            times: [f64::NAN; 2],
+            rates: [Vec::with_capacity(n), Vec::with_capacity(n)],
+        }
+    }
+
+    /// Forgets the solves recorded (keeping the room).
+    fn clear(&mut self) {
+        self.times = [f64::NAN; 2];
+        self.rates.iter_mut().for_each(Vec::clear);
+    }
+
+    /// Sets `warm` to the extrapolation to time `t`, if two solves at distinct times other
+    /// than `t` are recorded (else leaves it, the last solution). Times within `same` of each
+    /// other are one time (a millionth of the step: stage times differ by tenths of it).
+    fn predict(&self, t: f64, same: f64, warm: &mut [f64]) {
+        let ([ta, tb], [ua, ub]) = (self.times, &self.rates);
+        if !(ta.is_finite() && tb.is_finite() && (t - ta).abs() > same)
+            || ua.len() != warm.len()
+            || ub.len() != warm.len()
+        {
+            return;
+        }
+        // Rounded to 1/64: uniform steps give exact ratios (1 in RK-Gill's), and the warm start,
+        // hence the last bits of the results, does not depend on how the times were summed (a
+        // master's communication points k h against the simulator's sums of steps).
+        let r = ((t - ta) / (ta - tb) * 64.0).round() / 64.0;
+        for ((w, a), b) in warm.iter_mut().zip(ua).zip(ub) {
+            *w = a + r * (a - b);
+        }
+    }
+
+    /// Records the rates `u` solved at time `t` (replacing those of the same time, within
+    /// `same`).
+    fn record(&mut self, t: f64, same: f64, u: &[f64]) {
+        if !((t - self.times[0]).abs() <= same) {
+            self.times.swap(0, 1);
+            self.rates.swap(0, 1);
+            self.times[0] = t;
+        }
+        self.rates[0].clear();
+        self.rates[0].extend_from_slice(u);
+    }
 }
 
 impl Simulator {
@@ -206,6 +277,7 @@ impl Simulator {
             onsets: 0,
             first_stage: vec![0.0; n],
             first_stage_valid: false,
+            history: RateHistory::with_capacity(n),
         };
         let nj = sim.model.film.joints();
         sim.depth_start = vec![0.0; nj];
@@ -283,6 +355,7 @@ impl Simulator {
         let ns = self.model.state_len();
         self.y[..ns].copy_from_slice(state);
         self.first_stage_valid = false;
+        self.history.clear();
     }
 
     /// Energy integrated since the start [J].
@@ -449,12 +522,16 @@ impl Simulator {
             t,
             first_stage,
             first_stage_valid,
+            history,
             ..
         } = self;
         let inputs = Inputs::new(*input, *swim_speed);
-        let mut f = |_t: f64, yy: &[f64], dy: &mut [f64]| -> Result<(), ModelError> {
+        let same = 1e-6 * h;
+        let mut f = |ts: f64, yy: &[f64], dy: &mut [f64]| -> Result<(), ModelError> {
             stats.evaluations += 1;
+            history.predict(ts, same, ws.solver.u.as_mut_slice());
             derivatives(model, &yy[..ns], inputs, ws, &mut dy[..ns])?;
+            history.record(ts, same, ws.film_rates());
             // The integrated terms: all but the stored energy's rate.
             dy[ns..].copy_from_slice(&Energy::rates(&ws.powers));
             Ok(())
@@ -589,6 +666,7 @@ impl Simulator {
             h_next: self.h_next,
             y: self.y.clone(),
             warm: self.ws.film_rates().to_vec(),
+            history: self.history.clone(),
             stats: self.stats,
             closure_max: self.closure_max,
         }
@@ -610,6 +688,7 @@ impl Simulator {
         self.h_next = s.h_next;
         self.y.copy_from_slice(&s.y);
         self.ws.solver.u.as_mut_slice().copy_from_slice(&s.warm);
+        self.history.clone_from(&s.history);
         self.first_stage_valid = false;
         self.stats = s.stats;
         self.closure_max = s.closure_max;

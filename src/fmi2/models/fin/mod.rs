@@ -17,7 +17,7 @@ pub use table::{FinTable, Output, MODEL_IDENTIFIER};
 use crate::fmi2::instance::{EventInfo, FmiError, FmiResult, Kind, Log};
 use crate::fmi2::model::{FmuModel, Reader, Writer};
 use crate::fmi2::variables::{Role, Variable};
-use crate::integrate::simulator::{Snapshot, CLOSURE_LIMIT};
+use crate::integrate::simulator::{RateHistory, Snapshot, CLOSURE_LIMIT};
 use crate::integrate::{SimError, Simulator, Stats};
 use crate::model::film::{
     closure_norm, closure_residual, film_kinematics, project_closure, FilmLayout, Kinematics,
@@ -224,7 +224,10 @@ impl FinModel {
     fn read_saved(&self, bytes: &[u8]) -> FmiResult<serial::FinState> {
         let s = serial::from_bytes(bytes)?;
         let (y, warm) = (self.sim.snapshot().y.len(), self.ws.film_rates().len());
-        if (s.snapshot.y.len(), s.snapshot.warm.len(), s.eval_warm.len()) != (y, warm, warm) {
+        let history_fits = |u: &Vec<f64>| u.is_empty() || u.len() == warm;
+        if (s.snapshot.y.len(), s.snapshot.warm.len(), s.eval_warm.len()) != (y, warm, warm)
+            || !s.snapshot.history.rates.iter().all(history_fits)
+        {
             return Err(FmiError::error("FMU state of another film refinement"));
         }
         Ok(s)
@@ -646,7 +649,11 @@ pub mod serial {
     pub fn to_bytes(s: &FinState) -> Vec<u8> {
         let sn = &s.snapshot;
         let mut w = Writer(Vec::with_capacity(
-            256 + 8 * (sn.y.len() + sn.warm.len() + s.eval_warm.len()),
+            256 + 8
+                * (sn.y.len()
+                    + sn.warm.len()
+                    + s.eval_warm.len()
+                    + sn.history.rates.iter().map(Vec::len).sum::<usize>()),
         ));
         w.u64(REAL_PARAMS.len() as u64);
         params(&mut w, &sn.params);
@@ -662,6 +669,10 @@ pub mod serial {
         w.vec(&sn.y);
         w.vec(&sn.warm);
         w.vec(&s.eval_warm);
+        for (t, u) in sn.history.times.iter().zip(&sn.history.rates) {
+            w.f64(*t);
+            w.vec(u);
+        }
         w.0
     }
 
@@ -689,11 +700,23 @@ pub mod serial {
         let y = r.vec(max)?;
         let warm = r.vec(max)?;
         let eval_warm = r.vec(max)?;
+        let mut history = RateHistory::empty();
+        for (t, u) in history.times.iter_mut().zip(&mut history.rates) {
+            *t = r.f64()?;
+            if t.is_infinite() {
+                return Err(FmiError::error(
+                    "serialized FMU state: a warm-start history time is infinite",
+                ));
+            }
+            *u = r.vec(max)?;
+        }
         r.end()?;
         for (what, v) in [
             ("state", &y),
             ("warm start", &warm),
             ("warm start", &eval_warm),
+            ("warm-start history", &history.rates[0]),
+            ("warm-start history", &history.rates[1]),
         ] {
             if let Some(x) = v.iter().find(|x| !x.is_finite()) {
                 return Err(FmiError::error(format!(
@@ -713,6 +736,7 @@ pub mod serial {
                 h_next,
                 y,
                 warm,
+                history,
                 stats,
                 closure_max,
             },
