@@ -322,6 +322,10 @@ pub struct RateSolver {
     pub total_chord_steps: u64,
     /// Factorisations of the Hessian since construction.
     pub total_factorisations: u64,
+    /// Solves since construction.
+    pub total_solves: u64,
+    /// Rows of every solve since construction (links and touching joints).
+    pub total_rows: u64,
     // scratch
     /// The factorisation is the one of [`RateSolver::prepare_tangent`] at the solution.
     tangent_ready: bool,
@@ -374,6 +378,8 @@ impl RateSolver {
             total_iterations: 0,
             total_chord_steps: 0,
             total_factorisations: 0,
+            total_solves: 0,
+            total_rows: 0,
             tangent_ready: false,
             kkt_ready: false,
             weight: vec![0.0; max_rows],
@@ -683,6 +689,8 @@ impl RateSolver {
     /// non-finite number, a singular closure, or [`MAX_ITERATIONS`] without either (never
     /// seen: the tests probe for it).
     pub fn solve(&mut self) -> Result<(), RateError> {
+        self.total_solves += 1;
+        self.total_rows += self.rows.len() as u64;
         self.tangent_ready = false;
         if !all_finite(self.u.as_slice()) {
             self.u.fill(0.0);
