@@ -238,7 +238,9 @@ impl RateHistory {
     /// Records the rates `u` solved at time `t` (replacing those of the same time, within
     /// `same`).
     fn record(&mut self, t: f64, same: f64, u: &[f64]) {
-        if !((t - self.times[0]).abs() <= same) {
+        // (NaN, no time recorded yet, is no time.)
+        let same_time = (t - self.times[0]).abs() <= same;
+        if !same_time {
             self.times.swap(0, 1);
             self.rates.swap(0, 1);
             self.times[0] = t;

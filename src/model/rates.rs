@@ -18,12 +18,11 @@
 //! system is solved once per Newton iteration. The dense Cholesky of the same Hessian is kept
 //! as the oracle (`RateSolver::dense`).
 
+use super::chain::ChainPair;
 use super::contact::Penalty;
 use super::drag::{drag_force, drag_potential, drag_slope};
 use nalgebra::{DMatrix, DVector};
 use std::fmt;
-use std::iter::Zip;
-use std::slice::Iter;
 
 /// What a row stands for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -144,16 +143,6 @@ fn all_finite(v: &[f64]) -> bool {
 /// A symmetric 3x3 matrix by its upper triangle `[m00, m01, m02, m11, m12, m22]`.
 type Sym3 = [f64; 6];
 
-/// `m v` for a symmetric `m`.
-#[inline]
-fn sym_mul(m: &Sym3, v: &[f64; 3]) -> [f64; 3] {
-    [
-        m[0] * v[0] + m[1] * v[1] + m[2] * v[2],
-        m[1] * v[0] + m[3] * v[1] + m[4] * v[2],
-        m[2] * v[0] + m[4] * v[1] + m[5] * v[2],
-    ]
-}
-
 /// The `L D L^T` factorisation of a symmetric positive definite 3x3 matrix, as
 /// `[1/d0, l10, l20, 1/d1, l21, 1/d2]`; `None` where a pivot is not positive and finite (the
 /// matrix is singular or indefinite to rounding).
@@ -180,104 +169,6 @@ fn ldl3_solve(f: &Sym3, b: [f64; 3]) -> [f64; 3] {
     let x1 = z1 * i1 - l21 * x2;
     let x0 = b[0] * i0 - l10 * x1 - l20 * x2;
     [x0, x1, x2]
-}
-
-/// Runs `fa` over `a` and `fb` over `b` in lockstep, one item of each per turn, then the rest
-/// of the longer one. The film's two chains are independent serial recursions, each step
-/// waiting on the one before: walking them together lets the processor overlap the two
-/// dependency chains instead of running one after the other.
-#[inline(always)]
-fn lockstep<A: Iterator, B: Iterator>(
-    mut a: A,
-    mut b: B,
-    mut fa: impl FnMut(A::Item),
-    mut fb: impl FnMut(B::Item),
-) {
-    loop {
-        match (a.next(), b.next()) {
-            (Some(x), Some(y)) => {
-                fa(x);
-                fb(y);
-            }
-            (Some(x), None) => {
-                fa(x);
-                a.for_each(fa);
-                return;
-            }
-            (None, Some(y)) => {
-                fb(y);
-                b.for_each(fb);
-                return;
-            }
-            (None, None) => return,
-        }
-    }
-}
-
-/// One chain's factorisation as read by the solve: joint features, `U_k` and `1/D_k`.
-type ChainFactor<'a> = (&'a [[f64; 3]], &'a [[f64; 3]], &'a [f64]);
-
-/// The articulated-body solve of `H x = v` along the two chains, for N right-hand sides
-/// interleaved per joint (`x[k]` holds joint k's entries, replaced by the solution), with each
-/// chain's factorisation from [`RateSolver::factor`]. `back` is scratch of x's shape.
-fn chain_solve<const N: usize>(
-    (right, left): (ChainFactor, ChainFactor),
-    (x_r, x_l): (&mut [[f64; N]], &mut [[f64; N]]),
-    (b_r, b_l): (&mut [[f64; N]], &mut [[f64; N]]),
-) {
-    // Backward: g_k = v_k + phi_k . beta_(k+1), beta_k = beta_(k+1) - U_k g_k / D_k
-    // (the cost-to-go from joint k on is 1/2 V^T A_k V - beta_k . V).
-    #[inline(always)]
-    fn back<const N: usize>(
-        beta: &mut [[f64; N]; 3],
-        (((p, uk), id), (v, g)): (((&[f64; 3], &[f64; 3]), &f64), (&[f64; N], &mut [f64; N])),
-    ) {
-        let mut gk = [0.0; N];
-        for c in 0..N {
-            // Summed as a tree: the recursion waits on beta, through two additions, not three.
-            gk[c] = (v[c] + p[0] * beta[0][c]) + (p[1] * beta[1][c] + p[2] * beta[2][c]);
-        }
-        *g = gk;
-        for (ba, ua) in beta.iter_mut().zip(uk) {
-            let ua = ua * id;
-            for c in 0..N {
-                ba[c] -= ua * gk[c];
-            }
-        }
-    }
-    // Forward: x_k = (g_k - U_k . V) / D_k, V += phi_k x_k (V: twist before joint k).
-    #[inline(always)]
-    fn forth<const N: usize>(
-        tw: &mut [[f64; N]; 3],
-        (((p, uk), id), (xk, g)): (((&[f64; 3], &[f64; 3]), &f64), (&mut [f64; N], &[f64; N])),
-    ) {
-        for c in 0..N {
-            xk[c] = ((g[c] - uk[0] * tw[0][c]) - (uk[1] * tw[1][c] + uk[2] * tw[2][c])) * id;
-        }
-        for (ta, pa) in tw.iter_mut().zip(p) {
-            for c in 0..N {
-                ta[c] += pa * xk[c];
-            }
-        }
-    }
-    type Factors<'a> = Zip<Zip<Iter<'a, [f64; 3]>, Iter<'a, [f64; 3]>>, Iter<'a, f64>>;
-    fn factors((phi, art_u, inv_d): ChainFactor<'_>) -> Factors<'_> {
-        phi.iter().zip(art_u).zip(inv_d)
-    }
-    let (mut beta_r, mut beta_l) = ([[0.0; N]; 3], [[0.0; N]; 3]);
-    lockstep(
-        factors(right).zip(x_r.iter().zip(b_r.iter_mut())).rev(),
-        factors(left).zip(x_l.iter().zip(b_l.iter_mut())).rev(),
-        |j| back(&mut beta_r, j),
-        |j| back(&mut beta_l, j),
-    );
-    let (mut tw_r, mut tw_l) = ([[0.0; N]; 3], [[0.0; N]; 3]);
-    lockstep(
-        factors(right).zip(x_r.iter_mut().zip(b_r.iter())),
-        factors(left).zip(x_l.iter_mut().zip(b_l.iter())),
-        |j| forth(&mut tw_r, j),
-        |j| forth(&mut tw_l, j),
-    );
 }
 
 /// The rate problem at one configuration and its solution. Reused between evaluations: the
@@ -341,13 +232,10 @@ pub struct RateSolver {
     du: DVector<f64>,
     prefix: Vec<[f64; 3]>,
     bucket: Vec<[f64; 3]>,
-    link_q: Vec<Sym3>,
-    art_u: Vec<[f64; 3]>,
-    art_inv_d: Vec<f64>,
+    /// The Hessian's factorisation, both chains side by side.
+    chains: ChainPair,
     rhs4: Vec<[f64; 4]>,
-    back4: Vec<[f64; 4]>,
     rhs1: Vec<[f64; 1]>,
-    back1: Vec<[f64; 1]>,
     /// `L D L^T` of the Schur complement `G H^-1 G^T` (see [`ldl3`]).
     schur: Sym3,
     hess: DMatrix<f64>,
@@ -389,13 +277,9 @@ impl RateSolver {
             du: DVector::zeros(nj),
             prefix: vec![[0.0; 3]; nj],
             bucket: vec![[0.0; 3]; nj],
-            link_q: vec![[0.0; 6]; nj],
-            art_u: vec![[0.0; 3]; nj],
-            art_inv_d: vec![0.0; nj],
+            chains: ChainPair::new(nj, split),
             rhs4: vec![[0.0; 4]; nj],
-            back4: vec![[0.0; 4]; nj],
             rhs1: vec![[0.0; 1]; nj],
-            back1: vec![[0.0; 1]; nj],
             schur: [0.0; 6],
             hess: DMatrix::zeros(0, 0),
             dense_rows: Vec::new(),
@@ -524,109 +408,28 @@ impl RateSolver {
         if self.dense {
             return self.factor_dense();
         }
-        self.link_q.fill([0.0; 6]);
+        self.chains.begin(&self.phi);
         for (row, &w) in self.rows.iter().zip(&self.weight) {
             if let (Some(k), true) = (row.last, w > 0.0) {
-                let p = &row.psi;
-                let wp = [w * p[0], w * p[1], w * p[2]];
-                let q = &mut self.link_q[k];
-                q[0] += wp[0] * p[0];
-                q[1] += wp[0] * p[1];
-                q[2] += wp[0] * p[2];
-                q[3] += wp[1] * p[1];
-                q[4] += wp[1] * p[2];
-                q[5] += wp[2] * p[2];
+                self.chains.add_row(k, &row.psi, w);
             }
         }
-        // Backward pass per chain: articulated matrix A (3x3) from the tip to the base.
-        let b = self.b;
-        let split = self.split;
-        let (phi, q, art_u, inv_d) = (
-            &self.phi[..],
-            &self.link_q[..],
-            &mut self.art_u[..],
-            &mut self.art_inv_d[..],
-        );
-        let (phi_r, phi_l) = phi.split_at(split);
-        let (q_r, q_l) = q.split_at(split);
-        let (u_r, u_l) = art_u.split_at_mut(split);
-        let (d_r, d_l) = inv_d.split_at_mut(split);
-        // One step from joint k + 1 to joint k: A += Q_k, U_k = A phi_k, D_k = b + phi_k . U_k,
-        // A -= U_k U_k^T / D_k. A zero or non-finite D_k is remembered and reported after.
-        let mut bad = false;
-        #[inline(always)]
-        fn step(
-            art: &mut Sym3,
-            b: f64,
-            bad: &mut bool,
-            ((phi, q), (uo, io)): ((&[f64; 3], &Sym3), (&mut [f64; 3], &mut f64)),
-        ) {
-            for (a, qa) in art.iter_mut().zip(q) {
-                *a += qa;
-            }
-            let uk = sym_mul(art, phi);
-            let d = (b + phi[0] * uk[0]) + (phi[1] * uk[1] + phi[2] * uk[2]);
-            *bad |= !(d > 0.0 && d.is_finite());
-            let id = 1.0 / d;
-            let w = [uk[0] * id, uk[1] * id, uk[2] * id];
-            art[0] -= w[0] * uk[0];
-            art[1] -= w[0] * uk[1];
-            art[2] -= w[0] * uk[2];
-            art[3] -= w[1] * uk[1];
-            art[4] -= w[1] * uk[2];
-            art[5] -= w[2] * uk[2];
-            *uo = uk;
-            *io = id;
-        }
-        let (mut art_r, mut art_l): (Sym3, Sym3) = ([0.0; 6], [0.0; 6]);
-        let mut bad_r = false;
-        lockstep(
-            phi_r
-                .iter()
-                .zip(q_r)
-                .zip(u_r.iter_mut().zip(d_r.iter_mut()))
-                .rev(),
-            phi_l
-                .iter()
-                .zip(q_l)
-                .zip(u_l.iter_mut().zip(d_l.iter_mut()))
-                .rev(),
-            |j| step(&mut art_r, b, &mut bad_r, j),
-            |j| step(&mut art_l, b, &mut bad, j),
-        );
-        if bad || bad_r {
-            return Err(RateError::NotPositiveDefinite);
-        }
-        Ok(())
+        self.chains
+            .factor(self.b)
+            .map_err(|_| RateError::NotPositiveDefinite)
     }
 
     /// Solves `H x = v` for the N right-hand sides interleaved in `x` (one `[f64; N]` per
-    /// joint), in place, with the factorisation of [`RateSolver::factor`].
-    fn solve_n<const N: usize>(
-        dense: Option<&DMatrix<f64>>,
-        split: usize,
-        (phi, art_u, inv_d): (&[[f64; 3]], &[[f64; 3]], &[f64]),
-        x: &mut [[f64; N]],
-        back: &mut [[f64; N]],
-    ) {
-        if let Some(l) = dense {
-            for c in 0..N {
-                let mut v = DVector::from_fn(x.len(), |j, _| x[j][c]);
-                l.solve_lower_triangular_mut(&mut v);
-                l.tr_solve_lower_triangular_mut(&mut v);
-                for (r, y) in x.iter_mut().zip(v.iter()) {
-                    r[c] = *y;
-                }
+    /// joint), in place, with the dense factorisation `l` (the oracle).
+    fn solve_dense<const N: usize>(l: &DMatrix<f64>, x: &mut [[f64; N]]) {
+        for c in 0..N {
+            let mut v = DVector::from_fn(x.len(), |j, _| x[j][c]);
+            l.solve_lower_triangular_mut(&mut v);
+            l.tr_solve_lower_triangular_mut(&mut v);
+            for (r, y) in x.iter_mut().zip(v.iter()) {
+                r[c] = *y;
             }
-            return;
         }
-        let right = (&phi[..split], &art_u[..split], &inv_d[..split]);
-        let left = (&phi[split..], &art_u[split..], &inv_d[split..]);
-        chain_solve(
-            (right, left),
-            x.split_at_mut(split),
-            back.split_at_mut(split),
-        );
     }
 
     fn factor_dense(&mut self) -> Result<(), RateError> {
@@ -1011,18 +814,22 @@ impl RateSolver {
         y
     }
 
-    /// [`RateSolver::solve_n`] on `rhs4`.
+    /// Solves `H x = v` in place for the four right-hand sides in `rhs4`.
     fn solve_rhs4(&mut self) {
-        let dense = self.dense.then_some(&self.hess);
-        let f = (&self.phi[..], &self.art_u[..], &self.art_inv_d[..]);
-        Self::solve_n(dense, self.split, f, &mut self.rhs4, &mut self.back4);
+        if self.dense {
+            Self::solve_dense(&self.hess, &mut self.rhs4);
+        } else {
+            self.chains.solve4(&mut self.rhs4);
+        }
     }
 
-    /// [`RateSolver::solve_n`] on `rhs1`.
+    /// Solves `H x = v` in place for the right-hand side in `rhs1`.
     fn solve_rhs1(&mut self) {
-        let dense = self.dense.then_some(&self.hess);
-        let f = (&self.phi[..], &self.art_u[..], &self.art_inv_d[..]);
-        Self::solve_n(dense, self.split, f, &mut self.rhs1, &mut self.back1);
+        if self.dense {
+            Self::solve_dense(&self.hess, &mut self.rhs1);
+        } else {
+            self.chains.solve1(&mut self.rhs1);
+        }
     }
 
     /// Row values and forces at the final `u`, once the last step `du` (whose row values

@@ -1,0 +1,264 @@
+//! The articulated-body factorisation of the rate problem's Hessian and its solves, for the
+//! film's two chains at once.
+//!
+//! The Hessian `b I + sum_r w_r a_r a_r^T` is, per chain, the mass matrix of a serial chain
+//! whose joint k has features `phi_k = (1, P_kx, P_ky)` and carries the 3x3 "inertia" `Q_k`
+//! of the rows ending there (see [`super::rates`]). Its factorisation is a backward pass of
+//! 3x3 articulated matrices, and each solve one backward and one forward pass; every step
+//! waits on the one before, along the chain. The two chains are independent, so they run
+//! side by side, the right chain in lane 0 and the left in lane 1 of every quantity
+//! (`[f64; 2]`): each operation is then one packed instruction for both chains, and the two
+//! dependency chains overlap. The shorter chain is padded at its tip with joints of zero
+//! features and zero inertia, which change nothing: their `U` and `1/D` are zero.
+
+/// One quantity for both chains: lane 0 the right chain, lane 1 the left.
+type L2 = [f64; 2];
+
+/// A symmetric 3x3 matrix for both chains, by its upper triangle `[00, 01, 02, 11, 12, 22]`.
+type Sym2 = [L2; 6];
+
+#[inline(always)]
+fn add(a: L2, b: L2) -> L2 {
+    [a[0] + b[0], a[1] + b[1]]
+}
+
+#[inline(always)]
+fn sub(a: L2, b: L2) -> L2 {
+    [a[0] - b[0], a[1] - b[1]]
+}
+
+#[inline(always)]
+fn mul(a: L2, b: L2) -> L2 {
+    [a[0] * b[0], a[1] * b[1]]
+}
+
+/// The factorisation of both chains, joint by joint from the base.
+#[derive(Debug, Clone)]
+pub struct ChainPair {
+    /// Film index where the left chain starts (the right chain is `0..split`).
+    split: usize,
+    /// Joints of the film.
+    joints: usize,
+    /// Joint features.
+    phi: Vec<[L2; 3]>,
+    /// The rows' 3x3 inertias at each joint.
+    q: Vec<Sym2>,
+    /// `U_k = A_k phi_k` with the articulated matrix `A_k` (zero at padding).
+    u: Vec<[L2; 3]>,
+    /// `1 / D_k`, `D_k = b + phi_k . U_k` (zero at padding).
+    inv_d: Vec<L2>,
+    /// Whether a lane's joint k is a film joint (false at padding).
+    real: Vec<[bool; 2]>,
+    /// Scratch of the solves: the right-hand sides in lanes, and the backward pass's values.
+    scratch4: (Vec<[L2; 4]>, Vec<[L2; 4]>),
+    scratch1: (Vec<[L2; 1]>, Vec<[L2; 1]>),
+}
+
+/// Why a factorisation failed: a pivot `D_k` was not positive and finite.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct NotPositiveDefinite;
+
+impl ChainPair {
+    /// For `joints` film joints whose left chain starts at film index `split`.
+    pub fn new(joints: usize, split: usize) -> Self {
+        let len = split.max(joints - split);
+        ChainPair {
+            split,
+            joints,
+            phi: vec![[[0.0; 2]; 3]; len],
+            q: vec![[[0.0; 2]; 6]; len],
+            u: vec![[[0.0; 2]; 3]; len],
+            inv_d: vec![[0.0; 2]; len],
+            real: (0..len).map(|k| [k < split, k < joints - split]).collect(),
+            scratch4: (vec![[[0.0; 2]; 4]; len], vec![[[0.0; 2]; 4]; len]),
+            scratch1: (vec![[[0.0; 2]; 1]; len], vec![[[0.0; 2]; 1]; len]),
+        }
+    }
+
+    /// Lane and position of film joint `j`.
+    #[inline(always)]
+    fn place(&self, j: usize) -> (usize, usize) {
+        if j < self.split {
+            (0, j)
+        } else {
+            (1, j - self.split)
+        }
+    }
+
+    /// Starts a factorisation: the joint features (film indexing) and no rows.
+    pub fn begin(&mut self, phi: &[[f64; 3]]) {
+        let (right, left) = phi.split_at(self.split);
+        for (l, chain) in [right, left].into_iter().enumerate() {
+            for (lane, p) in self.phi.iter_mut().zip(chain) {
+                for (a, pa) in p.iter().enumerate() {
+                    lane[a][l] = *pa;
+                }
+            }
+        }
+        self.q.fill([[0.0; 2]; 6]);
+    }
+
+    /// Adds the row of features `psi` and weight `w` ending at film joint `last`.
+    #[inline]
+    pub fn add_row(&mut self, last: usize, psi: &[f64; 3], w: f64) {
+        let (l, k) = self.place(last);
+        let q = &mut self.q[k];
+        let wp = [w * psi[0], w * psi[1], w * psi[2]];
+        q[0][l] += wp[0] * psi[0];
+        q[1][l] += wp[0] * psi[1];
+        q[2][l] += wp[0] * psi[2];
+        q[3][l] += wp[1] * psi[1];
+        q[4][l] += wp[1] * psi[2];
+        q[5][l] += wp[2] * psi[2];
+    }
+
+    /// The backward pass, with joint damping `b`: per joint from the tip, `A += Q_k`,
+    /// `U_k = A phi_k`, `D_k = b + phi_k . U_k`, `A -= U_k U_k^T / D_k`.
+    pub fn factor(&mut self, b: f64) -> Result<(), NotPositiveDefinite> {
+        let mut art: Sym2 = [[0.0; 2]; 6];
+        let mut bad = false;
+        let bb = [b, b];
+        for ((((p, q), uo), io), real) in self
+            .phi
+            .iter()
+            .zip(&self.q)
+            .zip(self.u.iter_mut())
+            .zip(self.inv_d.iter_mut())
+            .zip(&self.real)
+            .rev()
+        {
+            for (a, qa) in art.iter_mut().zip(q) {
+                *a = add(*a, *qa);
+            }
+            let uk = [
+                add(add(mul(art[0], p[0]), mul(art[1], p[1])), mul(art[2], p[2])),
+                add(add(mul(art[1], p[0]), mul(art[3], p[1])), mul(art[4], p[2])),
+                add(add(mul(art[2], p[0]), mul(art[4], p[1])), mul(art[5], p[2])),
+            ];
+            // Summed as a tree: the recursion waits on A through two additions, not three.
+            let d = add(
+                add(bb, mul(p[0], uk[0])),
+                add(mul(p[1], uk[1]), mul(p[2], uk[2])),
+            );
+            let mut id = [0.0; 2];
+            for l in 0..2 {
+                if real[l] {
+                    bad |= !(d[l] > 0.0 && d[l].is_finite());
+                    id[l] = 1.0 / d[l];
+                }
+            }
+            let w = [mul(uk[0], id), mul(uk[1], id), mul(uk[2], id)];
+            art[0] = sub(art[0], mul(w[0], uk[0]));
+            art[1] = sub(art[1], mul(w[0], uk[1]));
+            art[2] = sub(art[2], mul(w[0], uk[2]));
+            art[3] = sub(art[3], mul(w[1], uk[1]));
+            art[4] = sub(art[4], mul(w[1], uk[2]));
+            art[5] = sub(art[5], mul(w[2], uk[2]));
+            // At padding U_k is zero already (zero features); so is 1/D_k.
+            *uo = uk;
+            *io = id;
+        }
+        if bad {
+            Err(NotPositiveDefinite)
+        } else {
+            Ok(())
+        }
+    }
+
+    /// Solves `H x = v` for four right-hand sides interleaved in `x` (one `[f64; 4]` per film
+    /// joint), in place, with the factorisation of [`ChainPair::factor`].
+    pub fn solve4(&mut self, x: &mut [[f64; 4]]) {
+        let (mut lanes, mut back) = std::mem::take(&mut self.scratch4);
+        self.solve(x, &mut lanes, &mut back);
+        self.scratch4 = (lanes, back);
+    }
+
+    /// [`ChainPair::solve4`] for one right-hand side.
+    pub fn solve1(&mut self, x: &mut [[f64; 1]]) {
+        let (mut lanes, mut back) = std::mem::take(&mut self.scratch1);
+        self.solve(x, &mut lanes, &mut back);
+        self.scratch1 = (lanes, back);
+    }
+
+    fn solve<const N: usize>(
+        &self,
+        x: &mut [[f64; N]],
+        lanes: &mut [[L2; N]],
+        back: &mut [[L2; N]],
+    ) {
+        debug_assert_eq!(x.len(), self.joints);
+        let (right, left) = x.split_at_mut(self.split);
+        for (l, chain) in [&*right, &*left].into_iter().enumerate() {
+            for (lane, v) in lanes.iter_mut().zip(chain) {
+                for c in 0..N {
+                    lane[c][l] = v[c];
+                }
+            }
+            // Padding: zero right-hand sides.
+            for lane in lanes[chain.len()..].iter_mut() {
+                for c in lane.iter_mut() {
+                    c[l] = 0.0;
+                }
+            }
+        }
+        // Backward: g_k = v_k + phi_k . beta_(k+1), beta_k = beta_(k+1) - U_k g_k / D_k
+        // (the cost-to-go from joint k on is 1/2 V^T A_k V - beta_k . V).
+        let mut beta = [[[0.0; 2]; N]; 3];
+        for ((((p, uk), id), v), g) in self
+            .phi
+            .iter()
+            .zip(&self.u)
+            .zip(&self.inv_d)
+            .zip(lanes.iter())
+            .zip(back.iter_mut())
+            .rev()
+        {
+            let mut gk = [[0.0; 2]; N];
+            for c in 0..N {
+                gk[c] = add(
+                    add(v[c], mul(p[0], beta[0][c])),
+                    add(mul(p[1], beta[1][c]), mul(p[2], beta[2][c])),
+                );
+            }
+            *g = gk;
+            for (ba, ua) in beta.iter_mut().zip(uk) {
+                let ua = mul(*ua, *id);
+                for c in 0..N {
+                    ba[c] = sub(ba[c], mul(ua, gk[c]));
+                }
+            }
+        }
+        // Forward: x_k = (g_k - U_k . V) / D_k, V += phi_k x_k (V: twist before joint k).
+        let mut tw = [[[0.0; 2]; N]; 3];
+        for ((((p, uk), id), xk), g) in self
+            .phi
+            .iter()
+            .zip(&self.u)
+            .zip(&self.inv_d)
+            .zip(lanes.iter_mut())
+            .zip(back.iter())
+        {
+            for c in 0..N {
+                xk[c] = mul(
+                    sub(
+                        sub(g[c], mul(uk[0], tw[0][c])),
+                        add(mul(uk[1], tw[1][c]), mul(uk[2], tw[2][c])),
+                    ),
+                    *id,
+                );
+            }
+            for (ta, pa) in tw.iter_mut().zip(p) {
+                for c in 0..N {
+                    ta[c] = add(ta[c], mul(*pa, xk[c]));
+                }
+            }
+        }
+        for (l, chain) in [right, left].into_iter().enumerate() {
+            for (lane, v) in lanes.iter().zip(chain.iter_mut()) {
+                for c in 0..N {
+                    v[c] = lane[c][l];
+                }
+            }
+        }
+    }
+}
