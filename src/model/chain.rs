@@ -262,3 +262,136 @@ impl ChainPair {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{DMatrix, DVector};
+
+    /// Features of joint j and a row of each chain ending at every other joint, as a dense
+    /// Hessian `b I + sum w a a^T` (entry j of a row is `phi_j . psi` for the joints of its
+    /// chain up to its last).
+    struct Problem {
+        split: usize,
+        phi: Vec<[f64; 3]>,
+        rows: Vec<(usize, [f64; 3], f64)>,
+        b: f64,
+    }
+
+    impl Problem {
+        fn new(joints: usize, split: usize) -> Self {
+            let phi = (0..joints)
+                .map(|j| {
+                    let x = j as f64;
+                    [
+                        1.0,
+                        0.01 * x + 0.003 * (1.7 * x).sin(),
+                        0.02 * (0.7 * x).cos(),
+                    ]
+                })
+                .collect();
+            let rows = (0..joints)
+                .filter(|j| j % 2 == 1 || *j == joints - 1)
+                .map(|j| {
+                    let x = j as f64;
+                    (
+                        j,
+                        [0.03 * x.sin(), 0.8 * x.cos(), -0.5 + 0.1 * x],
+                        0.2 + 0.1 * x,
+                    )
+                })
+                .collect();
+            Problem {
+                split,
+                phi,
+                rows,
+                b: 0.004,
+            }
+        }
+
+        fn dense(&self) -> DMatrix<f64> {
+            let n = self.phi.len();
+            let mut h = DMatrix::identity(n, n) * self.b;
+            for &(last, psi, w) in &self.rows {
+                let chain = if last < self.split {
+                    0..self.split
+                } else {
+                    self.split..n
+                };
+                let a = DVector::from_fn(n, |j, _| {
+                    if chain.contains(&j) && j <= last {
+                        self.phi[j].iter().zip(&psi).map(|(p, q)| p * q).sum()
+                    } else {
+                        0.0
+                    }
+                });
+                h += &a * a.transpose() * w;
+            }
+            h
+        }
+
+        fn chains(&self) -> ChainPair {
+            let mut c = ChainPair::new(self.phi.len(), self.split);
+            c.begin(&self.phi);
+            for (last, psi, w) in &self.rows {
+                c.add_row(*last, psi, *w);
+            }
+            c.factor(self.b).unwrap();
+            c
+        }
+    }
+
+    /// Both solves against the dense Cholesky, with either chain the longer one (the padding
+    /// on either lane) and chains of equal length.
+    #[test]
+    fn the_solves_match_the_dense_hessian_whichever_chain_is_longer() {
+        for (joints, split) in [(9, 5), (9, 4), (8, 4), (3, 1)] {
+            let p = Problem::new(joints, split);
+            let h = p.dense();
+            let chol = h.clone().cholesky().unwrap();
+            let mut c = p.chains();
+            let v: Vec<[f64; 4]> = (0..joints)
+                .map(|j| {
+                    let x = j as f64;
+                    [x.sin(), 1.0, (0.3 * x).cos(), x - 2.0]
+                })
+                .collect();
+            let mut x4 = v.clone();
+            c.solve4(&mut x4);
+            for col in 0..4 {
+                let want = chol.solve(&DVector::from_fn(joints, |j, _| v[j][col]));
+                let mut x1: Vec<[f64; 1]> = v.iter().map(|r| [r[col]]).collect();
+                c.solve1(&mut x1);
+                for j in 0..joints {
+                    let scale = want.amax();
+                    assert!(
+                        (x4[j][col] - want[j]).abs() <= 1e-10 * scale,
+                        "({joints}, {split}) column {col}, joint {j}: {} vs {}",
+                        x4[j][col],
+                        want[j]
+                    );
+                    assert_eq!(x1[j][0], x4[j][col], "one column as four");
+                }
+            }
+        }
+    }
+
+    /// A pivot that is not positive is refused, and padding never is one: with no damping
+    /// and a row at every joint of the longer chain only, the shorter chain's pivots are zero.
+    #[test]
+    fn a_pivot_that_is_not_positive_is_refused() {
+        let mut p = Problem::new(7, 4);
+        p.b = -1.0;
+        p.rows.clear();
+        let mut c = ChainPair::new(7, 4);
+        c.begin(&p.phi);
+        assert_eq!(c.factor(p.b), Err(NotPositiveDefinite));
+        assert_eq!(c.factor(0.0), Err(NotPositiveDefinite));
+        // Undamped, every joint of both chains carried by a row ending at it: positive pivots
+        // on the film's joints, and the left lane's padding (7 = 4 + 3) is not one of them.
+        for last in 0..7 {
+            c.add_row(last, &[1.0, 0.0, 0.0], 1.0);
+        }
+        assert_eq!(c.factor(0.0), Ok(()));
+    }
+}
