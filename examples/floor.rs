@@ -1,8 +1,8 @@
 //! The floor under the chapter's experiment: what one derivative evaluation must compute, in
 //! flops and bytes, and the least time this core can compute it in, next to the measured time.
 //!
-//! `floor [M]` (film refinement M, default 1) runs 10 s of the chapter's experiment (RK-Gill
-//! 1 ms, servo at every step) and prints three tables:
+//! `floor [M [T]]` (film refinement M, default 1) runs T seconds (default 10) of the chapter's
+//! experiment (RK-Gill 1 ms, servo at every step) and prints three tables:
 //!
 //! 1. the passes of one evaluation over the film's joints, links and rows, with their flops
 //!    (counted from the code, per joint, link and row) at the least work an evaluation needs
@@ -225,11 +225,17 @@ fn working_set(d: &Dims) -> f64 {
 }
 
 fn main() {
-    let refine: usize = std::env::args()
-        .nth(1)
-        .map(|a| a.parse().expect("usage: floor [M]"))
-        .unwrap_or(1);
-    let t_end = 10.0;
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let parsed = match args.as_slice() {
+        [] => Some((1, 10.0)),
+        [m] => m.parse().ok().map(|m| (m, 10.0)),
+        [m, t] => m.parse().ok().zip(t.parse().ok()),
+        _ => None,
+    };
+    let Some((refine, t_end)) = parsed.filter(|&(m, t): &(usize, f64)| m >= 1 && t > 0.0) else {
+        eprintln!("usage: floor [M [T]]: film refinement M >= 1 (1), T > 0 seconds of the experiment (10)");
+        std::process::exit(2);
+    };
     let servo = Servo::default();
     // The chapter's experiment, timed whole (median of 5 runs, as criterion's benchmark).
     let exp = Experiment {

@@ -7,6 +7,9 @@ cargo bench --bench model
 # Instructions per evaluation and per step (callgrind): the measure that shared machines' noise
 # does not move.
 bash scripts/instructions.sh
+# The floor under the chapter's experiment (examples/floor.rs): the flops one evaluation must
+# compute, this core's rates measured on the spot, and the measured run against them.
+cargo run --release -q --example floor
 cargo run --release -p fmu-build
 if [ ! -x venv/bin/python ]; then
     "${PYTHON:-python3}" -m venv venv

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Instructions per derivative evaluation and per RK-Gill step (1 ms) at film refinements
-# m = 1 and m = 16, counted by valgrind's callgrind: a machine-independent measure beside
-# criterion's medians (scripts/bench.sh runs both). Each figure is the difference between the
+# Instructions per derivative evaluation, per RK-Gill step (1 ms) and per step of the chapter's
+# experiment (servo and outputs at every step) at film refinements m = 1 and m = 16, counted by
+# valgrind's callgrind: a machine-independent measure beside criterion's medians
+# (scripts/bench.sh runs both). Each figure is the difference between the
 # instruction counts of two runs of examples/instructions.rs, N and 2N repetitions, over N, so
 # that the set-up (building the model, reaching the benchmark's state) cancels.
 set -euo pipefail
@@ -22,12 +23,20 @@ count() {
 }
 echo "| what | m | instructions (callgrind, Ir) |"
 echo "|---|---|---|"
-for what in evaluation step; do
+for what in evaluation step experiment; do
     for m in 1 16; do
-        if [ "$what" = evaluation ]; then n=2000; else n=200; fi
+        case "$what" in
+            evaluation) n=2000 ;;
+            step) n=200 ;;
+            experiment) n=500 ;;
+        esac
         [ "$m" = 16 ] && n=$((n / 10))
         a=$(count "$what" "$m" "$n")
         b=$(count "$what" "$m" $((2 * n)))
-        echo "| one $what | $m | $(( (b - a) / n )) |"
+        case "$what" in
+            experiment) label="one step of the chapter's experiment (servo, outputs)" ;;
+            *) label="one $what" ;;
+        esac
+        echo "| $label | $m | $(( (b - a) / n )) |"
     done
 done

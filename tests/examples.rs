@@ -79,7 +79,7 @@ fn library_example_prints_the_chapters_figures_for_three_films() {
 
 #[test]
 fn instructions_runs_what_it_is_asked_and_refuses_nonsense() {
-    for what in ["evaluation", "step"] {
+    for what in ["evaluation", "step", "experiment"] {
         run("instructions", &[what, "1", "3"]);
     }
     for bad in [
@@ -94,6 +94,41 @@ fn instructions_runs_what_it_is_asked_and_refuses_nonsense() {
         assert!(!out.status.success(), "{bad:?} succeeded");
         assert!(
             String::from_utf8_lossy(&out.stderr).contains("evaluation"),
+            "{bad:?}"
+        );
+    }
+}
+
+/// The floor's tables on a short run: the flops of the least work and of the run, this core's
+/// rates, and the measured run against the floor, every figure positive.
+#[test]
+fn floor_prints_the_floor_beside_the_measured_run() {
+    let out = run("floor", &["1", "0.05"]);
+    for needle in [
+        "| total (and 41 tan) |",
+        "| one tan |",
+        "| the least work (1 factorisation, 1 check) |",
+        "| measured (median of 5 runs) |",
+        "Measured / floor of the least work: ",
+    ] {
+        assert!(out.contains(needle), "{needle:?} missing from:\n{out}");
+    }
+    let ratio: f64 = out
+        .split("Measured / floor of the least work: ")
+        .nth(1)
+        .and_then(|r| r.split(';').next())
+        .and_then(|r| r.trim().parse().ok())
+        .unwrap_or_else(|| panic!("no ratio in:\n{out}"));
+    // The floor takes every flop at the packed peak: no run can beat it.
+    assert!(
+        ratio > 1.0 && ratio.is_finite(),
+        "measured / floor = {ratio}"
+    );
+    for bad in [&["0"][..], &["1", "-1"], &["x"], &["1", "2", "3"]] {
+        let st = Command::new(example("floor")).args(bad).output().unwrap();
+        assert!(!st.status.success(), "{bad:?} succeeded");
+        assert!(
+            String::from_utf8_lossy(&st.stderr).contains("usage"),
             "{bad:?}"
         );
     }

@@ -387,6 +387,11 @@ mod tests {
         c.begin(&p.phi);
         assert_eq!(c.factor(p.b), Err(NotPositiveDefinite));
         assert_eq!(c.factor(0.0), Err(NotPositiveDefinite));
+        // A zero pivot on a chain's only joint, with nothing after it to turn into NaN.
+        let mut single = ChainPair::new(2, 1);
+        single.begin(&[[1.0, 0.0, 0.0]; 2]);
+        assert_eq!(single.factor(0.0), Err(NotPositiveDefinite));
+        assert_eq!(single.factor(1e-300), Ok(()));
         // Undamped, every joint of both chains carried by a row ending at it: positive pivots
         // on the film's joints, and the left lane's padding (7 = 4 + 3) is not one of them.
         for last in 0..7 {
