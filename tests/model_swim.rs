@@ -87,9 +87,12 @@ fn servo_fingerprint(swim: Option<f64>) -> u64 {
     h
 }
 
-/// The hash of [`servo_fingerprint`] computed by the same code on the commit before the swim
-/// speed existed (84d9aed, x86_64 Linux): any bit that moves in still water changes it.
-const STILL_WATER_FINGERPRINT: u64 = 0x7007_968a_41e2_5cfd;
+/// The hash of [`servo_fingerprint`] in still water (x86_64 Linux): any bit that moves there
+/// changes it. First recorded on the commit before the swim speed existed (84d9aed), which
+/// the swimming speed left unchanged to the bit; recorded again after the faster rate solve
+/// (the simplified-Newton check, the extrapolated warm start, both chains in packed lanes),
+/// which moves results at rounding level, within every test's tolerance.
+const STILL_WATER_FINGERPRINT: u64 = 0xe8dd_c303_24be_f42c;
 
 #[test]
 fn at_swim_speed_zero_every_bit_is_as_before() {
