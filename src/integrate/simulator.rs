@@ -180,6 +180,12 @@ pub struct Simulator {
     history: RateHistory,
 }
 
+/// Stage times closer than this are one time for the warm-start history: a millionth of the
+/// internal step (stage times differ by tenths of a step).
+fn same_time(p: &Params) -> f64 {
+    1e-6 * p.dt
+}
+
 /// The film rates solved at the two latest distinct stage times, newest first: the warm start
 /// of the next stage's rate solve is their linear extrapolation to its time. The rates follow
 /// the state smoothly between kinks, so the extrapolation starts Newton closer than the last
@@ -217,7 +223,7 @@ impl RateHistory {
 
     /// Sets `warm` to the extrapolation to time `t`, if two solves at distinct times other
     /// than `t` are recorded (else leaves it, the last solution). Times within `same` of each
-    /// other are one time (a millionth of the step: stage times differ by tenths of it).
+    /// other are one time.
     fn predict(&self, t: f64, same: f64, warm: &mut [f64]) {
         let ([ta, tb], [ua, ub]) = (self.times, &self.rates);
         if !(ta.is_finite() && tb.is_finite() && (t - ta).abs() > same)
@@ -399,8 +405,14 @@ impl Simulator {
         self.stats.evaluations += 1;
         let inputs = self.inputs();
         self.first_stage_valid = false;
+        // As the next step's first stage would: the warm start from the history, and the
+        // rates into it (the step then goes on the same whether this ran or not).
+        let same = same_time(&self.model.params);
+        self.history
+            .predict(self.t, same, self.ws.solver.u.as_mut_slice());
         derivatives(&self.model, &self.y[..ns], inputs, &mut self.ws, dy)
             .map_err(|cause| SimError::Model { t: self.t, cause })?;
+        self.history.record(self.t, same, self.ws.film_rates());
         self.first_stage[..ns].copy_from_slice(&dy[..ns]);
         self.first_stage[ns..].copy_from_slice(&Energy::rates(&self.ws.powers));
         self.first_stage_valid = true;
@@ -528,7 +540,7 @@ impl Simulator {
             ..
         } = self;
         let inputs = Inputs::new(*input, *swim_speed);
-        let same = 1e-6 * h;
+        let same = same_time(&model.params);
         let mut f = |ts: f64, yy: &[f64], dy: &mut [f64]| -> Result<(), ModelError> {
             stats.evaluations += 1;
             history.predict(ts, same, ws.solver.u.as_mut_slice());
