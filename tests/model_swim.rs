@@ -92,7 +92,7 @@ fn servo_fingerprint(swim: Option<f64>) -> u64 {
 /// the swimming speed left unchanged to the bit; recorded again after the faster rate solve
 /// (the simplified-Newton check, the extrapolated warm start, both chains in packed lanes),
 /// which moves results at rounding level, within every test's tolerance.
-const STILL_WATER_FINGERPRINT: u64 = 0xe8dd_c303_24be_f42c;
+const STILL_WATER_FINGERPRINT: u64 = 0x21e7_ded5_4d22_3fd8;
 
 #[test]
 fn at_swim_speed_zero_every_bit_is_as_before() {
