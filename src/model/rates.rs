@@ -889,6 +889,43 @@ fn row_values_into(
 mod tests {
     use super::*;
 
+    /// The 3x3 L D L^T solves symmetric positive definite systems (checked by the residual),
+    /// and refuses a zero, negative or non-finite pivot at each of the three steps.
+    #[test]
+    fn ldl3_solves_spd_systems_and_refuses_bad_pivots() {
+        let m: Sym3 = [4.0, 1.0, -0.5, 3.0, 0.25, 2.0];
+        let full = [[m[0], m[1], m[2]], [m[1], m[3], m[4]], [m[2], m[4], m[5]]];
+        let b = [1.0, -2.0, 0.5];
+        let x = ldl3_solve(&ldl3(&m).expect("SPD"), b);
+        for i in 0..3 {
+            let r: f64 = (0..3).map(|k| full[i][k] * x[k]).sum::<f64>() - b[i];
+            assert!(r.abs() < 1e-15, "row {i}: residual {r}");
+        }
+        // Singular at the first, second and third pivot; indefinite; not finite.
+        for bad in [
+            [0.0, 0.0, 0.0, 1.0, 0.0, 1.0],
+            [1.0, 1.0, 0.0, 1.0, 0.0, 1.0],
+            [1.0, 0.0, 1.0, 1.0, 0.0, 1.0],
+            [1.0, 2.0, 0.0, 1.0, 0.0, 1.0],
+            [f64::INFINITY, 0.0, 0.0, 1.0, 0.0, 1.0],
+            [1.0, 0.0, 0.0, f64::NAN, 0.0, 1.0],
+            [1.0, 0.0, 0.0, 1.0, 0.0, f64::INFINITY],
+        ] {
+            assert_eq!(ldl3(&bad), None, "{bad:?}");
+        }
+    }
+
+    /// The largest magnitude, NaN where any entry is NaN (wherever it sits).
+    #[test]
+    fn amax_is_the_largest_magnitude_and_propagates_nan() {
+        assert_eq!(amax(&[]), 0.0);
+        assert_eq!(amax(&[0.5, -3.0, 2.0]), 3.0);
+        assert!(amax(&[f64::NAN, 1.0]).is_nan());
+        assert!(amax(&[1.0, f64::NAN, 0.5]).is_nan());
+        assert!(amax(&[5.0, 1.0, f64::NAN]).is_nan());
+        assert!(!all_finite(&[1.0, f64::INFINITY]) && all_finite(&[1.0, -2.0]));
+    }
+
     /// A pre-stressed film: elastic torques of 1e12 N m that the closure reaction balances
     /// exactly (kappa = G^T c), so the rates are zero. Each gradient entry is then the sum of
     /// terms of 1e12 that cancel, its rounding is about 1e-4, and the Newton step, rounding
