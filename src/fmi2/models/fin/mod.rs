@@ -773,4 +773,76 @@ mod tests {
         other.sim.advance(0.01).unwrap();
         assert_eq!(m.sim.state(), other.sim.state());
     }
+
+    /// A co-simulation fin after ten steps (a full warm-start history) and its saved state.
+    fn stepped() -> (FinModel, serial::FinState) {
+        let table = refinement::table(1).unwrap();
+        let mut m = FinModel::new(table, Kind::CoSimulation).unwrap();
+        m.sim.set_input(0.01);
+        m.sim.advance(0.01).unwrap();
+        let s = serial::from_bytes(&m.save().unwrap()).unwrap();
+        (m, s)
+    }
+
+    #[test]
+    fn the_warm_start_history_travels_in_the_saved_state() {
+        let (mut m, s) = stepped();
+        let h = &s.snapshot.history;
+        assert!(h.times.iter().all(|t| t.is_finite()), "{:?}", h.times);
+        assert!(h.rates.iter().all(|u| u.len() == s.snapshot.warm.len()));
+        assert_eq!(*h, m.sim.snapshot().history);
+        // Restored into a fresh instance: the same continuation; without the history, not.
+        let table = refinement::table(1).unwrap();
+        let mut other = FinModel::new(table, Kind::CoSimulation).unwrap();
+        other.restore(&serial::to_bytes(&s)).unwrap();
+        let mut forgetful = FinModel::new(table, Kind::CoSimulation).unwrap();
+        let mut cleared = s.clone();
+        cleared.snapshot.history = RateHistory::empty();
+        forgetful.restore(&serial::to_bytes(&cleared)).unwrap();
+        for sim in [&mut m.sim, &mut other.sim, &mut forgetful.sim] {
+            sim.advance(0.05).unwrap();
+        }
+        assert_eq!(m.sim.state(), other.sim.state());
+        assert_ne!(m.sim.state(), forgetful.sim.state());
+    }
+
+    #[test]
+    fn a_saved_history_of_another_length_or_not_finite_is_refused() {
+        let (m, s) = stepped();
+        assert!(m.check_saved(&serial::to_bytes(&s)).is_ok());
+        // An empty history (as saved before any step) fits.
+        let mut empty = s.clone();
+        empty.snapshot.history = RateHistory::empty();
+        assert!(m.check_saved(&serial::to_bytes(&empty)).is_ok());
+        for i in 0..2 {
+            for delta in [-1isize, 1] {
+                let mut bad = s.clone();
+                let u = &mut bad.snapshot.history.rates[i];
+                if delta < 0 {
+                    u.pop();
+                } else {
+                    u.push(0.0);
+                }
+                let bytes = serial::to_bytes(&bad);
+                // The bytes parse (the length is the model's to check) ...
+                assert!(serial::from_bytes(&bytes).is_ok());
+                // ... but are of another refinement.
+                let e = m.check_saved(&bytes).unwrap_err();
+                assert!(format!("{e:?}").contains("refinement"), "{e:?}");
+            }
+            for x in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                let mut bad = s.clone();
+                bad.snapshot.history.rates[i][3] = x;
+                let e = serial::from_bytes(&serial::to_bytes(&bad)).unwrap_err();
+                assert!(format!("{e:?}").contains("history"), "{e:?}");
+                assert!(m.check_saved(&serial::to_bytes(&bad)).is_err());
+            }
+            for t in [f64::INFINITY, f64::NEG_INFINITY] {
+                let mut bad = s.clone();
+                bad.snapshot.history.times[i] = t;
+                let e = serial::from_bytes(&serial::to_bytes(&bad)).unwrap_err();
+                assert!(format!("{e:?}").contains("history"), "{e:?}");
+            }
+        }
+    }
 }
