@@ -427,3 +427,21 @@ fn gap(a: &Simulator, b: &Simulator) -> f64 {
         .fold(0.0, f64::max)
         / scale
 }
+
+#[test]
+fn no_solve_is_recorded_before_the_first_step() {
+    // NaN times: "no solve recorded", whatever the time the run starts at.
+    let none =
+        |h: &RateHistory| h.times.iter().all(|t| t.is_nan()) && h.rates.iter().all(Vec::is_empty);
+    assert!(none(&RateHistory::empty()));
+    let s = sim(Integrator::RkGill);
+    assert!(none(&s.snapshot().history), "{:?}", s.snapshot().history);
+    // One step records the two latest distinct stage times.
+    let mut s = s;
+    s.set_time(0.25);
+    s.advance(H).unwrap();
+    let h = s.snapshot().history;
+    assert_eq!(h.times, [0.25 + H, 0.25 + 0.5 * H]);
+    assert!(h.rates.iter().all(|u| u.len() == s.state().len() - 2));
+    assert_eq!(&h.rates[0][..], s.workspace().film_rates());
+}
