@@ -73,6 +73,73 @@ const ROUNDING: f64 = 1e-12;
 fn assert_close(a: &Simulator, b: &Simulator, what: &str) {
     let g = gap(a, b);
     assert!(g < ROUNDING, "{what}: states differ by {g:e} (relative)");
+    // Relative to the account's largest term: some terms are rounding noise themselves.
+    let (ea, eb) = (energies(a), energies(b));
+    let scale = ea.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    for (i, (x, y)) in ea.iter().zip(&eb).enumerate() {
+        assert!(
+            (x - y).abs() <= ROUNDING * scale,
+            "{what}: energy term {i}: {x:e} against {y:e}"
+        );
+    }
+}
+
+fn energies(s: &Simulator) -> [f64; 7] {
+    let e = s.energy();
+    [
+        e.actuator,
+        e.joint_damping,
+        e.contact_damping,
+        e.drag,
+        e.inertia_change,
+        e.closure,
+        e.thrust,
+    ]
+}
+
+/// The integrated powers, in the energy account's order.
+fn powers(s: &mut Simulator) -> [f64; 7] {
+    let p = s.evaluate().unwrap().powers;
+    [
+        p.actuator,
+        p.joint_damping,
+        p.contact_damping,
+        p.drag,
+        p.inertia_change,
+        p.closure,
+        p.thrust,
+    ]
+}
+
+#[test]
+fn the_energy_account_integrates_the_powers() {
+    // Over one short step, each term grows by the trapezoid of its power at the step's ends
+    // (to a part in a thousand, against a step that is small for the motion).
+    for integrator in Integrator::ALL {
+        let mut s = sim(integrator);
+        s.set_swim_speed(0.1);
+        run_servo(&mut s, 0, 100, false);
+        let h = 1e-5;
+        let (e0, p0) = (energies(&s), powers(&mut s));
+        s.advance(h).unwrap();
+        let (e1, p1) = (energies(&s), powers(&mut s));
+        let mut checked = 0;
+        for i in 0..7 {
+            let (de, trap) = (e1[i] - e0[i], 0.5 * h * (p0[i] + p1[i]));
+            if p0[i].abs().max(p1[i].abs()) < 1e-12 {
+                continue;
+            }
+            checked += 1;
+            assert!(
+                (de - trap).abs() <= 1e-3 * trap.abs() + 1e-3 * h * p0[i].abs().max(p1[i].abs()),
+                "{integrator:?} term {i}: gained {de:e}, trapezoid {trap:e}"
+            );
+        }
+        assert!(
+            checked >= 4,
+            "{integrator:?}: only {checked} powers are not zero"
+        );
+    }
 }
 
 // Fails as of cacf21b: evaluate_into() does not record its film rates in the RateHistory,
