@@ -512,3 +512,30 @@ fn no_solve_is_recorded_before_the_first_step() {
     assert!(h.rates.iter().all(|u| u.len() == s.state().len() - 2));
     assert_eq!(&h.rates[0][..], s.workspace().film_rates());
 }
+
+#[test]
+fn a_history_time_that_is_nan_is_no_solve_recorded() {
+    // A saved state may carry a NaN time with rates (the FMU's bytes allow it): the rates at a
+    // NaN time are not extrapolated from, as with no history at all.
+    for integrator in [Integrator::RkGill, Integrator::Dopri5] {
+        let mut s = sim(integrator);
+        run_servo(&mut s, 0, 60, false);
+        let snap = s.snapshot();
+        let mut odd = snap.history.clone();
+        odd.times[0] = f64::NAN;
+        let (mut a, mut b) = (sim(integrator), sim(integrator));
+        a.restore(&Snapshot {
+            history: odd,
+            ..snap.clone()
+        })
+        .unwrap();
+        b.restore(&Snapshot {
+            history: RateHistory::empty(),
+            ..snap
+        })
+        .unwrap();
+        run_servo(&mut a, 60, 20, false);
+        run_servo(&mut b, 60, 20, false);
+        assert_eq!(bits(&a), bits(&b), "{integrator:?}");
+    }
+}
