@@ -539,3 +539,24 @@ fn a_history_time_that_is_nan_is_no_solve_recorded() {
         assert_eq!(bits(&a), bits(&b), "{integrator:?}");
     }
 }
+
+#[test]
+fn set_params_switches_the_integrator() {
+    // From the initial state: switching then stepping is stepping with the other method.
+    for (from, to) in [
+        (Integrator::RkGill, Integrator::Dopri5),
+        (Integrator::Dopri5, Integrator::Rk4),
+    ] {
+        let (mut switched, mut direct) = (sim(from), sim(to));
+        switched
+            .set_params(Params {
+                integrator: to,
+                ..Params::default()
+            })
+            .unwrap();
+        run_servo(&mut switched, 0, 20, false);
+        run_servo(&mut direct, 0, 20, false);
+        assert_eq!(bits(&switched), bits(&direct), "{from:?} to {to:?}");
+        assert_eq!(switched.stats(), direct.stats());
+    }
+}
