@@ -560,3 +560,24 @@ fn set_params_switches_the_integrator() {
         assert_eq!(switched.stats(), direct.stats());
     }
 }
+
+#[test]
+fn a_snapshot_of_another_length_is_refused_and_changes_nothing() {
+    let mut s = sim(Integrator::RkGill);
+    run_servo(&mut s, 0, 10, false);
+    let good = s.snapshot();
+    let mut short_y = good.clone();
+    short_y.y.pop();
+    let mut short_warm = good.clone();
+    short_warm.warm.pop();
+    for bad in [short_y, short_warm] {
+        let mut t = sim(Integrator::RkGill);
+        let before = t.snapshot();
+        assert!(t.restore(&bad).is_err());
+        assert_eq!(bits(&t), {
+            let mut u = sim(Integrator::RkGill);
+            u.restore(&before).unwrap();
+            bits(&u)
+        });
+    }
+}
