@@ -67,7 +67,8 @@ fn stages(integrator: Integrator) -> u64 {
     }
 }
 
-/// Rounding-level agreement: the warm start of a rate solve differs (see the ignored test).
+/// Rounding-level agreement, where the warm start of a rate solve differs (an input or state
+/// changed after `evaluate()` moved it).
 const ROUNDING: f64 = 1e-12;
 
 fn assert_close(a: &Simulator, b: &Simulator, what: &str) {
@@ -142,14 +143,11 @@ fn the_energy_account_integrates_the_powers() {
     }
 }
 
-// Fails as of cacf21b: evaluate_into() does not record its film rates in the RateHistory,
-// which the step's own first stage does, so the last stage of the step after evaluate()
-// starts Newton from another warm start (the last solution instead of the extrapolation
-// through t and t + h/2) and the results differ in the last bits (state at 1e-16 relative
-// after 50 steps, the energy account at once). Recording the evaluation in the history
-// (`self.history.record(self.t, 1e-6 * dt, film_rates)` in evaluate_into) makes it pass.
+/// A test found this false at first: `evaluate_into` did not record its film rates into the
+/// warm-start history, which the step's own first stage does, so the last stage after
+/// `evaluate()` started Newton elsewhere and the results differed in the last bits. It now
+/// warm-starts and records as the first stage would.
 #[test]
-#[ignore = "claim false: evaluate() does not record into the warm-start history"]
 fn a_step_after_evaluate_gives_the_same_bits_with_one_evaluation_fewer() {
     for integrator in Integrator::ALL {
         let (mut plain, mut read) = (sim(integrator), sim(integrator));
