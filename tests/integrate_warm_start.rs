@@ -568,7 +568,10 @@ fn a_snapshot_of_another_length_is_refused_and_changes_nothing() {
     short_y.y.pop();
     let mut short_warm = good.clone();
     short_warm.warm.pop();
-    for bad in [short_y, short_warm] {
+    let mut short_history = good.clone();
+    assert!(!short_history.history.rates[1].is_empty());
+    short_history.history.rates[1].pop();
+    for bad in [short_y, short_warm, short_history] {
         let mut t = sim(Integrator::RkGill);
         let before = t.snapshot();
         assert!(t.restore(&bad).is_err());

@@ -688,7 +688,13 @@ impl Simulator {
 
     /// Restores a snapshot taken from a simulator of the same refinement.
     pub fn restore(&mut self, s: &Snapshot) -> Result<(), ParamError> {
-        if s.y.len() != self.y.len() || s.warm.len() != self.ws.film_rates().len() {
+        let nj = self.ws.film_rates().len();
+        let history_fits = s
+            .history
+            .rates
+            .iter()
+            .all(|u| u.is_empty() || u.len() == nj);
+        if s.y.len() != self.y.len() || s.warm.len() != nj || !history_fits {
             return Err(ParamError {
                 field: "snapshot".into(),
                 value: format!("{} states", s.y.len()),
