@@ -915,6 +915,33 @@ mod tests {
         }
     }
 
+    /// The counters: solves, their rows, factorisations (at least one a solve from a cold
+    /// start) and simplified-Newton steps.
+    #[test]
+    fn the_counters_count_solves_rows_and_factorisations() {
+        let mut s = problem();
+        let nj = s.joints();
+        for j in 0..nj {
+            let x = j as f64;
+            s.g[j] = 1.0 + 0.3 * x;
+            s.g[nj + j] = (0.9 * x).cos();
+            s.g[2 * nj + j] = 0.1 * x * x - 0.5;
+        }
+        s.rhs = [1e-3, -2e-3, 5e-4];
+        let rows = s.rows.len() as u64;
+        for k in 1..=3u64 {
+            s.u.fill(0.0);
+            s.solve().unwrap();
+            assert_eq!((s.total_solves, s.total_rows), (k, k * rows));
+            assert!(s.total_factorisations >= k, "{}", s.total_factorisations);
+            assert_eq!(s.total_iterations, s.total_factorisations);
+        }
+        assert!(
+            s.total_chord_steps > 0,
+            "no simplified-Newton step in three cold solves"
+        );
+    }
+
     /// The largest magnitude, NaN where any entry is NaN (wherever it sits).
     #[test]
     fn amax_is_the_largest_magnitude_and_propagates_nan() {
