@@ -270,10 +270,14 @@ fn a_warm_start_at_the_solution_takes_one_iteration_and_a_bad_one_is_reset() {
 }
 
 #[test]
-fn warm_started_newton_takes_about_two_iterations_per_evaluation() {
-    // Along the chapter's run the warm start is the previous stage's rates: about two
-    // iterations per evaluation (measured: 2.03 at 3.14 gf cm^2, 2.48 at 314), the second
-    // ending on a step that is rounding noise. A solve that iterates on past that shows here.
+fn warm_started_newton_takes_about_one_factorisation_per_evaluation() {
+    // Along the chapter's run the warm start is extrapolated from the last stages' rates: about
+    // one Newton factorisation per solve (measured: 1.013 at 3.14 gf cm^2, 1.010 at 314), the
+    // convergence then checked, and the last digits gained, by simplified-Newton steps with
+    // that factorisation (0.89 and 1.43 a solve). Before the simplified-Newton check and the
+    // extrapolation: 2.03 and 2.48 factorisations, the second ending on a step that was
+    // rounding noise. A solve that refactors where it need not, skips the check, or iterates
+    // on past the tolerance shows here.
     for ei in [PROTOTYPE_EI_GFCM2, 314.0] {
         let servo = Servo::default();
         let mut sim = Simulator::new(Params::with_ei_gfcm2(ei), 1).unwrap();
@@ -283,12 +287,23 @@ fn warm_started_newton_takes_about_two_iterations_per_evaluation() {
             sim.set_input(servo.torque(t, sim.state()[0], sim.state()[1]));
             sim.advance(1e-3).unwrap();
         }
-        let per_eval =
-            sim.workspace().solver.total_iterations as f64 / sim.stats().evaluations as f64;
-        eprintln!("EI {ei}: {per_eval:.3} Newton iterations per evaluation");
+        let s = &sim.workspace().solver;
+        let per_eval = s.total_iterations as f64 / sim.stats().evaluations as f64;
+        let solves = s.total_solves as f64;
+        let (factorisations, chords) = (
+            s.total_factorisations as f64 / solves,
+            s.total_chord_steps as f64 / solves,
+        );
+        eprintln!(
+            "EI {ei}: {per_eval:.3} Newton iterations per evaluation; per solve {factorisations:.3} factorisations, {chords:.3} simplified-Newton steps"
+        );
         assert!(
-            per_eval < 2.6,
-            "EI {ei}: {per_eval} iterations per evaluation"
+            per_eval < 1.1 && factorisations < 1.1,
+            "EI {ei}: {per_eval} iterations per evaluation, {factorisations} factorisations a solve"
+        );
+        assert!(
+            (0.5..2.0).contains(&chords),
+            "EI {ei}: {chords} simplified-Newton steps a solve"
         );
     }
 }

@@ -937,8 +937,9 @@ mod tests {
             assert_eq!(s.total_iterations, s.total_factorisations);
         }
         assert!(
-            s.total_chord_steps > 0,
-            "no simplified-Newton step in three cold solves"
+            (1..100).contains(&s.total_chord_steps),
+            "{} simplified-Newton steps in three cold solves",
+            s.total_chord_steps
         );
     }
 
