@@ -517,9 +517,7 @@ impl RateSolver {
             // The Newton decrement two ways: -grad . du, and du^T H du = b |du|^2 +
             // sum_r w_r (a_r . du)^2 (a sum of squares, free of cancellation). They are equal
             // in exact arithmetic (G du = 0); where they are not, du is rounding noise.
-            let du = std::mem::replace(&mut self.du, DVector::zeros(0));
-            self.row_values(&du, true);
-            self.du = du;
+            self.step_row_values();
             let slope = dot(self.grad.as_slice(), self.du.as_slice());
             let dhd = self.b * dot(self.du.as_slice(), self.du.as_slice())
                 + self
@@ -530,16 +528,12 @@ impl RateSolver {
                     .map(|(w, z)| w * z * z)
                     .sum::<f64>();
             if step <= STEP_TOL * scale || (slope + dhd).abs() > DECREMENT_AGREEMENT * dhd {
-                axpy(1.0, self.du.as_slice(), self.u.as_mut_slice());
+                self.take_step(1.0);
                 self.finish();
                 return Ok(());
             }
             let t = self.line_search(slope);
-            axpy(t, self.du.as_slice(), self.u.as_mut_slice());
-            // The rows are linear in u: their values move by t dz.
-            for (z, dz) in self.value.iter_mut().zip(&self.dz).take(self.rows.len()) {
-                *z += t * dz;
-            }
+            self.take_step(t);
             self.forces_and_gradient();
             if t > 0.5 {
                 // A full step: go on with the factorisation just used (simplified Newton,
@@ -557,10 +551,8 @@ impl RateSolver {
                     last_step = step;
                     self.total_chord_steps += 1;
                     if step <= STEP_TOL * (1.0 + amax(self.u.as_slice())) {
-                        let du = std::mem::replace(&mut self.du, DVector::zeros(0));
-                        self.row_values(&du, true);
-                        axpy(1.0, du.as_slice(), self.u.as_mut_slice());
-                        self.du = du;
+                        self.step_row_values();
+                        self.take_step(1.0);
                         self.finish();
                         return Ok(());
                     }
@@ -569,13 +561,8 @@ impl RateSolver {
                         break;
                     }
                     previous = step;
-                    let du = std::mem::replace(&mut self.du, DVector::zeros(0));
-                    self.row_values(&du, true);
-                    axpy(1.0, du.as_slice(), self.u.as_mut_slice());
-                    self.du = du;
-                    for (z, dz) in self.value.iter_mut().zip(&self.dz).take(self.rows.len()) {
-                        *z += dz;
-                    }
+                    self.step_row_values();
+                    self.take_step(1.0);
                     self.forces_and_gradient();
                 }
             }
@@ -832,18 +819,31 @@ impl RateSolver {
         }
     }
 
-    /// Row values and forces at the final `u`, once the last step `du` (whose row values
-    /// are in `dz`) has been added to it: the rows are linear in u.
+    /// The row values of the step `du` into `dz`.
+    fn step_row_values(&mut self) {
+        let du = std::mem::replace(&mut self.du, DVector::zeros(0));
+        self.row_values(&du, true);
+        self.du = du;
+    }
+
+    /// `u += t du`, and the row values with it (the rows are linear in u: they move by
+    /// `t dz`, with the step's row values in `dz`).
+    fn take_step(&mut self, t: f64) {
+        axpy(t, self.du.as_slice(), self.u.as_mut_slice());
+        for (z, dz) in self.value.iter_mut().zip(&self.dz).take(self.rows.len()) {
+            *z += t * dz;
+        }
+    }
+
+    /// The row forces at the final `u` (its row values in `value`).
     fn finish(&mut self) {
         let nr = self.rows.len();
-        for (((row, z), dz), f) in self
+        for ((row, z), f) in self
             .rows
             .iter()
-            .zip(&mut self.value[..nr])
-            .zip(&self.dz[..nr])
+            .zip(&self.value[..nr])
             .zip(&mut self.force[..nr])
         {
-            *z += dz;
             *f = row_law(self.drag_c, self.penalty, row, *z).0;
         }
     }
