@@ -180,6 +180,27 @@ pub struct Simulator {
     history: RateHistory,
 }
 
+/// The derivative `k` of one integration stage at time and vector `(t, y)` (state and
+/// energy terms): the rate solve warm-started from `history`, its rates recorded there, and
+/// the integrated energy terms (every power but the stored energy's rate). Every stage, and
+/// [`Simulator::evaluate_into`], evaluates through this.
+fn stage(
+    model: &Model,
+    history: &mut RateHistory,
+    inputs: Inputs,
+    ws: &mut Workspace,
+    (t, y): (f64, &[f64]),
+    k: &mut [f64],
+) -> Result<(), ModelError> {
+    let ns = model.state_len();
+    let same = same_time(&model.params);
+    history.predict(t, same, ws.solver.u.as_mut_slice());
+    derivatives(model, &y[..ns], inputs, ws, &mut k[..ns])?;
+    history.record(t, same, ws.film_rates());
+    k[ns..].copy_from_slice(&Energy::rates(&ws.powers));
+    Ok(())
+}
+
 /// Stage times closer than this are one time for the warm-start history: a millionth of the
 /// internal step (stage times differ by tenths of a step).
 fn same_time(p: &Params) -> f64 {
@@ -405,16 +426,18 @@ impl Simulator {
         self.stats.evaluations += 1;
         let inputs = self.inputs();
         self.first_stage_valid = false;
-        // As the next step's first stage would: the warm start from the history, and the
-        // rates into it (the step then goes on the same whether this ran or not).
-        let same = same_time(&self.model.params);
-        self.history
-            .predict(self.t, same, self.ws.solver.u.as_mut_slice());
-        derivatives(&self.model, &self.y[..ns], inputs, &mut self.ws, dy)
-            .map_err(|cause| SimError::Model { t: self.t, cause })?;
-        self.history.record(self.t, same, self.ws.film_rates());
-        self.first_stage[..ns].copy_from_slice(&dy[..ns]);
-        self.first_stage[ns..].copy_from_slice(&Energy::rates(&self.ws.powers));
+        // Through the step's own stage evaluation: the step then goes on the same, bit for
+        // bit, whether this ran or not.
+        stage(
+            &self.model,
+            &mut self.history,
+            inputs,
+            &mut self.ws,
+            (self.t, &self.y),
+            &mut self.first_stage,
+        )
+        .map_err(|cause| SimError::Model { t: self.t, cause })?;
+        dy.copy_from_slice(&self.first_stage[..ns]);
         self.first_stage_valid = true;
         Ok(&self.ws)
     }
@@ -522,7 +545,6 @@ impl Simulator {
 
     /// One internal step attempt of size h from the current state into `y_new`/`err`.
     fn attempt(&mut self, h: f64) -> Result<(), SimError> {
-        let ns = self.model.state_len();
         let Simulator {
             model,
             ws,
@@ -540,15 +562,9 @@ impl Simulator {
             ..
         } = self;
         let inputs = Inputs::new(*input, *swim_speed);
-        let same = same_time(&model.params);
         let mut f = |ts: f64, yy: &[f64], dy: &mut [f64]| -> Result<(), ModelError> {
             stats.evaluations += 1;
-            history.predict(ts, same, ws.solver.u.as_mut_slice());
-            derivatives(model, &yy[..ns], inputs, ws, &mut dy[..ns])?;
-            history.record(ts, same, ws.film_rates());
-            // The integrated terms: all but the stored energy's rate.
-            dy[ns..].copy_from_slice(&Energy::rates(&ws.powers));
-            Ok(())
+            stage(model, history, inputs, ws, (ts, yy), dy)
         };
         let first = first_stage_valid.then_some(&first_stage[..]);
         rk.step(&mut f, *t, y, h, first, y_new, err)
