@@ -9,7 +9,8 @@
 //! side by side, the right chain in lane 0 and the left in lane 1 of every quantity
 //! (`[f64; 2]`): each operation is then one packed instruction for both chains, and the two
 //! dependency chains overlap. The shorter chain is padded at its tip with joints of zero
-//! features and zero inertia, which change nothing: their `U` and `1/D` are zero.
+//! features and zero inertia, which change nothing: their `U` is zero, and their `1/D` (one)
+//! multiplies only zeros.
 
 /// One quantity for both chains: lane 0 the right chain, lane 1 the left.
 type L2 = [f64; 2];
@@ -45,7 +46,7 @@ pub struct ChainPair {
     q: Vec<Sym2>,
     /// `U_k = A_k phi_k` with the articulated matrix `A_k` (zero at padding).
     u: Vec<[L2; 3]>,
-    /// `1 / D_k`, `D_k = b + phi_k . U_k` (zero at padding).
+    /// `1 / D_k`, `D_k = b + phi_k . U_k` (one at padding).
     inv_d: Vec<L2>,
     /// Whether a lane's joint k is a film joint (false at padding).
     real: Vec<[bool; 2]>,
@@ -140,13 +141,17 @@ impl ChainPair {
                 add(bb, mul(p[0], uk[0])),
                 add(mul(p[1], uk[1]), mul(p[2], uk[2])),
             );
-            let mut id = [0.0; 2];
+            // Both lanes in one packed division, without a branch: a padding joint divides
+            // by one (its U is zero, so its 1/D multiplies only zeros), and only the film
+            // joints' pivots are checked.
+            let mut dd = [1.0; 2];
             for l in 0..2 {
+                bad |= real[l] & !(d[l] > 0.0 && d[l].is_finite());
                 if real[l] {
-                    bad |= !(d[l] > 0.0 && d[l].is_finite());
-                    id[l] = 1.0 / d[l];
+                    dd[l] = d[l];
                 }
             }
+            let id = [1.0 / dd[0], 1.0 / dd[1]];
             let w = [mul(uk[0], id), mul(uk[1], id), mul(uk[2], id)];
             art[0] = sub(art[0], mul(w[0], uk[0]));
             art[1] = sub(art[1], mul(w[0], uk[1]));
@@ -154,7 +159,7 @@ impl ChainPair {
             art[3] = sub(art[3], mul(w[1], uk[1]));
             art[4] = sub(art[4], mul(w[1], uk[2]));
             art[5] = sub(art[5], mul(w[2], uk[2]));
-            // At padding U_k is zero already (zero features); so is 1/D_k.
+            // At padding U_k is zero already (zero features).
             *uo = uk;
             *io = id;
         }

@@ -110,14 +110,18 @@ fn dot3(a: &[f64; 3], b: &[f64; 3]) -> f64 {
 /// `max |v_i|` (0 for an empty slice), NaN if any entry is NaN.
 #[inline]
 fn amax(v: &[f64]) -> f64 {
-    v.iter().fold(0.0f64, |m, x| {
+    // Branch-free (a max instruction and an unordered compare an entry), NaN kept apart.
+    let (mut m, mut nan) = (0.0f64, false);
+    for x in v {
         let a = x.abs();
-        if a > m || a.is_nan() {
-            a
-        } else {
-            m
-        }
-    })
+        m = if a > m { a } else { m };
+        nan |= a.is_nan();
+    }
+    if nan {
+        f64::NAN
+    } else {
+        m
+    }
 }
 
 /// `a . b`.
@@ -218,6 +222,11 @@ pub struct RateSolver {
     /// Rows of every solve since construction (links and touching joints).
     pub total_rows: u64,
     // scratch
+    /// Per row, the index of its last joint in `prefix` and `bucket`, or `nj` for a row no
+    /// joint rate moves (the zero prefix past the joints, and a bucket nothing reads): the
+    /// row passes then need no branch. Set with the gradient at the start of every solve
+    /// (and by [`RateSolver::objective`]).
+    slot: Vec<usize>,
     /// The factorisation is the one of [`RateSolver::prepare_tangent`] at the solution.
     tangent_ready: bool,
     /// `H^-1 G^T` (in `rhs4`'s last three columns) and the Schur complement's factorisation
@@ -270,13 +279,14 @@ impl RateSolver {
             total_rows: 0,
             tangent_ready: false,
             kkt_ready: false,
+            slot: vec![0; max_rows],
             weight: vec![0.0; max_rows],
             slope: vec![0.0; max_rows],
             dz: vec![0.0; max_rows],
             grad: DVector::zeros(nj),
             du: DVector::zeros(nj),
-            prefix: vec![[0.0; 3]; nj],
-            bucket: vec![[0.0; 3]; nj],
+            prefix: vec![[0.0; 3]; nj + 1],
+            bucket: vec![[0.0; 3]; nj + 1],
             chains: ChainPair::new(nj, split),
             rhs4: vec![[0.0; 4]; nj],
             rhs1: vec![[0.0; 1]; nj],
@@ -303,6 +313,23 @@ impl RateSolver {
             "rate solver row capacity exceeded"
         );
         self.rows.push(row);
+    }
+
+    /// Each row's `slot` from its last joint (see the field).
+    ///
+    /// # Panics
+    /// If a row's last joint is not a film joint.
+    fn set_slots(&mut self) {
+        let nj = self.nj;
+        for (s, row) in self.slot.iter_mut().zip(&self.rows) {
+            *s = match row.last {
+                Some(k) => {
+                    assert!(k < nj, "row ends at joint {k} of {nj}");
+                    k
+                }
+                None => nj,
+            };
+        }
     }
 
     /// The chain (as a film-index range) that joint `j` belongs to.
@@ -337,6 +364,7 @@ impl RateSolver {
             self.split,
             &self.phi,
             &self.rows,
+            &self.slot,
             v.as_slice(),
             &mut self.prefix,
             out,
@@ -346,6 +374,7 @@ impl RateSolver {
     /// Phi at the rates `v` (the function the solution minimises; for tests: the solution
     /// must be the smallest value among the rates that satisfy the closure).
     pub fn objective(&mut self, v: &DVector<f64>) -> f64 {
+        self.set_slots();
         self.row_values(v, true);
         let mut phi = 0.5 * self.b * v.dot(v)
             + self
@@ -378,20 +407,23 @@ impl RateSolver {
         let nj = self.nj;
         let (g0, rest) = self.g.split_at(nj);
         let (g1, g2) = rest.split_at(nj);
-        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
-        let m = [
-            dot(g0, g0),
-            dot(g0, g1),
-            dot(g0, g2),
-            dot(g1, g1),
-            dot(g1, g2),
-            dot(g2, g2),
-        ];
-        let u = self.u.as_slice();
+        // G G^T (its upper triangle) and G u in one pass over the joints.
+        let (mut m, mut gu) = ([0.0; 6], [0.0; 3]);
+        for (((&a, &b), &c), &uj) in g0.iter().zip(g1).zip(g2).zip(self.u.as_slice()) {
+            m = [
+                m[0] + a * a,
+                m[1] + a * b,
+                m[2] + a * c,
+                m[3] + b * b,
+                m[4] + b * c,
+                m[5] + c * c,
+            ];
+            gu = [gu[0] + a * uj, gu[1] + b * uj, gu[2] + c * uj];
+        }
         let r = [
-            dot(g0, u) - self.rhs[0],
-            dot(g1, u) - self.rhs[1],
-            dot(g2, u) - self.rhs[2],
+            gu[0] - self.rhs[0],
+            gu[1] - self.rhs[1],
+            gu[2] - self.rhs[2],
         ];
         let y = ldl3_solve(&ldl3(&m).ok_or(RateError::SingularClosure)?, r);
         for (((uj, a), b), c) in self.u.iter_mut().zip(g0).zip(g1).zip(g2) {
@@ -590,6 +622,7 @@ impl RateSolver {
 
     /// Row values, forces and force slopes at `u`, and the gradient of Phi into `grad`.
     fn gradient(&mut self) {
+        self.set_slots();
         let u = std::mem::replace(&mut self.u, DVector::zeros(0));
         self.row_values(&u, false);
         self.u = u;
@@ -604,9 +637,10 @@ impl RateSolver {
     fn forces_and_gradient(&mut self) {
         self.bucket.fill([0.0; 3]);
         let nr = self.rows.len();
-        for (((row, &z), f), w) in self
+        for ((((row, &k), &z), f), w) in self
             .rows
             .iter()
+            .zip(&self.slot)
             .zip(&self.value[..nr])
             .zip(&mut self.force[..nr])
             .zip(&mut self.slope[..nr])
@@ -614,12 +648,10 @@ impl RateSolver {
             let (force, slope) = row_law(self.drag_c, self.penalty, row, z);
             *f = force;
             *w = slope;
-            if let Some(k) = row.last {
-                let c = &mut self.bucket[k];
-                c[0] += force * row.psi[0];
-                c[1] += force * row.psi[1];
-                c[2] += force * row.psi[2];
-            }
+            let c = &mut self.bucket[k];
+            c[0] += force * row.psi[0];
+            c[1] += force * row.psi[1];
+            c[2] += force * row.psi[2];
         }
         // grad_j = b u_j + kappa_j + phi_j . (sum of f psi over rows reaching j).
         let b = self.b;
@@ -860,11 +892,13 @@ fn row_law(drag_c: f64, penalty: Penalty, row: &Row, z: f64) -> (f64, f64) {
 }
 
 /// Values `a_r . v` of every row (without offsets) into `out`: prefix sums of `v_j phi_j`
-/// per chain (into `prefix`), then one dot product per row.
+/// per chain (into `prefix`, whose entry past the joints stays zero), then one dot product
+/// per row with the prefix at its `slot`.
 fn row_values_into(
     split: usize,
     phi: &[[f64; 3]],
     rows: &[Row],
+    slot: &[usize],
     v: &[f64],
     prefix: &mut [[f64; 3]],
     out: &mut [f64],
@@ -880,8 +914,8 @@ fn row_values_into(
             *pre = s;
         }
     }
-    for (o, row) in out.iter_mut().zip(rows) {
-        *o = row.last.map_or(0.0, |k| dot3(&prefix[k], &row.psi));
+    for ((o, row), &k) in out.iter_mut().zip(rows).zip(slot) {
+        *o = dot3(&prefix[k], &row.psi);
     }
 }
 
@@ -1058,6 +1092,22 @@ mod tests {
             });
         }
         s
+    }
+
+    /// A row whose last joint is past the film's joints is refused, not read as a row no
+    /// joint moves.
+    #[test]
+    #[should_panic(expected = "row ends at joint 7 of 7")]
+    fn a_row_past_the_joints_is_refused() {
+        let mut s = problem();
+        s.push_row(Row {
+            kind: RowKind::Drag,
+            last: Some(7),
+            psi: [1.0, 0.0, 0.0],
+            offset: 0.0,
+            depth: 0.0,
+        });
+        let _ = s.solve();
     }
 
     /// `Phi'(t)` along a direction is the derivative of `Phi(u + t du)`, and the line search
