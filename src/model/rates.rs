@@ -1107,7 +1107,8 @@ mod tests {
             offset: 0.0,
             depth: 0.0,
         });
-        let _ = s.solve();
+        let u = s.u.clone();
+        s.objective(&u);
     }
 
     /// `Phi'(t)` along a direction is the derivative of `Phi(u + t du)`, and the line search
