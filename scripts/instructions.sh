@@ -40,3 +40,17 @@ for what in evaluation step experiment; do
         echo "| $label | $m | $(( (b - a) / n )) |"
     done
 done
+# What those instructions are at m = 1 (scripts/flops.py): the flops executed, beside
+# examples/floor.rs's count of the flops an evaluation must do, and the instructions around them.
+if command -v objdump >/dev/null 2>&1; then
+    n=500
+    for k in $n $((2 * n)); do
+        valgrind --tool=callgrind --dump-instr=yes --callgrind-out-file="$out/cgi$k" \
+            "$bin" experiment 1 "$k" >/dev/null 2>&1
+    done
+    echo
+    echo "One step of the chapter's experiment at m = 1 (four evaluations), by instruction:"
+    python3 scripts/flops.py "$out/cgi$n" "$out/cgi$((2 * n))" "$n" 15
+else
+    skip "flops executed (scripts/flops.py)" binutils
+fi

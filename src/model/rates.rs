@@ -352,23 +352,16 @@ impl RateSolver {
         }
     }
 
-    /// Values `a_r . v` of every row (without offsets) into `dz` (`out_dz`) or `value`, in
-    /// O(n + rows).
+    /// In O(n + rows): the rows' rates `a_r . v` along `v` into `dz` (`out_dz`), or their
+    /// values at `v`, `a_r . v` plus the offsets, into `value`.
     fn row_values(&mut self, v: &DVector<f64>, out_dz: bool) {
-        let out = if out_dz {
-            &mut self.dz
+        let (split, phi, rows, slot) = (self.split, &self.phi, &self.rows, &self.slot);
+        let (v, prefix) = (v.as_slice(), &mut self.prefix);
+        if out_dz {
+            row_values_into::<false>(split, phi, rows, slot, v, prefix, &mut self.dz);
         } else {
-            &mut self.value
-        };
-        row_values_into(
-            self.split,
-            &self.phi,
-            &self.rows,
-            &self.slot,
-            v.as_slice(),
-            &mut self.prefix,
-            out,
-        );
+            row_values_into::<true>(split, phi, rows, slot, v, prefix, &mut self.value);
+        }
     }
 
     /// Phi at the rates `v` (the function the solution minimises; for tests: the solution
@@ -426,7 +419,7 @@ impl RateSolver {
             gu[2] - self.rhs[2],
         ];
         let y = ldl3_solve(&ldl3(&m).ok_or(RateError::SingularClosure)?, r);
-        for (((uj, a), b), c) in self.u.iter_mut().zip(g0).zip(g1).zip(g2) {
+        for (((uj, a), b), c) in self.u.as_mut_slice().iter_mut().zip(g0).zip(g1).zip(g2) {
             *uj -= a * y[0] + b * y[1] + c * y[2];
         }
         Ok(())
@@ -609,7 +602,7 @@ impl RateSolver {
     /// factorisation: `H du + G^T mu = -grad`, `G du = 0`. Returns `max |du|`.
     fn newton_direction(&mut self) -> Result<f64, RateError> {
         let mut du = std::mem::replace(&mut self.du, DVector::zeros(0));
-        du.copy_from(&self.grad);
+        du.as_mut_slice().copy_from_slice(self.grad.as_slice());
         let mu = self.solve_kkt(du.as_mut_slice(), [0.0; 3]);
         self.du = du;
         self.mu = mu?;
@@ -626,9 +619,6 @@ impl RateSolver {
         let u = std::mem::replace(&mut self.u, DVector::zeros(0));
         self.row_values(&u, false);
         self.u = u;
-        for (z, row) in self.value.iter_mut().zip(&self.rows) {
-            *z += row.offset;
-        }
         self.forces_and_gradient();
     }
 
@@ -891,10 +881,10 @@ fn row_law(drag_c: f64, penalty: Penalty, row: &Row, z: f64) -> (f64, f64) {
     }
 }
 
-/// Values `a_r . v` of every row (without offsets) into `out`: prefix sums of `v_j phi_j`
-/// per chain (into `prefix`, whose entry past the joints stays zero), then one dot product
-/// per row with the prefix at its `slot`.
-fn row_values_into(
+/// Values `a_r . v` of every row into `out`, plus the row's offset with `OFFSET`: prefix sums
+/// of `v_j phi_j` per chain (into `prefix`, whose entry past the joints stays zero), then one
+/// dot product per row with the prefix at its `slot`.
+fn row_values_into<const OFFSET: bool>(
     split: usize,
     phi: &[[f64; 3]],
     rows: &[Row],
@@ -915,7 +905,8 @@ fn row_values_into(
         }
     }
     for ((o, row), &k) in out.iter_mut().zip(rows).zip(slot) {
-        *o = dot3(&prefix[k], &row.psi);
+        let z = dot3(&prefix[k], &row.psi);
+        *o = if OFFSET { z + row.offset } else { z };
     }
 }
 
