@@ -30,7 +30,12 @@ for what in evaluation step experiment; do
             step) n=200 ;;
             experiment) n=500 ;;
         esac
-        [ "$m" = 16 ] && n=$((n / 10))
+        # Evaluations and steps are at one state, so fewer repetitions at m = 16 count the same;
+        # the experiment's steps are counted over the same window (steps N to 2N) at both m,
+        # since the run's early transient costs more a step than its steady swing.
+        if [ "$m" = 16 ] && [ "$what" != experiment ]; then
+            n=$((n / 10))
+        fi
         a=$(count "$what" "$m" "$n")
         b=$(count "$what" "$m" $((2 * n)))
         case "$what" in
