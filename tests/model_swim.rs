@@ -91,8 +91,10 @@ fn servo_fingerprint(swim: Option<f64>) -> u64 {
 /// changes it. First recorded on the commit before the swim speed existed (84d9aed), which
 /// the swimming speed left unchanged to the bit; recorded again after the faster rate solve
 /// (the simplified-Newton check, the extrapolated warm start, both chains in packed lanes),
-/// which moves results at rounding level, within every test's tolerance.
-const STILL_WATER_FINGERPRINT: u64 = 0x21e7_ded5_4d22_3fd8;
+/// which moves results at rounding level, within every test's tolerance; and again when the
+/// contact's end caps took `sqrt(u^2 + v^2)` instead of `hypot` and one reciprocal of r
+/// instead of divisions by r, r^3 and r^5 (the arithmetic changed in the last bits).
+const STILL_WATER_FINGERPRINT: u64 = 0x5e00_13e6_595d_eb02;
 
 #[test]
 fn at_swim_speed_zero_every_bit_is_as_before() {

@@ -65,44 +65,43 @@ fn stadium<const SECOND: bool>(s: f64, v: f64, fin_length: f64, h: f64) -> Local
             d_vv: 0.0,
         };
     };
-    // u > 0 strictly here (s > L implies s - L > 0 in floating point), so r > 0.
-    let r = u.hypot(v);
+    // u > 0 strictly here (s > L implies s - L > 0 in floating point), so r > 0. |u| and |v|
+    // are lengths of the order of the fin (far from overflow or underflow when squared), so
+    // r is the plain square root rather than `hypot`, and each law divides once, by r.
+    let (u2, v2) = (u * u, v * v);
+    let r = (u2 + v2).sqrt();
+    let inv_r = 1.0 / r;
     // g(u, v) with D = h - g, and g's derivatives in (u, v).
     let (g, g_u, g_v, second) = if v >= 0.0 {
-        // Own side: the round cap, g = r.
+        // Own side: the round cap, g = r; its Hessian is (v^2, -u v, u^2) / r^3.
         let g = r;
-        let second = || {
-            let r3 = r * r * r;
-            (v * v / r3, -u * v / r3, u * u / r3)
-        };
         let (g_uu, g_uv, g_vv) = if SECOND || h - g > 0.0 {
-            second()
+            let inv_r3 = inv_r * inv_r * inv_r;
+            (v2 * inv_r3, -u * v * inv_r3, u2 * inv_r3)
         } else {
             (0.0, 0.0, 0.0)
         };
-        (g, u / r, v / r, (g_uu, g_uv, g_vv))
+        (g, u * inv_r, v * inv_r, (g_uu, g_uv, g_vv))
     } else {
-        // Far side (v < 0, so r > 0): g = (u^2 - v^2) / r = r cos 2a.
-        let (u2, v2) = (u * u, v * v);
-        let r3 = r * r * r;
-        let g = (u2 - v2) / r;
-        let second = || {
-            let r5 = r3 * r * r;
-            (
-                3.0 * v2 * (v2 - u2) / r5,
-                3.0 * u * v * (u2 - v2) / r5,
-                3.0 * u2 * (v2 - u2) / r5,
-            )
-        };
+        // Far side (v < 0, so r > 0): g = (u^2 - v^2) / r = r cos 2a, with gradient
+        // (u (u^2 + 3 v^2), -v (3 u^2 + v^2)) / r^3 and Hessian 3 (v^2 (v^2 - u^2),
+        // u v (u^2 - v^2), u^2 (v^2 - u^2)) / r^5.
+        let inv_r3 = inv_r * inv_r * inv_r;
+        let g = (u2 - v2) * inv_r;
         let (g_uu, g_uv, g_vv) = if SECOND || h - g > 0.0 {
-            second()
+            let inv_r5 = inv_r3 * inv_r * inv_r;
+            (
+                3.0 * v2 * (v2 - u2) * inv_r5,
+                3.0 * u * v * (u2 - v2) * inv_r5,
+                3.0 * u2 * (v2 - u2) * inv_r5,
+            )
         } else {
             (0.0, 0.0, 0.0)
         };
         (
             g,
-            u * (u2 + 3.0 * v2) / r3,
-            -v * (3.0 * u2 + v2) / r3,
+            u * (u2 + 3.0 * v2) * inv_r3,
+            -v * (3.0 * u2 + v2) * inv_r3,
             (g_uu, g_uv, g_vv),
         )
     };
