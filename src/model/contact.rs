@@ -45,25 +45,18 @@ struct Local {
     d_vv: f64,
 }
 
-/// The stadium's penetration in fin-frame coordinates: `s` along the fin from the pivot, `v`
-/// across it toward the joint's own side. The second derivatives are computed only where
-/// `SECOND` holds or the joint touches (D > 0); they are zero otherwise.
+/// An end cap's penetration in fin-frame coordinates: `s` along the fin from the pivot, `v`
+/// across it toward the joint's own side, for a joint past either end (`s > L` or `s < 0`;
+/// the plate law, between the ends, is [`contact_geometry_along`]'s). The second derivatives
+/// are computed only where `SECOND` holds or the joint touches (D > 0); they are zero
+/// otherwise.
 #[inline(always)]
-fn stadium<const SECOND: bool>(s: f64, v: f64, fin_length: f64, h: f64) -> Local {
+fn end_cap<const SECOND: bool>(s: f64, v: f64, fin_length: f64, h: f64) -> Local {
     // Past the tip, u = s - L grows with s (du/ds = +1); behind the pivot u = -s (du/ds = -1).
     let (u, du_ds) = if s > fin_length {
         (s - fin_length, 1.0)
-    } else if s < 0.0 {
-        (-s, -1.0)
     } else {
-        return Local {
-            d: h - v,
-            d_s: 0.0,
-            d_v: -1.0,
-            d_ss: 0.0,
-            d_sv: 0.0,
-            d_vv: 0.0,
-        };
+        (-s, -1.0)
     };
     // u > 0 strictly here (s > L implies s - L > 0 in floating point), so r > 0. |u| and |v|
     // are lengths of the order of the fin (far from overflow or underflow when squared), so
@@ -135,7 +128,16 @@ fn contact_geometry_along<const SECOND: bool>(
 ) -> ContactGeom {
     // Unit vectors of s and v in the plane: grad s = e, grad v = w = sigma nn.
     let w = [-sigma * e[1], sigma * e[0]];
-    let loc = stadium::<SECOND>(dot(p, e), dot(p, w), fin_length, h);
+    let (s, v) = (dot(p, e), dot(p, w));
+    if (0.0..=fin_length).contains(&s) {
+        // The plate: D = h - v, so n = -grad_p D = w and the Hessian is zero.
+        return ContactGeom {
+            depth: h - v,
+            normal: w,
+            normal_jacobian: [[0.0; 2]; 2],
+        };
+    }
+    let loc = end_cap::<SECOND>(s, v, fin_length, h);
     let normal = [
         -(loc.d_s * e[0] + loc.d_v * w[0]),
         -(loc.d_s * e[1] + loc.d_v * w[1]),
