@@ -46,6 +46,18 @@ struct Sums {
 }
 
 impl Sums {
+    /// The sums of the first edge alone (traversed forward): its terms, without the `0 + x`
+    /// a start from zero would add (the same value except for the sign of a zero).
+    #[inline(always)]
+    fn first(e: &Edge) -> Self {
+        Sums {
+            a: e.a,
+            ad: e.ad,
+            s: e.s,
+            sd: e.sd,
+        }
+    }
+
     /// Adds the edge traversed forward.
     #[inline(always)]
     fn add(&mut self, e: &Edge) {
@@ -116,8 +128,7 @@ pub fn fluid_inertia(
     let mut rung = Edge::new(right[0], left[0], vr[0], vl[0]);
     for k in 0..n - 1 {
         let next = Edge::new(right[k + 1], left[k + 1], vr[k + 1], vl[k + 1]);
-        let mut sums = Sums::default();
-        sums.add(&Edge::new(right[k], right[k + 1], vr[k], vr[k + 1]));
+        let mut sums = Sums::first(&Edge::new(right[k], right[k + 1], vr[k], vr[k + 1]));
         sums.add(&next);
         sums.add(&Edge::new(left[k + 1], left[k], vl[k + 1], vl[k]));
         sums.sub(&rung);
@@ -127,8 +138,7 @@ pub fn fluid_inertia(
         rung = next;
     }
     // The apex triangle (Rn, Rn+1, Ln): its last edge is the rung Rn -> Ln backward.
-    let mut sums = Sums::default();
-    sums.add(&Edge::new(right[n - 1], right[n], vr[n - 1], vr[n]));
+    let mut sums = Sums::first(&Edge::new(right[n - 1], right[n], vr[n - 1], vr[n]));
     sums.add(&Edge::new(right[n], left[n - 1], vr[n], vl[n - 1]));
     sums.sub(&rung);
     let (m, md) = sums.moment();
