@@ -93,8 +93,10 @@ fn servo_fingerprint(swim: Option<f64>) -> u64 {
 /// (the simplified-Newton check, the extrapolated warm start, both chains in packed lanes),
 /// which moves results at rounding level, within every test's tolerance; and again when the
 /// contact's end caps took `sqrt(u^2 + v^2)` instead of `hypot` and one reciprocal of r
-/// instead of divisions by r, r^3 and r^5 (the arithmetic changed in the last bits).
-const STILL_WATER_FINGERPRINT: u64 = 0x5e00_13e6_595d_eb02;
+/// instead of divisions by r, r^3 and r^5 (the arithmetic changed in the last bits); and
+/// again when the fluid slices' sums became two triangles' (differences from a corner) instead
+/// of the shoelace sums over their edges (the same sums, rounded differently).
+const STILL_WATER_FINGERPRINT: u64 = 0xf8f5_d8ed_4911_5853;
 
 #[test]
 fn at_swim_speed_zero_every_bit_is_as_before() {
