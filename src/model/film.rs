@@ -165,17 +165,16 @@ pub fn film_kinematics(f: &FilmLayout, q: &[f64], kin: &mut Kinematics) {
         let (pts, phis) = (&mut pts[..=m], &mut phis[..m]);
         let mut phi = 0.0;
         let mut dir = [1.0, 0.0];
-        let mut p = base;
-        pts[0] = p;
-        for k in 0..m {
-            phi += angles[k];
-            phis[k] = phi;
-            let t = half_tan[k];
+        let [mut x, mut y] = base;
+        pts[0] = base;
+        let joints = angles.iter().zip(half_tan).zip(rest.iter().zip(rest_rot));
+        for ((pt, out), ((&a, &t), (&r, &rr))) in pts[1..].iter_mut().zip(phis).zip(joints) {
+            phi += a;
+            *out = phi;
             let t2 = t * t;
             let inv = 1.0 / (1.0 + t2);
             let mut rel = [(1.0 - t2) * inv, 2.0 * t * inv];
-            if rest[k] != 0.0 {
-                let rr = rest_rot[k];
+            if r != 0.0 {
                 rel = [
                     rr[0] * rel[0] - rr[1] * rel[1],
                     rr[0] * rel[1] + rr[1] * rel[0],
@@ -185,8 +184,9 @@ pub fn film_kinematics(f: &FilmLayout, q: &[f64], kin: &mut Kinematics) {
                 dir[0] * rel[0] - dir[1] * rel[1],
                 dir[0] * rel[1] + dir[1] * rel[0],
             ];
-            p = [p[0] + l * dir[0], p[1] + l * dir[1]];
-            pts[k + 1] = p;
+            x += l * dir[0];
+            y += l * dir[1];
+            *pt = [x, y];
         }
     };
     let (ht_right, ht_left) = kin.half_tan.split_at(n + 1);
