@@ -31,20 +31,25 @@ pub fn drag_links(f: &FilmLayout, kin: &Kinematics, out: &mut [DragLink]) {
     let inv_l = 1.0 / f.l;
     // Unit tangent of a link from its end points (the kinematics' own sin/cos).
     let tangent = |a: V2, b: V2| scale(inv_l, sub(b, a));
-    for (k, link) in out[..=n].iter_mut().enumerate() {
-        let t = tangent(kin.right[k], kin.right[k + 1]);
+    let (right, left) = out[..2 * n].split_at_mut(n + 1);
+    for (k, (link, ends)) in right
+        .iter_mut()
+        .zip(kin.right[..n + 2].windows(2))
+        .enumerate()
+    {
+        let t = tangent(ends[0], ends[1]);
         *link = DragLink {
-            mid: scale(0.5, add(kin.right[k], kin.right[k + 1])),
+            mid: scale(0.5, add(ends[0], ends[1])),
             n_out: [t[1], -t[0]],
             first_joint: 0,
             last_joint: k,
         };
     }
-    for k in 0..n - 1 {
+    for (k, (link, ends)) in left.iter_mut().zip(kin.left[..n].windows(2)).enumerate() {
         // Traversed downward: the traversal tangent is -t, turned clockwise is (-t_y, t_x).
-        let t = tangent(kin.left[k], kin.left[k + 1]);
-        out[n + 1 + k] = DragLink {
-            mid: scale(0.5, add(kin.left[k], kin.left[k + 1])),
+        let t = tangent(ends[0], ends[1]);
+        *link = DragLink {
+            mid: scale(0.5, add(ends[0], ends[1])),
             n_out: [-t[1], t[0]],
             first_joint: n + 1,
             last_joint: n + 1 + k,
