@@ -59,8 +59,9 @@ fn end_cap<const SECOND: bool>(s: f64, v: f64, fin_length: f64, h: f64) -> Local
         (-s, -1.0)
     };
     // u > 0 strictly here (s > L implies s - L > 0 in floating point), so r > 0. |u| and |v|
-    // are lengths of the order of the fin (far from overflow or underflow when squared), so
-    // r is the plain square root rather than `hypot`, and each law divides once, by r.
+    // are lengths of the order of the fin, whose squares neither overflow nor underflow (that
+    // would take a joint within 1e-154 m of a cap's centre, h deep), so r is the plain square
+    // root rather than `hypot`, and both laws take one reciprocal of r (r^3, r^5 from it).
     let (u2, v2) = (u * u, v * v);
     let r = (u2 + v2).sqrt();
     let inv_r = 1.0 / r;
