@@ -45,64 +45,57 @@ struct Local {
     d_vv: f64,
 }
 
-/// The stadium's penetration in fin-frame coordinates: `s` along the fin from the pivot, `v`
-/// across it toward the joint's own side. The second derivatives are computed only where
-/// `SECOND` holds or the joint touches (D > 0); they are zero otherwise.
+/// An end cap's penetration in fin-frame coordinates: `s` along the fin from the pivot, `v`
+/// across it toward the joint's own side, for a joint past either end (`s > L` or `s < 0`;
+/// the plate law, between the ends, is [`contact_geometry_along`]'s). The second derivatives
+/// are computed only where `SECOND` holds or the joint touches (D > 0); they are zero
+/// otherwise.
 #[inline(always)]
-fn stadium<const SECOND: bool>(s: f64, v: f64, fin_length: f64, h: f64) -> Local {
+fn end_cap<const SECOND: bool>(s: f64, v: f64, fin_length: f64, h: f64) -> Local {
     // Past the tip, u = s - L grows with s (du/ds = +1); behind the pivot u = -s (du/ds = -1).
     let (u, du_ds) = if s > fin_length {
         (s - fin_length, 1.0)
-    } else if s < 0.0 {
-        (-s, -1.0)
     } else {
-        return Local {
-            d: h - v,
-            d_s: 0.0,
-            d_v: -1.0,
-            d_ss: 0.0,
-            d_sv: 0.0,
-            d_vv: 0.0,
-        };
+        (-s, -1.0)
     };
-    // u > 0 strictly here (s > L implies s - L > 0 in floating point), so r > 0.
-    let r = u.hypot(v);
+    // u > 0 strictly here (s > L implies s - L > 0 in floating point), so r > 0. |u| and |v|
+    // are lengths of the order of the fin, whose squares neither overflow nor underflow (that
+    // would take a joint within 1e-154 m of a cap's centre, h deep), so r is the plain square
+    // root rather than `hypot`, and both laws take one reciprocal of r (r^3, r^5 from it).
+    let (u2, v2) = (u * u, v * v);
+    let r = (u2 + v2).sqrt();
+    let inv_r = 1.0 / r;
     // g(u, v) with D = h - g, and g's derivatives in (u, v).
     let (g, g_u, g_v, second) = if v >= 0.0 {
-        // Own side: the round cap, g = r.
+        // Own side: the round cap, g = r; its Hessian is (v^2, -u v, u^2) / r^3.
         let g = r;
-        let second = || {
-            let r3 = r * r * r;
-            (v * v / r3, -u * v / r3, u * u / r3)
-        };
         let (g_uu, g_uv, g_vv) = if SECOND || h - g > 0.0 {
-            second()
+            let inv_r3 = inv_r * inv_r * inv_r;
+            (v2 * inv_r3, -u * v * inv_r3, u2 * inv_r3)
         } else {
             (0.0, 0.0, 0.0)
         };
-        (g, u / r, v / r, (g_uu, g_uv, g_vv))
+        (g, u * inv_r, v * inv_r, (g_uu, g_uv, g_vv))
     } else {
-        // Far side (v < 0, so r > 0): g = (u^2 - v^2) / r = r cos 2a.
-        let (u2, v2) = (u * u, v * v);
-        let r3 = r * r * r;
-        let g = (u2 - v2) / r;
-        let second = || {
-            let r5 = r3 * r * r;
-            (
-                3.0 * v2 * (v2 - u2) / r5,
-                3.0 * u * v * (u2 - v2) / r5,
-                3.0 * u2 * (v2 - u2) / r5,
-            )
-        };
+        // Far side (v < 0, so r > 0): g = (u^2 - v^2) / r = r cos 2a, with gradient
+        // (u (u^2 + 3 v^2), -v (3 u^2 + v^2)) / r^3 and Hessian 3 (v^2 (v^2 - u^2),
+        // u v (u^2 - v^2), u^2 (v^2 - u^2)) / r^5.
+        let inv_r3 = inv_r * inv_r * inv_r;
+        let g = (u2 - v2) * inv_r;
         let (g_uu, g_uv, g_vv) = if SECOND || h - g > 0.0 {
-            second()
+            let inv_r5 = inv_r3 * inv_r * inv_r;
+            (
+                3.0 * v2 * (v2 - u2) * inv_r5,
+                3.0 * u * v * (u2 - v2) * inv_r5,
+                3.0 * u2 * (v2 - u2) * inv_r5,
+            )
         } else {
             (0.0, 0.0, 0.0)
         };
         (
             g,
-            u * (u2 + 3.0 * v2) / r3,
-            -v * (3.0 * u2 + v2) / r3,
+            u * (u2 + 3.0 * v2) * inv_r3,
+            -v * (3.0 * u2 + v2) * inv_r3,
             (g_uu, g_uv, g_vv),
         )
     };
@@ -136,7 +129,16 @@ fn contact_geometry_along<const SECOND: bool>(
 ) -> ContactGeom {
     // Unit vectors of s and v in the plane: grad s = e, grad v = w = sigma nn.
     let w = [-sigma * e[1], sigma * e[0]];
-    let loc = stadium::<SECOND>(dot(p, e), dot(p, w), fin_length, h);
+    let (s, v) = (dot(p, e), dot(p, w));
+    if (0.0..=fin_length).contains(&s) {
+        // The plate: D = h - v, so n = -grad_p D = w and the Hessian is zero.
+        return ContactGeom {
+            depth: h - v,
+            normal: w,
+            normal_jacobian: [[0.0; 2]; 2],
+        };
+    }
+    let loc = end_cap::<SECOND>(s, v, fin_length, h);
     let normal = [
         -(loc.d_s * e[0] + loc.d_v * w[0]),
         -(loc.d_s * e[1] + loc.d_v * w[1]),
