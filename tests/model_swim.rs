@@ -95,8 +95,10 @@ fn servo_fingerprint(swim: Option<f64>) -> u64 {
 /// contact's end caps took `sqrt(u^2 + v^2)` instead of `hypot` and one reciprocal of r
 /// instead of divisions by r, r^3 and r^5 (the arithmetic changed in the last bits); and
 /// again when the fluid slices' sums became two triangles' (differences from a corner) instead
-/// of the shoelace sums over their edges (the same sums, rounded differently).
-const STILL_WATER_FINGERPRINT: u64 = 0xf8f5_d8ed_4911_5853;
+/// of the shoelace sums over their edges (the same sums, rounded differently); and again when
+/// the closure's Schur complement and `G H^-1 r` came to be summed per chain in the solve's
+/// lanes (`src/model/chain.rs`), then the two chains added, instead of along the film.
+const STILL_WATER_FINGERPRINT: u64 = 0x31ad_c521_9f70_4d92;
 
 #[test]
 fn at_swim_speed_zero_every_bit_is_as_before() {

@@ -50,7 +50,11 @@ pub struct ChainPair {
     inv_d: Vec<L2>,
     /// Whether a lane's joint k is a film joint (false at padding).
     real: Vec<[bool; 2]>,
-    /// Scratch of the solves: the right-hand sides in lanes, and the backward pass's values.
+    /// The closure Jacobian's three rows `G` in lanes (zero at padding), from
+    /// [`ChainPair::set_closure`].
+    gcol: Vec<[L2; 3]>,
+    /// The solves in lanes: after [`ChainPair::solve_closure`], `[H^-1 v, H^-1 G^T]`; after
+    /// [`ChainPair::solve_again`] (one column), `H^-1 v`. With the backward pass's values.
     scratch4: (Vec<[L2; 4]>, Vec<[L2; 4]>),
     scratch1: (Vec<[L2; 1]>, Vec<[L2; 1]>),
 }
@@ -71,6 +75,7 @@ impl ChainPair {
             u: vec![[[0.0; 2]; 3]; len],
             inv_d: vec![[0.0; 2]; len],
             real: (0..len).map(|k| [k < split, k < joints - split]).collect(),
+            gcol: vec![[[0.0; 2]; 3]; len],
             scratch4: (vec![[[0.0; 2]; 4]; len], vec![[[0.0; 2]; 4]; len]),
             scratch1: (vec![[[0.0; 2]; 1]; len], vec![[[0.0; 2]; 1]; len]),
         }
@@ -170,42 +175,94 @@ impl ChainPair {
         }
     }
 
-    /// Solves `H x = v` for four right-hand sides interleaved in `x` (one `[f64; 4]` per film
-    /// joint), in place, with the factorisation of [`ChainPair::factor`].
-    pub fn solve4(&mut self, x: &mut [[f64; 4]]) {
-        let (mut lanes, mut back) = std::mem::take(&mut self.scratch4);
-        self.solve(x, &mut lanes, &mut back);
-        self.scratch4 = (lanes, back);
-    }
-
-    /// [`ChainPair::solve4`] for one right-hand side.
-    pub fn solve1(&mut self, x: &mut [[f64; 1]]) {
-        let (mut lanes, mut back) = std::mem::take(&mut self.scratch1);
-        self.solve(x, &mut lanes, &mut back);
-        self.scratch1 = (lanes, back);
-    }
-
-    fn solve<const N: usize>(
-        &self,
-        x: &mut [[f64; N]],
-        lanes: &mut [[L2; N]],
-        back: &mut [[L2; N]],
-    ) {
-        debug_assert_eq!(x.len(), self.joints);
-        let (right, left) = x.split_at_mut(self.split);
-        for (l, chain) in [&*right, &*left].into_iter().enumerate() {
-            for (lane, v) in lanes.iter_mut().zip(chain) {
-                for c in 0..N {
-                    lane[c][l] = v[c];
-                }
-            }
-            // Padding: zero right-hand sides.
-            for lane in lanes[chain.len()..].iter_mut() {
-                for c in lane.iter_mut() {
-                    c[l] = 0.0;
+    /// Sets the closure Jacobian G (3 x joints, row-major, film indexing) for
+    /// [`ChainPair::solve_closure`] and [`ChainPair::solve_again`].
+    pub fn set_closure(&mut self, g: &[f64]) {
+        let joints = self.joints;
+        debug_assert_eq!(g.len(), 3 * joints);
+        for (i, gi) in g.chunks_exact(joints).enumerate() {
+            let (right, left) = gi.split_at(self.split);
+            for (l, chain) in [right, left].into_iter().enumerate() {
+                for (lane, v) in self.gcol.iter_mut().zip(chain) {
+                    lane[i][l] = *v;
                 }
             }
         }
+    }
+
+    /// Solves `H [x | X] = [v | G^T]` (v in film indexing) with the factorisation of
+    /// [`ChainPair::factor`] and the closure of [`ChainPair::set_closure`], keeping `x` and
+    /// `X = H^-1 G^T` in lanes for [`ChainPair::combine`], and returns `G [x | X]`: row i is
+    /// `[G_i x, G_i X]`, the closure's right-hand side and the Schur complement `G H^-1 G^T`.
+    pub fn solve_closure(&mut self, v: &[f64]) -> [[f64; 4]; 3] {
+        let (mut lanes, mut back) = std::mem::take(&mut self.scratch4);
+        self.load(v, &mut lanes);
+        for (lane, g) in lanes.iter_mut().zip(&self.gcol) {
+            lane[1..].copy_from_slice(g);
+        }
+        let gx = self.sweep(&mut lanes, &mut back);
+        self.scratch4 = (lanes, back);
+        gx.map(|row| row.map(|c| c[0] + c[1]))
+    }
+
+    /// Solves `H x = v` (film indexing) for one right-hand side, keeping x in lanes for
+    /// [`ChainPair::combine`], and returns `G x`.
+    pub fn solve_again(&mut self, v: &[f64]) -> [f64; 3] {
+        let (mut lanes, mut back) = std::mem::take(&mut self.scratch1);
+        self.load(v, &mut lanes);
+        let gx = self.sweep(&mut lanes, &mut back);
+        self.scratch1 = (lanes, back);
+        gx.map(|row| row[0][0] + row[0][1])
+    }
+
+    /// `out_j = -(x_j + X_j . y)` in film indexing, with `X = H^-1 G^T` of the last
+    /// [`ChainPair::solve_closure`] and x of that solve (`again` false) or of the last
+    /// [`ChainPair::solve_again`] (`again` true).
+    pub fn combine(&self, again: bool, y: [f64; 3], out: &mut [f64]) {
+        debug_assert_eq!(out.len(), self.joints);
+        let (four, one) = (&self.scratch4.0, &self.scratch1.0);
+        let (right, left) = out.split_at_mut(self.split);
+        for (l, chain) in [right, left].into_iter().enumerate() {
+            for (k, o) in chain.iter_mut().enumerate() {
+                let c = &four[k];
+                let x = if again { one[k][0][l] } else { c[0][l] };
+                *o = -x - c[1][l] * y[0] - c[2][l] * y[1] - c[3][l] * y[2];
+            }
+        }
+    }
+
+    /// Solves `H x = v` in place (film indexing) for one right-hand side, with the
+    /// factorisation of [`ChainPair::factor`].
+    pub fn solve1(&mut self, x: &mut [f64]) {
+        let (mut lanes, mut back) = std::mem::take(&mut self.scratch1);
+        self.load(x, &mut lanes);
+        self.sweep(&mut lanes, &mut back);
+        let (right, left) = x.split_at_mut(self.split);
+        for (l, chain) in [right, left].into_iter().enumerate() {
+            for (lane, v) in lanes.iter().zip(chain.iter_mut()) {
+                *v = lane[0][l];
+            }
+        }
+        self.scratch1 = (lanes, back);
+    }
+
+    /// Column 0 of `lanes` from `v` (film indexing), zero at padding.
+    fn load<const N: usize>(&self, v: &[f64], lanes: &mut [[L2; N]]) {
+        debug_assert_eq!(v.len(), self.joints);
+        let (right, left) = v.split_at(self.split);
+        for (l, chain) in [right, left].into_iter().enumerate() {
+            for (lane, x) in lanes.iter_mut().zip(chain) {
+                lane[0][l] = *x;
+            }
+            for lane in lanes[chain.len()..].iter_mut() {
+                lane[0][l] = 0.0;
+            }
+        }
+    }
+
+    /// Solves `H x = v` in place in lanes for N columns, and returns `G x` per lane (row i,
+    /// column c).
+    fn sweep<const N: usize>(&self, lanes: &mut [[L2; N]], back: &mut [[L2; N]]) -> [[L2; N]; 3] {
         // Backward: g_k = v_k + phi_k . beta_(k+1), beta_k = beta_(k+1) - U_k g_k / D_k
         // (the cost-to-go from joint k on is 1/2 V^T A_k V - beta_k . V).
         let mut beta = [[[0.0; 2]; N]; 3];
@@ -258,13 +315,16 @@ impl ChainPair {
                 }
             }
         }
-        for (l, chain) in [right, left].into_iter().enumerate() {
-            for (lane, v) in lanes.iter().zip(chain.iter_mut()) {
+        // G x, in a pass of its own (in the forward pass it would spill the twist).
+        let mut gx = [[[0.0; 2]; N]; 3];
+        for (xk, gk) in lanes.iter().zip(&self.gcol) {
+            for (ga, gka) in gx.iter_mut().zip(gk) {
                 for c in 0..N {
-                    v[c] = lane[c][l];
+                    ga[c] = add(ga[c], mul(*gka, xk[c]));
                 }
             }
         }
+        gx
     }
 }
 
@@ -346,8 +406,9 @@ mod tests {
         }
     }
 
-    /// Both solves against the dense Cholesky, with either chain the longer one (the padding
-    /// on either lane) and chains of equal length.
+    /// The solves against the dense Cholesky, with either chain the longer one (the padding
+    /// on either lane) and chains of equal length: the closure solve's `G [x | X]` and its
+    /// combination `-(x + X y)`, the one-column solve with the kept X, and the in-place one.
     #[test]
     fn the_solves_match_the_dense_hessian_whichever_chain_is_longer() {
         for (joints, split) in [(9, 5), (9, 4), (8, 4), (3, 1)] {
@@ -355,28 +416,52 @@ mod tests {
             let h = p.dense();
             let chol = h.clone().cholesky().unwrap();
             let mut c = p.chains();
-            let v: Vec<[f64; 4]> = (0..joints)
-                .map(|j| {
-                    let x = j as f64;
-                    [x.sin(), 1.0, (0.3 * x).cos(), x - 2.0]
-                })
-                .collect();
-            let mut x4 = v.clone();
-            c.solve4(&mut x4);
-            for col in 0..4 {
-                let want = chol.solve(&DVector::from_fn(joints, |j, _| v[j][col]));
-                let mut x1: Vec<[f64; 1]> = v.iter().map(|r| [r[col]]).collect();
-                c.solve1(&mut x1);
-                for j in 0..joints {
-                    let scale = want.amax();
-                    assert!(
-                        (x4[j][col] - want[j]).abs() <= 1e-10 * scale,
-                        "({joints}, {split}) column {col}, joint {j}: {} vs {}",
-                        x4[j][col],
-                        want[j]
-                    );
-                    assert_eq!(x1[j][0], x4[j][col], "one column as four");
+            let g = DMatrix::from_fn(3, joints, |i, j| {
+                let x = (j + 3 * i) as f64;
+                (0.7 * x).sin() + 0.1 * i as f64
+            });
+            c.set_closure(g.transpose().as_slice());
+            let v = DVector::from_fn(joints, |j, _| (j as f64).sin() - 0.2);
+            let w = DVector::from_fn(joints, |j, _| (0.3 * j as f64).cos());
+            let hv = chol.solve(&v);
+            let hw = chol.solve(&w);
+            let hg = chol.solve(&g.transpose());
+            let y = [0.5, -1.5, 2.0];
+            let yv = DVector::from_row_slice(&y);
+            let close = |a: f64, b: f64, scale: f64, what: &str| {
+                assert!(
+                    (a - b).abs() <= 1e-10 * scale,
+                    "({joints}, {split}) {what}: {a} vs {b}"
+                );
+            };
+            let s = c.solve_closure(v.as_slice());
+            let (gv, ghg) = (&g * &hv, &g * &hg);
+            for i in 0..3 {
+                close(s[i][0], gv[i], gv.amax(), "G H^-1 v");
+                for k in 0..3 {
+                    close(s[i][1 + k], ghg[(i, k)], ghg.amax(), "G H^-1 G^T");
                 }
+            }
+            let mut out = vec![0.0; joints];
+            c.combine(false, y, &mut out);
+            let want = -(&hv + &hg * &yv);
+            for j in 0..joints {
+                close(out[j], want[j], want.amax(), "-(x + X y)");
+            }
+            let gx = c.solve_again(w.as_slice());
+            let gw = &g * &hw;
+            for i in 0..3 {
+                close(gx[i], gw[i], gw.amax(), "G H^-1 w");
+            }
+            c.combine(true, y, &mut out);
+            let want = -(&hw + &hg * &yv);
+            for j in 0..joints {
+                close(out[j], want[j], want.amax(), "-(x + X y), one column");
+            }
+            let mut x = v.as_slice().to_vec();
+            c.solve1(&mut x);
+            for j in 0..joints {
+                close(x[j], hv[j], hv.amax(), "H^-1 v in place");
             }
         }
     }

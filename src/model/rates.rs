@@ -434,6 +434,7 @@ impl RateSolver {
             return self.factor_dense();
         }
         self.chains.begin(&self.phi);
+        self.chains.set_closure(&self.g);
         for (row, &w) in self.rows.iter().zip(&self.weight) {
             if let (Some(k), true) = (row.last, w > 0.0) {
                 self.chains.add_row(k, &row.psi, w);
@@ -493,12 +494,16 @@ impl RateSolver {
     pub fn solve_linear(&mut self, weights: &[f64], v: &mut DVector<f64>) -> Result<(), RateError> {
         self.weight[..weights.len()].copy_from_slice(weights);
         self.factor()?;
-        for (r, x) in self.rhs1.iter_mut().zip(v.iter()) {
-            *r = [*x];
-        }
-        self.solve_rhs1();
-        for (x, r) in v.iter_mut().zip(&self.rhs1) {
-            *x = r[0];
+        if self.dense {
+            for (r, x) in self.rhs1.iter_mut().zip(v.iter()) {
+                *r = [*x];
+            }
+            Self::solve_dense(&self.hess, &mut self.rhs1);
+            for (x, r) in v.iter_mut().zip(&self.rhs1) {
+                *x = r[0];
+            }
+        } else {
+            self.chains.solve1(v.as_mut_slice());
         }
         Ok(())
     }
@@ -772,11 +777,25 @@ impl RateSolver {
         if self.kkt_ready {
             return Ok(self.solve_kkt_again(r1, r2));
         }
+        if !self.dense {
+            // The chains keep H^-1 r1 and H^-1 G^T in their lanes and sum G H^-1 [r1 | G^T]
+            // along the forward pass.
+            let s = self.chains.solve_closure(r1);
+            let schur = [s[0][1], s[0][2], s[0][3], s[1][2], s[1][3], s[2][3]];
+            self.schur = ldl3(&schur).ok_or(RateError::SingularClosure)?;
+            self.kkt_ready = true;
+            let y = ldl3_solve(
+                &self.schur,
+                [r2[0] - s[0][0], r2[1] - s[1][0], r2[2] - s[2][0]],
+            );
+            self.chains.combine(false, y, r1);
+            return Ok(y);
+        }
         let nj = self.nj;
         for (j, (x, &v)) in self.rhs4.iter_mut().zip(r1.iter()).enumerate() {
             *x = [v, self.g[j], self.g[nj + j], self.g[2 * nj + j]];
         }
-        self.solve_rhs4();
+        Self::solve_dense(&self.hess, &mut self.rhs4);
         // rhs4[j] = [(H^-1 r1)_j, (H^-1 G^T)_j0, _j1, _j2]
         let mut s = [[0.0; 4]; 3];
         for (i, si) in s.iter_mut().enumerate() {
@@ -803,11 +822,17 @@ impl RateSolver {
     /// [`RateSolver::solve_kkt`] once `H^-1 G^T` and the Schur complement are known for the
     /// current factorisation: one right-hand side instead of four.
     fn solve_kkt_again(&mut self, r1: &mut [f64], r2: [f64; 3]) -> [f64; 3] {
+        if !self.dense {
+            let gx = self.chains.solve_again(r1);
+            let y = ldl3_solve(&self.schur, [r2[0] - gx[0], r2[1] - gx[1], r2[2] - gx[2]]);
+            self.chains.combine(true, y, r1);
+            return y;
+        }
         let nj = self.nj;
         for (x, &v) in self.rhs1.iter_mut().zip(r1.iter()) {
             *x = [v];
         }
-        self.solve_rhs1();
+        Self::solve_dense(&self.hess, &mut self.rhs1);
         let mut gx = [0.0; 3];
         for (i, gi) in gx.iter_mut().enumerate() {
             *gi = self.g[i * nj..(i + 1) * nj]
@@ -821,24 +846,6 @@ impl RateSolver {
             *d = -x1[0] - x[1] * y[0] - x[2] * y[1] - x[3] * y[2];
         }
         y
-    }
-
-    /// Solves `H x = v` in place for the four right-hand sides in `rhs4`.
-    fn solve_rhs4(&mut self) {
-        if self.dense {
-            Self::solve_dense(&self.hess, &mut self.rhs4);
-        } else {
-            self.chains.solve4(&mut self.rhs4);
-        }
-    }
-
-    /// Solves `H x = v` in place for the right-hand side in `rhs1`.
-    fn solve_rhs1(&mut self) {
-        if self.dense {
-            Self::solve_dense(&self.hess, &mut self.rhs1);
-        } else {
-            self.chains.solve1(&mut self.rhs1);
-        }
     }
 
     /// The row values of the step `du` into `dz`.
