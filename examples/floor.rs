@@ -64,8 +64,9 @@ const ALWAYS: &[Pass] = &[
         15.0,
         0.0,
     ),
-    // fluid.rs: the area and first moment of every slice and their rates.
-    pass("fluid inertia", 0.0, 60.0, 0.0, 0.0, 20.0),
+    // fluid.rs: the area and first moment of every slice (two triangles from a corner: 83
+    // flops a slice of two links, with the moment and its rate) and the scaling.
+    pass("fluid inertia", 0.0, 41.5, 0.0, 0.0, 10.0),
     // dynamics.rs stages 7-8: loads on the body, the power terms.
     pass("loads and powers", 4.0, 6.0, 0.0, 6.0, 30.0),
 ];
