@@ -466,6 +466,36 @@ mod tests {
         }
     }
 
+    /// A right-hand side with a NaN spoils only its own solve: the padding's lanes, which the
+    /// NaN reaches through the twist, are loaded as zeros again, so the next solves in the same
+    /// scratch are to the bit those of a fresh factorisation.
+    #[test]
+    fn a_nan_right_hand_side_does_not_poison_the_next_solve() {
+        for (joints, split) in [(9, 5), (9, 4)] {
+            let p = Problem::new(joints, split);
+            let g: Vec<f64> = (0..3 * joints).map(|i| (0.4 * i as f64).sin()).collect();
+            let v: Vec<f64> = (0..joints).map(|j| (j as f64).cos()).collect();
+            let solves = |c: &mut ChainPair| {
+                let s = c.solve_closure(&v);
+                let gx = c.solve_again(&v);
+                let mut x = v.clone();
+                c.solve1(&mut x);
+                (s, gx, x)
+            };
+            let mut fresh = p.chains();
+            fresh.set_closure(&g);
+            let want = solves(&mut fresh);
+            let mut c = p.chains();
+            c.set_closure(&g);
+            let mut bad = v.clone();
+            (bad[0], bad[joints - 1]) = (f64::NAN, f64::NAN);
+            assert!(c.solve_closure(&bad)[0][0].is_nan());
+            assert!(c.solve_again(&bad)[0].is_nan());
+            c.solve1(&mut bad);
+            assert_eq!(solves(&mut c), want, "({joints}, {split})");
+        }
+    }
+
     /// A pivot that is not positive is refused, and padding never is one: with no damping
     /// and a row at every joint of the longer chain only, the shorter chain's pivots are zero.
     #[test]

@@ -1092,6 +1092,41 @@ mod tests {
         s
     }
 
+    /// A row no joint rate moves (a chain's base joint in contact: `last` None) has the value
+    /// of its offset and its law's force, and changes nothing else: the rates are those
+    /// without it, to the bit.
+    #[test]
+    fn a_row_no_joint_moves_is_its_offset_and_moves_nothing() {
+        let solved = |with_base_row: bool| {
+            let mut s = problem();
+            let nj = s.joints();
+            for j in 0..nj {
+                let x = j as f64;
+                s.g[j] = 1.0 + 0.3 * x;
+                s.g[nj + j] = (0.9 * x).cos();
+                s.g[2 * nj + j] = 0.1 * x * x - 0.5;
+            }
+            if with_base_row {
+                s.push_row(Row {
+                    kind: RowKind::Contact,
+                    last: None,
+                    psi: [0.3, -0.2, 0.9],
+                    offset: 0.004,
+                    depth: 3e-4,
+                });
+            }
+            s.solve().expect("solves");
+            s
+        };
+        let (plain, with) = (solved(false), solved(true));
+        assert_eq!(plain.u, with.u);
+        assert_eq!(plain.mu, with.mu);
+        let r = with.rows.len() - 1;
+        assert_eq!(with.value[r], 0.004);
+        assert_eq!(with.force[r], with.penalty.force(3e-4, 0.004));
+        assert!(with.force[r] > 0.0);
+    }
+
     /// A row whose last joint is past the film's joints is refused, not read as a row no
     /// joint moves.
     #[test]
