@@ -62,6 +62,8 @@ def parse_callgrind(lines):
     after_call = False
     for line in lines:
         line = line.rstrip("\n")
+        if line.startswith("positions:") and "instr" not in line.split():
+            raise ValueError("no instruction addresses: run callgrind with --dump-instr=yes")
         m = re.match(r"^(c?)(ob|fn|fl|fi|fe)=\((\d+)\)(?: (.*))?$", line)
         if m:
             called, key, ident, name = m.groups()

@@ -70,3 +70,10 @@ def test_the_difference_of_two_runs_is_counted_per_repetition():
     assert total_flops == 8
     assert kinds == {"arithmetic": 4, "other": 6, "moves": 2}
     assert dict(per_fn) == {"f": [9.0, 6.0], "g": [3.0, 2.0]}
+
+
+def test_a_run_without_instruction_addresses_is_refused():
+    import pytest
+
+    with pytest.raises(ValueError, match="--dump-instr=yes"):
+        flops.parse_callgrind(["positions: line", "events: Ir", "fn=(1) f", "15 3"])
