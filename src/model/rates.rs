@@ -1092,20 +1092,100 @@ mod tests {
         s
     }
 
+    /// `problem()` with a closure Jacobian of full rank whose rows are not all ones.
+    fn closed_problem() -> RateSolver {
+        let mut s = problem();
+        let nj = s.joints();
+        for j in 0..nj {
+            let x = j as f64;
+            s.g[j] = 1.0 + 0.3 * x;
+            s.g[nj + j] = (0.9 * x).cos();
+            s.g[2 * nj + j] = 0.1 * x * x - 0.5;
+        }
+        s.rhs = [0.02, -0.01, 0.03];
+        s
+    }
+
+    /// The feasible start is the nearest feasible point: `G u = rhs` after it, and the change
+    /// is in the range of `G^T` (orthogonal to the null space of G).
+    #[test]
+    fn the_feasible_start_is_the_projection_onto_the_closure() {
+        let mut s = closed_problem();
+        let nj = s.joints();
+        let u0 = DVector::from_fn(nj, |j, _| (1.3 * j as f64).sin());
+        s.u = u0.clone();
+        s.make_feasible().expect("full rank");
+        let g = DMatrix::from_row_slice(3, nj, &s.g);
+        let gu = &g * &s.u;
+        for i in 0..3 {
+            assert!(
+                (gu[i] - s.rhs[i]).abs() < 1e-12,
+                "G u - rhs = {}",
+                gu[i] - s.rhs[i]
+            );
+        }
+        // u - u0 = G^T y for some y: its part off the range of G^T is zero.
+        let d = &s.u - &u0;
+        let y = (&g * g.transpose()).cholesky().unwrap().solve(&(&g * &d));
+        let off = &d - g.transpose() * y;
+        assert!(off.amax() < 1e-12 * d.amax(), "off the range: {off}");
+    }
+
+    /// The dense oracle and the chains solve the same rate problem, Newton iterations and
+    /// simplified-Newton steps alike, to 1e-10.
+    #[test]
+    fn the_dense_oracle_and_the_chains_solve_alike() {
+        let solved = |dense: bool| {
+            let mut s = closed_problem();
+            s.dense = dense;
+            s.u = DVector::from_fn(s.joints(), |j, _| 0.5 * (0.7 * j as f64).cos());
+            s.solve().expect("solves");
+            s
+        };
+        let (chains, dense) = (solved(false), solved(true));
+        assert!(chains.total_chord_steps > 0);
+        // The same iterations: each simplified-Newton step's size (what decides the next
+        // move) is the same either way.
+        assert_eq!(
+            (chains.total_factorisations, chains.total_chord_steps),
+            (dense.total_factorisations, dense.total_chord_steps)
+        );
+        // Every step kept the closure: G u = rhs at the end, each way.
+        for s in [&chains, &dense] {
+            let gu = DMatrix::from_row_slice(3, s.joints(), &s.g) * &s.u;
+            for i in 0..3 {
+                assert!(
+                    (gu[i] - s.rhs[i]).abs() < 1e-12,
+                    "dense {}: G u - rhs = {:e}",
+                    s.dense,
+                    gu[i] - s.rhs[i]
+                );
+            }
+        }
+        let scale = chains.u.amax();
+        assert!(
+            (&chains.u - &dense.u).amax() < 1e-10 * scale,
+            "{} vs {}",
+            chains.u,
+            dense.u
+        );
+        for (a, b) in chains.mu.iter().zip(&dense.mu) {
+            assert!(
+                (a - b).abs() < 1e-10 * (1.0 + a.abs()),
+                "mu {:?} vs {:?}",
+                chains.mu,
+                dense.mu
+            );
+        }
+    }
+
     /// A row no joint rate moves (a chain's base joint in contact: `last` None) has the value
     /// of its offset and its law's force, and changes nothing else: the rates are those
     /// without it, to the bit.
     #[test]
     fn a_row_no_joint_moves_is_its_offset_and_moves_nothing() {
         let solved = |with_base_row: bool| {
-            let mut s = problem();
-            let nj = s.joints();
-            for j in 0..nj {
-                let x = j as f64;
-                s.g[j] = 1.0 + 0.3 * x;
-                s.g[nj + j] = (0.9 * x).cos();
-                s.g[2 * nj + j] = 0.1 * x * x - 0.5;
-            }
+            let mut s = closed_problem();
             if with_base_row {
                 s.push_row(Row {
                     kind: RowKind::Contact,
