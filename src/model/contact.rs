@@ -242,6 +242,43 @@ mod tests {
     use super::*;
     use std::f64::consts::FRAC_PI_2;
 
+    /// The evaluation's geometry, which skips the second derivatives where a joint does not
+    /// touch, has the full geometry's depth, normal and normal Jacobian at every touching
+    /// joint on either end cap, side and face, and a zero normal Jacobian at every joint that
+    /// does not touch.
+    #[test]
+    fn the_evaluations_geometry_has_the_hessian_exactly_where_the_joint_touches() {
+        let (l, h) = (0.08, 0.001);
+        let e = unit(0.3);
+        let (mut touching, mut apart) = (0, 0);
+        for sigma in [-1.0, 1.0] {
+            let w = [-sigma * e[1], sigma * e[0]];
+            for s in [-1.5, -0.9, -0.3]
+                .map(|k| k * h)
+                .into_iter()
+                .chain([0.3, 0.9, 1.5].map(|k| l + k * h))
+            {
+                for v in [-0.9, -0.4, -0.05, 0.05, 0.4, 0.9, 1.5].map(|k| k * h) {
+                    let p = [s * e[0] + v * w[0], s * e[1] + v * w[1]];
+                    let fast = contact_geometry_along::<false>(p, sigma, e, l, h);
+                    let full = contact_geometry_along::<true>(p, sigma, e, l, h);
+                    assert_eq!((fast.depth, fast.normal), (full.depth, full.normal));
+                    if full.depth > 0.0 {
+                        touching += usize::from(full.normal_jacobian != [[0.0; 2]; 2]);
+                        assert_eq!(fast.normal_jacobian, full.normal_jacobian, "s {s}, v {v}");
+                    } else {
+                        apart += 1;
+                        assert_eq!(fast.normal_jacobian, [[0.0; 2]; 2], "s {s}, v {v}");
+                    }
+                }
+            }
+        }
+        assert!(
+            touching >= 10 && apart >= 10,
+            "{touching} touching, {apart} apart"
+        );
+    }
+
     #[test]
     fn force_is_continuous_across_the_tip_corner_on_own_side() {
         let (l, h) = (0.08, 0.001);
