@@ -951,14 +951,7 @@ mod tests {
     /// start) and simplified-Newton steps.
     #[test]
     fn the_counters_count_solves_rows_and_factorisations() {
-        let mut s = problem();
-        let nj = s.joints();
-        for j in 0..nj {
-            let x = j as f64;
-            s.g[j] = 1.0 + 0.3 * x;
-            s.g[nj + j] = (0.9 * x).cos();
-            s.g[2 * nj + j] = 0.1 * x * x - 0.5;
-        }
+        let mut s = closed_problem();
         s.rhs = [1e-3, -2e-3, 5e-4];
         let rows = s.rows.len() as u64;
         for k in 1..=3u64 {
