@@ -777,34 +777,13 @@ impl RateSolver {
         if self.kkt_ready {
             return Ok(self.solve_kkt_again(r1, r2));
         }
-        if !self.dense {
-            // The chains keep H^-1 r1 and H^-1 G^T in their lanes and sum G H^-1 [r1 | G^T]
-            // along the forward pass.
-            let s = self.chains.solve_closure(r1);
-            let schur = [s[0][1], s[0][2], s[0][3], s[1][2], s[1][3], s[2][3]];
-            self.schur = ldl3(&schur).ok_or(RateError::SingularClosure)?;
-            self.kkt_ready = true;
-            let y = ldl3_solve(
-                &self.schur,
-                [r2[0] - s[0][0], r2[1] - s[1][0], r2[2] - s[2][0]],
-            );
-            self.chains.combine(false, y, r1);
-            return Ok(y);
-        }
-        let nj = self.nj;
-        for (j, (x, &v)) in self.rhs4.iter_mut().zip(r1.iter()).enumerate() {
-            *x = [v, self.g[j], self.g[nj + j], self.g[2 * nj + j]];
-        }
-        Self::solve_dense(&self.hess, &mut self.rhs4);
-        // rhs4[j] = [(H^-1 r1)_j, (H^-1 G^T)_j0, _j1, _j2]
-        let mut s = [[0.0; 4]; 3];
-        for (i, si) in s.iter_mut().enumerate() {
-            for (gij, x) in self.g[i * nj..(i + 1) * nj].iter().zip(&self.rhs4) {
-                for c in 0..4 {
-                    si[c] += gij * x[c];
-                }
-            }
-        }
+        // G H^-1 [r1 | G^T]: the chains keep H^-1 r1 and H^-1 G^T in their lanes and sum it
+        // per lane; the dense oracle keeps them in `rhs4`.
+        let s = if self.dense {
+            self.dense_closure_solve(r1)
+        } else {
+            self.chains.solve_closure(r1)
+        };
         // S is symmetric: its upper triangle.
         let schur = [s[0][1], s[0][2], s[0][3], s[1][2], s[1][3], s[2][3]];
         self.schur = ldl3(&schur).ok_or(RateError::SingularClosure)?;
@@ -813,10 +792,33 @@ impl RateSolver {
             &self.schur,
             [r2[0] - s[0][0], r2[1] - s[1][0], r2[2] - s[2][0]],
         );
-        for (d, x) in r1.iter_mut().zip(&self.rhs4) {
-            *d = -x[0] - x[1] * y[0] - x[2] * y[1] - x[3] * y[2];
+        if self.dense {
+            for (d, x) in r1.iter_mut().zip(&self.rhs4) {
+                *d = -x[0] - x[1] * y[0] - x[2] * y[1] - x[3] * y[2];
+            }
+        } else {
+            self.chains.combine(false, y, r1);
         }
         Ok(y)
+    }
+
+    /// The dense oracle's `H^-1 [r1 | G^T]` into `rhs4` (`rhs4[j] = [(H^-1 r1)_j,
+    /// (H^-1 G^T)_j0, _j1, _j2]`), and `G` times it.
+    fn dense_closure_solve(&mut self, r1: &[f64]) -> [[f64; 4]; 3] {
+        let nj = self.nj;
+        for (j, (x, &v)) in self.rhs4.iter_mut().zip(r1.iter()).enumerate() {
+            *x = [v, self.g[j], self.g[nj + j], self.g[2 * nj + j]];
+        }
+        Self::solve_dense(&self.hess, &mut self.rhs4);
+        let mut s = [[0.0; 4]; 3];
+        for (i, si) in s.iter_mut().enumerate() {
+            for (gij, x) in self.g[i * nj..(i + 1) * nj].iter().zip(&self.rhs4) {
+                for c in 0..4 {
+                    si[c] += gij * x[c];
+                }
+            }
+        }
+        s
     }
 
     /// [`RateSolver::solve_kkt`] once `H^-1 G^T` and the Schur complement are known for the
