@@ -233,6 +233,22 @@ pub fn fluid_inertia_tangent(
 mod tests {
     use super::*;
 
+    /// A slice of no area (a folded-flat or collapsed quadrilateral, or a triangle whose
+    /// corners are in a line) has no moment and no rate: zero, not the 0/0 of its centroid.
+    #[test]
+    fn a_slice_of_no_area_has_no_moment() {
+        let v = [[0.3, -0.1], [0.2, 0.4], [-0.5, 0.1], [0.0, 0.2]];
+        let line = [[0.0, 0.0], [0.01, 0.02], [0.02, 0.04], [0.03, 0.06]];
+        let point = [[0.01, 0.02]; 4];
+        for p in [line, point] {
+            assert_eq!(Moments::quadrilateral(p, v).moment(), (0.0, 0.0));
+            assert_eq!(
+                Moments::triangle([p[0], p[1], p[2]], [v[0], v[1], v[2]]).moment(),
+                (0.0, 0.0)
+            );
+        }
+    }
+
     #[test]
     fn unit_square_moment_and_rate() {
         // Square [1,2]x[0,1]: A = 1, c = (1.5, 0.5), A|c|^2 = 2.5.
