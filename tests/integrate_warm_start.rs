@@ -8,7 +8,7 @@
 //!   cheaper for the rate solver than the last solution as the warm start.
 
 use lamfin::integrate::simulator::{RateHistory, Snapshot};
-use lamfin::integrate::Simulator;
+use lamfin::integrate::{Energy, Simulator};
 use lamfin::model::{Integrator, Params};
 use lamfin::servo::Servo;
 
@@ -32,18 +32,9 @@ fn servo_torque(s: &Simulator, k: usize) -> f64 {
 
 /// State and energy accumulators, as bits.
 fn bits(s: &Simulator) -> Vec<u64> {
-    let e = s.energy();
     s.state()
         .iter()
-        .chain(&[
-            e.actuator,
-            e.joint_damping,
-            e.contact_damping,
-            e.drag,
-            e.inertia_change,
-            e.closure,
-            e.thrust,
-        ])
+        .chain(&s.energy().terms())
         .map(|x| x.to_bits())
         .collect()
 }
@@ -86,30 +77,12 @@ fn assert_close(a: &Simulator, b: &Simulator, what: &str) {
 }
 
 fn energies(s: &Simulator) -> [f64; 7] {
-    let e = s.energy();
-    [
-        e.actuator,
-        e.joint_damping,
-        e.contact_damping,
-        e.drag,
-        e.inertia_change,
-        e.closure,
-        e.thrust,
-    ]
+    s.energy().terms()
 }
 
 /// The integrated powers, in the energy account's order.
 fn powers(s: &mut Simulator) -> [f64; 7] {
-    let p = s.evaluate().unwrap().powers;
-    [
-        p.actuator,
-        p.joint_damping,
-        p.contact_damping,
-        p.drag,
-        p.inertia_change,
-        p.closure,
-        p.thrust,
-    ]
+    Energy::rates(&s.evaluate().unwrap().powers)
 }
 
 #[test]

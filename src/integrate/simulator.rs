@@ -39,9 +39,23 @@ pub struct Energy {
 }
 
 impl Energy {
-    /// The powers integrated into the energy account, in the order the simulator stores them
-    /// after the state: every term of [`Powers`] but the stored energy's rate.
-    fn rates(p: &Powers) -> [f64; N_ENERGY] {
+    /// The terms in the order the simulator stores them after the state (that of
+    /// [`Energy::rates`]) [J].
+    pub fn terms(&self) -> [f64; N_ENERGY] {
+        [
+            self.actuator,
+            self.joint_damping,
+            self.contact_damping,
+            self.drag,
+            self.inertia_change,
+            self.closure,
+            self.thrust,
+        ]
+    }
+
+    /// The powers integrated into the energy account, in the order of [`Energy::terms`]:
+    /// every term of [`Powers`] but the stored energy's rate [W].
+    pub fn rates(p: &Powers) -> [f64; N_ENERGY] {
         [
             p.actuator,
             p.joint_damping,
