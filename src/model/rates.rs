@@ -229,8 +229,8 @@ pub struct RateSolver {
     slot: Vec<usize>,
     /// The factorisation is the one of [`RateSolver::prepare_tangent`] at the solution.
     tangent_ready: bool,
-    /// `H^-1 G^T` (in `rhs4`'s last three columns) and the Schur complement's factorisation
-    /// (`schur`) are those of the current factorisation of H.
+    /// `H^-1 G^T` (in the chains' lanes, or the dense oracle's `rhs4`) and the Schur
+    /// complement's factorisation (`schur`) are those of the current factorisation of H.
     kkt_ready: bool,
     /// The Hessian weights of the factorisation.
     weight: Vec<f64>,
@@ -243,6 +243,7 @@ pub struct RateSolver {
     bucket: Vec<[f64; 3]>,
     /// The Hessian's factorisation, both chains side by side.
     chains: ChainPair,
+    /// The dense oracle's solves: `[H^-1 r1, H^-1 G^T]` and one column.
     rhs4: Vec<[f64; 4]>,
     rhs1: Vec<[f64; 1]>,
     /// `L D L^T` of the Schur complement `G H^-1 G^T` (see [`ldl3`]).
@@ -824,12 +825,24 @@ impl RateSolver {
     /// [`RateSolver::solve_kkt`] once `H^-1 G^T` and the Schur complement are known for the
     /// current factorisation: one right-hand side instead of four.
     fn solve_kkt_again(&mut self, r1: &mut [f64], r2: [f64; 3]) -> [f64; 3] {
-        if !self.dense {
-            let gx = self.chains.solve_again(r1);
-            let y = ldl3_solve(&self.schur, [r2[0] - gx[0], r2[1] - gx[1], r2[2] - gx[2]]);
+        let gx = if self.dense {
+            self.dense_solve_again(r1)
+        } else {
+            self.chains.solve_again(r1)
+        };
+        let y = ldl3_solve(&self.schur, [r2[0] - gx[0], r2[1] - gx[1], r2[2] - gx[2]]);
+        if self.dense {
+            for ((d, x1), x) in r1.iter_mut().zip(&self.rhs1).zip(&self.rhs4) {
+                *d = -x1[0] - x[1] * y[0] - x[2] * y[1] - x[3] * y[2];
+            }
+        } else {
             self.chains.combine(true, y, r1);
-            return y;
         }
+        y
+    }
+
+    /// The dense oracle's `H^-1 r1` into `rhs1`, and `G` times it.
+    fn dense_solve_again(&mut self, r1: &[f64]) -> [f64; 3] {
         let nj = self.nj;
         for (x, &v) in self.rhs1.iter_mut().zip(r1.iter()) {
             *x = [v];
@@ -843,11 +856,7 @@ impl RateSolver {
                 .map(|(a, x)| a * x[0])
                 .sum();
         }
-        let y = ldl3_solve(&self.schur, [r2[0] - gx[0], r2[1] - gx[1], r2[2] - gx[2]]);
-        for ((d, x1), x) in r1.iter_mut().zip(&self.rhs1).zip(&self.rhs4) {
-            *d = -x1[0] - x[1] * y[0] - x[2] * y[1] - x[3] * y[2];
-        }
-        y
+        gx
     }
 
     /// The row values of the step `du` into `dz`.
