@@ -67,22 +67,20 @@ pub fn stream_offset(swim_speed: f64, n_out: V2) -> f64 {
     0.0 - swim_speed * n_out[1]
 }
 
-/// Drag force magnitude along -n_out for an outward normal speed `v_perp` [N].
+/// Drag force magnitude along -n_out for an outward normal speed `v_perp` [N]: zero for
+/// inward motion (and for a NaN speed, as `max` takes the number).
+///
+/// Without a branch: the rate solver takes it for every link in every pass.
+#[inline]
 pub fn drag_force(c: f64, v_perp: f64) -> f64 {
-    if v_perp > 0.0 {
-        c * v_perp * v_perp
-    } else {
-        0.0
-    }
+    let v = v_perp.max(0.0);
+    c * v * v
 }
 
 /// `d drag_force / d v_perp` [N s/m]: continuous, zero for inward motion.
+#[inline]
 pub fn drag_slope(c: f64, v_perp: f64) -> f64 {
-    if v_perp > 0.0 {
-        2.0 * c * v_perp
-    } else {
-        0.0
-    }
+    2.0 * c * v_perp.max(0.0)
 }
 
 /// The rate potential `c/3 max(0, v_perp)^3`, whose derivative is [`drag_force`] [W]: the

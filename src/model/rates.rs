@@ -227,6 +227,11 @@ pub struct RateSolver {
     /// row passes then need no branch. Set with the gradient at the start of every solve
     /// (and by [`RateSolver::objective`]).
     slot: Vec<usize>,
+    /// The rows `0..lead` are the joints' own drag rows: row r is a drag row ending at joint
+    /// r (the film's links, as the evaluation pushes them first). The row passes take them
+    /// joint by joint inside the prefix and suffix sums, without a slot, a scatter or a
+    /// branch; the rows after them go through their slots. Set with the slots.
+    lead: usize,
     /// The factorisation is the one of [`RateSolver::prepare_tangent`] at the solution.
     tangent_ready: bool,
     /// `H^-1 G^T` (in the chains' lanes, or the dense oracle's `rhs4`) and the Schur
@@ -281,6 +286,7 @@ impl RateSolver {
             tangent_ready: false,
             kkt_ready: false,
             slot: vec![0; max_rows],
+            lead: 0,
             weight: vec![0.0; max_rows],
             slope: vec![0.0; max_rows],
             dz: vec![0.0; max_rows],
@@ -331,6 +337,12 @@ impl RateSolver {
                 None => nj,
             };
         }
+        self.lead = self
+            .rows
+            .iter()
+            .enumerate()
+            .take_while(|(r, row)| row.kind == RowKind::Drag && row.last == Some(*r))
+            .count();
     }
 
     /// The chain (as a film-index range) that joint `j` belongs to.
@@ -356,12 +368,13 @@ impl RateSolver {
     /// In O(n + rows): the rows' rates `a_r . v` along `v` into `dz` (`out_dz`), or their
     /// values at `v`, `a_r . v` plus the offsets, into `value`.
     fn row_values(&mut self, v: &DVector<f64>, out_dz: bool) {
-        let (split, phi, rows, slot) = (self.split, &self.phi, &self.rows, &self.slot);
+        let (split, lead, phi, rows, slot) =
+            (self.split, self.lead, &self.phi, &self.rows, &self.slot);
         let (v, prefix) = (v.as_slice(), &mut self.prefix);
         if out_dz {
-            row_values_into::<false>(split, phi, rows, slot, v, prefix, &mut self.dz);
+            row_values_into::<false>(split, lead, phi, rows, slot, v, prefix, &mut self.dz);
         } else {
-            row_values_into::<true>(split, phi, rows, slot, v, prefix, &mut self.value);
+            row_values_into::<true>(split, lead, phi, rows, slot, v, prefix, &mut self.value);
         }
     }
 
@@ -632,14 +645,13 @@ impl RateSolver {
     /// gradient of Phi at `u` into `grad`.
     fn forces_and_gradient(&mut self) {
         self.bucket.fill([0.0; 3]);
-        let nr = self.rows.len();
-        for ((((row, &k), &z), f), w) in self
-            .rows
+        let (nr, lead) = (self.rows.len(), self.lead);
+        for ((((row, &k), &z), f), w) in self.rows[lead..]
             .iter()
-            .zip(&self.slot)
-            .zip(&self.value[..nr])
-            .zip(&mut self.force[..nr])
-            .zip(&mut self.slope[..nr])
+            .zip(&self.slot[lead..nr])
+            .zip(&self.value[lead..nr])
+            .zip(&mut self.force[lead..nr])
+            .zip(&mut self.slope[lead..nr])
         {
             let (force, slope) = row_law(self.drag_c, self.penalty, row, z);
             *f = force;
@@ -649,20 +661,46 @@ impl RateSolver {
             c[1] += force * row.psi[1];
             c[2] += force * row.psi[2];
         }
-        // grad_j = b u_j + kappa_j + phi_j . (sum of f psi over rows reaching j).
-        let b = self.b;
-        let split = self.split;
-        for range in [0..split, split..self.nj] {
+        // grad_j = b u_j + kappa_j + phi_j . (sum of f psi over rows reaching j), from each
+        // chain's tip: first its joints without a drag row of their own, then those with one,
+        // whose law is taken here.
+        let (b, drag_c) = (self.b, self.drag_c);
+        for range in [0..self.split, self.split..self.nj] {
+            let (head, tail) = split_at_lead(range, lead);
             let mut t = [0.0; 3];
-            for ((((g, bj), u), kappa), phi) in self.grad.as_mut_slice()[range.clone()]
+            for (((g, bj), u), (kappa, phi)) in self.grad.as_mut_slice()[tail.clone()]
                 .iter_mut()
-                .zip(&self.bucket[range.clone()])
-                .zip(&self.u.as_slice()[range.clone()])
-                .zip(&self.kappa[range.clone()])
-                .zip(&self.phi[range])
+                .zip(&self.bucket[tail.clone()])
+                .zip(&self.u.as_slice()[tail.clone()])
+                .zip(self.kappa[tail.clone()].iter().zip(&self.phi[tail]))
                 .rev()
             {
                 t = [t[0] + bj[0], t[1] + bj[1], t[2] + bj[2]];
+                *g = b * u + kappa + dot3(phi, &t);
+            }
+            let laws = self.rows[head.clone()]
+                .iter()
+                .zip(&self.value[head.clone()])
+                .zip(self.force[head.clone()].iter_mut())
+                .zip(self.slope[head.clone()].iter_mut());
+            for ((((g, bj), u), (kappa, phi)), (((row, &z), f), w)) in self.grad.as_mut_slice()
+                [head.clone()]
+            .iter_mut()
+            .zip(&self.bucket[head.clone()])
+            .zip(&self.u.as_slice()[head.clone()])
+            .zip(self.kappa[head.clone()].iter().zip(&self.phi[head]))
+            .zip(laws)
+            .rev()
+            {
+                let force = drag_force(drag_c, z);
+                *f = force;
+                *w = drag_slope(drag_c, z);
+                let p = &row.psi;
+                t = [
+                    t[0] + (force * p[0] + bj[0]),
+                    t[1] + (force * p[1] + bj[1]),
+                    t[2] + (force * p[2] + bj[2]),
+                ];
                 *g = b * u + kappa + dot3(phi, &t);
             }
         }
@@ -672,10 +710,18 @@ impl RateSolver {
     /// dz_r`, with the row values `value` at u and their rates `dz` along du.
     fn line_slope(&self, t: f64, base: f64, dudu: f64) -> f64 {
         let mut d = base + t * self.b * dudu;
-        for (r, row) in self.rows.iter().enumerate() {
-            let dz = self.dz[r];
+        let (nr, lead) = (self.rows.len(), self.lead);
+        // The joints' drag rows without a branch (a row that does not move adds a zero).
+        for (&z, &dz) in self.value[..lead].iter().zip(&self.dz[..lead]) {
+            d += drag_force(self.drag_c, z + t * dz) * dz;
+        }
+        for ((row, &z), &dz) in self.rows[lead..]
+            .iter()
+            .zip(&self.value[lead..nr])
+            .zip(&self.dz[lead..nr])
+        {
             if dz != 0.0 {
-                d += self.row_force(row, self.value[r] + t * dz).0 * dz;
+                d += self.row_force(row, z + t * dz).0 * dz;
             }
         }
         d
@@ -877,12 +923,14 @@ impl RateSolver {
 
     /// The row forces at the final `u` (its row values in `value`).
     fn finish(&mut self) {
-        let nr = self.rows.len();
-        for ((row, z), f) in self
-            .rows
+        let (nr, lead) = (self.rows.len(), self.lead);
+        for (f, &z) in self.force[..lead].iter_mut().zip(&self.value[..lead]) {
+            *f = drag_force(self.drag_c, z);
+        }
+        for ((row, z), f) in self.rows[lead..]
             .iter()
-            .zip(&self.value[..nr])
-            .zip(&mut self.force[..nr])
+            .zip(&self.value[lead..nr])
+            .zip(&mut self.force[lead..nr])
         {
             *f = row_law(self.drag_c, self.penalty, row, *z).0;
         }
@@ -899,11 +947,28 @@ fn row_law(drag_c: f64, penalty: Penalty, row: &Row, z: f64) -> (f64, f64) {
     }
 }
 
+/// A chain's joints (`range`) split into those with their own drag row (`..lead`) and the
+/// rest. The first is `0..0` where the chain has none, a range every slice can take.
+fn split_at_lead(
+    range: std::ops::Range<usize>,
+    lead: usize,
+) -> (std::ops::Range<usize>, std::ops::Range<usize>) {
+    if lead > range.start {
+        let mid = lead.min(range.end);
+        (range.start..mid, mid..range.end)
+    } else {
+        (0..0, range)
+    }
+}
+
 /// Values `a_r . v` of every row into `out`, plus the row's offset with `OFFSET`: prefix sums
-/// of `v_j phi_j` per chain (into `prefix`, whose entry past the joints stays zero), then one
-/// dot product per row with the prefix at its `slot`.
+/// of `v_j phi_j` per chain (into `prefix`, whose entry past the joints stays zero), each
+/// joint's own drag row (rows `0..lead`) valued in the same pass, then one dot product per
+/// later row with the prefix at its `slot`.
+#[allow(clippy::too_many_arguments)]
 fn row_values_into<const OFFSET: bool>(
     split: usize,
+    lead: usize,
     phi: &[[f64; 3]],
     rows: &[Row],
     slot: &[usize],
@@ -911,20 +976,38 @@ fn row_values_into<const OFFSET: bool>(
     prefix: &mut [[f64; 3]],
     out: &mut [f64],
 ) {
+    let value = |s: &[f64; 3], row: &Row| {
+        let z = dot3(s, &row.psi);
+        if OFFSET {
+            z + row.offset
+        } else {
+            z
+        }
+    };
     for range in [0..split, split..phi.len()] {
+        let (head, tail) = split_at_lead(range, lead);
         let mut s = [0.0; 3];
-        for ((pre, p), w) in prefix[range.clone()]
+        for (((pre, p), w), (row, o)) in prefix[head.clone()]
             .iter_mut()
-            .zip(&phi[range.clone()])
-            .zip(&v[range])
+            .zip(&phi[head.clone()])
+            .zip(&v[head.clone()])
+            .zip(rows[head.clone()].iter().zip(&mut out[head]))
+        {
+            s = [s[0] + w * p[0], s[1] + w * p[1], s[2] + w * p[2]];
+            *pre = s;
+            *o = value(&s, row);
+        }
+        for ((pre, p), w) in prefix[tail.clone()]
+            .iter_mut()
+            .zip(&phi[tail.clone()])
+            .zip(&v[tail])
         {
             s = [s[0] + w * p[0], s[1] + w * p[1], s[2] + w * p[2]];
             *pre = s;
         }
     }
-    for ((o, row), &k) in out.iter_mut().zip(rows).zip(slot) {
-        let z = dot3(&prefix[k], &row.psi);
-        *o = if OFFSET { z + row.offset } else { z };
+    for ((o, row), &k) in out[lead..].iter_mut().zip(&rows[lead..]).zip(&slot[lead..]) {
+        *o = value(&prefix[k], row);
     }
 }
 
@@ -1094,6 +1177,112 @@ mod tests {
             });
         }
         s
+    }
+
+    /// A problem whose drag rows are the joints' own (row r ends at joint r, all but the last
+    /// joint, across both chains), with two contact rows after them; with `contact_first`,
+    /// one contact row is pushed first, so that no row is taken as a joint's own.
+    fn joint_rows_problem(contact_first: bool) -> RateSolver {
+        let (nj, split) = (9, 5);
+        let mut s = RateSolver::new(nj, split, nj + 2);
+        s.b = 0.004;
+        s.drag_c = 0.3;
+        s.penalty = Penalty { kp: 300.0, bp: 0.1 };
+        for j in 0..nj {
+            let x = j as f64;
+            s.phi[j] = [1.0, 0.01 * x, 0.02 * (x * 0.7).sin()];
+            s.kappa[j] = 2e-3 * (1.3 * x).cos();
+            s.g[j] = 1.0;
+            s.g[nj + j] = 0.01 * x;
+            s.g[2 * nj + j] = 0.02 * (x * 0.7).sin();
+        }
+        s.rhs = [0.01, -0.002, 0.001];
+        let contacts = [
+            Row {
+                kind: RowKind::Contact,
+                last: Some(3),
+                psi: [0.05, 0.6, -0.8],
+                offset: 0.02,
+                depth: 4e-4,
+            },
+            Row {
+                kind: RowKind::Contact,
+                last: Some(7),
+                psi: [-0.04, -0.9, 0.3],
+                offset: -0.01,
+                depth: 2e-4,
+            },
+        ];
+        if contact_first {
+            s.push_row(contacts[0]);
+        }
+        for r in 0..nj - 1 {
+            let x = r as f64;
+            s.push_row(Row {
+                kind: RowKind::Drag,
+                last: Some(r),
+                psi: [0.03 * (2.1 * x).sin(), (0.9 * x).cos(), (0.9 * x).sin()],
+                offset: 0.004 * (1.7 * x).cos(),
+                depth: 0.0,
+            });
+        }
+        if !contact_first {
+            s.push_row(contacts[0]);
+        }
+        s.push_row(contacts[1]);
+        s
+    }
+
+    /// The joints' own drag rows, taken inside the prefix and suffix sums, give the rates,
+    /// multipliers, row values and forces that the same rows give through their slots.
+    #[test]
+    fn the_joints_drag_rows_solve_as_the_slotted_rows_do() {
+        let mut fast = joint_rows_problem(false);
+        let mut slotted = joint_rows_problem(true);
+        fast.solve().unwrap();
+        slotted.solve().unwrap();
+        assert_eq!((fast.lead, slotted.lead), (8, 0));
+        // Some drag rows move outward and some inward, and both contacts push.
+        let outward = fast.value[..8].iter().filter(|&&z| z > 0.0).count();
+        assert!((1..8).contains(&outward), "{:?}", &fast.value[..8]);
+        assert!(
+            fast.force[8] > 0.0 && fast.force[9] > 0.0,
+            "{:?}",
+            fast.force
+        );
+        let close = |a: f64, b: f64, what: &str| {
+            assert!(
+                (a - b).abs() <= 1e-12 * (1.0 + b.abs()),
+                "{what}: {a} vs {b}"
+            )
+        };
+        for j in 0..9 {
+            close(fast.u[j], slotted.u[j], "u");
+        }
+        for i in 0..3 {
+            close(fast.mu[i], slotted.mu[i], "mu");
+        }
+        // Row r of `fast` is row r + 1 of `slotted` for the drag rows; the first contact is
+        // row 8 of one and row 0 of the other.
+        let order = |r: usize| {
+            if r < 8 {
+                r + 1
+            } else if r == 8 {
+                0
+            } else {
+                r
+            }
+        };
+        for r in 0..10 {
+            close(fast.value[r], slotted.value[order(r)], "value");
+            close(fast.force[r], slotted.force[order(r)], "force");
+        }
+        let u = fast.u.clone();
+        close(
+            fast.objective(&u),
+            slotted.objective(&slotted.u.clone()),
+            "Phi",
+        );
     }
 
     /// `problem()` with a closure Jacobian of full rank whose rows are not all ones.
