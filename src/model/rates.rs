@@ -328,21 +328,20 @@ impl RateSolver {
     /// If a row's last joint is not a film joint.
     fn set_slots(&mut self) {
         let nj = self.nj;
-        for (s, row) in self.slot.iter_mut().zip(&self.rows) {
-            *s = match row.last {
+        let mut lead = 0;
+        for (r, (s, row)) in self.slot.iter_mut().zip(&self.rows).enumerate() {
+            let k = match row.last {
                 Some(k) => {
                     assert!(k < nj, "row ends at joint {k} of {nj}");
                     k
                 }
                 None => nj,
             };
+            *s = k;
+            // Still in the run of the joints' own drag rows from row 0.
+            lead += usize::from(lead == r && k == r && row.kind == RowKind::Drag);
         }
-        self.lead = self
-            .rows
-            .iter()
-            .enumerate()
-            .take_while(|(r, row)| row.kind == RowKind::Drag && row.last == Some(*r))
-            .count();
+        self.lead = lead;
     }
 
     /// The chain (as a film-index range) that joint `j` belongs to.
