@@ -323,11 +323,14 @@ impl Experiment {
                 closure: ws.closure_norm,
                 powers: ws.powers,
             };
-            let e = crate::model::stored_energy(sim.model(), sim.state(), sim.workspace());
-            if k == 0 {
-                stored.0 = e;
+            // The energy account needs the stored energy at the ends only.
+            if k == 0 || k == steps {
+                let e = crate::model::stored_energy(sim.model(), sim.state(), sim.workspace());
+                if k == 0 {
+                    stored.0 = e;
+                }
+                stored.1 = e;
             }
-            stored.1 = e;
             samples.push(sample);
             if k < steps {
                 sim.advance(self.control_period).map_err(RunError::Sim)?;
