@@ -141,7 +141,9 @@ fn axpy(t: f64, x: &[f64], y: &mut [f64]) {
 /// Every entry finite.
 #[inline]
 fn all_finite(v: &[f64]) -> bool {
-    v.iter().all(|x| x.is_finite())
+    // Without an early exit, so that the compiler packs the compares: a non-finite entry is
+    // the rare case, and the whole slice is short.
+    !v.iter().fold(false, |bad, x| bad | !x.is_finite())
 }
 
 /// A symmetric 3x3 matrix by its upper triangle `[m00, m01, m02, m11, m12, m22]`.
