@@ -48,6 +48,8 @@ pub struct ChainPair {
     u: Vec<[L2; 3]>,
     /// `1 / D_k`, `D_k = b + phi_k . U_k` (one at padding).
     inv_d: Vec<L2>,
+    /// `U_k / D_k`, which every solve's backward pass takes (zero at padding).
+    u_over_d: Vec<[L2; 3]>,
     /// Whether a lane's joint k is a film joint (false at padding).
     real: Vec<[bool; 2]>,
     /// The closure Jacobian's three rows `G` in lanes (zero at padding), from
@@ -74,6 +76,7 @@ impl ChainPair {
             q: vec![[[0.0; 2]; 6]; len],
             u: vec![[[0.0; 2]; 3]; len],
             inv_d: vec![[0.0; 2]; len],
+            u_over_d: vec![[[0.0; 2]; 3]; len],
             real: (0..len).map(|k| [k < split, k < joints - split]).collect(),
             gcol: vec![[[0.0; 2]; 3]; len],
             scratch4: (vec![[[0.0; 2]; 4]; len], vec![[[0.0; 2]; 4]; len]),
@@ -124,12 +127,13 @@ impl ChainPair {
         let mut art: Sym2 = [[0.0; 2]; 6];
         let mut bad = false;
         let bb = [b, b];
-        for ((((p, q), uo), io), real) in self
+        for (((((p, q), uo), io), wo), real) in self
             .phi
             .iter()
             .zip(&self.q)
             .zip(self.u.iter_mut())
             .zip(self.inv_d.iter_mut())
+            .zip(self.u_over_d.iter_mut())
             .zip(&self.real)
             .rev()
         {
@@ -167,6 +171,7 @@ impl ChainPair {
             // At padding U_k is zero already (zero features).
             *uo = uk;
             *io = id;
+            *wo = w;
         }
         if bad {
             Err(NotPositiveDefinite)
@@ -266,11 +271,10 @@ impl ChainPair {
         // Backward: g_k = v_k + phi_k . beta_(k+1), beta_k = beta_(k+1) - U_k g_k / D_k
         // (the cost-to-go from joint k on is 1/2 V^T A_k V - beta_k . V).
         let mut beta = [[[0.0; 2]; N]; 3];
-        for ((((p, uk), id), v), g) in self
+        for (((p, wk), v), g) in self
             .phi
             .iter()
-            .zip(&self.u)
-            .zip(&self.inv_d)
+            .zip(&self.u_over_d)
             .zip(lanes.iter())
             .zip(back.iter_mut())
             .rev()
@@ -283,10 +287,9 @@ impl ChainPair {
                 );
             }
             *g = gk;
-            for (ba, ua) in beta.iter_mut().zip(uk) {
-                let ua = mul(*ua, *id);
+            for (ba, wa) in beta.iter_mut().zip(wk) {
                 for c in 0..N {
-                    ba[c] = sub(ba[c], mul(ua, gk[c]));
+                    ba[c] = sub(ba[c], mul(*wa, gk[c]));
                 }
             }
         }
