@@ -110,15 +110,23 @@ fn dot3(a: &[f64; 3], b: &[f64; 3]) -> f64 {
 /// `max |v_i|` (0 for an empty slice), NaN if any entry is NaN.
 #[inline]
 fn amax(v: &[f64]) -> f64 {
-    // Branch-free (a max instruction and an unordered compare an entry), NaN kept apart.
-    let (mut m, mut nan) = (0.0f64, false);
-    for x in v {
-        let a = x.abs();
-        m = if a > m { a } else { m };
-        nan |= a.is_nan();
+    // Branch-free (a max instruction and an unordered compare an entry), NaN kept apart, in
+    // two lanes (the max is exact in any order).
+    let (mut m, mut nan) = ([0.0f64; 2], [false; 2]);
+    let pairs = v.chunks_exact(2);
+    let last = pairs.remainder().first().map_or(0.0, |x| x.abs());
+    for pair in pairs {
+        for l in 0..2 {
+            let a = pair[l].abs();
+            m[l] = if a > m[l] { a } else { m[l] };
+            nan[l] |= a.is_nan();
+        }
     }
-    if nan {
+    let m = if m[1] > m[0] { m[1] } else { m[0] };
+    if nan[0] | nan[1] | last.is_nan() {
         f64::NAN
+    } else if last > m {
+        last
     } else {
         m
     }
@@ -1071,7 +1079,15 @@ mod tests {
         assert!(amax(&[f64::NAN, 1.0]).is_nan());
         assert!(amax(&[1.0, f64::NAN, 0.5]).is_nan());
         assert!(amax(&[5.0, 1.0, f64::NAN]).is_nan());
+        assert!(amax(&[5.0, 1.0, 2.0, f64::NAN]).is_nan());
+        // The largest in either lane of the pairs, or alone at the end of an odd length.
+        assert_eq!(amax(&[-4.0]), 4.0);
+        assert_eq!(amax(&[9.0, 1.0, 2.0, 3.0]), 9.0);
+        assert_eq!(amax(&[1.0, -9.0, 2.0, 3.0]), 9.0);
+        assert_eq!(amax(&[1.0, 2.0, -7.0]), 7.0);
+        assert_eq!(amax(&[1.0, 8.0, -7.0]), 8.0);
         assert!(!all_finite(&[1.0, f64::INFINITY]) && all_finite(&[1.0, -2.0]));
+        assert!(!all_finite(&[f64::NAN, 1.0]) && !all_finite(&[1.0, 2.0, f64::NEG_INFINITY]));
     }
 
     /// A pre-stressed film: elastic torques of 1e12 N m that the closure reaction balances
