@@ -13,24 +13,97 @@
 //! multiplies only zeros.
 
 /// One quantity for both chains: lane 0 the right chain, lane 1 the left.
-type L2 = [f64; 2];
+pub type L2 = [f64; 2];
 
 /// A symmetric 3x3 matrix for both chains, by its upper triangle `[00, 01, 02, 11, 12, 22]`.
 type Sym2 = [L2; 6];
 
 #[inline(always)]
-fn add(a: L2, b: L2) -> L2 {
+pub fn add(a: L2, b: L2) -> L2 {
     [a[0] + b[0], a[1] + b[1]]
 }
 
 #[inline(always)]
-fn sub(a: L2, b: L2) -> L2 {
+pub fn sub(a: L2, b: L2) -> L2 {
     [a[0] - b[0], a[1] - b[1]]
 }
 
 #[inline(always)]
-fn mul(a: L2, b: L2) -> L2 {
+pub fn mul(a: L2, b: L2) -> L2 {
     [a[0] * b[0], a[1] * b[1]]
+}
+
+/// The lane layout of the film's joints: film joint j is position k of lane l, the right
+/// chain (`0..split`) in lane 0 and the left (`split..joints`) in lane 1, each from its base;
+/// the shorter chain is padded at its tip.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Lanes {
+    /// Film index where the left chain starts.
+    pub split: usize,
+    /// Joints of the film.
+    pub joints: usize,
+}
+
+impl Lanes {
+    /// Positions per lane: the longer chain's joints.
+    pub fn len(&self) -> usize {
+        self.split.max(self.joints - self.split)
+    }
+
+    /// Joints of lane `l`'s chain.
+    pub fn chain_len(&self, l: usize) -> usize {
+        if l == 0 {
+            self.split
+        } else {
+            self.joints - self.split
+        }
+    }
+
+    /// Position and lane of film joint `j`.
+    #[inline]
+    pub fn place(&self, j: usize) -> (usize, usize) {
+        if j < self.split {
+            (j, 0)
+        } else {
+            (j - self.split, 1)
+        }
+    }
+
+    /// `film` (one entry a joint) into lanes, zero at padding.
+    pub fn film_to_lanes(&self, film: &[f64], out: &mut [L2]) {
+        let (right, left) = film.split_at(self.split);
+        for (l, chain) in [right, left].into_iter().enumerate() {
+            for (o, x) in out.iter_mut().zip(chain) {
+                o[l] = *x;
+            }
+            for o in out[chain.len()..].iter_mut() {
+                o[l] = 0.0;
+            }
+        }
+    }
+
+    /// Lanes back into film order.
+    pub fn lanes_to_film(&self, lanes: &[L2], out: &mut [f64]) {
+        let (right, left) = out.split_at_mut(self.split);
+        for (l, chain) in [right, left].into_iter().enumerate() {
+            for (o, x) in chain.iter_mut().zip(lanes) {
+                *o = x[l];
+            }
+        }
+    }
+
+    /// `sum_j a_j b_j` in film order (the right chain, then the left), as
+    /// `Iterator::sum` over film-order slices adds it: the same bits.
+    pub fn dot(&self, a: &[L2], b: &[L2]) -> f64 {
+        let mut s = -0.0;
+        for l in 0..2 {
+            let n = self.chain_len(l);
+            for (x, y) in a[..n].iter().zip(&b[..n]) {
+                s += x[l] * y[l];
+            }
+        }
+        s
+    }
 }
 
 /// The factorisation of both chains, joint by joint from the base.
@@ -91,6 +164,37 @@ impl ChainPair {
             (0, j)
         } else {
             (1, j - self.split)
+        }
+    }
+
+    /// The joint features in lanes (zero at padding), of the last [`ChainPair::begin`].
+    pub fn phi(&self) -> &[[L2; 3]] {
+        &self.phi
+    }
+
+    /// The closure Jacobian's rows in lanes (zero at padding), of the last
+    /// [`ChainPair::set_closure`].
+    pub fn closure(&self) -> &[[L2; 3]] {
+        &self.gcol
+    }
+
+    /// Removes every row: the next factorisation starts from the joint damping alone.
+    pub fn clear_rows(&mut self) {
+        self.q.fill([[0.0; 2]; 6]);
+    }
+
+    /// Adds one row at each position of both lanes, ending at that joint: features `psi`,
+    /// weight `w` (as [`ChainPair::add_row`] for each, both lanes at once; a zero weight or
+    /// zero features add zeros).
+    pub fn add_own_rows(&mut self, psi: &[[L2; 3]], w: &[L2]) {
+        for ((q, p), &w) in self.q.iter_mut().zip(psi).zip(w) {
+            let wp = [mul(w, p[0]), mul(w, p[1]), mul(w, p[2])];
+            q[0] = add(q[0], mul(wp[0], p[0]));
+            q[1] = add(q[1], mul(wp[0], p[1]));
+            q[2] = add(q[2], mul(wp[0], p[2]));
+            q[3] = add(q[3], mul(wp[1], p[1]));
+            q[4] = add(q[4], mul(wp[1], p[2]));
+            q[5] = add(q[5], mul(wp[2], p[2]));
         }
     }
 
@@ -195,44 +299,76 @@ impl ChainPair {
         }
     }
 
-    /// Solves `H [x | X] = [v | G^T]` (v in film indexing) with the factorisation of
-    /// [`ChainPair::factor`] and the closure of [`ChainPair::set_closure`], keeping `x` and
-    /// `X = H^-1 G^T` in lanes for [`ChainPair::combine`], and returns `G [x | X]`: row i is
-    /// `[G_i x, G_i X]`, the closure's right-hand side and the Schur complement `G H^-1 G^T`.
+    /// The lane layout of the film's joints.
+    #[cfg(test)]
+    fn layout(&self) -> Lanes {
+        Lanes {
+            split: self.split,
+            joints: self.joints,
+        }
+    }
+
+    /// [`ChainPair::solve_closure_lanes`] with `v` in film indexing (for the tests).
+    #[cfg(test)]
     pub fn solve_closure(&mut self, v: &[f64]) -> [[f64; 4]; 3] {
+        let mut lanes = vec![[0.0; 2]; self.phi.len()];
+        self.layout().film_to_lanes(v, &mut lanes);
+        self.solve_closure_lanes(&lanes)
+    }
+
+    /// [`ChainPair::solve_again_lanes`] with `v` in film indexing (for the tests).
+    #[cfg(test)]
+    pub fn solve_again(&mut self, v: &[f64]) -> [f64; 3] {
+        let mut lanes = vec![[0.0; 2]; self.phi.len()];
+        self.layout().film_to_lanes(v, &mut lanes);
+        self.solve_again_lanes(&lanes)
+    }
+
+    /// [`ChainPair::combine_lanes`] into film indexing (for the tests).
+    #[cfg(test)]
+    pub fn combine(&self, again: bool, y: [f64; 3], out: &mut [f64]) {
+        let mut lanes = vec![[0.0; 2]; self.phi.len()];
+        self.combine_lanes(again, y, &mut lanes);
+        self.layout().lanes_to_film(&lanes, out);
+    }
+
+    /// Solves `H [x | X] = [v | G^T]` (v in lanes, zero at padding) with the factorisation
+    /// of [`ChainPair::factor`] and the closure of [`ChainPair::set_closure`], keeping `x` and
+    /// `X = H^-1 G^T` in lanes for [`ChainPair::combine_lanes`], and returns `G [x | X]`: row
+    /// i is `[G_i x, G_i X]`, the closure's right-hand side and the Schur complement
+    /// `G H^-1 G^T`.
+    pub fn solve_closure_lanes(&mut self, v: &[L2]) -> [[f64; 4]; 3] {
         let (mut lanes, mut back) = std::mem::take(&mut self.scratch4);
-        self.load(v, &mut lanes);
-        for (lane, g) in lanes.iter_mut().zip(&self.gcol) {
-            lane[1..].copy_from_slice(g);
+        for ((lane, g), x) in lanes.iter_mut().zip(&self.gcol).zip(v) {
+            *lane = [*x, g[0], g[1], g[2]];
         }
         let gx = self.sweep(&mut lanes, &mut back);
         self.scratch4 = (lanes, back);
         gx.map(|row| row.map(|c| c[0] + c[1]))
     }
 
-    /// Solves `H x = v` (film indexing) for one right-hand side, keeping x in lanes for
-    /// [`ChainPair::combine`], and returns `G x`.
-    pub fn solve_again(&mut self, v: &[f64]) -> [f64; 3] {
+    /// Solves `H x = v` (v in lanes, zero at padding) for one right-hand side, keeping x in
+    /// lanes for [`ChainPair::combine_lanes`], and returns `G x`.
+    pub fn solve_again_lanes(&mut self, v: &[L2]) -> [f64; 3] {
         let (mut lanes, mut back) = std::mem::take(&mut self.scratch1);
-        self.load(v, &mut lanes);
+        for (lane, x) in lanes.iter_mut().zip(v) {
+            *lane = [*x];
+        }
         let gx = self.sweep(&mut lanes, &mut back);
         self.scratch1 = (lanes, back);
         gx.map(|row| row[0][0] + row[0][1])
     }
 
-    /// `out_j = -(x_j + X_j . y)` in film indexing, with `X = H^-1 G^T` of the last
-    /// [`ChainPair::solve_closure`] and x of that solve (`again` false) or of the last
-    /// [`ChainPair::solve_again`] (`again` true).
-    pub fn combine(&self, again: bool, y: [f64; 3], out: &mut [f64]) {
-        debug_assert_eq!(out.len(), self.joints);
-        let (four, one) = (&self.scratch4.0, &self.scratch1.0);
-        let (right, left) = out.split_at_mut(self.split);
-        for (l, chain) in [right, left].into_iter().enumerate() {
-            for (k, o) in chain.iter_mut().enumerate() {
-                let c = &four[k];
-                let x = if again { one[k][0][l] } else { c[0][l] };
-                *o = -x - c[1][l] * y[0] - c[2][l] * y[1] - c[3][l] * y[2];
-            }
+    /// `out_k = -(x_k + X_k . y)` at every position, both lanes at once (zero at padding,
+    /// where x and X are), with `X = H^-1 G^T` of the last [`ChainPair::solve_closure_lanes`]
+    /// and x of that solve (`again` false) or of the last [`ChainPair::solve_again_lanes`]
+    /// (`again` true).
+    pub fn combine_lanes(&self, again: bool, y: [f64; 3], out: &mut [L2]) {
+        let y = y.map(|v| [v, v]);
+        for ((o, c), x1) in out.iter_mut().zip(&self.scratch4.0).zip(&self.scratch1.0) {
+            let x = if again { x1[0] } else { c[0] };
+            let o1 = sub(sub([-x[0], -x[1]], mul(c[1], y[0])), mul(c[2], y[1]));
+            *o = sub(o1, mul(c[3], y[2]));
         }
     }
 

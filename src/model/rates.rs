@@ -18,7 +18,7 @@
 //! system is solved once per Newton iteration. The dense Cholesky of the same Hessian is kept
 //! as the oracle (`RateSolver::dense`).
 
-use super::chain::ChainPair;
+use super::chain::{add, mul, sub, ChainPair, Lanes, L2};
 use super::contact::Penalty;
 use super::drag::{drag_force, drag_potential, drag_slope};
 use nalgebra::{DMatrix, DVector};
@@ -132,20 +132,6 @@ fn amax(v: &[f64]) -> f64 {
     }
 }
 
-/// `a . b`.
-#[inline]
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
-}
-
-/// `y += t x`.
-#[inline]
-fn axpy(t: f64, x: &[f64], y: &mut [f64]) {
-    for (y, x) in y.iter_mut().zip(x) {
-        *y += t * x;
-    }
-}
-
 /// Every entry finite.
 #[inline]
 fn all_finite(v: &[f64]) -> bool {
@@ -187,6 +173,14 @@ fn ldl3_solve(f: &Sym3, b: [f64; 3]) -> [f64; 3] {
 
 /// The rate problem at one configuration and its solution. Reused between evaluations: the
 /// previous solution is the next warm start, and no buffer is reallocated once sized.
+///
+/// The problem is set and the solution read in film indexing (one entry a joint, one a row).
+/// Inside a solve every joint quantity lives in the two chains' lanes ([`Lanes`]: the right
+/// chain in lane 0, the left in lane 1, `[f64; 2]` a position), as the factorisation's do, so
+/// that each pass over the joints is one pass over positions with packed arithmetic for both
+/// chains, and the solves take and give their columns without a copy into film order. Each
+/// lane's arithmetic is the film-order recursion's, and sums over all joints are taken in
+/// film order: the bits are those of the film-order passes.
 #[derive(Debug, Clone)]
 pub struct RateSolver {
     nj: usize,
@@ -232,32 +226,53 @@ pub struct RateSolver {
     /// Rows of every solve since construction (links and touching joints).
     pub total_rows: u64,
     // scratch
-    /// Per row, the index of its last joint in `prefix` and `bucket`, or `nj` for a row no
-    /// joint rate moves (the zero prefix past the joints, and a bucket nothing reads): the
-    /// row passes then need no branch. Set with the gradient at the start of every solve
-    /// (and by [`RateSolver::objective`]).
-    slot: Vec<usize>,
     /// The rows `0..lead` are the joints' own drag rows: row r is a drag row ending at joint
-    /// r (the film's links, as the evaluation pushes them first). The row passes take them
-    /// joint by joint inside the prefix and suffix sums, without a slot, a scatter or a
-    /// branch; the rows after them go through their slots. Set with the slots.
+    /// r (the film's links, as the evaluation pushes them first). They live in lanes, at
+    /// their joints' positions (`own_*`), and the passes over the joints take them on the
+    /// way, without a slot, a scatter or a branch. The rows after them go through `slot`.
     lead: usize,
+    /// Per row from `lead` on, the lane position `(k, l)` of its last joint, or `(len, 0)`
+    /// for a row no joint rate moves (the zero prefix past the joints, and a bucket nothing
+    /// reads). Set with `lead` at the start of every solve (and by
+    /// [`RateSolver::objective`]).
+    slot: Vec<(usize, usize)>,
     /// The factorisation is the one of [`RateSolver::prepare_tangent`] at the solution.
     tangent_ready: bool,
     /// `H^-1 G^T` (in the chains' lanes, or the dense oracle's `rhs4`) and the Schur
     /// complement's factorisation (`schur`) are those of the current factorisation of H.
     kkt_ready: bool,
-    /// The Hessian weights of the factorisation.
+    /// The later rows' (from `lead`) Hessian weights of the factorisation, force slopes at
+    /// the current rates (the next factorisation's weights) and rates along the step, by row.
     weight: Vec<f64>,
-    /// The rows' force slopes at the current rates (the next factorisation's weights).
     slope: Vec<f64>,
     dz: Vec<f64>,
-    grad: DVector<f64>,
-    du: DVector<f64>,
-    prefix: Vec<[f64; 3]>,
-    bucket: Vec<[f64; 3]>,
+    /// The joint layout in lanes.
+    lanes: Lanes,
+    /// In lanes: `kappa`, the rates, the gradient of Phi and the step.
+    l_kappa: Vec<L2>,
+    l_u: Vec<L2>,
+    l_grad: Vec<L2>,
+    l_du: Vec<L2>,
+    /// Lanes for the columns of [`RateSolver::objective`] and [`RateSolver::solve_tangent`].
+    l_v: Vec<L2>,
+    /// The joints' own drag rows in lanes: features and offsets, then values, rates along
+    /// the step, forces, force slopes and Hessian weights as above (all zero at a joint
+    /// without one, and at padding).
+    own_psi: Vec<[L2; 3]>,
+    own_offset: Vec<L2>,
+    own_value: Vec<L2>,
+    own_dz: Vec<L2>,
+    own_force: Vec<L2>,
+    own_slope: Vec<L2>,
+    own_weight: Vec<L2>,
+    /// Prefix sums `sum_{i<=k} v_i phi_i` and the later rows' `sum f psi` by last joint, in
+    /// lanes, one position past the joints (kept zero).
+    prefix: Vec<[L2; 3]>,
+    bucket: Vec<[L2; 3]>,
     /// The Hessian's factorisation, both chains side by side.
     chains: ChainPair,
+    /// Film-order scratch: the dense oracle's and the tangent's columns.
+    film: Vec<f64>,
     /// The dense oracle's solves: `[H^-1 r1, H^-1 G^T]` and one column.
     rhs4: Vec<[f64; 4]>,
     rhs1: Vec<[f64; 1]>,
@@ -271,6 +286,10 @@ impl RateSolver {
     /// A solver for `nj` joints whose left chain starts at film index `split`, with room for
     /// `max_rows` rows; the warm start is zero.
     pub fn new(nj: usize, split: usize, max_rows: usize) -> Self {
+        let lanes = Lanes { split, joints: nj };
+        let len = lanes.len();
+        let zero = vec![[0.0; 2]; len];
+        let zero3 = vec![[[0.0; 2]; 3]; len];
         RateSolver {
             nj,
             split,
@@ -293,18 +312,30 @@ impl RateSolver {
             total_factorisations: 0,
             total_solves: 0,
             total_rows: 0,
+            lead: 0,
+            slot: vec![(0, 0); max_rows],
             tangent_ready: false,
             kkt_ready: false,
-            slot: vec![0; max_rows],
-            lead: 0,
             weight: vec![0.0; max_rows],
             slope: vec![0.0; max_rows],
             dz: vec![0.0; max_rows],
-            grad: DVector::zeros(nj),
-            du: DVector::zeros(nj),
-            prefix: vec![[0.0; 3]; nj + 1],
-            bucket: vec![[0.0; 3]; nj + 1],
+            lanes,
+            l_kappa: zero.clone(),
+            l_u: zero.clone(),
+            l_grad: zero.clone(),
+            l_du: zero.clone(),
+            l_v: zero.clone(),
+            own_psi: zero3.clone(),
+            own_offset: zero.clone(),
+            own_value: zero.clone(),
+            own_dz: zero.clone(),
+            own_force: zero.clone(),
+            own_slope: zero.clone(),
+            own_weight: zero,
+            prefix: vec![[[0.0; 2]; 3]; len + 1],
+            bucket: vec![[[0.0; 2]; 3]; len + 1],
             chains: ChainPair::new(nj, split),
+            film: vec![0.0; nj],
             rhs4: vec![[0.0; 4]; nj],
             rhs1: vec![[0.0; 1]; nj],
             schur: [0.0; 6],
@@ -332,26 +363,51 @@ impl RateSolver {
         self.rows.push(row);
     }
 
-    /// Each row's `slot` from its last joint (see the field).
+    /// Takes the problem into lanes: `lead`, the later rows' slots, the joint features and
+    /// closure (into the chains), `kappa` and the joints' own rows.
     ///
     /// # Panics
     /// If a row's last joint is not a film joint.
-    fn set_slots(&mut self) {
-        let nj = self.nj;
+    fn load(&mut self) {
+        let (nj, split, lanes) = (self.nj, self.split, self.lanes);
         let mut lead = 0;
-        for (r, (s, row)) in self.slot.iter_mut().zip(&self.rows).enumerate() {
-            let k = match row.last {
-                Some(k) => {
-                    assert!(k < nj, "row ends at joint {k} of {nj}");
-                    k
-                }
-                None => nj,
-            };
-            *s = k;
-            // Still in the run of the joints' own drag rows from row 0.
-            lead += usize::from(lead == r && k == r && row.kind == RowKind::Drag);
+        for (r, row) in self.rows.iter().enumerate() {
+            if let Some(k) = row.last {
+                assert!(k < nj, "row ends at joint {k} of {nj}");
+                // Still in the run of the joints' own drag rows from row 0.
+                lead += usize::from(lead == r && k == r && row.kind == RowKind::Drag);
+            }
         }
         self.lead = lead;
+        let past = (lanes.len(), 0);
+        for (s, row) in self.slot[lead..].iter_mut().zip(&self.rows[lead..]) {
+            *s = row.last.map_or(past, |k| lanes.place(k));
+        }
+        self.chains.begin(&self.phi);
+        self.chains.set_closure(&self.g);
+        lanes.film_to_lanes(&self.kappa, &mut self.l_kappa);
+        // The own rows chain by chain: the right chain's are rows 0..min(lead, split), the
+        // left's split..lead; zero features and offsets at the positions past them.
+        let own = [
+            &self.rows[..lead.min(split)],
+            &self.rows[split.min(lead)..lead],
+        ];
+        for (l, rows) in own.into_iter().enumerate() {
+            for (k, (psi, off)) in self
+                .own_psi
+                .iter_mut()
+                .zip(&mut self.own_offset)
+                .enumerate()
+            {
+                let (p, o) = rows
+                    .get(k)
+                    .map_or(([0.0; 3], 0.0), |row| (row.psi, row.offset));
+                for c in 0..3 {
+                    psi[c][l] = p[c];
+                }
+                off[l] = o;
+            }
+        }
     }
 
     /// The chain (as a film-index range) that joint `j` belongs to.
@@ -374,24 +430,59 @@ impl RateSolver {
         }
     }
 
-    /// In O(n + rows): the rows' rates `a_r . v` along `v` into `dz` (`out_dz`), or their
-    /// values at `v`, `a_r . v` plus the offsets, into `value`.
-    fn row_values(&mut self, v: &DVector<f64>, out_dz: bool) {
-        let (split, lead, phi, rows, slot) =
-            (self.split, self.lead, &self.phi, &self.rows, &self.slot);
-        let (v, prefix) = (v.as_slice(), &mut self.prefix);
-        if out_dz {
-            row_values_into::<false>(split, lead, phi, rows, slot, v, prefix, &mut self.dz);
-        } else {
-            row_values_into::<true>(split, lead, phi, rows, slot, v, prefix, &mut self.value);
+    /// `acc` plus `term(k, l)` for each of the joints' own rows in row order (film order:
+    /// the right chain's, then the left's), as a film-order `sum` adds them.
+    #[inline]
+    fn own_fold(&self, mut acc: f64, mut term: impl FnMut(usize, usize) -> f64) -> f64 {
+        for k in 0..self.lead.min(self.split) {
+            acc += term(k, 0);
         }
+        for k in 0..self.lead.saturating_sub(self.split) {
+            acc += term(k, 1);
+        }
+        acc
+    }
+
+    /// The rows' values at the rates (offsets included) into `own_value` and `value`.
+    fn values_at_rates(&mut self) {
+        let phi = self.chains.phi();
+        row_values_into::<true>(
+            phi,
+            &self.own_psi,
+            &self.own_offset,
+            &self.l_u,
+            &mut self.prefix,
+            &mut self.own_value,
+            (&self.rows, self.lead, &self.slot),
+            &mut self.value,
+        );
+    }
+
+    /// The rows' rates along the step (no offsets) into `own_dz` and `dz`.
+    fn step_row_values(&mut self) {
+        let phi = self.chains.phi();
+        row_values_into::<false>(
+            phi,
+            &self.own_psi,
+            &self.own_offset,
+            &self.l_du,
+            &mut self.prefix,
+            &mut self.own_dz,
+            (&self.rows, self.lead, &self.slot),
+            &mut self.dz,
+        );
     }
 
     /// Phi at the rates `v` (the function the solution minimises; for tests: the solution
     /// must be the smallest value among the rates that satisfy the closure).
     pub fn objective(&mut self, v: &DVector<f64>) -> f64 {
-        self.set_slots();
-        self.row_values(v, true);
+        self.load();
+        // The rows' rates along v, as along a step, with the step kept aside.
+        let v_lanes = std::mem::take(&mut self.l_v);
+        let du = std::mem::replace(&mut self.l_du, v_lanes);
+        self.lanes.film_to_lanes(v.as_slice(), &mut self.l_du);
+        self.step_row_values();
+        self.l_v = std::mem::replace(&mut self.l_du, du);
         let mut phi = 0.5 * self.b * v.dot(v)
             + self
                 .kappa
@@ -399,7 +490,16 @@ impl RateSolver {
                 .zip(v.iter())
                 .map(|(a, b)| a * b)
                 .sum::<f64>();
-        for (r, row) in self.rows.iter().enumerate() {
+        let (own_dz, rows) = (&self.own_dz, &self.rows);
+        let drag_c = self.drag_c;
+        let mut j = 0;
+        phi = self.own_fold(phi, |k, l| {
+            let z = own_dz[k][l] + rows[j].offset;
+            j += 1;
+            drag_potential(drag_c, z)
+        });
+        for r in self.lead..self.rows.len() {
+            let row = &self.rows[r];
             phi += self.row_energy(row, self.dz[r] + row.offset);
         }
         phi
@@ -420,21 +520,23 @@ impl RateSolver {
 
     /// Makes the warm start satisfy the closure constraint exactly (minimal change).
     fn make_feasible(&mut self) -> Result<(), RateError> {
-        let nj = self.nj;
-        let (g0, rest) = self.g.split_at(nj);
-        let (g1, g2) = rest.split_at(nj);
-        // G G^T (its upper triangle) and G u in one pass over the joints.
+        let gcol = self.chains.closure();
+        // G G^T (its upper triangle) and G u in one pass over the joints, in film order.
         let (mut m, mut gu) = ([0.0; 6], [0.0; 3]);
-        for (((&a, &b), &c), &uj) in g0.iter().zip(g1).zip(g2).zip(self.u.as_slice()) {
-            m = [
-                m[0] + a * a,
-                m[1] + a * b,
-                m[2] + a * c,
-                m[3] + b * b,
-                m[4] + b * c,
-                m[5] + c * c,
-            ];
-            gu = [gu[0] + a * uj, gu[1] + b * uj, gu[2] + c * uj];
+        for l in 0..2 {
+            let n = self.lanes.chain_len(l);
+            for (g, uj) in gcol[..n].iter().zip(&self.l_u[..n]) {
+                let (a, b, c, uj) = (g[0][l], g[1][l], g[2][l], uj[l]);
+                m = [
+                    m[0] + a * a,
+                    m[1] + a * b,
+                    m[2] + a * c,
+                    m[3] + b * b,
+                    m[4] + b * c,
+                    m[5] + c * c,
+                ];
+                gu = [gu[0] + a * uj, gu[1] + b * uj, gu[2] + c * uj];
+            }
         }
         let r = [
             gu[0] - self.rhs[0],
@@ -442,8 +544,10 @@ impl RateSolver {
             gu[2] - self.rhs[2],
         ];
         let y = ldl3_solve(&ldl3(&m).ok_or(RateError::SingularClosure)?, r);
-        for (((uj, a), b), c) in self.u.as_mut_slice().iter_mut().zip(g0).zip(g1).zip(g2) {
-            *uj -= a * y[0] + b * y[1] + c * y[2];
+        let y = y.map(|v| [v, v]);
+        for (uj, g) in self.l_u.iter_mut().zip(gcol) {
+            let d = add(add(mul(g[0], y[0]), mul(g[1], y[1])), mul(g[2], y[2]));
+            *uj = sub(*uj, d);
         }
         Ok(())
     }
@@ -456,9 +560,10 @@ impl RateSolver {
         if self.dense {
             return self.factor_dense();
         }
-        self.chains.begin(&self.phi);
-        self.chains.set_closure(&self.g);
-        for (row, &w) in self.rows.iter().zip(&self.weight) {
+        self.chains.clear_rows();
+        self.chains.add_own_rows(&self.own_psi, &self.own_weight);
+        let lead = self.lead;
+        for (row, &w) in self.rows[lead..].iter().zip(&self.weight[lead..]) {
             if let (Some(k), true) = (row.last, w > 0.0) {
                 self.chains.add_row(k, &row.psi, w);
             }
@@ -496,7 +601,7 @@ impl RateSolver {
             h[(j, j)] = self.b;
         }
         for r in 0..nr {
-            let w = self.weight[r];
+            let w = self.weight(r);
             if w > 0.0 {
                 let a = &self.dense_rows[r * nj..(r + 1) * nj];
                 for c in 0..nj {
@@ -515,7 +620,13 @@ impl RateSolver {
     /// row): the linear solve inside each Newton iteration, exposed to test the O(n)
     /// recursion against the dense oracle.
     pub fn solve_linear(&mut self, weights: &[f64], v: &mut DVector<f64>) -> Result<(), RateError> {
+        self.load();
         self.weight[..weights.len()].copy_from_slice(weights);
+        self.own_weight.fill([0.0; 2]);
+        for (j, &w) in weights.iter().enumerate().take(self.lead) {
+            let (k, l) = self.lanes.place(j);
+            self.own_weight[k][l] = w;
+        }
         self.factor()?;
         if self.dense {
             for (r, x) in self.rhs1.iter_mut().zip(v.iter()) {
@@ -548,38 +659,49 @@ impl RateSolver {
         self.total_solves += 1;
         self.total_rows += self.rows.len() as u64;
         self.tangent_ready = false;
-        if !all_finite(self.u.as_slice()) {
-            self.u.fill(0.0);
+        self.load();
+        if all_finite(self.u.as_slice()) {
+            self.lanes.film_to_lanes(self.u.as_slice(), &mut self.l_u);
+        } else {
+            self.l_u.fill([0.0; 2]);
         }
+        let result = self.iterate();
+        // The rates in film order, whether or not the solve converged.
+        self.lanes.lanes_to_film(&self.l_u, self.u.as_mut_slice());
+        result
+    }
+
+    /// [`RateSolver::solve`]'s iteration, in lanes from the loaded problem and warm start.
+    fn iterate(&mut self) -> Result<(), RateError> {
         self.make_feasible()?;
         self.gradient();
         let mut last_step = 0.0;
         for it in 1..=MAX_ITERATIONS {
             self.iterations = it;
             self.total_iterations += 1;
-            if !all_finite(self.grad.as_slice()) {
+            if !all_finite(self.l_grad.as_flattened()) {
                 return Err(RateError::NonFinite);
             }
             // Newton direction on the constraint's null space:
             // H du + G^T mu = -grad, G du = 0, with H at the current rates.
             std::mem::swap(&mut self.weight, &mut self.slope);
+            std::mem::swap(&mut self.own_weight, &mut self.own_slope);
             self.factor()?;
             let step = self.newton_direction()?;
             last_step = step;
-            let scale = 1.0 + amax(self.u.as_slice());
+            let scale = 1.0 + amax(self.l_u.as_flattened());
             // The Newton decrement two ways: -grad . du, and du^T H du = b |du|^2 +
             // sum_r w_r (a_r . du)^2 (a sum of squares, free of cancellation). They are equal
             // in exact arithmetic (G du = 0); where they are not, du is rounding noise.
             self.step_row_values();
-            let slope = dot(self.grad.as_slice(), self.du.as_slice());
-            let dhd = self.b * dot(self.du.as_slice(), self.du.as_slice())
-                + self
-                    .weight
+            let slope = self.lanes.dot(&self.l_grad, &self.l_du);
+            let (own_w, own_dz) = (&self.own_weight, &self.own_dz);
+            let own = self.own_fold(-0.0, |k, l| own_w[k][l] * own_dz[k][l] * own_dz[k][l]);
+            let dhd = self.b * self.lanes.dot(&self.l_du, &self.l_du)
+                + self.weight[self.lead..self.rows.len()]
                     .iter()
-                    .zip(&self.dz)
-                    .take(self.rows.len())
-                    .map(|(w, z)| w * z * z)
-                    .sum::<f64>();
+                    .zip(&self.dz[self.lead..])
+                    .fold(own, |s, (w, z)| s + w * z * z);
             if step <= STEP_TOL * scale || (slope + dhd).abs() > DECREMENT_AGREEMENT * dhd {
                 self.take_step(1.0);
                 self.finish();
@@ -597,13 +719,13 @@ impl RateSolver {
                 // would. Where they stall (a row's kink crossed, or still far), refactor.
                 let mut previous = step;
                 for chord in 0..=MAX_CHORD_STEPS {
-                    if !all_finite(self.grad.as_slice()) {
+                    if !all_finite(self.l_grad.as_flattened()) {
                         break;
                     }
                     let step = self.newton_direction()?;
                     last_step = step;
                     self.total_chord_steps += 1;
-                    if step <= STEP_TOL * (1.0 + amax(self.u.as_slice())) {
+                    if step <= STEP_TOL * (1.0 + amax(self.l_u.as_flattened())) {
                         self.step_row_values();
                         self.take_step(1.0);
                         self.finish();
@@ -629,12 +751,12 @@ impl RateSolver {
     /// The KKT step `du` (and the multipliers `mu`) for the current gradient with the current
     /// factorisation: `H du + G^T mu = -grad`, `G du = 0`. Returns `max |du|`.
     fn newton_direction(&mut self) -> Result<f64, RateError> {
-        let mut du = std::mem::replace(&mut self.du, DVector::zeros(0));
-        du.as_mut_slice().copy_from_slice(self.grad.as_slice());
-        let mu = self.solve_kkt(du.as_mut_slice(), [0.0; 3]);
-        self.du = du;
+        let mut du = std::mem::take(&mut self.l_du);
+        du.copy_from_slice(&self.l_grad);
+        let mu = self.solve_kkt(&mut du, [0.0; 3]);
+        self.l_du = du;
         self.mu = mu?;
-        let step = amax(self.du.as_slice());
+        let step = amax(self.l_du.as_flattened());
         if !step.is_finite() {
             return Err(RateError::NonFinite);
         }
@@ -643,19 +765,16 @@ impl RateSolver {
 
     /// Row values, forces and force slopes at `u`, and the gradient of Phi into `grad`.
     fn gradient(&mut self) {
-        self.set_slots();
-        let u = std::mem::replace(&mut self.u, DVector::zeros(0));
-        self.row_values(&u, false);
-        self.u = u;
+        self.values_at_rates();
         self.forces_and_gradient();
     }
 
-    /// Forces and force slopes from the row values (offsets included) in `value`, and the
-    /// gradient of Phi at `u` into `grad`.
+    /// Forces and force slopes from the row values (offsets included), and the gradient of
+    /// Phi at `u` into `grad`.
     fn forces_and_gradient(&mut self) {
-        self.bucket.fill([0.0; 3]);
+        self.bucket.fill([[0.0; 2]; 3]);
         let (nr, lead) = (self.rows.len(), self.lead);
-        for ((((row, &k), &z), f), w) in self.rows[lead..]
+        for ((((row, &(k, l)), &z), f), w) in self.rows[lead..]
             .iter()
             .zip(&self.slot[lead..nr])
             .zip(&self.value[lead..nr])
@@ -666,68 +785,53 @@ impl RateSolver {
             *f = force;
             *w = slope;
             let c = &mut self.bucket[k];
-            c[0] += force * row.psi[0];
-            c[1] += force * row.psi[1];
-            c[2] += force * row.psi[2];
+            c[0][l] += force * row.psi[0];
+            c[1][l] += force * row.psi[1];
+            c[2][l] += force * row.psi[2];
         }
         // grad_j = b u_j + kappa_j + phi_j . (sum of f psi over rows reaching j), from each
-        // chain's tip: first its joints without a drag row of their own, then those with one,
-        // whose law is taken here.
-        let (b, drag_c) = (self.b, self.drag_c);
-        for range in [0..self.split, self.split..self.nj] {
-            let (head, tail) = split_at_lead(range, lead);
-            let mut t = [0.0; 3];
-            for (((g, bj), u), (kappa, phi)) in self.grad.as_mut_slice()[tail.clone()]
-                .iter_mut()
-                .zip(&self.bucket[tail.clone()])
-                .zip(&self.u.as_slice()[tail.clone()])
-                .zip(self.kappa[tail.clone()].iter().zip(&self.phi[tail]))
-                .rev()
-            {
-                t = [t[0] + bj[0], t[1] + bj[1], t[2] + bj[2]];
-                *g = b * u + kappa + dot3(phi, &t);
-            }
-            let laws = self.rows[head.clone()]
-                .iter()
-                .zip(&self.value[head.clone()])
-                .zip(self.force[head.clone()].iter_mut())
-                .zip(self.slope[head.clone()].iter_mut());
-            for ((((g, bj), u), (kappa, phi)), (((row, &z), f), w)) in self.grad.as_mut_slice()
-                [head.clone()]
+        // chain's tip, taking each joint's own drag row's law on the way.
+        let (b, c) = ([self.b; 2], [self.drag_c; 2]);
+        let c2 = [2.0 * self.drag_c; 2];
+        let own = self
+            .own_psi
+            .iter()
+            .zip(&self.own_value)
+            .zip(self.own_force.iter_mut().zip(self.own_slope.iter_mut()));
+        let joints = self
+            .l_grad
             .iter_mut()
-            .zip(&self.bucket[head.clone()])
-            .zip(&self.u.as_slice()[head.clone()])
-            .zip(self.kappa[head.clone()].iter().zip(&self.phi[head]))
-            .zip(laws)
-            .rev()
-            {
-                let force = drag_force(drag_c, z);
-                *f = force;
-                *w = drag_slope(drag_c, z);
-                let p = &row.psi;
-                t = [
-                    t[0] + (force * p[0] + bj[0]),
-                    t[1] + (force * p[1] + bj[1]),
-                    t[2] + (force * p[2] + bj[2]),
-                ];
-                *g = b * u + kappa + dot3(phi, &t);
+            .zip(&self.bucket)
+            .zip(self.l_u.iter().zip(&self.l_kappa))
+            .zip(self.chains.phi());
+        let mut t = [[0.0; 2]; 3];
+        for ((((g, bj), (u, kappa)), phi), ((psi, z), (f, w))) in joints.zip(own).rev() {
+            let zp = [z[0].max(0.0), z[1].max(0.0)];
+            let force = mul(mul(c, zp), zp);
+            (*f, *w) = (force, mul(c2, zp));
+            for a in 0..3 {
+                t[a] = add(t[a], add(mul(force, psi[a]), bj[a]));
             }
+            let pt = add(add(mul(phi[0], t[0]), mul(phi[1], t[1])), mul(phi[2], t[2]));
+            *g = add(add(mul(b, *u), *kappa), pt);
         }
     }
 
     /// `Phi'(t)` along `du` from `u`: `b u.du + t b du.du + kappa.du + sum_r f_r(z_r + t dz_r)
-    /// dz_r`, with the row values `value` at u and their rates `dz` along du.
+    /// dz_r`, with the row values at u and their rates along du.
     fn line_slope(&self, t: f64, base: f64, dudu: f64) -> f64 {
-        let mut d = base + t * self.b * dudu;
-        let (nr, lead) = (self.rows.len(), self.lead);
+        let d = base + t * self.b * dudu;
         // The joints' drag rows without a branch (a row that does not move adds a zero).
-        for (&z, &dz) in self.value[..lead].iter().zip(&self.dz[..lead]) {
-            d += drag_force(self.drag_c, z + t * dz) * dz;
-        }
-        for ((row, &z), &dz) in self.rows[lead..]
+        let (own_value, own_dz, drag_c) = (&self.own_value, &self.own_dz, self.drag_c);
+        let mut d = self.own_fold(d, |k, l| {
+            let dz = own_dz[k][l];
+            drag_force(drag_c, own_value[k][l] + t * dz) * dz
+        });
+        let nr = self.rows.len();
+        for ((row, &z), &dz) in self.rows[self.lead..]
             .iter()
-            .zip(&self.value[lead..nr])
-            .zip(&self.dz[lead..nr])
+            .zip(&self.value[self.lead..nr])
+            .zip(&self.dz[self.lead..nr])
         {
             if dz != 0.0 {
                 d += self.row_force(row, z + t * dz).0 * dz;
@@ -742,14 +846,9 @@ impl RateSolver {
     /// plain bisection stops at the first point with half the descent left, often mid-way to
     /// a minimiser near the full step, and took up to 31 Newton iterations where this takes 6.)
     fn line_search(&mut self, slope: f64) -> f64 {
-        let base = self.b * dot(self.u.as_slice(), self.du.as_slice())
-            + self
-                .kappa
-                .iter()
-                .zip(self.du.as_slice())
-                .map(|(a, b)| a * b)
-                .sum::<f64>();
-        let dudu = dot(self.du.as_slice(), self.du.as_slice());
+        let base = self.b * self.lanes.dot(&self.l_u, &self.l_du)
+            + self.lanes.dot(&self.l_kappa, &self.l_du);
+        let dudu = self.lanes.dot(&self.l_du, &self.l_du);
         let d1 = self.line_slope(1.0, base, dudu);
         if d1 <= 0.0 {
             return 1.0;
@@ -795,7 +894,10 @@ impl RateSolver {
         if self.tangent_ready {
             return Ok(());
         }
-        for r in 0..self.rows.len() {
+        for (w, z) in self.own_weight.iter_mut().zip(&self.own_value) {
+            *w = [drag_slope(self.drag_c, z[0]), drag_slope(self.drag_c, z[1])];
+        }
+        for r in self.lead..self.rows.len() {
             let row = self.rows[r];
             self.weight[r] = self.row_force(&row, self.value[r]).1;
         }
@@ -807,7 +909,12 @@ impl RateSolver {
     /// Hessian weight `d force / d value` of row `r` at the solution, as set by
     /// [`RateSolver::prepare_tangent`] [N s/m].
     pub fn weight(&self, r: usize) -> f64 {
-        self.weight[r]
+        if r < self.lead {
+            let (k, l) = self.lanes.place(r);
+            self.own_weight[k][l]
+        } else {
+            self.weight[r]
+        }
     }
 
     /// Solves the KKT system at the solution, `H du + G^T dmu = -r1`, `G du = -r2`, with the
@@ -818,18 +925,23 @@ impl RateSolver {
     /// (implicit function theorem). O(n).
     pub fn solve_tangent(&mut self, r1: &mut [f64], r2: [f64; 3]) -> Result<[f64; 3], RateError> {
         assert_eq!(r1.len(), self.nj, "one tangent residual per joint");
-        let dmu = self.solve_kkt(r1, r2)?;
+        let mut x = std::mem::take(&mut self.l_v);
+        self.lanes.film_to_lanes(r1, &mut x);
+        let dmu = self.solve_kkt(&mut x, r2);
+        self.lanes.lanes_to_film(&x, r1);
+        self.l_v = x;
+        let dmu = dmu?;
         if !r1.iter().all(|v| v.is_finite()) {
             return Err(RateError::NonFinite);
         }
         Ok(dmu)
     }
 
-    /// Solves `H x + G^T y = -r1`, `G x = -r2` with the current factorisation of H: `r1` (one
-    /// entry per joint) is replaced by x, and y is returned. One solve of four right-hand
-    /// sides (r1 and the three closure columns), then the 3x3 Schur complement
-    /// `S y = r2 - G H^-1 r1` with `S = G H^-1 G^T`.
-    fn solve_kkt(&mut self, r1: &mut [f64], r2: [f64; 3]) -> Result<[f64; 3], RateError> {
+    /// Solves `H x + G^T y = -r1`, `G x = -r2` with the current factorisation of H: `r1` (in
+    /// lanes) is replaced by x, and y is returned. One solve of four right-hand sides (r1 and
+    /// the three closure columns), then the 3x3 Schur complement `S y = r2 - G H^-1 r1` with
+    /// `S = G H^-1 G^T`.
+    fn solve_kkt(&mut self, r1: &mut [L2], r2: [f64; 3]) -> Result<[f64; 3], RateError> {
         if self.kkt_ready {
             return Ok(self.solve_kkt_again(r1, r2));
         }
@@ -838,7 +950,7 @@ impl RateSolver {
         let s = if self.dense {
             self.dense_closure_solve(r1)
         } else {
-            self.chains.solve_closure(r1)
+            self.chains.solve_closure_lanes(r1)
         };
         // S is symmetric: its upper triangle.
         let schur = [s[0][1], s[0][2], s[0][3], s[1][2], s[1][3], s[2][3]];
@@ -849,20 +961,22 @@ impl RateSolver {
             [r2[0] - s[0][0], r2[1] - s[1][0], r2[2] - s[2][0]],
         );
         if self.dense {
-            for (d, x) in r1.iter_mut().zip(&self.rhs4) {
+            for (d, x) in self.film.iter_mut().zip(&self.rhs4) {
                 *d = -x[0] - x[1] * y[0] - x[2] * y[1] - x[3] * y[2];
             }
+            self.lanes.film_to_lanes(&self.film, r1);
         } else {
-            self.chains.combine(false, y, r1);
+            self.chains.combine_lanes(false, y, r1);
         }
         Ok(y)
     }
 
     /// The dense oracle's `H^-1 [r1 | G^T]` into `rhs4` (`rhs4[j] = [(H^-1 r1)_j,
     /// (H^-1 G^T)_j0, _j1, _j2]`), and `G` times it.
-    fn dense_closure_solve(&mut self, r1: &[f64]) -> [[f64; 4]; 3] {
+    fn dense_closure_solve(&mut self, r1: &[L2]) -> [[f64; 4]; 3] {
         let nj = self.nj;
-        for (j, (x, &v)) in self.rhs4.iter_mut().zip(r1.iter()).enumerate() {
+        self.lanes.lanes_to_film(r1, &mut self.film);
+        for (j, (x, &v)) in self.rhs4.iter_mut().zip(self.film.iter()).enumerate() {
             *x = [v, self.g[j], self.g[nj + j], self.g[2 * nj + j]];
         }
         Self::solve_dense(&self.hess, &mut self.rhs4);
@@ -879,27 +993,29 @@ impl RateSolver {
 
     /// [`RateSolver::solve_kkt`] once `H^-1 G^T` and the Schur complement are known for the
     /// current factorisation: one right-hand side instead of four.
-    fn solve_kkt_again(&mut self, r1: &mut [f64], r2: [f64; 3]) -> [f64; 3] {
+    fn solve_kkt_again(&mut self, r1: &mut [L2], r2: [f64; 3]) -> [f64; 3] {
         let gx = if self.dense {
             self.dense_solve_again(r1)
         } else {
-            self.chains.solve_again(r1)
+            self.chains.solve_again_lanes(r1)
         };
         let y = ldl3_solve(&self.schur, [r2[0] - gx[0], r2[1] - gx[1], r2[2] - gx[2]]);
         if self.dense {
-            for ((d, x1), x) in r1.iter_mut().zip(&self.rhs1).zip(&self.rhs4) {
+            for ((d, x1), x) in self.film.iter_mut().zip(&self.rhs1).zip(&self.rhs4) {
                 *d = -x1[0] - x[1] * y[0] - x[2] * y[1] - x[3] * y[2];
             }
+            self.lanes.film_to_lanes(&self.film, r1);
         } else {
-            self.chains.combine(true, y, r1);
+            self.chains.combine_lanes(true, y, r1);
         }
         y
     }
 
     /// The dense oracle's `H^-1 r1` into `rhs1`, and `G` times it.
-    fn dense_solve_again(&mut self, r1: &[f64]) -> [f64; 3] {
+    fn dense_solve_again(&mut self, r1: &[L2]) -> [f64; 3] {
         let nj = self.nj;
-        for (x, &v) in self.rhs1.iter_mut().zip(r1.iter()) {
+        self.lanes.lanes_to_film(r1, &mut self.film);
+        for (x, &v) in self.rhs1.iter_mut().zip(self.film.iter()) {
             *x = [v];
         }
         Self::solve_dense(&self.hess, &mut self.rhs1);
@@ -914,34 +1030,45 @@ impl RateSolver {
         gx
     }
 
-    /// The row values of the step `du` into `dz`.
-    fn step_row_values(&mut self) {
-        let du = std::mem::replace(&mut self.du, DVector::zeros(0));
-        self.row_values(&du, true);
-        self.du = du;
-    }
-
     /// `u += t du`, and the row values with it (the rows are linear in u: they move by
     /// `t dz`, with the step's row values in `dz`).
     fn take_step(&mut self, t: f64) {
-        axpy(t, self.du.as_slice(), self.u.as_mut_slice());
-        for (z, dz) in self.value.iter_mut().zip(&self.dz).take(self.rows.len()) {
+        let t2 = [t; 2];
+        for (u, du) in self.l_u.iter_mut().zip(&self.l_du) {
+            *u = add(*u, mul(t2, *du));
+        }
+        for (z, dz) in self.own_value.iter_mut().zip(&self.own_dz) {
+            *z = add(*z, mul(t2, *dz));
+        }
+        let nr = self.rows.len();
+        for (z, dz) in self.value[self.lead..nr]
+            .iter_mut()
+            .zip(&self.dz[self.lead..])
+        {
             *z += t * dz;
         }
     }
 
-    /// The row forces at the final `u` (its row values in `value`).
+    /// The row forces at the final `u` (its row values in `value`), and the joints' own rows'
+    /// values and forces in film order.
     fn finish(&mut self) {
         let (nr, lead) = (self.rows.len(), self.lead);
-        for (f, &z) in self.force[..lead].iter_mut().zip(&self.value[..lead]) {
-            *f = drag_force(self.drag_c, z);
-        }
         for ((row, z), f) in self.rows[lead..]
             .iter()
             .zip(&self.value[lead..nr])
             .zip(&mut self.force[lead..nr])
         {
             *f = row_law(self.drag_c, self.penalty, row, *z).0;
+        }
+        let split = lead.min(self.split);
+        let (right, left) = self.value[..lead].split_at_mut(split);
+        for (l, values) in [right, left].into_iter().enumerate() {
+            for (v, z) in values.iter_mut().zip(&self.own_value) {
+                *v = z[l];
+            }
+        }
+        for (f, v) in self.force[..lead].iter_mut().zip(&self.value[..lead]) {
+            *f = drag_force(self.drag_c, *v);
         }
     }
 }
@@ -956,67 +1083,37 @@ fn row_law(drag_c: f64, penalty: Penalty, row: &Row, z: f64) -> (f64, f64) {
     }
 }
 
-/// A chain's joints (`range`) split into those with their own drag row (`..lead`) and the
-/// rest. The first is `0..0` where the chain has none, a range every slice can take.
-fn split_at_lead(
-    range: std::ops::Range<usize>,
-    lead: usize,
-) -> (std::ops::Range<usize>, std::ops::Range<usize>) {
-    if lead > range.start {
-        let mid = lead.min(range.end);
-        (range.start..mid, mid..range.end)
-    } else {
-        (0..0, range)
-    }
-}
-
-/// Values `a_r . v` of every row into `out`, plus the row's offset with `OFFSET`: prefix sums
-/// of `v_j phi_j` per chain (into `prefix`, whose entry past the joints stays zero), each
-/// joint's own drag row (rows `0..lead`) valued in the same pass, then one dot product per
-/// later row with the prefix at its `slot`.
+/// Values `a_r . v` of every row (`v` in lanes), plus the row's offset with `OFFSET`: prefix
+/// sums of `v_j phi_j` per chain, both chains at once (into `prefix`, whose position past the
+/// joints stays zero), each joint's own row valued on the way (into `own_out`), then one dot
+/// product per later row (`rows`, from `lead`) with the prefix at its slot (into `out`).
 #[allow(clippy::too_many_arguments)]
 fn row_values_into<const OFFSET: bool>(
-    split: usize,
-    lead: usize,
-    phi: &[[f64; 3]],
-    rows: &[Row],
-    slot: &[usize],
-    v: &[f64],
-    prefix: &mut [[f64; 3]],
+    phi: &[[L2; 3]],
+    own_psi: &[[L2; 3]],
+    own_offset: &[L2],
+    v: &[L2],
+    prefix: &mut [[L2; 3]],
+    own_out: &mut [L2],
+    (rows, lead, slot): (&[Row], usize, &[(usize, usize)]),
     out: &mut [f64],
 ) {
-    let value = |s: &[f64; 3], row: &Row| {
-        let z = dot3(s, &row.psi);
-        if OFFSET {
-            z + row.offset
-        } else {
-            z
-        }
-    };
-    for range in [0..split, split..phi.len()] {
-        let (head, tail) = split_at_lead(range, lead);
-        let mut s = [0.0; 3];
-        for (((pre, p), w), (row, o)) in prefix[head.clone()]
-            .iter_mut()
-            .zip(&phi[head.clone()])
-            .zip(&v[head.clone()])
-            .zip(rows[head.clone()].iter().zip(&mut out[head]))
-        {
-            s = [s[0] + w * p[0], s[1] + w * p[1], s[2] + w * p[2]];
-            *pre = s;
-            *o = value(&s, row);
-        }
-        for ((pre, p), w) in prefix[tail.clone()]
-            .iter_mut()
-            .zip(&phi[tail.clone()])
-            .zip(&v[tail])
-        {
-            s = [s[0] + w * p[0], s[1] + w * p[1], s[2] + w * p[2]];
-            *pre = s;
-        }
+    let mut s = [[0.0; 2]; 3];
+    let own = own_psi.iter().zip(own_offset).zip(own_out.iter_mut());
+    for (((pre, p), w), ((psi, off), o)) in prefix.iter_mut().zip(phi).zip(v).zip(own) {
+        s = [
+            add(s[0], mul(*w, p[0])),
+            add(s[1], mul(*w, p[1])),
+            add(s[2], mul(*w, p[2])),
+        ];
+        *pre = s;
+        let z = add(add(mul(s[0], psi[0]), mul(s[1], psi[1])), mul(s[2], psi[2]));
+        *o = if OFFSET { add(z, *off) } else { z };
     }
-    for ((o, row), &k) in out[lead..].iter_mut().zip(&rows[lead..]).zip(&slot[lead..]) {
-        *o = value(&prefix[k], row);
+    for ((o, row), &(k, l)) in out[lead..].iter_mut().zip(&rows[lead..]).zip(&slot[lead..]) {
+        let p = &prefix[k];
+        let z = p[0][l] * row.psi[0] + p[1][l] * row.psi[1] + p[2][l] * row.psi[2];
+        *o = if OFFSET { z + row.offset } else { z };
     }
 }
 
@@ -1323,8 +1420,10 @@ mod tests {
         let mut s = closed_problem();
         let nj = s.joints();
         let u0 = DVector::from_fn(nj, |j, _| (1.3 * j as f64).sin());
-        s.u = u0.clone();
+        s.load();
+        s.lanes.film_to_lanes(u0.as_slice(), &mut s.l_u);
         s.make_feasible().expect("full rank");
+        s.lanes.lanes_to_film(&s.l_u, s.u.as_mut_slice());
         let g = DMatrix::from_row_slice(3, nj, &s.g);
         let gu = &g * &s.u;
         for i in 0..3 {
@@ -1434,6 +1533,20 @@ mod tests {
         s.objective(&u);
     }
 
+    impl RateSolver {
+        /// The problem loaded with the rates `u` and the step `du` (film indexing): the
+        /// gradient at u and the rows' rates along du, as a line search starts from them.
+        /// Returns `Phi'(0) = grad . du`.
+        fn set_line(&mut self, u: &DVector<f64>, du: &DVector<f64>) -> f64 {
+            self.load();
+            self.lanes.film_to_lanes(u.as_slice(), &mut self.l_u);
+            self.lanes.film_to_lanes(du.as_slice(), &mut self.l_du);
+            self.gradient();
+            self.step_row_values();
+            self.lanes.dot(&self.l_grad, &self.l_du)
+        }
+    }
+
     /// `Phi'(t)` along a direction is the derivative of `Phi(u + t du)`, and the line search
     /// stops at the line's minimiser (or at the full step while Phi still descends there).
     #[test]
@@ -1442,17 +1555,12 @@ mod tests {
         let nj = s.joints();
         let mut steps = Vec::new();
         for (case, scale) in [0.1, 1.0, 30.0].into_iter().enumerate() {
-            s.u = DVector::from_fn(nj, |j, _| 0.3 * ((j + case) as f64).sin());
-            s.du = DVector::from_fn(nj, |j, _| scale * (0.5 - 0.2 * j as f64));
-            s.gradient();
-            let slope = s.grad.dot(&s.du);
-            let dir = if slope > 0.0 { -1.0 } else { 1.0 };
-            s.du *= dir;
-            let slope = dir * slope;
-            let du = s.du.clone();
-            let u = s.u.clone();
+            let u = DVector::from_fn(nj, |j, _| 0.3 * ((j + case) as f64).sin());
+            let du = DVector::from_fn(nj, |j, _| scale * (0.5 - 0.2 * j as f64));
+            let dir = if s.set_line(&u, &du) > 0.0 { -1.0 } else { 1.0 };
+            let du = du * dir;
+            let slope = s.set_line(&u, &du);
             let phi_at = |s: &mut RateSolver, t: f64| s.objective(&(&u + &du * t));
-            s.row_values(&du, true);
             let t = s.line_search(slope);
             // line_search left the row rates along du in dz; Phi' at t from them.
             let base = s.b * u.dot(&du)
@@ -1523,13 +1631,8 @@ mod tests {
             offset: -depth / 1000.0 - 0.05,
             depth,
         });
-        s.u = DVector::zeros(2);
-        s.du = DVector::from_vec(vec![1.0, 0.0]);
-        s.gradient();
-        let slope = s.grad.dot(&s.du);
+        let slope = s.set_line(&DVector::zeros(2), &DVector::from_vec(vec![1.0, 0.0]));
         assert_eq!(slope, -2.0);
-        let du = s.du.clone();
-        s.row_values(&du, true);
         let t = s.line_search(slope);
         // Phi'(t) = -2 + t + 1000 (t - 0.05) + ...: zero at t = 52/1001.
         let d = -2.0 + t + s.penalty.force(depth, t + s.rows[0].offset);
