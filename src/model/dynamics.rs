@@ -17,7 +17,7 @@ use super::fluid::fluid_inertia;
 use super::params::Params;
 use super::rates::{RateError, RateSolver, Row, RowKind};
 use super::state::State;
-use super::vec2::{cross, norm, rot90, scale, sub, V2};
+use super::vec2::{add, cross, norm, rot90, scale, sub, V2};
 use std::fmt;
 
 /// Parameters and the film layout derived from them: everything fixed during an evaluation.
@@ -191,6 +191,11 @@ pub struct Workspace {
     pub closure_norm: f64,
     /// Stage 2: contact geometry of every joint.
     pub contacts: Vec<ContactGeom>,
+    /// Stage 4: the joints that touch (`D > 0`), in joint order: the joints of the contact
+    /// rows, row `links + i` being joint `touching[i]`. Collected in the one scan of
+    /// `contacts` that pushes the rows, so that the later stages visit only these (a few of
+    /// the joints at most) rather than test every joint's depth again.
+    pub touching: Vec<usize>,
     /// Stage 3: the physical links.
     pub links: Vec<DragLink>,
     /// Stage 4: the rate solver (holds the warm start).
@@ -227,6 +232,8 @@ impl Workspace {
             closure: [0.0; 3],
             closure_norm: 0.0,
             contacts: vec![ContactGeom::default(); nj],
+            // Room for every joint, so that collecting them never allocates.
+            touching: Vec::with_capacity(nj),
             links: vec![DragLink::default(); f.links()],
             solver: RateSolver::new(nj, f.n + 1, f.links() + nj),
             vel: vec![[0.0; 2]; nj],
@@ -396,10 +403,12 @@ fn evaluate(
             depth: 0.0,
         });
     }
+    ws.touching.clear();
     for (j, c) in ws.contacts.iter().enumerate() {
         if c.depth <= 0.0 {
             continue;
         }
+        ws.touching.push(j);
         // dD/dt = -n . v_joint + omega (p x n); the joint moves with the joints before it.
         let first = if f.is_right(j) { 0 } else { n + 1 };
         let pj = ws.kin.joint(f, j);
@@ -426,26 +435,27 @@ fn evaluate(
     ws.contact_fn.fill(0.0);
     ws.contact_force.fill(0.0);
     ws.depth_rate.fill(0.0);
-    let mut r = n_links;
     let mut tau_p = 0.0;
     let mut f_fin = [0.0, 0.0];
     let mut contact_diss = 0.0;
     let mut contact_stored_rate = 0.0;
-    for (j, c) in ws.contacts.iter().enumerate() {
-        if c.depth <= 0.0 {
-            continue;
-        }
+    // Each chain's contact forces, in joint order (the first terms of its base's load).
+    let (mut on_right, mut on_left) = ([0.0; 2], [0.0; 2]);
+    for (r, &j) in (n_links..).zip(&ws.touching) {
+        let c = &ws.contacts[j];
         let (force, rate) = (solver.force[r], solver.value[r]);
-        r += 1;
         ws.contact_fn[j] = force;
         ws.contact_force[j] = force * norm(c.normal);
         ws.depth_rate[j] = rate;
         // The fin takes the reaction -fn n at the joint's position (same line of action).
         let pj = ws.kin.joint(f, j);
-        f_fin = [
-            f_fin[0] - force * c.normal[0],
-            f_fin[1] - force * c.normal[1],
-        ];
+        let fj = scale(force, c.normal);
+        f_fin = sub(f_fin, fj);
+        if f.is_right(j) {
+            on_right = add(on_right, fj);
+        } else {
+            on_left = add(on_left, fj);
+        }
         tau_p -= force * fin_rate_factor(pj, c);
         contact_diss += (force - f.kp * c.depth) * rate;
         contact_stored_rate += f.kp * c.depth * rate;
@@ -468,25 +478,10 @@ fn evaluate(
 
     // Forces on the body: each chain's base carries the chain's external forces and the
     // closure reaction at the cut (lambda = -mu: on the right chain's end, its opposite on Ln).
-    // Chain by chain (right joints and links first); a joint out of contact (fn = 0) adds
-    // nothing, so only the touching ones are summed.
-    let mut on_chain = [[0.0; 2]; 2];
+    // Chain by chain: each chain's contact forces (summed in stage 5; a joint out of contact,
+    // fn = 0, adds nothing, so only the touching ones are), then its links' drag forces.
+    let mut on_chain = [on_right, on_left];
     let mut hydro = [0.0; 2];
-    let (contacts_r, contacts_l) = ws.contacts.split_at(n + 1);
-    let (fn_r, fn_l) = ws.contact_fn.split_at(n + 1);
-    for (side, (contacts, fns)) in [(contacts_r, fn_r), (contacts_l, fn_l)]
-        .into_iter()
-        .enumerate()
-    {
-        let mut sum = on_chain[side];
-        for (c, &fj) in contacts.iter().zip(fns) {
-            if c.depth > 0.0 {
-                let fj = scale(fj, c.normal);
-                sum = [sum[0] + fj[0], sum[1] + fj[1]];
-            }
-        }
-        on_chain[side] = sum;
-    }
     let (links_r, links_l) = ws.links.split_at(n + 1);
     let (drag_r, drag_l) = ws.drag_force.split_at(n + 1);
     for (side, (links, drags)) in [(links_r, drag_r), (links_l, drag_l)]
