@@ -388,8 +388,13 @@ fn evaluate(
     for (kappa, t) in solver.kappa.iter_mut().zip(&ws.kin.half_tan) {
         *kappa = f.k * t;
     }
-    let joints = ws.kin.right[..=n].iter().chain(&ws.kin.left[..n]);
-    for (phi, p) in solver.phi.iter_mut().zip(joints) {
+    // Chain by chain (a loop each rather than one over the chained chains: the chain
+    // iterator's per-item branch costs more than the copy).
+    let (phi_r, phi_l) = solver.phi.split_at_mut(n + 1);
+    for (phi, p) in phi_r.iter_mut().zip(&ws.kin.right[..=n]) {
+        *phi = [1.0, p[0], p[1]];
+    }
+    for (phi, p) in phi_l.iter_mut().zip(&ws.kin.left[..n]) {
         *phi = [1.0, p[0], p[1]];
     }
     solver.clear_rows();
