@@ -398,16 +398,21 @@ fn evaluate(
         *phi = [1.0, p[0], p[1]];
     }
     solver.clear_rows();
-    for link in ws.links.iter() {
+    // The drag rows, a link each in link order, appended at once: `extend` from the links'
+    // exact count writes them without `push_row`'s two capacity tests a row. The solver's
+    // room is the same bound `push_row` asserts, tested once here for all of them.
+    assert!(
+        ws.links.len() <= solver.value.len(),
+        "rate solver row capacity exceeded"
+    );
+    solver.rows.extend(ws.links.iter().map(|link| Row {
+        kind: RowKind::Drag,
+        last: Some(link.last_joint),
+        psi: row_features(link.mid, link.n_out, 1.0),
         // The row's value is the speed relative to the water: the stream enters as a constant.
-        solver.push_row(Row {
-            kind: RowKind::Drag,
-            last: Some(link.last_joint),
-            psi: row_features(link.mid, link.n_out, 1.0),
-            offset: stream_offset(swim_speed, link.n_out),
-            depth: 0.0,
-        });
-    }
+        offset: stream_offset(swim_speed, link.n_out),
+        depth: 0.0,
+    }));
     ws.touching.clear();
     for (j, c) in ws.contacts.iter().enumerate() {
         if c.depth <= 0.0 {
