@@ -297,6 +297,42 @@ fn row_features(p: V2, normal: V2, sign: f64) -> [f64; 3] {
     [sign * cross(p, normal), -sign * normal[1], sign * normal[0]]
 }
 
+/// Whether every entry of `y` is finite, with one branch for the whole slice rather than one
+/// an entry: `x - x` is 0 for a finite x and NaN for an infinity or a NaN, and a NaN survives
+/// every sum. Two sums, of the even and the odd entries, so that they pair into vector adds.
+fn all_finite(y: &[f64]) -> bool {
+    let mut acc = [0.0f64; 2];
+    let mut pairs = y.chunks_exact(2);
+    for p in &mut pairs {
+        acc[0] += p[0] - p[0];
+        acc[1] += p[1] - p[1];
+    }
+    let tail: f64 = pairs.remainder().iter().map(|v| v - v).sum();
+    acc[0] + acc[1] + tail == 0.0
+}
+
+/// `max_j |q_j - rest_j|` (0 for empty slices), branch-free and in two lanes as
+/// [`all_finite`]; for finite entries (the state is checked first), the largest bend from rest.
+fn max_bend(q: &[f64], rest: &[f64]) -> f64 {
+    // `if a > m` rather than `f64::max`: one max instruction (a NaN would be skipped, but
+    // finite entries have none).
+    let max = |m: f64, a: f64| if a > m { a } else { m };
+    let len = q.len().min(rest.len());
+    let (q, rest) = (&q[..len], &rest[..len]);
+    let mut m = [0.0f64; 2];
+    let (qs, rs) = (q.chunks_exact(2), rest.chunks_exact(2));
+    let (q_tail, r_tail) = (qs.remainder(), rs.remainder());
+    for (qp, rp) in qs.zip(rs) {
+        m[0] = max(m[0], (qp[0] - rp[0]).abs());
+        m[1] = max(m[1], (qp[1] - rp[1]).abs());
+    }
+    let tail = q_tail
+        .iter()
+        .zip(r_tail)
+        .fold(0.0, |m, (qj, rj)| max(m, (qj - rj).abs()));
+    max(max(m[0], m[1]), tail)
+}
+
 /// Velocities of the points of one chain from its joint rates, by prefix sums:
 /// `v_k = z x (U_k p_k - W_k)`, `U_k = sum_{j<k} u_j`, `W_k = sum_{j<k} u_j p_j`.
 fn chain_velocities(pts: &[V2], u: &[f64], out: &mut [V2]) {
@@ -336,7 +372,8 @@ fn evaluate(
         tau: tau_in,
         swim_speed,
     } = inputs;
-    if let Some(index) = y.iter().position(|v| !v.is_finite()) {
+    if !all_finite(y) {
+        let index = y.iter().position(|v| !v.is_finite()).unwrap_or_default();
         return Err(ModelError::NonFiniteState { index });
     }
     if !tau_in.is_finite() {
@@ -378,11 +415,9 @@ fn evaluate(
     solver.penalty = Penalty { kp: f.kp, bp: f.bp };
     // The folded check comes first: the kinematics' half-angle tangents are only the spring's
     // for |q - rest| < pi.
-    if let Some(joint) = q
-        .iter()
-        .zip(&f.rest)
-        .position(|(qj, rest)| (qj - rest).abs() >= std::f64::consts::PI)
-    {
+    let folded = |(qj, rest): (&f64, &f64)| (qj - rest).abs() >= std::f64::consts::PI;
+    if max_bend(q, &f.rest) >= std::f64::consts::PI {
+        let joint = q.iter().zip(&f.rest).position(folded).unwrap_or_default();
         return Err(ModelError::Folded { joint });
     }
     for (kappa, t) in solver.kappa.iter_mut().zip(&ws.kin.half_tan) {
@@ -567,4 +602,64 @@ pub fn stored_energy(model: &Model, y: &[f64], ws: &Workspace) -> f64 {
         .map(|c| 0.5 * f.kp * c.depth * c.depth)
         .sum();
     kinetic + elastic + contact
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::state::State;
+
+    #[test]
+    fn all_finite_finds_a_non_finite_entry_at_every_place() {
+        for len in 0..7 {
+            assert!(all_finite(&vec![-2.5; len]), "len {len}");
+            for bad in 0..len {
+                for x in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                    let mut y = vec![1e300; len];
+                    y[bad] = x;
+                    assert!(!all_finite(&y), "len {len}, {x} at {bad}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn max_bend_is_the_largest_distance_from_rest() {
+        assert_eq!(max_bend(&[], &[]), 0.0);
+        for len in 1..7 {
+            let rest: Vec<f64> = (0..len).map(|j| 0.1 * j as f64).collect();
+            for big in 0..len {
+                let mut q = rest.clone();
+                q[big] -= 2.0;
+                assert_eq!(max_bend(&q, &rest), (q[big] - rest[big]).abs(), "len {len}");
+            }
+        }
+    }
+
+    #[test]
+    fn errors_name_the_first_bad_entry_and_the_first_folded_joint() {
+        let model = Model::new(Params::default(), 1).unwrap();
+        let mut ws = Workspace::new(&model);
+        let y0 = State::initial(&model).y;
+        let mut dy = vec![0.0; y0.len()];
+        assert!(derivatives(&model, &y0, 0.0, &mut ws, &mut dy).is_ok());
+        for index in [0, 1, 2, y0.len() - 1] {
+            let mut y = y0.clone();
+            // A later non-finite entry too: the first is named.
+            y[y0.len() - 1] = f64::INFINITY;
+            y[index] = f64::NAN;
+            let e = derivatives(&model, &y, 0.0, &mut ws, &mut dy).unwrap_err();
+            assert_eq!(e, ModelError::NonFiniteState { index });
+        }
+        let nj = model.film.joints();
+        for joint in [0, nj / 2, nj - 1] {
+            let mut y = y0.clone();
+            // A later folded joint too: the first is named.
+            let rest = &model.film.rest;
+            y[1 + nj] = rest[nj - 1] - 3.3;
+            y[2 + joint] = rest[joint] + 3.2;
+            let e = derivatives(&model, &y, 0.0, &mut ws, &mut dy).unwrap_err();
+            assert_eq!(e, ModelError::Folded { joint });
+        }
+    }
 }
