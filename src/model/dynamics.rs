@@ -551,11 +551,17 @@ fn evaluate(
     let thrust = ws.loads.thrust();
 
     // 8. Power flows.
-    let elastic_rate: f64 = solver.kappa.iter().zip(u).map(|(k, v)| k * v).sum();
+    // kappa . u and |u|^2 in one pass: each still adds its terms in joint order from -0.0,
+    // as `Sum` does, so the bits are those of two separate sums.
+    let (mut elastic_rate, mut u_sq) = (-0.0, -0.0);
+    for (k, v) in solver.kappa.iter().zip(u) {
+        elastic_rate += k * v;
+        u_sq += v * v;
+    }
     let mu = solver.mu;
     ws.powers = Powers {
         actuator: tau_applied * omega,
-        joint_damping: f.b * u.iter().map(|v| v * v).sum::<f64>(),
+        joint_damping: f.b * u_sq,
         contact_damping: contact_diss,
         drag: ws
             .drag_force
