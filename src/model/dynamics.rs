@@ -529,15 +529,21 @@ fn evaluate(
     let mut hydro = [0.0; 2];
     let (links_r, links_l) = ws.links.split_at(n + 1);
     let (drag_r, drag_l) = ws.drag_force.split_at(n + 1);
-    for (side, (links, drags)) in [(links_r, drag_r), (links_l, drag_l)]
+    let (speed_r, speed_l) = ws.link_speed.split_at(n + 1);
+    // The drag's dissipation (stage 8) on the way: the right links then the left are all the
+    // links in order, so it adds the terms in the order of a sum over the links (from -0.0,
+    // as `Sum`).
+    let mut drag_power = -0.0;
+    for (side, (links, drags, speeds)) in [(links_r, drag_r, speed_r), (links_l, drag_l, speed_l)]
         .into_iter()
         .enumerate()
     {
         let mut sum = on_chain[side];
-        for (link, drag) in links.iter().zip(drags) {
+        for ((link, &drag), &speed) in links.iter().zip(drags).zip(speeds) {
             let fk = scale(-drag, link.n_out);
             sum = [sum[0] + fk[0], sum[1] + fk[1]];
             hydro = [hydro[0] + fk[0], hydro[1] + fk[1]];
+            drag_power += drag * speed;
         }
         on_chain[side] = sum;
     }
@@ -563,12 +569,7 @@ fn evaluate(
         actuator: tau_applied * omega,
         joint_damping: f.b * u_sq,
         contact_damping: contact_diss,
-        drag: ws
-            .drag_force
-            .iter()
-            .zip(&ws.link_speed)
-            .map(|(d, v)| d * v)
-            .sum(),
+        drag: drag_power,
         inertia_change: 0.5 * i_f_rate * omega * omega,
         // Physical reaction lambda = -mu; its power is lambda . G u = -mu . rhs.
         closure: -(mu[0] * solver.rhs[0] + mu[1] * solver.rhs[1] + mu[2] * solver.rhs[2]),
