@@ -298,16 +298,16 @@ fn row_features(p: V2, normal: V2, sign: f64) -> [f64; 3] {
 }
 
 /// Whether every entry of `y` is finite, with one branch for the whole slice rather than one
-/// an entry: `x - x` is 0 for a finite x and NaN for an infinity or a NaN, and a NaN survives
+/// an entry: `0 x` is 0 for a finite x and NaN for an infinity or a NaN, and a NaN survives
 /// every sum. Two sums, of the even and the odd entries, so that they pair into vector adds.
 fn all_finite(y: &[f64]) -> bool {
     let mut acc = [0.0f64; 2];
     let mut pairs = y.chunks_exact(2);
     for p in &mut pairs {
-        acc[0] += p[0] - p[0];
-        acc[1] += p[1] - p[1];
+        acc[0] += 0.0 * p[0];
+        acc[1] += 0.0 * p[1];
     }
-    let tail: f64 = pairs.remainder().iter().map(|v| v - v).sum();
+    let tail: f64 = pairs.remainder().iter().map(|v| 0.0 * v).sum();
     acc[0] + acc[1] + tail == 0.0
 }
 
@@ -331,6 +331,24 @@ fn max_bend(q: &[f64], rest: &[f64]) -> f64 {
         .zip(r_tail)
         .fold(0.0, |m, (qj, rj)| max(m, (qj - rj).abs()));
     max(max(m[0], m[1]), tail)
+}
+
+/// The joints whose contact row is pushed, in joint order, into `touching` (cleared first):
+/// those not out of contact, `D <= 0` (so a NaN depth, too, reaches the solver, which reports
+/// it).
+///
+/// A search for the next one at a time: the search's loop carries only its pointer, where a
+/// loop over every joint with its index would carry both.
+fn collect_touching(contacts: &[ContactGeom], touching: &mut Vec<usize>) {
+    touching.clear();
+    let mut start = 0;
+    while let Some(k) = contacts[start..]
+        .iter()
+        .position(|c| c.depth > 0.0 || c.depth.is_nan())
+    {
+        touching.push(start + k);
+        start += k + 1;
+    }
 }
 
 /// Velocities of the points of one chain from its joint rates, by prefix sums:
@@ -448,12 +466,9 @@ fn evaluate(
         offset: stream_offset(swim_speed, link.n_out),
         depth: 0.0,
     }));
-    ws.touching.clear();
-    for (j, c) in ws.contacts.iter().enumerate() {
-        if c.depth <= 0.0 {
-            continue;
-        }
-        ws.touching.push(j);
+    collect_touching(&ws.contacts, &mut ws.touching);
+    for &j in &ws.touching {
+        let c = &ws.contacts[j];
         // dD/dt = -n . v_joint + omega (p x n); the joint moves with the joints before it.
         let first = if f.is_right(j) { 0 } else { n + 1 };
         let pj = ws.kin.joint(f, j);
