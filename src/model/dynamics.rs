@@ -487,9 +487,11 @@ fn evaluate(
     chain_velocities(&ws.kin.right[..=n], &u[..=n], &mut ws.vel[..=n]);
     chain_velocities(&ws.kin.left[..n], &u[n + 1..], &mut ws.vel[n + 1..]);
     let n_links = ws.links.len();
+    // The speeds copied in the pass that takes the drag forces from them.
     let link_values = &solver.value[..n_links];
-    ws.link_speed.copy_from_slice(link_values);
-    for (d, &v) in ws.drag_force.iter_mut().zip(link_values) {
+    let speeds_drags = ws.link_speed.iter_mut().zip(&mut ws.drag_force);
+    for ((s, d), &v) in speeds_drags.zip(link_values) {
+        *s = v;
         *d = drag_force(f.drag_c, v);
     }
     ws.contact_fn.fill(0.0);
