@@ -191,11 +191,12 @@ pub struct Workspace {
     pub closure_norm: f64,
     /// Stage 2: contact geometry of every joint.
     pub contacts: Vec<ContactGeom>,
-    /// Stage 4: the joints that touch (`D > 0`), in joint order: the joints of the contact
-    /// rows, row `links + i` being joint `touching[i]`. Collected in the one scan of
-    /// `contacts` that pushes the rows, so that the later stages visit only these (a few of
-    /// the joints at most) rather than test every joint's depth again.
-    pub touching: Vec<usize>,
+    /// Stage 4: the joints that touch, in its first `touching_len` entries (see
+    /// [`Workspace::touching`]); a slot for every joint, so that neither an evaluation nor a
+    /// clone of the workspace ever has to grow it.
+    touching: Vec<usize>,
+    /// Stage 4: how many joints touch.
+    touching_len: usize,
     /// Stage 3: the physical links.
     pub links: Vec<DragLink>,
     /// Stage 4: the rate solver (holds the warm start).
@@ -232,8 +233,8 @@ impl Workspace {
             closure: [0.0; 3],
             closure_norm: 0.0,
             contacts: vec![ContactGeom::default(); nj],
-            // Room for every joint, so that collecting them never allocates.
-            touching: Vec::with_capacity(nj),
+            touching: vec![0; nj],
+            touching_len: 0,
             links: vec![DragLink::default(); f.links()],
             solver: RateSolver::new(nj, f.n + 1, f.links() + nj),
             vel: vec![[0.0; 2]; nj],
@@ -251,6 +252,14 @@ impl Workspace {
     /// The film joint rates of the last evaluation [rad/s].
     pub fn film_rates(&self) -> &[f64] {
         self.solver.u.as_slice()
+    }
+
+    /// The joints that touched at the last evaluation (`D > 0`), in joint order: the joints
+    /// of the contact rows, row `links + i` being joint `touching()[i]`. Collected in the one
+    /// scan of `contacts` before the rows are pushed, so that the later stages visit only
+    /// these (a few of the joints at most) rather than test every joint's depth again.
+    pub fn touching(&self) -> &[usize] {
+        &self.touching[..self.touching_len]
     }
 }
 
@@ -333,22 +342,23 @@ fn max_bend(q: &[f64], rest: &[f64]) -> f64 {
     max(max(m[0], m[1]), tail)
 }
 
-/// The joints whose contact row is pushed, in joint order, into `touching` (cleared first):
-/// those not out of contact, `D <= 0` (so a NaN depth, too, reaches the solver, which reports
-/// it).
+/// The joints whose contact row is pushed, in joint order, into the start of `touching`
+/// (room for every joint); returns how many. Those not out of contact, `D <= 0`: a NaN
+/// depth, too, reaches the solver, which reports it.
 ///
 /// A search for the next one at a time: the search's loop carries only its pointer, where a
 /// loop over every joint with its index would carry both.
-fn collect_touching(contacts: &[ContactGeom], touching: &mut Vec<usize>) {
-    touching.clear();
-    let mut start = 0;
+fn collect_touching(contacts: &[ContactGeom], touching: &mut [usize]) -> usize {
+    let (mut len, mut start) = (0, 0);
     while let Some(k) = contacts[start..]
         .iter()
         .position(|c| c.depth > 0.0 || c.depth.is_nan())
     {
-        touching.push(start + k);
+        touching[len] = start + k;
+        len += 1;
         start += k + 1;
     }
+    len
 }
 
 /// Velocities of the points of one chain from its joint rates, by prefix sums:
@@ -466,8 +476,9 @@ fn evaluate(
         offset: stream_offset(swim_speed, link.n_out),
         depth: 0.0,
     }));
-    collect_touching(&ws.contacts, &mut ws.touching);
-    for &j in &ws.touching {
+    ws.touching_len = collect_touching(&ws.contacts, &mut ws.touching);
+    let touching = &ws.touching[..ws.touching_len];
+    for &j in touching {
         let c = &ws.contacts[j];
         // dD/dt = -n . v_joint + omega (p x n); the joint moves with the joints before it.
         let first = if f.is_right(j) { 0 } else { n + 1 };
@@ -503,7 +514,7 @@ fn evaluate(
     let mut contact_stored_rate = 0.0;
     // Each chain's contact forces, in joint order (the first terms of its base's load).
     let (mut on_right, mut on_left) = ([0.0; 2], [0.0; 2]);
-    for (r, &j) in (n_links..).zip(&ws.touching) {
+    for (r, &j) in (n_links..).zip(touching) {
         let c = &ws.contacts[j];
         let (force, rate) = (solver.force[r], solver.value[r]);
         ws.contact_fn[j] = force;
@@ -658,6 +669,32 @@ mod tests {
                 assert_eq!(max_bend(&q, &rest), (q[big] - rest[big]).abs(), "len {len}");
             }
         }
+    }
+
+    #[test]
+    fn the_touching_joints_are_those_in_contact_in_joint_order() {
+        use crate::integrate::Simulator;
+        use crate::servo::Servo;
+        let servo = Servo::default();
+        let mut sim = Simulator::new(Params::default(), 1).unwrap();
+        let mut touched = 0;
+        // The experiment's first 0.3 s: start-up, saturation, the first stroke's contacts.
+        for k in 0..300 {
+            let t = k as f64 * 1e-3;
+            sim.set_time(t);
+            let tau = servo.torque(t, sim.state()[0], sim.state()[1]);
+            sim.set_input(tau);
+            let ws = sim.evaluate().unwrap();
+            let expected: Vec<usize> = (0..ws.contacts.len())
+                .filter(|&j| ws.contacts[j].depth > 0.0)
+                .collect();
+            assert_eq!(ws.touching(), expected, "t = {t}");
+            let n_links = ws.links.len();
+            assert_eq!(ws.solver.rows.len(), n_links + expected.len());
+            touched += expected.len();
+            sim.advance(1e-3).unwrap();
+        }
+        assert!(touched > 0, "the run must reach the contacts");
     }
 
     #[test]
