@@ -443,9 +443,13 @@ fn evaluate(
     solver.penalty = Penalty { kp: f.kp, bp: f.bp };
     // The folded check comes first: the kinematics' half-angle tangents are only the spring's
     // for |q - rest| < pi.
-    let folded = |(qj, rest): (&f64, &f64)| (qj - rest).abs() >= std::f64::consts::PI;
+    // One test for all the joints; the folded one is looked for only when there is one.
     if max_bend(q, &f.rest) >= std::f64::consts::PI {
-        let joint = q.iter().zip(&f.rest).position(folded).unwrap_or_default();
+        let joint = q
+            .iter()
+            .zip(&f.rest)
+            .position(|(qj, rest)| (qj - rest).abs() >= std::f64::consts::PI)
+            .unwrap_or_default();
         return Err(ModelError::Folded { joint });
     }
     for (kappa, t) in solver.kappa.iter_mut().zip(&ws.kin.half_tan) {
