@@ -17,7 +17,7 @@ use super::fluid::fluid_inertia;
 use super::params::Params;
 use super::rates::{RateError, RateSolver, Row, RowKind};
 use super::state::State;
-use super::vec2::{cross, norm, rot90, scale, sub, V2};
+use super::vec2::{add, cross, norm, rot90, scale, sub, V2};
 use std::fmt;
 
 /// Parameters and the film layout derived from them: everything fixed during an evaluation.
@@ -191,6 +191,12 @@ pub struct Workspace {
     pub closure_norm: f64,
     /// Stage 2: contact geometry of every joint.
     pub contacts: Vec<ContactGeom>,
+    /// Stage 4: the joints that touch, in its first `touching_len` entries (see
+    /// [`Workspace::touching`]); a slot for every joint, so that neither an evaluation nor a
+    /// clone of the workspace ever has to grow it.
+    touching: Vec<usize>,
+    /// Stage 4: how many joints touch.
+    touching_len: usize,
     /// Stage 3: the physical links.
     pub links: Vec<DragLink>,
     /// Stage 4: the rate solver (holds the warm start).
@@ -227,6 +233,8 @@ impl Workspace {
             closure: [0.0; 3],
             closure_norm: 0.0,
             contacts: vec![ContactGeom::default(); nj],
+            touching: vec![0; nj],
+            touching_len: 0,
             links: vec![DragLink::default(); f.links()],
             solver: RateSolver::new(nj, f.n + 1, f.links() + nj),
             vel: vec![[0.0; 2]; nj],
@@ -244,6 +252,14 @@ impl Workspace {
     /// The film joint rates of the last evaluation [rad/s].
     pub fn film_rates(&self) -> &[f64] {
         self.solver.u.as_slice()
+    }
+
+    /// The joints that touched at the last evaluation (`D > 0`), in joint order: the joints
+    /// of the contact rows, row `links + i` being joint `touching()[i]`. Collected in the one
+    /// scan of `contacts` before the rows are pushed, so that the later stages visit only
+    /// these (a few of the joints at most) rather than test every joint's depth again.
+    pub fn touching(&self) -> &[usize] {
+        &self.touching[..self.touching_len]
     }
 }
 
@@ -290,6 +306,61 @@ fn row_features(p: V2, normal: V2, sign: f64) -> [f64; 3] {
     [sign * cross(p, normal), -sign * normal[1], sign * normal[0]]
 }
 
+/// Whether every entry of `y` is finite, with one branch for the whole slice rather than one
+/// an entry: `0 x` is 0 for a finite x and NaN for an infinity or a NaN, and a NaN survives
+/// every sum. Two sums, of the even and the odd entries, so that they pair into vector adds.
+fn all_finite(y: &[f64]) -> bool {
+    let mut acc = [0.0f64; 2];
+    let mut pairs = y.chunks_exact(2);
+    for p in &mut pairs {
+        acc[0] += 0.0 * p[0];
+        acc[1] += 0.0 * p[1];
+    }
+    let tail: f64 = pairs.remainder().iter().map(|v| 0.0 * v).sum();
+    acc[0] + acc[1] + tail == 0.0
+}
+
+/// `max_j |q_j - rest_j|` (0 for empty slices), branch-free and in two lanes as
+/// [`all_finite`]; for finite entries (the state is checked first), the largest bend from rest.
+fn max_bend(q: &[f64], rest: &[f64]) -> f64 {
+    // `if a > m` rather than `f64::max`: one max instruction (a NaN would be skipped, but
+    // finite entries have none).
+    let max = |m: f64, a: f64| if a > m { a } else { m };
+    let len = q.len().min(rest.len());
+    let (q, rest) = (&q[..len], &rest[..len]);
+    let mut m = [0.0f64; 2];
+    let (qs, rs) = (q.chunks_exact(2), rest.chunks_exact(2));
+    let (q_tail, r_tail) = (qs.remainder(), rs.remainder());
+    for (qp, rp) in qs.zip(rs) {
+        m[0] = max(m[0], (qp[0] - rp[0]).abs());
+        m[1] = max(m[1], (qp[1] - rp[1]).abs());
+    }
+    let tail = q_tail
+        .iter()
+        .zip(r_tail)
+        .fold(0.0, |m, (qj, rj)| max(m, (qj - rj).abs()));
+    max(max(m[0], m[1]), tail)
+}
+
+/// The joints whose contact row is pushed, in joint order, into the start of `touching`
+/// (room for every joint); returns how many. Those not out of contact, `D <= 0`: a NaN
+/// depth, too, reaches the solver, which reports it.
+///
+/// A search for the next one at a time: the search's loop carries only its pointer, where a
+/// loop over every joint with its index would carry both.
+fn collect_touching(contacts: &[ContactGeom], touching: &mut [usize]) -> usize {
+    let (mut len, mut start) = (0, 0);
+    while let Some(k) = contacts[start..]
+        .iter()
+        .position(|c| c.depth > 0.0 || c.depth.is_nan())
+    {
+        touching[len] = start + k;
+        len += 1;
+        start += k + 1;
+    }
+    len
+}
+
 /// Velocities of the points of one chain from its joint rates, by prefix sums:
 /// `v_k = z x (U_k p_k - W_k)`, `U_k = sum_{j<k} u_j`, `W_k = sum_{j<k} u_j p_j`.
 fn chain_velocities(pts: &[V2], u: &[f64], out: &mut [V2]) {
@@ -329,7 +400,8 @@ fn evaluate(
         tau: tau_in,
         swim_speed,
     } = inputs;
-    if let Some(index) = y.iter().position(|v| !v.is_finite()) {
+    if !all_finite(y) {
+        let index = y.iter().position(|v| !v.is_finite()).unwrap_or_default();
         return Err(ModelError::NonFiniteState { index });
     }
     if !tau_in.is_finite() {
@@ -371,35 +443,47 @@ fn evaluate(
     solver.penalty = Penalty { kp: f.kp, bp: f.bp };
     // The folded check comes first: the kinematics' half-angle tangents are only the spring's
     // for |q - rest| < pi.
-    if let Some(joint) = q
-        .iter()
-        .zip(&f.rest)
-        .position(|(qj, rest)| (qj - rest).abs() >= std::f64::consts::PI)
-    {
+    // One test for all the joints; the folded one is looked for only when there is one.
+    if max_bend(q, &f.rest) >= std::f64::consts::PI {
+        let joint = q
+            .iter()
+            .zip(&f.rest)
+            .position(|(qj, rest)| (qj - rest).abs() >= std::f64::consts::PI)
+            .unwrap_or_default();
         return Err(ModelError::Folded { joint });
     }
     for (kappa, t) in solver.kappa.iter_mut().zip(&ws.kin.half_tan) {
         *kappa = f.k * t;
     }
-    let joints = ws.kin.right[..=n].iter().chain(&ws.kin.left[..n]);
-    for (phi, p) in solver.phi.iter_mut().zip(joints) {
+    // Chain by chain (a loop each rather than one over the chained chains: the chain
+    // iterator's per-item branch costs more than the copy).
+    let (phi_r, phi_l) = solver.phi.split_at_mut(n + 1);
+    for (phi, p) in phi_r.iter_mut().zip(&ws.kin.right[..=n]) {
+        *phi = [1.0, p[0], p[1]];
+    }
+    for (phi, p) in phi_l.iter_mut().zip(&ws.kin.left[..n]) {
         *phi = [1.0, p[0], p[1]];
     }
     solver.clear_rows();
-    for link in ws.links.iter() {
+    // The drag rows, a link each in link order, appended at once: `extend` from the links'
+    // exact count writes them without `push_row`'s two capacity tests a row. The solver's
+    // room is the same bound `push_row` asserts, tested once here for all of them.
+    assert!(
+        ws.links.len() <= solver.value.len(),
+        "rate solver row capacity exceeded"
+    );
+    solver.rows.extend(ws.links.iter().map(|link| Row {
+        kind: RowKind::Drag,
+        last: Some(link.last_joint),
+        psi: row_features(link.mid, link.n_out, 1.0),
         // The row's value is the speed relative to the water: the stream enters as a constant.
-        solver.push_row(Row {
-            kind: RowKind::Drag,
-            last: Some(link.last_joint),
-            psi: row_features(link.mid, link.n_out, 1.0),
-            offset: stream_offset(swim_speed, link.n_out),
-            depth: 0.0,
-        });
-    }
-    for (j, c) in ws.contacts.iter().enumerate() {
-        if c.depth <= 0.0 {
-            continue;
-        }
+        offset: stream_offset(swim_speed, link.n_out),
+        depth: 0.0,
+    }));
+    ws.touching_len = collect_touching(&ws.contacts, &mut ws.touching);
+    let touching = &ws.touching[..ws.touching_len];
+    for &j in touching {
+        let c = &ws.contacts[j];
         // dD/dt = -n . v_joint + omega (p x n); the joint moves with the joints before it.
         let first = if f.is_right(j) { 0 } else { n + 1 };
         let pj = ws.kin.joint(f, j);
@@ -418,34 +502,37 @@ fn evaluate(
     chain_velocities(&ws.kin.right[..=n], &u[..=n], &mut ws.vel[..=n]);
     chain_velocities(&ws.kin.left[..n], &u[n + 1..], &mut ws.vel[n + 1..]);
     let n_links = ws.links.len();
+    // The speeds copied in the pass that takes the drag forces from them.
     let link_values = &solver.value[..n_links];
-    ws.link_speed.copy_from_slice(link_values);
-    for (d, &v) in ws.drag_force.iter_mut().zip(link_values) {
+    let speeds_drags = ws.link_speed.iter_mut().zip(&mut ws.drag_force);
+    for ((s, d), &v) in speeds_drags.zip(link_values) {
+        *s = v;
         *d = drag_force(f.drag_c, v);
     }
     ws.contact_fn.fill(0.0);
     ws.contact_force.fill(0.0);
     ws.depth_rate.fill(0.0);
-    let mut r = n_links;
     let mut tau_p = 0.0;
     let mut f_fin = [0.0, 0.0];
     let mut contact_diss = 0.0;
     let mut contact_stored_rate = 0.0;
-    for (j, c) in ws.contacts.iter().enumerate() {
-        if c.depth <= 0.0 {
-            continue;
-        }
+    // Each chain's contact forces, in joint order (the first terms of its base's load).
+    let (mut on_right, mut on_left) = ([0.0; 2], [0.0; 2]);
+    for (r, &j) in (n_links..).zip(touching) {
+        let c = &ws.contacts[j];
         let (force, rate) = (solver.force[r], solver.value[r]);
-        r += 1;
         ws.contact_fn[j] = force;
         ws.contact_force[j] = force * norm(c.normal);
         ws.depth_rate[j] = rate;
         // The fin takes the reaction -fn n at the joint's position (same line of action).
         let pj = ws.kin.joint(f, j);
-        f_fin = [
-            f_fin[0] - force * c.normal[0],
-            f_fin[1] - force * c.normal[1],
-        ];
+        let fj = scale(force, c.normal);
+        f_fin = sub(f_fin, fj);
+        if f.is_right(j) {
+            on_right = add(on_right, fj);
+        } else {
+            on_left = add(on_left, fj);
+        }
         tau_p -= force * fin_rate_factor(pj, c);
         contact_diss += (force - f.kp * c.depth) * rate;
         contact_stored_rate += f.kp * c.depth * rate;
@@ -468,36 +555,27 @@ fn evaluate(
 
     // Forces on the body: each chain's base carries the chain's external forces and the
     // closure reaction at the cut (lambda = -mu: on the right chain's end, its opposite on Ln).
-    // Chain by chain (right joints and links first); a joint out of contact (fn = 0) adds
-    // nothing, so only the touching ones are summed.
-    let mut on_chain = [[0.0; 2]; 2];
+    // Chain by chain: each chain's contact forces (summed in stage 5; a joint out of contact,
+    // fn = 0, adds nothing, so only the touching ones are), then its links' drag forces.
+    let mut on_chain = [on_right, on_left];
     let mut hydro = [0.0; 2];
-    let (contacts_r, contacts_l) = ws.contacts.split_at(n + 1);
-    let (fn_r, fn_l) = ws.contact_fn.split_at(n + 1);
-    for (side, (contacts, fns)) in [(contacts_r, fn_r), (contacts_l, fn_l)]
-        .into_iter()
-        .enumerate()
-    {
-        let mut sum = on_chain[side];
-        for (c, &fj) in contacts.iter().zip(fns) {
-            if c.depth > 0.0 {
-                let fj = scale(fj, c.normal);
-                sum = [sum[0] + fj[0], sum[1] + fj[1]];
-            }
-        }
-        on_chain[side] = sum;
-    }
     let (links_r, links_l) = ws.links.split_at(n + 1);
     let (drag_r, drag_l) = ws.drag_force.split_at(n + 1);
-    for (side, (links, drags)) in [(links_r, drag_r), (links_l, drag_l)]
+    let (speed_r, speed_l) = ws.link_speed.split_at(n + 1);
+    // The drag's dissipation (stage 8) on the way: the right links then the left are all the
+    // links in order, so it adds the terms in the order of a sum over the links (from -0.0,
+    // as `Sum`).
+    let mut drag_power = -0.0;
+    for (side, (links, drags, speeds)) in [(links_r, drag_r, speed_r), (links_l, drag_l, speed_l)]
         .into_iter()
         .enumerate()
     {
         let mut sum = on_chain[side];
-        for (link, drag) in links.iter().zip(drags) {
+        for ((link, &drag), &speed) in links.iter().zip(drags).zip(speeds) {
             let fk = scale(-drag, link.n_out);
             sum = [sum[0] + fk[0], sum[1] + fk[1]];
             hydro = [hydro[0] + fk[0], hydro[1] + fk[1]];
+            drag_power += drag * speed;
         }
         on_chain[side] = sum;
     }
@@ -511,18 +589,19 @@ fn evaluate(
     let thrust = ws.loads.thrust();
 
     // 8. Power flows.
-    let elastic_rate: f64 = solver.kappa.iter().zip(u).map(|(k, v)| k * v).sum();
+    // kappa . u and |u|^2 in one pass: each still adds its terms in joint order from -0.0,
+    // as `Sum` does, so the bits are those of two separate sums.
+    let (mut elastic_rate, mut u_sq) = (-0.0, -0.0);
+    for (k, v) in solver.kappa.iter().zip(u) {
+        elastic_rate += k * v;
+        u_sq += v * v;
+    }
     let mu = solver.mu;
     ws.powers = Powers {
         actuator: tau_applied * omega,
-        joint_damping: f.b * u.iter().map(|v| v * v).sum::<f64>(),
+        joint_damping: f.b * u_sq,
         contact_damping: contact_diss,
-        drag: ws
-            .drag_force
-            .iter()
-            .zip(&ws.link_speed)
-            .map(|(d, v)| d * v)
-            .sum(),
+        drag: drag_power,
         inertia_change: 0.5 * i_f_rate * omega * omega,
         // Physical reaction lambda = -mu; its power is lambda . G u = -mu . rhs.
         closure: -(mu[0] * solver.rhs[0] + mu[1] * solver.rhs[1] + mu[2] * solver.rhs[2]),
@@ -562,4 +641,90 @@ pub fn stored_energy(model: &Model, y: &[f64], ws: &Workspace) -> f64 {
         .map(|c| 0.5 * f.kp * c.depth * c.depth)
         .sum();
     kinetic + elastic + contact
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::state::State;
+
+    #[test]
+    fn all_finite_finds_a_non_finite_entry_at_every_place() {
+        for len in 0..7 {
+            assert!(all_finite(&vec![-2.5; len]), "len {len}");
+            for bad in 0..len {
+                for x in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                    let mut y = vec![1e300; len];
+                    y[bad] = x;
+                    assert!(!all_finite(&y), "len {len}, {x} at {bad}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn max_bend_is_the_largest_distance_from_rest() {
+        assert_eq!(max_bend(&[], &[]), 0.0);
+        for len in 1..7 {
+            let rest: Vec<f64> = (0..len).map(|j| 0.1 * j as f64).collect();
+            for big in 0..len {
+                let mut q = rest.clone();
+                q[big] -= 2.0;
+                assert_eq!(max_bend(&q, &rest), (q[big] - rest[big]).abs(), "len {len}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_touching_joints_are_those_in_contact_in_joint_order() {
+        use crate::integrate::Simulator;
+        use crate::servo::Servo;
+        let servo = Servo::default();
+        let mut sim = Simulator::new(Params::default(), 1).unwrap();
+        let mut touched = 0;
+        // The experiment's first 0.3 s: start-up, saturation, the first stroke's contacts.
+        for k in 0..300 {
+            let t = k as f64 * 1e-3;
+            sim.set_time(t);
+            let tau = servo.torque(t, sim.state()[0], sim.state()[1]);
+            sim.set_input(tau);
+            let ws = sim.evaluate().unwrap();
+            let expected: Vec<usize> = (0..ws.contacts.len())
+                .filter(|&j| ws.contacts[j].depth > 0.0)
+                .collect();
+            assert_eq!(ws.touching(), expected, "t = {t}");
+            let n_links = ws.links.len();
+            assert_eq!(ws.solver.rows.len(), n_links + expected.len());
+            touched += expected.len();
+            sim.advance(1e-3).unwrap();
+        }
+        assert!(touched > 0, "the run must reach the contacts");
+    }
+
+    #[test]
+    fn errors_name_the_first_bad_entry_and_the_first_folded_joint() {
+        let model = Model::new(Params::default(), 1).unwrap();
+        let mut ws = Workspace::new(&model);
+        let y0 = State::initial(&model).y;
+        let mut dy = vec![0.0; y0.len()];
+        assert!(derivatives(&model, &y0, 0.0, &mut ws, &mut dy).is_ok());
+        for index in [0, 1, 2, y0.len() - 1] {
+            let mut y = y0.clone();
+            // A later non-finite entry too: the first is named.
+            y[y0.len() - 1] = f64::INFINITY;
+            y[index] = f64::NAN;
+            let e = derivatives(&model, &y, 0.0, &mut ws, &mut dy).unwrap_err();
+            assert_eq!(e, ModelError::NonFiniteState { index });
+        }
+        let nj = model.film.joints();
+        for joint in [0, nj / 2, nj - 1] {
+            let mut y = y0.clone();
+            // A later folded joint too: the first is named.
+            let rest = &model.film.rest;
+            y[1 + nj] = rest[nj - 1] - 3.3;
+            y[2 + joint] = rest[joint] + 3.2;
+            let e = derivatives(&model, &y, 0.0, &mut ws, &mut dy).unwrap_err();
+            assert_eq!(e, ModelError::Folded { joint });
+        }
+    }
 }
