@@ -199,7 +199,14 @@ impl ChainPair {
     }
 
     /// Starts a factorisation: the joint features (film indexing) and no rows.
+    #[cfg(test)]
     pub fn begin(&mut self, phi: &[[f64; 3]]) {
+        self.set_features(phi);
+        self.clear_rows();
+    }
+
+    /// Sets the joint features (film indexing), keeping the rows.
+    pub fn set_features(&mut self, phi: &[[f64; 3]]) {
         let (right, left) = phi.split_at(self.split);
         for (l, chain) in [right, left].into_iter().enumerate() {
             for (lane, p) in self.phi.iter_mut().zip(chain) {
@@ -208,7 +215,6 @@ impl ChainPair {
                 }
             }
         }
-        self.q.fill([[0.0; 2]; 6]);
     }
 
     /// Adds the row of features `psi` and weight `w` ending at film joint `last`.

@@ -383,7 +383,7 @@ impl RateSolver {
         for (s, row) in self.slot[lead..].iter_mut().zip(&self.rows[lead..]) {
             *s = row.last.map_or(past, |k| lanes.place(k));
         }
-        self.chains.begin(&self.phi);
+        self.chains.set_features(&self.phi);
         self.chains.set_closure(&self.g);
         lanes.film_to_lanes(&self.kappa, &mut self.l_kappa);
         // The own rows chain by chain: the right chain's are rows 0..min(lead, split), the
