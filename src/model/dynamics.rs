@@ -15,7 +15,7 @@ use super::film::{
 use super::fin::{applied_torque, fin_acceleration};
 use super::fluid::fluid_inertia;
 use super::params::Params;
-use super::rates::{RateError, RateSolver, Row, RowKind};
+use super::rates::{all_finite, RateError, RateSolver, Row, RowKind};
 use super::state::State;
 use super::vec2::{add, cross, norm, rot90, scale, sub, V2};
 use std::fmt;
@@ -306,22 +306,7 @@ fn row_features(p: V2, normal: V2, sign: f64) -> [f64; 3] {
     [sign * cross(p, normal), -sign * normal[1], sign * normal[0]]
 }
 
-/// Whether every entry of `y` is finite, with one branch for the whole slice rather than one
-/// an entry: `0 x` is 0 for a finite x and NaN for an infinity or a NaN, and a NaN survives
-/// every sum. Two sums, of the even and the odd entries, so that they pair into vector adds.
-fn all_finite(y: &[f64]) -> bool {
-    let mut acc = [0.0f64; 2];
-    let mut pairs = y.chunks_exact(2);
-    for p in &mut pairs {
-        acc[0] += 0.0 * p[0];
-        acc[1] += 0.0 * p[1];
-    }
-    let tail: f64 = pairs.remainder().iter().map(|v| 0.0 * v).sum();
-    acc[0] + acc[1] + tail == 0.0
-}
-
-/// `max_j |q_j - rest_j|` (0 for empty slices), branch-free and in two lanes as
-/// [`all_finite`]; for finite entries (the state is checked first), the largest bend from rest.
+/// `max_j |q_j - rest_j|` (0 for empty slices), branch-free and in two lanes; for finite entries (the state is checked first), the largest bend from rest.
 fn max_bend(q: &[f64], rest: &[f64]) -> f64 {
     // `if a > m` rather than `f64::max`: one max instruction (a NaN would be skipped, but
     // finite entries have none).

@@ -132,12 +132,19 @@ fn amax(v: &[f64]) -> f64 {
     }
 }
 
-/// Every entry finite.
+/// Every entry finite, with one branch for the whole slice rather than one an entry: `0 x`
+/// is 0 for a finite x and NaN for an infinity or a NaN, and a NaN survives every sum. Two
+/// sums, of the even and the odd entries, so that they pair into packed adds.
 #[inline]
-fn all_finite(v: &[f64]) -> bool {
-    // Without an early exit, so that the compiler packs the compares: a non-finite entry is
-    // the rare case, and the whole slice is short.
-    !v.iter().fold(false, |bad, x| bad | !x.is_finite())
+pub(crate) fn all_finite(v: &[f64]) -> bool {
+    let mut acc = [0.0f64; 2];
+    let mut pairs = v.chunks_exact(2);
+    for p in &mut pairs {
+        acc[0] += 0.0 * p[0];
+        acc[1] += 0.0 * p[1];
+    }
+    let tail: f64 = pairs.remainder().iter().map(|x| 0.0 * x).sum();
+    acc[0] + acc[1] + tail == 0.0
 }
 
 /// A symmetric 3x3 matrix by its upper triangle `[m00, m01, m02, m11, m12, m22]`.
