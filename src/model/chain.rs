@@ -538,6 +538,36 @@ mod tests {
         }
     }
 
+    /// The lane layout, with either chain the longer one: each joint's place, film order into
+    /// lanes (padding set to zero, whatever was there) and back, and a dot product over them.
+    #[test]
+    fn the_lanes_hold_each_joint_once_and_pad_with_zeros() {
+        for (joints, split) in [(9, 5), (9, 4), (8, 4), (3, 1)] {
+            let lanes = Lanes { split, joints };
+            let len = split.max(joints - split);
+            assert_eq!(lanes.len(), len, "({joints}, {split})");
+            for j in 0..joints {
+                let want = if j < split { (j, 0) } else { (j - split, 1) };
+                assert_eq!(lanes.place(j), want, "({joints}, {split}) joint {j}");
+            }
+            let film: Vec<f64> = (0..joints).map(|j| (j + 1) as f64).collect();
+            let mut l = vec![[f64::NAN; 2]; len];
+            lanes.film_to_lanes(&film, &mut l);
+            for (j, &x) in film.iter().enumerate() {
+                let (k, lane) = lanes.place(j);
+                assert_eq!(l[k][lane], x);
+            }
+            let padding = l.iter().flatten().filter(|&&x| x == 0.0).count();
+            assert_eq!(padding, 2 * len - joints, "({joints}, {split})");
+            let mut back = vec![0.0; joints];
+            lanes.lanes_to_film(&l, &mut back);
+            assert_eq!(back, film);
+            // Integers: the sum is exact in any order.
+            let squares: f64 = film.iter().map(|x| x * x).sum();
+            assert_eq!(lanes.dot(&l, &l), squares, "({joints}, {split})");
+        }
+    }
+
     /// The solves against the dense Cholesky, with either chain the longer one (the padding
     /// on either lane) and chains of equal length: the closure solve's `G [x | X]` and its
     /// combination `-(x + X y)`, the one-column solve with the kept X, and the in-place one.
