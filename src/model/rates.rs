@@ -1198,6 +1198,10 @@ mod tests {
         assert!(amax(&[1.0, f64::NAN, 0.5]).is_nan());
         assert!(amax(&[5.0, 1.0, f64::NAN]).is_nan());
         assert!(amax(&[5.0, 1.0, 2.0, f64::NAN]).is_nan());
+        // NaN in both lanes, and in a lane and the odd end at once.
+        assert!(amax(&[f64::NAN, f64::NAN]).is_nan());
+        assert!(amax(&[f64::NAN, 1.0, f64::NAN]).is_nan());
+        assert!(amax(&[1.0, f64::NAN, f64::NAN]).is_nan());
         // The largest in either lane of the pairs, or alone at the end of an odd length.
         assert_eq!(amax(&[-4.0]), 4.0);
         assert_eq!(amax(&[9.0, 1.0, 2.0, 3.0]), 9.0);
