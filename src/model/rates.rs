@@ -1288,18 +1288,25 @@ mod tests {
         assert!(s.u.amax() < 1e3 * f64::EPSILON * f, "u = {}", s.u);
     }
 
-    /// A small rate problem with drag and contact rows on both chains.
-    fn problem() -> RateSolver {
-        let (nj, split) = (7, 4);
-        let mut s = RateSolver::new(nj, split, 6);
+    /// A solver of `nj` joints split at `split`, with room for `rows` rows, the tests' damping,
+    /// drag and penalty law, joint features along a gentle curve and elastic torques of
+    /// amplitude `kappa`; no rows, closure or warm start.
+    fn base_problem(nj: usize, split: usize, rows: usize, kappa: f64) -> RateSolver {
+        let mut s = RateSolver::new(nj, split, rows);
         s.b = 0.004;
         s.drag_c = 0.3;
         s.penalty = Penalty { kp: 300.0, bp: 0.1 };
         for j in 0..nj {
             let x = j as f64;
             s.phi[j] = [1.0, 0.01 * x, 0.02 * (x * 0.7).sin()];
-            s.kappa[j] = 1e-3 * (1.3 * x).cos();
+            s.kappa[j] = kappa * (1.3 * x).cos();
         }
+        s
+    }
+
+    /// A small rate problem with drag and contact rows on both chains.
+    fn problem() -> RateSolver {
+        let mut s = base_problem(7, 4, 6, 1e-3);
         let rows = [
             (RowKind::Drag, 2, [0.03, -0.4, 0.9], 0.0, 0.0),
             (RowKind::Drag, 5, [-0.02, 0.8, 0.5], 0.0, 0.0),
@@ -1322,15 +1329,10 @@ mod tests {
     /// joint, across both chains), with two contact rows after them; with `contact_first`,
     /// one contact row is pushed first, so that no row is taken as a joint's own.
     fn joint_rows_problem(contact_first: bool) -> RateSolver {
-        let (nj, split) = (9, 5);
-        let mut s = RateSolver::new(nj, split, nj + 2);
-        s.b = 0.004;
-        s.drag_c = 0.3;
-        s.penalty = Penalty { kp: 300.0, bp: 0.1 };
+        let nj = 9;
+        let mut s = base_problem(nj, 5, nj + 2, 2e-3);
         for j in 0..nj {
             let x = j as f64;
-            s.phi[j] = [1.0, 0.01 * x, 0.02 * (x * 0.7).sin()];
-            s.kappa[j] = 2e-3 * (1.3 * x).cos();
             s.g[j] = 1.0;
             s.g[nj + j] = 0.01 * x;
             s.g[2 * nj + j] = 0.02 * (x * 0.7).sin();
