@@ -97,11 +97,8 @@ fn servo_fingerprint(swim: Option<f64>) -> u64 {
 /// again when the fluid slices' sums became two triangles' (differences from a corner) instead
 /// of the shoelace sums over their edges (the same sums, rounded differently); and again when
 /// the closure's Schur complement and `G H^-1 r` came to be summed per chain in the solve's
-/// lanes (`src/model/chain.rs`), then the two chains added, instead of along the film; and
-/// again when the rate solver's other sums over all joints (the feasible start's `G G^T` and
-/// `G u`, the Newton decrement's and the line search's dot products and row sums) came to be
-/// taken the same way, per chain in lanes, once its joint quantities lived there.
-const STILL_WATER_FINGERPRINT: u64 = 0x456e_98e6_d222_3064;
+/// lanes (`src/model/chain.rs`), then the two chains added, instead of along the film.
+const STILL_WATER_FINGERPRINT: u64 = 0x31ad_c521_9f70_4d92;
 
 #[test]
 fn at_swim_speed_zero_every_bit_is_as_before() {

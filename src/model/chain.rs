@@ -50,6 +50,15 @@ impl Lanes {
         self.split.max(self.joints - self.split)
     }
 
+    /// Joints of lane `l`'s chain.
+    pub fn chain_len(&self, l: usize) -> usize {
+        if l == 0 {
+            self.split
+        } else {
+            self.joints - self.split
+        }
+    }
+
     /// Position and lane of film joint `j`.
     #[inline]
     pub fn place(&self, j: usize) -> (usize, usize) {
@@ -83,13 +92,17 @@ impl Lanes {
         }
     }
 
-    /// `sum_j a_j b_j`: each chain's sum in its lane, then the two added (padding is zero).
+    /// `sum_j a_j b_j` in film order (the right chain, then the left), as
+    /// `Iterator::sum` over film-order slices adds it: the same bits.
     pub fn dot(&self, a: &[L2], b: &[L2]) -> f64 {
-        let s = a
-            .iter()
-            .zip(b)
-            .fold([0.0; 2], |s, (x, y)| add(s, mul(*x, *y)));
-        s[0] + s[1]
+        let mut s = -0.0;
+        for l in 0..2 {
+            let n = self.chain_len(l);
+            for (x, y) in a[..n].iter().zip(&b[..n]) {
+                s += x[l] * y[l];
+            }
+        }
+        s
     }
 }
 

@@ -186,8 +186,8 @@ fn ldl3_solve(f: &Sym3, b: [f64; 3]) -> [f64; 3] {
 /// chain in lane 0, the left in lane 1, `[f64; 2]` a position), as the factorisation's do, so
 /// that each pass over the joints is one pass over positions with packed arithmetic for both
 /// chains, and the solves take and give their columns without a copy into film order. Each
-/// lane's arithmetic is its chain's recursion; a sum over all joints is each chain's sum in
-/// its lane, then the two added.
+/// lane's arithmetic is the film-order recursion's, and sums over all joints are taken in
+/// film order: the bits are those of the film-order passes.
 #[derive(Debug, Clone)]
 pub struct RateSolver {
     nj: usize,
@@ -528,26 +528,23 @@ impl RateSolver {
     /// Makes the warm start satisfy the closure constraint exactly (minimal change).
     fn make_feasible(&mut self) -> Result<(), RateError> {
         let gcol = self.chains.closure();
-        // G G^T (its upper triangle) and G u in one pass over the joints, each chain's sums
-        // in its lane (padding is zero).
-        let (mut m, mut gu) = ([[0.0; 2]; 6], [[0.0; 2]; 3]);
-        for (g, &uj) in gcol.iter().zip(&self.l_u) {
-            let [a, b, c] = *g;
-            m = [
-                add(m[0], mul(a, a)),
-                add(m[1], mul(a, b)),
-                add(m[2], mul(a, c)),
-                add(m[3], mul(b, b)),
-                add(m[4], mul(b, c)),
-                add(m[5], mul(c, c)),
-            ];
-            gu = [
-                add(gu[0], mul(a, uj)),
-                add(gu[1], mul(b, uj)),
-                add(gu[2], mul(c, uj)),
-            ];
+        // G G^T (its upper triangle) and G u in one pass over the joints, in film order.
+        let (mut m, mut gu) = ([0.0; 6], [0.0; 3]);
+        for l in 0..2 {
+            let n = self.lanes.chain_len(l);
+            for (g, uj) in gcol[..n].iter().zip(&self.l_u[..n]) {
+                let (a, b, c, uj) = (g[0][l], g[1][l], g[2][l], uj[l]);
+                m = [
+                    m[0] + a * a,
+                    m[1] + a * b,
+                    m[2] + a * c,
+                    m[3] + b * b,
+                    m[4] + b * c,
+                    m[5] + c * c,
+                ];
+                gu = [gu[0] + a * uj, gu[1] + b * uj, gu[2] + c * uj];
+            }
         }
-        let (m, gu) = (m.map(|x| x[0] + x[1]), gu.map(|x| x[0] + x[1]));
         let r = [
             gu[0] - self.rhs[0],
             gu[1] - self.rhs[1],
@@ -705,13 +702,8 @@ impl RateSolver {
             // in exact arithmetic (G du = 0); where they are not, du is rounding noise.
             self.step_row_values();
             let slope = self.lanes.dot(&self.l_grad, &self.l_du);
-            // The joints' own rows in lanes (zero weight and rate where a joint has none).
-            let own = self
-                .own_weight
-                .iter()
-                .zip(&self.own_dz)
-                .fold([0.0; 2], |s, (w, z)| add(s, mul(mul(*w, *z), *z)));
-            let own = own[0] + own[1];
+            let (own_w, own_dz) = (&self.own_weight, &self.own_dz);
+            let own = self.own_fold(-0.0, |k, l| own_w[k][l] * own_dz[k][l] * own_dz[k][l]);
             let dhd = self.b * self.lanes.dot(&self.l_du, &self.l_du)
                 + self.weight[self.lead..self.rows.len()]
                     .iter()
@@ -835,19 +827,13 @@ impl RateSolver {
     /// `Phi'(t)` along `du` from `u`: `b u.du + t b du.du + kappa.du + sum_r f_r(z_r + t dz_r)
     /// dz_r`, with the row values at u and their rates along du.
     fn line_slope(&self, t: f64, base: f64, dudu: f64) -> f64 {
-        // The joints' drag rows in lanes, without a branch (a row that does not move, or a
-        // joint without one, adds a zero).
-        let (c, t2) = ([self.drag_c; 2], [t; 2]);
-        let own = self
-            .own_value
-            .iter()
-            .zip(&self.own_dz)
-            .fold([0.0; 2], |s, (z, dz)| {
-                let v = add(*z, mul(t2, *dz));
-                let v = [v[0].max(0.0), v[1].max(0.0)];
-                add(s, mul(mul(mul(c, v), v), *dz))
-            });
-        let mut d = base + t * self.b * dudu + (own[0] + own[1]);
+        let d = base + t * self.b * dudu;
+        // The joints' drag rows without a branch (a row that does not move adds a zero).
+        let (own_value, own_dz, drag_c) = (&self.own_value, &self.own_dz, self.drag_c);
+        let mut d = self.own_fold(d, |k, l| {
+            let dz = own_dz[k][l];
+            drag_force(drag_c, own_value[k][l] + t * dz) * dz
+        });
         let nr = self.rows.len();
         for ((row, &z), &dz) in self.rows[self.lead..]
             .iter()
