@@ -82,9 +82,10 @@ impl Lanes {
         }
     }
 
-    /// Lanes back into film order.
+    /// Lanes back into film order, into `out`: all the joints, or the first `out.len()`.
     pub fn lanes_to_film(&self, lanes: &[L2], out: &mut [f64]) {
-        let (right, left) = out.split_at_mut(self.split);
+        let split = self.split.min(out.len());
+        let (right, left) = out.split_at_mut(split);
         for (l, chain) in [right, left].into_iter().enumerate() {
             for (o, x) in chain.iter_mut().zip(lanes) {
                 *o = x[l];
@@ -109,10 +110,8 @@ impl Lanes {
 /// The factorisation of both chains, joint by joint from the base.
 #[derive(Debug, Clone)]
 pub struct ChainPair {
-    /// Film index where the left chain starts (the right chain is `0..split`).
-    split: usize,
-    /// Joints of the film.
-    joints: usize,
+    /// The film's joints in lanes.
+    lanes: Lanes,
     /// Joint features.
     phi: Vec<[L2; 3]>,
     /// The rows' 3x3 inertias at each joint.
@@ -141,30 +140,27 @@ pub struct NotPositiveDefinite;
 impl ChainPair {
     /// For `joints` film joints whose left chain starts at film index `split`.
     pub fn new(joints: usize, split: usize) -> Self {
-        let len = split.max(joints - split);
+        let lanes = Lanes { split, joints };
+        let len = lanes.len();
         ChainPair {
-            split,
-            joints,
+            lanes,
             phi: vec![[[0.0; 2]; 3]; len],
             q: vec![[[0.0; 2]; 6]; len],
             u: vec![[[0.0; 2]; 3]; len],
             inv_d: vec![[0.0; 2]; len],
             u_over_d: vec![[[0.0; 2]; 3]; len],
-            real: (0..len).map(|k| [k < split, k < joints - split]).collect(),
+            real: (0..len)
+                .map(|k| [k < lanes.chain_len(0), k < lanes.chain_len(1)])
+                .collect(),
             gcol: vec![[[0.0; 2]; 3]; len],
             scratch4: (vec![[[0.0; 2]; 4]; len], vec![[[0.0; 2]; 4]; len]),
             scratch1: (vec![[[0.0; 2]; 1]; len], vec![[[0.0; 2]; 1]; len]),
         }
     }
 
-    /// Lane and position of film joint `j`.
-    #[inline(always)]
-    fn place(&self, j: usize) -> (usize, usize) {
-        if j < self.split {
-            (0, j)
-        } else {
-            (1, j - self.split)
-        }
+    /// The lane layout of the film's joints.
+    pub fn lanes(&self) -> Lanes {
+        self.lanes
     }
 
     /// The joint features in lanes (zero at padding), of the last [`ChainPair::begin`].
@@ -207,7 +203,7 @@ impl ChainPair {
 
     /// Sets the joint features (film indexing), keeping the rows.
     pub fn set_features(&mut self, phi: &[[f64; 3]]) {
-        let (right, left) = phi.split_at(self.split);
+        let (right, left) = phi.split_at(self.lanes.split);
         for (l, chain) in [right, left].into_iter().enumerate() {
             for (lane, p) in self.phi.iter_mut().zip(chain) {
                 for (a, pa) in p.iter().enumerate() {
@@ -220,7 +216,7 @@ impl ChainPair {
     /// Adds the row of features `psi` and weight `w` ending at film joint `last`.
     #[inline]
     pub fn add_row(&mut self, last: usize, psi: &[f64; 3], w: f64) {
-        let (l, k) = self.place(last);
+        let (k, l) = self.lanes.place(last);
         let q = &mut self.q[k];
         let wp = [w * psi[0], w * psi[1], w * psi[2]];
         q[0][l] += wp[0] * psi[0];
@@ -293,10 +289,10 @@ impl ChainPair {
     /// Sets the closure Jacobian G (3 x joints, row-major, film indexing) for
     /// [`ChainPair::solve_closure`] and [`ChainPair::solve_again`].
     pub fn set_closure(&mut self, g: &[f64]) {
-        let joints = self.joints;
+        let joints = self.lanes.joints;
         debug_assert_eq!(g.len(), 3 * joints);
         for (i, gi) in g.chunks_exact(joints).enumerate() {
-            let (right, left) = gi.split_at(self.split);
+            let (right, left) = gi.split_at(self.lanes.split);
             for (l, chain) in [right, left].into_iter().enumerate() {
                 for (lane, v) in self.gcol.iter_mut().zip(chain) {
                     lane[i][l] = *v;
@@ -305,20 +301,11 @@ impl ChainPair {
         }
     }
 
-    /// The lane layout of the film's joints.
-    #[cfg(test)]
-    fn layout(&self) -> Lanes {
-        Lanes {
-            split: self.split,
-            joints: self.joints,
-        }
-    }
-
     /// [`ChainPair::solve_closure_lanes`] with `v` in film indexing (for the tests).
     #[cfg(test)]
     pub fn solve_closure(&mut self, v: &[f64]) -> [[f64; 4]; 3] {
         let mut lanes = vec![[0.0; 2]; self.phi.len()];
-        self.layout().film_to_lanes(v, &mut lanes);
+        self.lanes.film_to_lanes(v, &mut lanes);
         self.solve_closure_lanes(&lanes)
     }
 
@@ -326,7 +313,7 @@ impl ChainPair {
     #[cfg(test)]
     pub fn solve_again(&mut self, v: &[f64]) -> [f64; 3] {
         let mut lanes = vec![[0.0; 2]; self.phi.len()];
-        self.layout().film_to_lanes(v, &mut lanes);
+        self.lanes.film_to_lanes(v, &mut lanes);
         self.solve_again_lanes(&lanes)
     }
 
@@ -335,7 +322,7 @@ impl ChainPair {
     pub fn combine(&self, again: bool, y: [f64; 3], out: &mut [f64]) {
         let mut lanes = vec![[0.0; 2]; self.phi.len()];
         self.combine_lanes(again, y, &mut lanes);
-        self.layout().lanes_to_film(&lanes, out);
+        self.lanes.lanes_to_film(&lanes, out);
     }
 
     /// Solves `H [x | X] = [v | G^T]` (v in lanes, zero at padding) with the factorisation
@@ -382,29 +369,10 @@ impl ChainPair {
     /// factorisation of [`ChainPair::factor`].
     pub fn solve1(&mut self, x: &mut [f64]) {
         let (mut lanes, mut back) = std::mem::take(&mut self.scratch1);
-        self.load(x, &mut lanes);
+        self.lanes.film_to_lanes(x, lanes.as_flattened_mut());
         self.sweep(&mut lanes, &mut back);
-        let (right, left) = x.split_at_mut(self.split);
-        for (l, chain) in [right, left].into_iter().enumerate() {
-            for (lane, v) in lanes.iter().zip(chain.iter_mut()) {
-                *v = lane[0][l];
-            }
-        }
+        self.lanes.lanes_to_film(lanes.as_flattened(), x);
         self.scratch1 = (lanes, back);
-    }
-
-    /// Column 0 of `lanes` from `v` (film indexing), zero at padding.
-    fn load<const N: usize>(&self, v: &[f64], lanes: &mut [[L2; N]]) {
-        debug_assert_eq!(v.len(), self.joints);
-        let (right, left) = v.split_at(self.split);
-        for (l, chain) in [right, left].into_iter().enumerate() {
-            for (lane, x) in lanes.iter_mut().zip(chain) {
-                lane[0][l] = *x;
-            }
-            for lane in lanes[chain.len()..].iter_mut() {
-                lane[0][l] = 0.0;
-            }
-        }
     }
 
     /// Solves `H x = v` in place in lanes for N columns, and returns `G x` per lane (row i,

@@ -18,7 +18,7 @@
 //! system is solved once per Newton iteration. The dense Cholesky of the same Hessian is kept
 //! as the oracle (`RateSolver::dense`).
 
-use super::chain::{add, mul, sub, ChainPair, Lanes, L2};
+use super::chain::{add, mul, sub, ChainPair, L2};
 use super::contact::Penalty;
 use super::drag::{drag_force, drag_potential, drag_slope};
 use nalgebra::{DMatrix, DVector};
@@ -182,7 +182,7 @@ fn ldl3_solve(f: &Sym3, b: [f64; 3]) -> [f64; 3] {
 /// previous solution is the next warm start, and no buffer is reallocated once sized.
 ///
 /// The problem is set and the solution read in film indexing (one entry a joint, one a row).
-/// Inside a solve every joint quantity lives in the two chains' lanes ([`Lanes`]: the right
+/// Inside a solve every joint quantity lives in the two chains' lanes ([`super::chain::Lanes`]: the right
 /// chain in lane 0, the left in lane 1, `[f64; 2]` a position), as the factorisation's do, so
 /// that each pass over the joints is one pass over positions with packed arithmetic for both
 /// chains, and the solves take and give their columns without a copy into film order. Each
@@ -253,8 +253,6 @@ pub struct RateSolver {
     weight: Vec<f64>,
     slope: Vec<f64>,
     dz: Vec<f64>,
-    /// The joint layout in lanes.
-    lanes: Lanes,
     /// In lanes: `kappa`, the rates, the gradient of Phi and the step.
     l_kappa: Vec<L2>,
     l_u: Vec<L2>,
@@ -293,8 +291,8 @@ impl RateSolver {
     /// A solver for `nj` joints whose left chain starts at film index `split`, with room for
     /// `max_rows` rows; the warm start is zero.
     pub fn new(nj: usize, split: usize, max_rows: usize) -> Self {
-        let lanes = Lanes { split, joints: nj };
-        let len = lanes.len();
+        let chains = ChainPair::new(nj, split);
+        let len = chains.lanes().len();
         let zero = vec![[0.0; 2]; len];
         let zero3 = vec![[[0.0; 2]; 3]; len];
         RateSolver {
@@ -326,7 +324,6 @@ impl RateSolver {
             weight: vec![0.0; max_rows],
             slope: vec![0.0; max_rows],
             dz: vec![0.0; max_rows],
-            lanes,
             l_kappa: zero.clone(),
             l_u: zero.clone(),
             l_grad: zero.clone(),
@@ -341,7 +338,7 @@ impl RateSolver {
             own_weight: zero,
             prefix: vec![[[0.0; 2]; 3]; len + 1],
             bucket: vec![[[0.0; 2]; 3]; len + 1],
-            chains: ChainPair::new(nj, split),
+            chains,
             film: vec![0.0; nj],
             rhs4: vec![[0.0; 4]; nj],
             rhs1: vec![[0.0; 1]; nj],
@@ -376,7 +373,7 @@ impl RateSolver {
     /// # Panics
     /// If a row's last joint is not a film joint.
     fn load(&mut self) {
-        let (nj, split, lanes) = (self.nj, self.split, self.lanes);
+        let (nj, split, lanes) = (self.nj, self.split, self.chains.lanes());
         let mut lead = 0;
         for (r, row) in self.rows.iter().enumerate() {
             if let Some(k) = row.last {
@@ -450,34 +447,19 @@ impl RateSolver {
         acc
     }
 
-    /// The rows' values at the rates (offsets included) into `own_value` and `value`.
-    fn values_at_rates(&mut self) {
+    /// The rows' values at the rates, offsets included, into `own_value` and `value`; or,
+    /// `along_step`, their rates along the step, without offsets, into `own_dz` and `dz`.
+    fn row_values(&mut self, along_step: bool) {
         let phi = self.chains.phi();
-        row_values_into::<true>(
-            phi,
-            &self.own_psi,
-            &self.own_offset,
-            &self.l_u,
-            &mut self.prefix,
-            &mut self.own_value,
-            (&self.rows, self.lead, &self.slot),
-            &mut self.value,
-        );
-    }
-
-    /// The rows' rates along the step (no offsets) into `own_dz` and `dz`.
-    fn step_row_values(&mut self) {
-        let phi = self.chains.phi();
-        row_values_into::<false>(
-            phi,
-            &self.own_psi,
-            &self.own_offset,
-            &self.l_du,
-            &mut self.prefix,
-            &mut self.own_dz,
-            (&self.rows, self.lead, &self.slot),
-            &mut self.dz,
-        );
+        let (own, offsets) = (&self.own_psi, &self.own_offset);
+        let rows = (&self.rows[..], self.lead, &self.slot[..]);
+        if along_step {
+            let (v, own_out, out) = (&self.l_du, &mut self.own_dz, &mut self.dz);
+            row_values_into::<false>(phi, own, offsets, v, &mut self.prefix, own_out, rows, out);
+        } else {
+            let (v, own_out, out) = (&self.l_u, &mut self.own_value, &mut self.value);
+            row_values_into::<true>(phi, own, offsets, v, &mut self.prefix, own_out, rows, out);
+        }
     }
 
     /// Phi at the rates `v` (the function the solution minimises; for tests: the solution
@@ -487,8 +469,10 @@ impl RateSolver {
         // The rows' rates along v, as along a step, with the step kept aside.
         let v_lanes = std::mem::take(&mut self.l_v);
         let du = std::mem::replace(&mut self.l_du, v_lanes);
-        self.lanes.film_to_lanes(v.as_slice(), &mut self.l_du);
-        self.step_row_values();
+        self.chains
+            .lanes()
+            .film_to_lanes(v.as_slice(), &mut self.l_du);
+        self.row_values(true);
         self.l_v = std::mem::replace(&mut self.l_du, du);
         let mut phi = 0.5 * self.b * v.dot(v)
             + self
@@ -531,7 +515,7 @@ impl RateSolver {
         // G G^T (its upper triangle) and G u in one pass over the joints, in film order.
         let (mut m, mut gu) = ([0.0; 6], [0.0; 3]);
         for l in 0..2 {
-            let n = self.lanes.chain_len(l);
+            let n = self.chains.lanes().chain_len(l);
             for (g, uj) in gcol[..n].iter().zip(&self.l_u[..n]) {
                 let (a, b, c, uj) = (g[0][l], g[1][l], g[2][l], uj[l]);
                 m = [
@@ -631,7 +615,7 @@ impl RateSolver {
         self.weight[..weights.len()].copy_from_slice(weights);
         self.own_weight.fill([0.0; 2]);
         for (j, &w) in weights.iter().enumerate().take(self.lead) {
-            let (k, l) = self.lanes.place(j);
+            let (k, l) = self.chains.lanes().place(j);
             self.own_weight[k][l] = w;
         }
         self.factor()?;
@@ -668,13 +652,17 @@ impl RateSolver {
         self.tangent_ready = false;
         self.load();
         if all_finite(self.u.as_slice()) {
-            self.lanes.film_to_lanes(self.u.as_slice(), &mut self.l_u);
+            self.chains
+                .lanes()
+                .film_to_lanes(self.u.as_slice(), &mut self.l_u);
         } else {
             self.l_u.fill([0.0; 2]);
         }
         let result = self.iterate();
         // The rates in film order, whether or not the solve converged.
-        self.lanes.lanes_to_film(&self.l_u, self.u.as_mut_slice());
+        self.chains
+            .lanes()
+            .lanes_to_film(&self.l_u, self.u.as_mut_slice());
         result
     }
 
@@ -700,11 +688,11 @@ impl RateSolver {
             // The Newton decrement two ways: -grad . du, and du^T H du = b |du|^2 +
             // sum_r w_r (a_r . du)^2 (a sum of squares, free of cancellation). They are equal
             // in exact arithmetic (G du = 0); where they are not, du is rounding noise.
-            self.step_row_values();
-            let slope = self.lanes.dot(&self.l_grad, &self.l_du);
+            self.row_values(true);
+            let slope = self.chains.lanes().dot(&self.l_grad, &self.l_du);
             let (own_w, own_dz) = (&self.own_weight, &self.own_dz);
             let own = self.own_fold(-0.0, |k, l| own_w[k][l] * own_dz[k][l] * own_dz[k][l]);
-            let dhd = self.b * self.lanes.dot(&self.l_du, &self.l_du)
+            let dhd = self.b * self.chains.lanes().dot(&self.l_du, &self.l_du)
                 + self.weight[self.lead..self.rows.len()]
                     .iter()
                     .zip(&self.dz[self.lead..])
@@ -733,7 +721,7 @@ impl RateSolver {
                     last_step = step;
                     self.total_chord_steps += 1;
                     if step <= STEP_TOL * (1.0 + amax(self.l_u.as_flattened())) {
-                        self.step_row_values();
+                        self.row_values(true);
                         self.take_step(1.0);
                         self.finish();
                         return Ok(());
@@ -743,7 +731,7 @@ impl RateSolver {
                         break;
                     }
                     previous = step;
-                    self.step_row_values();
+                    self.row_values(true);
                     self.take_step(1.0);
                     self.forces_and_gradient();
                 }
@@ -772,7 +760,7 @@ impl RateSolver {
 
     /// Row values, forces and force slopes at `u`, and the gradient of Phi into `grad`.
     fn gradient(&mut self) {
-        self.values_at_rates();
+        self.row_values(false);
         self.forces_and_gradient();
     }
 
@@ -853,9 +841,9 @@ impl RateSolver {
     /// plain bisection stops at the first point with half the descent left, often mid-way to
     /// a minimiser near the full step, and took up to 31 Newton iterations where this takes 6.)
     fn line_search(&mut self, slope: f64) -> f64 {
-        let base = self.b * self.lanes.dot(&self.l_u, &self.l_du)
-            + self.lanes.dot(&self.l_kappa, &self.l_du);
-        let dudu = self.lanes.dot(&self.l_du, &self.l_du);
+        let base = self.b * self.chains.lanes().dot(&self.l_u, &self.l_du)
+            + self.chains.lanes().dot(&self.l_kappa, &self.l_du);
+        let dudu = self.chains.lanes().dot(&self.l_du, &self.l_du);
         let d1 = self.line_slope(1.0, base, dudu);
         if d1 <= 0.0 {
             return 1.0;
@@ -917,7 +905,7 @@ impl RateSolver {
     /// [`RateSolver::prepare_tangent`] [N s/m].
     pub fn weight(&self, r: usize) -> f64 {
         if r < self.lead {
-            let (k, l) = self.lanes.place(r);
+            let (k, l) = self.chains.lanes().place(r);
             self.own_weight[k][l]
         } else {
             self.weight[r]
@@ -933,9 +921,9 @@ impl RateSolver {
     pub fn solve_tangent(&mut self, r1: &mut [f64], r2: [f64; 3]) -> Result<[f64; 3], RateError> {
         assert_eq!(r1.len(), self.nj, "one tangent residual per joint");
         let mut x = std::mem::take(&mut self.l_v);
-        self.lanes.film_to_lanes(r1, &mut x);
+        self.chains.lanes().film_to_lanes(r1, &mut x);
         let dmu = self.solve_kkt(&mut x, r2);
-        self.lanes.lanes_to_film(&x, r1);
+        self.chains.lanes().lanes_to_film(&x, r1);
         self.l_v = x;
         let dmu = dmu?;
         if !r1.iter().all(|v| v.is_finite()) {
@@ -971,7 +959,7 @@ impl RateSolver {
             for (d, x) in self.film.iter_mut().zip(&self.rhs4) {
                 *d = -x[0] - x[1] * y[0] - x[2] * y[1] - x[3] * y[2];
             }
-            self.lanes.film_to_lanes(&self.film, r1);
+            self.chains.lanes().film_to_lanes(&self.film, r1);
         } else {
             self.chains.combine_lanes(false, y, r1);
         }
@@ -982,7 +970,7 @@ impl RateSolver {
     /// (H^-1 G^T)_j0, _j1, _j2]`), and `G` times it.
     fn dense_closure_solve(&mut self, r1: &[L2]) -> [[f64; 4]; 3] {
         let nj = self.nj;
-        self.lanes.lanes_to_film(r1, &mut self.film);
+        self.chains.lanes().lanes_to_film(r1, &mut self.film);
         for (j, (x, &v)) in self.rhs4.iter_mut().zip(self.film.iter()).enumerate() {
             *x = [v, self.g[j], self.g[nj + j], self.g[2 * nj + j]];
         }
@@ -1011,7 +999,7 @@ impl RateSolver {
             for ((d, x1), x) in self.film.iter_mut().zip(&self.rhs1).zip(&self.rhs4) {
                 *d = -x1[0] - x[1] * y[0] - x[2] * y[1] - x[3] * y[2];
             }
-            self.lanes.film_to_lanes(&self.film, r1);
+            self.chains.lanes().film_to_lanes(&self.film, r1);
         } else {
             self.chains.combine_lanes(true, y, r1);
         }
@@ -1021,7 +1009,7 @@ impl RateSolver {
     /// The dense oracle's `H^-1 r1` into `rhs1`, and `G` times it.
     fn dense_solve_again(&mut self, r1: &[L2]) -> [f64; 3] {
         let nj = self.nj;
-        self.lanes.lanes_to_film(r1, &mut self.film);
+        self.chains.lanes().lanes_to_film(r1, &mut self.film);
         for (x, &v) in self.rhs1.iter_mut().zip(self.film.iter()) {
             *x = [v];
         }
@@ -1067,13 +1055,8 @@ impl RateSolver {
         {
             *f = row_law(self.drag_c, self.penalty, row, *z).0;
         }
-        let split = lead.min(self.split);
-        let (right, left) = self.value[..lead].split_at_mut(split);
-        for (l, values) in [right, left].into_iter().enumerate() {
-            for (v, z) in values.iter_mut().zip(&self.own_value) {
-                *v = z[l];
-            }
-        }
+        let lanes = self.chains.lanes();
+        lanes.lanes_to_film(&self.own_value, &mut self.value[..lead]);
         for (f, v) in self.force[..lead].iter_mut().zip(&self.value[..lead]) {
             *f = drag_force(self.drag_c, *v);
         }
@@ -1434,9 +1417,9 @@ mod tests {
         let nj = s.joints();
         let u0 = DVector::from_fn(nj, |j, _| (1.3 * j as f64).sin());
         s.load();
-        s.lanes.film_to_lanes(u0.as_slice(), &mut s.l_u);
+        s.chains.lanes().film_to_lanes(u0.as_slice(), &mut s.l_u);
         s.make_feasible().expect("full rank");
-        s.lanes.lanes_to_film(&s.l_u, s.u.as_mut_slice());
+        s.chains.lanes().lanes_to_film(&s.l_u, s.u.as_mut_slice());
         let g = DMatrix::from_row_slice(3, nj, &s.g);
         let gu = &g * &s.u;
         for i in 0..3 {
@@ -1552,11 +1535,15 @@ mod tests {
         /// Returns `Phi'(0) = grad . du`.
         fn set_line(&mut self, u: &DVector<f64>, du: &DVector<f64>) -> f64 {
             self.load();
-            self.lanes.film_to_lanes(u.as_slice(), &mut self.l_u);
-            self.lanes.film_to_lanes(du.as_slice(), &mut self.l_du);
+            self.chains
+                .lanes()
+                .film_to_lanes(u.as_slice(), &mut self.l_u);
+            self.chains
+                .lanes()
+                .film_to_lanes(du.as_slice(), &mut self.l_du);
             self.gradient();
-            self.step_row_values();
-            self.lanes.dot(&self.l_grad, &self.l_du)
+            self.row_values(true);
+            self.chains.lanes().dot(&self.l_grad, &self.l_du)
         }
     }
 
