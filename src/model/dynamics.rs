@@ -634,20 +634,6 @@ mod tests {
     use crate::model::state::State;
 
     #[test]
-    fn all_finite_finds_a_non_finite_entry_at_every_place() {
-        for len in 0..7 {
-            assert!(all_finite(&vec![-2.5; len]), "len {len}");
-            for bad in 0..len {
-                for x in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
-                    let mut y = vec![1e300; len];
-                    y[bad] = x;
-                    assert!(!all_finite(&y), "len {len}, {x} at {bad}");
-                }
-            }
-        }
-    }
-
-    #[test]
     fn max_bend_is_the_largest_distance_from_rest() {
         assert_eq!(max_bend(&[], &[]), 0.0);
         for len in 1..7 {

@@ -1181,6 +1181,21 @@ mod tests {
         assert!(!all_finite(&[f64::NAN, 1.0]) && !all_finite(&[1.0, 2.0, f64::NEG_INFINITY]));
     }
 
+    /// Either lane, the odd end, every length up to 6, huge finite entries beside it.
+    #[test]
+    fn all_finite_finds_a_non_finite_entry_at_every_place() {
+        for len in 0..7 {
+            assert!(all_finite(&vec![-2.5; len]), "len {len}");
+            for bad in 0..len {
+                for x in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                    let mut y = vec![1e300; len];
+                    y[bad] = x;
+                    assert!(!all_finite(&y), "len {len}, {x} at {bad}");
+                }
+            }
+        }
+    }
+
     /// A pre-stressed film: elastic torques of 1e12 N m that the closure reaction balances
     /// exactly (kappa = G^T c), so the rates are zero. Each gradient entry is then the sum of
     /// terms of 1e12 that cancel, its rounding is about 1e-4, and the Newton step, rounding
