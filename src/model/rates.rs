@@ -374,18 +374,20 @@ impl RateSolver {
     /// If a row's last joint is not a film joint.
     fn load(&mut self) {
         let (nj, split, lanes) = (self.nj, self.split, self.chains.lanes());
-        let mut lead = 0;
-        for (r, row) in self.rows.iter().enumerate() {
-            if let Some(k) = row.last {
-                assert!(k < nj, "row ends at joint {k} of {nj}");
-                // Still in the run of the joints' own drag rows from row 0.
-                lead += usize::from(lead == r && k == r && row.kind == RowKind::Drag);
-            }
-        }
+        // The run of the joints' own drag rows from row 0 (row r ending at joint r).
+        let lead = self
+            .rows
+            .iter()
+            .enumerate()
+            .take_while(|&(r, row)| row.kind == RowKind::Drag && row.last == Some(r) && r < nj)
+            .count();
         self.lead = lead;
         let past = (lanes.len(), 0);
         for (s, row) in self.slot[lead..].iter_mut().zip(&self.rows[lead..]) {
-            *s = row.last.map_or(past, |k| lanes.place(k));
+            *s = row.last.map_or(past, |k| {
+                assert!(k < nj, "row ends at joint {k} of {nj}");
+                lanes.place(k)
+            });
         }
         self.chains.set_features(&self.phi);
         self.chains.set_closure(&self.g);
@@ -397,19 +399,19 @@ impl RateSolver {
             &self.rows[split.min(lead)..lead],
         ];
         for (l, rows) in own.into_iter().enumerate() {
-            for (k, (psi, off)) in self
-                .own_psi
-                .iter_mut()
-                .zip(&mut self.own_offset)
-                .enumerate()
-            {
-                let (p, o) = rows
-                    .get(k)
-                    .map_or(([0.0; 3], 0.0), |row| (row.psi, row.offset));
+            let (psi, offset) = (&mut self.own_psi, &mut self.own_offset);
+            for ((psi, off), row) in psi.iter_mut().zip(offset.iter_mut()).zip(rows) {
                 for c in 0..3 {
-                    psi[c][l] = p[c];
+                    psi[c][l] = row.psi[c];
                 }
-                off[l] = o;
+                off[l] = row.offset;
+            }
+            let n = rows.len();
+            for (psi, off) in psi[n..].iter_mut().zip(&mut offset[n..]) {
+                for p in psi.iter_mut() {
+                    p[l] = 0.0;
+                }
+                off[l] = 0.0;
             }
         }
     }
