@@ -202,8 +202,11 @@ def me_run(fmu_path, use_directional, t_end=1.0):
             return 0
 
     t = np.linspace(0.0, t_end, 1001)
-    signal = np.array(list(zip(t, 0.04 * np.sin(2 * np.pi * 2.0 * t))),
-                      dtype=[("time", np.float64), ("tau_A", np.float64)])
+    # Every input gets a signal (fmpy warns of an input left without one): the torque, and
+    # still water.
+    signal = np.array(list(zip(t, 0.04 * np.sin(2 * np.pi * 2.0 * t), np.zeros_like(t))),
+                      dtype=[("time", np.float64), ("tau_A", np.float64),
+                             ("swim_speed", np.float64)])
     sundials.CVodeSolver = WithJacobian if use_directional else plain
     try:
         start = time.perf_counter()
