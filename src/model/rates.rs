@@ -1546,6 +1546,25 @@ mod tests {
         s.objective(&u);
     }
 
+    /// The same in the run of the joints' own rows: row r ending at "joint" r = the joint
+    /// count, after rows 0..r that are the joints' own, is refused too.
+    #[test]
+    #[should_panic(expected = "row ends at joint 7 of 7")]
+    fn a_row_past_the_joints_after_the_own_rows_is_refused() {
+        let mut s = base_problem(7, 4, 8, 1e-3);
+        for r in 0..8 {
+            s.push_row(Row {
+                kind: RowKind::Drag,
+                last: Some(r),
+                psi: [0.01, 0.2, -0.1],
+                offset: 0.0,
+                depth: 0.0,
+            });
+        }
+        let u = s.u.clone();
+        s.objective(&u);
+    }
+
     impl RateSolver {
         /// The problem loaded with the rates `u` and the step `du` (film indexing): the
         /// gradient at u and the rows' rates along du, as a line search starts from them.
