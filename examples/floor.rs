@@ -13,7 +13,10 @@
 //! 3. the floor of one evaluation, the larger of the throughput bound (flops at the packed
 //!    peak, plus the `tan` calls) and the latency bound (the serial recursions along the
 //!    longer chain, its two chains overlapped), scaled to the run's evaluations, against the
-//!    run's wall time (median of 5).
+//!    run's wall time (median of 5). Beside it, an estimate that does not let a recursion
+//!    overlap the passes that wait on it: each pass at the larger of its own two bounds, the
+//!    passes one after another (a core overlaps neighbouring passes only within its reorder
+//!    window, so this is an estimate, not a bound).
 //!
 //! The floor is optimistic by construction: it takes every flop at the packed peak and
 //! nothing else (loads, stores, branches) as free. `scripts/bench.sh` prints it after
@@ -26,7 +29,8 @@ use lamfin::servo::Servo;
 use std::hint::black_box;
 use std::time::Instant;
 
-/// One pass of an evaluation: flops per joint, link, row and touching joint, plus a constant.
+/// One pass of an evaluation: flops per joint, link, row and touching joint, plus a constant;
+/// and the dependent operations it chains.
 struct Pass {
     name: &'static str,
     joint: f64,
@@ -34,6 +38,25 @@ struct Pass {
     row: f64,
     contact: f64,
     fixed: f64,
+    serial: Serial,
+}
+
+/// A pass's serial recursion: the adds, multiplies and divides on its dependency path at each
+/// joint of the longer chain (the two chains run side by side), and the adds of a sum over
+/// all the joints taken in order.
+#[derive(Clone, Copy)]
+struct Serial {
+    add: f64,
+    mul: f64,
+    div: f64,
+    sum: f64,
+}
+
+/// No recursion: every joint's (link's, row's) work is independent of the others'.
+const PARALLEL: Serial = serial(0.0, 0.0, 0.0, 0.0);
+
+const fn serial(add: f64, mul: f64, div: f64, sum: f64) -> Serial {
+    Serial { add, mul, div, sum }
 }
 
 /// The passes of `derivatives` (src/model/dynamics.rs and the stages it calls), the flops of
@@ -41,20 +64,52 @@ struct Pass {
 const ALWAYS: &[Pass] = &[
     // film.rs: d = q - rest, t^2, 1 + t^2, its inverse, cos and sin of d from t, the link
     // rotation composed (4 mul, 2 add), the angle's prefix sum, the next joint (2 mul, 2 add).
-    pass("kinematics (without tan)", 20.0, 0.0, 0.0, 0.0, 0.0),
+    pass(
+        "kinematics (without tan)",
+        20.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        serial(1.0, 1.0, 0.0, 0.0),
+    ),
     // film.rs: the closure residual and Jacobian (one difference per entry).
-    pass("closure residual and Jacobian", 2.0, 0.0, 0.0, 0.0, 10.0),
+    pass(
+        "closure residual and Jacobian",
+        2.0,
+        0.0,
+        0.0,
+        0.0,
+        10.0,
+        PARALLEL,
+    ),
     // contact.rs: s = p . e, v = p . w (2 dot products) and the plate's depth.
-    pass("contact geometry", 7.0, 0.0, 0.0, 0.0, 0.0),
+    pass("contact geometry", 7.0, 0.0, 0.0, 0.0, 0.0, PARALLEL),
     // drag.rs: midpoint, normal, the row's features (p x n) and the stream offset.
-    pass("drag links", 0.0, 13.0, 0.0, 0.0, 0.0),
+    pass("drag links", 0.0, 13.0, 0.0, 0.0, 0.0, PARALLEL),
     // dynamics.rs: kappa = k t; a contact row's features and fin-rate offset.
-    pass("rows", 1.0, 0.0, 0.0, 8.0, 0.0),
+    pass("rows", 1.0, 0.0, 0.0, 8.0, 0.0, PARALLEL),
     // rates.rs make_feasible: G G^T and G u (9 dot products), the 3x3 solve, u -= G^T y.
-    pass("feasible warm start", 24.0, 0.0, 0.0, 0.0, 30.0),
+    pass(
+        "feasible warm start",
+        24.0,
+        0.0,
+        0.0,
+        0.0,
+        30.0,
+        serial(0.0, 0.0, 0.0, 1.0),
+    ),
     // rates.rs gradient: prefix sums of u phi (6), row values (5 + offset), forces (3),
     // the rows' scatter (6), the backward sum and gradient entry (11).
-    pass("gradient", 17.0, 0.0, 15.0, 0.0, 0.0),
+    pass(
+        "gradient",
+        17.0,
+        0.0,
+        15.0,
+        0.0,
+        0.0,
+        serial(5.0, 0.0, 0.0, 0.0),
+    ),
     // dynamics.rs stage 5: joint velocities (prefix sums), per-contact outputs.
     pass(
         "joint velocities, contact outputs",
@@ -63,26 +118,51 @@ const ALWAYS: &[Pass] = &[
         0.0,
         15.0,
         0.0,
+        PARALLEL,
     ),
     // fluid.rs: the area and first moment of every slice (two triangles from a corner: 83
     // flops a slice of two links, with the moment and its rate) and the scaling.
-    pass("fluid inertia", 0.0, 41.5, 0.0, 0.0, 10.0),
+    pass("fluid inertia", 0.0, 41.5, 0.0, 0.0, 10.0, PARALLEL),
     // dynamics.rs stages 7-8: loads on the body, the power terms.
-    pass("loads and powers", 4.0, 6.0, 0.0, 6.0, 30.0),
+    pass("loads and powers", 4.0, 6.0, 0.0, 6.0, 30.0, PARALLEL),
 ];
 
 /// A factorisation: the rows' 3x3 inertias (15 a row), then per joint A += Q (6), U = A phi
 /// (15), D (6), 1/D, U/D (3), A -= U U^T / D (12).
-const FACTOR: Pass = pass("factorisation", 43.0, 0.0, 15.0, 0.0, 0.0);
+const FACTOR: Pass = pass(
+    "factorisation",
+    43.0,
+    0.0,
+    15.0,
+    0.0,
+    0.0,
+    serial(6.0, 4.0, 1.0, 0.0),
+);
 /// A four-column KKT solve: backward (51 a joint) and forward (52) recursions, the Schur
 /// complement G H^-1 G^T and G H^-1 r (24), the step's assembly (7), a 3x3 LDL^T.
-const KKT4: Pass = pass("KKT solve, 4 columns", 134.0, 0.0, 0.0, 0.0, 30.0);
+const KKT4: Pass = pass(
+    "KKT solve, 4 columns",
+    134.0,
+    0.0,
+    0.0,
+    0.0,
+    30.0,
+    serial(6.0, 5.0, 0.0, 1.0),
+);
 /// The Newton decrement: the step's row values (6 a joint, 5 a row), two dot products.
-const DECREMENT: Pass = pass("Newton decrement", 10.0, 0.0, 8.0, 0.0, 0.0);
+const DECREMENT: Pass = pass("Newton decrement", 10.0, 0.0, 8.0, 0.0, 0.0, PARALLEL);
 /// A simplified-Newton (convergence) step with the last factorisation: forces and gradient
 /// at the new rates (11 a joint, 10 a row), the one-column solve (28), G x (6), the step's
 /// assembly (7), its row values (6, 5 a row) and the final forces (3 a row).
-const CHORD: Pass = pass("convergence check (1 column)", 58.0, 0.0, 18.0, 0.0, 20.0);
+const CHORD: Pass = pass(
+    "convergence check (1 column)",
+    58.0,
+    0.0,
+    18.0,
+    0.0,
+    20.0,
+    serial(6.0, 5.0, 0.0, 1.0),
+);
 
 const fn pass(
     name: &'static str,
@@ -91,6 +171,7 @@ const fn pass(
     row: f64,
     contact: f64,
     fixed: f64,
+    serial: Serial,
 ) -> Pass {
     Pass {
         name,
@@ -99,6 +180,7 @@ const fn pass(
         row,
         contact,
         fixed,
+        serial,
     }
 }
 
@@ -109,6 +191,12 @@ impl Pass {
             + self.row * d.rows
             + self.contact * d.contacts
             + self.fixed
+    }
+
+    /// The time of its serial recursion [ns].
+    fn latency(&self, d: &Dims, r: &Rates) -> f64 {
+        let s = self.serial;
+        d.chain * (s.add * r.add + s.mul * r.mul + s.div * r.div) + d.joints * s.sum * r.add
     }
 }
 
@@ -194,26 +282,57 @@ fn measure_rates() -> Rates {
     }
 }
 
-/// The latency bound of one evaluation with `chords` convergence checks [ns]: along the longer
-/// chain, per joint, the factorisation's step (6 adds, 4 multiplies, 1 divide on its path), two
-/// solves' steps (6 adds, 5 multiplies each), the gradient's backward sum and the prefix sums
-/// of the row values (one add each, five passes) and the kinematics' rotation (1 add, 1
-/// multiply); then the dot products over all joints that wait on a solve (three: the feasible
-/// start, the Schur complement, the check's G x), one add per joint.
-fn latency_floor(d: &Dims, r: &Rates, factorisations: f64, chords: f64) -> f64 {
-    let per_joint = factorisations * (6.0 * r.add + 4.0 * r.mul + r.div)
-        + (factorisations + chords) * (6.0 * r.add + 5.0 * r.mul)
-        + 5.0 * r.add
-        + (r.add + r.mul);
-    d.chain * per_joint + 3.0 * d.joints * r.add
+/// The passes of one evaluation with `factorisations` Newton factorisations (each with its
+/// four-column solve and decrement) and `chords` convergence checks, with their counts.
+fn passes(factorisations: f64, chords: f64) -> impl Iterator<Item = (&'static Pass, f64)> {
+    ALWAYS.iter().map(|p| (p, 1.0)).chain([
+        (&FACTOR, factorisations),
+        (&KKT4, factorisations),
+        (&DECREMENT, factorisations),
+        (&CHORD, chords),
+    ])
+}
+
+/// RK-Gill's stage states and combination, a quarter of a step's: 18 flops an entry.
+fn integrator_flops(d: &Dims) -> f64 {
+    18.0 * d.integrated / 4.0
 }
 
 fn flops(d: &Dims, factorisations: f64, chords: f64) -> f64 {
-    ALWAYS.iter().map(|p| p.flops(d)).sum::<f64>()
-        + factorisations * (FACTOR.flops(d) + KKT4.flops(d) + DECREMENT.flops(d))
-        + chords * CHORD.flops(d)
-        // RK-Gill's stage states and combination, a quarter of a step's: 18 flops an entry.
-        + 18.0 * d.integrated / 4.0
+    passes(factorisations, chords)
+        .map(|(p, n)| n * p.flops(d))
+        .sum::<f64>()
+        + integrator_flops(d)
+}
+
+/// The bounds on one evaluation [ns]: `throughput`, every flop at the packed peak and the
+/// `tan` calls; `latency`, the passes' serial recursions one after another (the dependency
+/// path through the evaluation); and `phased`, each pass the larger of its two, in order.
+struct Bounds {
+    throughput: f64,
+    latency: f64,
+    phased: f64,
+}
+
+impl Bounds {
+    fn new(d: &Dims, r: &Rates, factorisations: f64, chords: f64) -> Self {
+        let tan = d.joints * r.tan;
+        let rk = integrator_flops(d) * r.flop;
+        let each = || {
+            passes(factorisations, chords).map(|(p, n)| (n, p.flops(d) * r.flop, p.latency(d, r)))
+        };
+        Bounds {
+            throughput: each().map(|(n, t, _)| n * t).sum::<f64>() + rk + tan,
+            latency: each().map(|(n, _, l)| n * l).sum(),
+            phased: each().map(|(n, t, l)| n * t.max(l)).sum::<f64>() + rk + tan,
+        }
+    }
+
+    /// The floor: the larger of the throughput and latency bounds (a core that overlaps every
+    /// pass's independent work with every recursion).
+    fn floor(&self) -> f64 {
+        self.throughput.max(self.latency)
+    }
 }
 
 /// Bytes each evaluation's passes keep live: per joint the features, factorisation, four and
@@ -307,10 +426,10 @@ fn main() {
             n * p.flops(&d)
         );
     }
-    let least = flops(&d, 1.0, 1.0);
-    let as_run = flops(&d, counts.factorisations, counts.chords);
+    let least_flops = flops(&d, 1.0, 1.0);
+    let run_flops = flops(&d, counts.factorisations, counts.chords);
     println!(
-        "| total (and {} tan) | {least:.0} | {as_run:.0} |",
+        "| total (and {} tan) | {least_flops:.0} | {run_flops:.0} |",
         f.joints()
     );
     println!();
@@ -333,41 +452,42 @@ fn main() {
     );
     println!("| one tan | {:.2} |", r.tan);
 
-    let floor = |fact: f64, chords: f64| {
-        let throughput = flops(&d, fact, chords) * r.flop + d.joints * r.tan;
-        let latency = latency_floor(&d, &r, fact, chords);
-        (throughput, latency, throughput.max(latency))
-    };
-    let (tp, lat, least_eval) = floor(1.0, 1.0);
-    let (tp_run, lat_run, run_eval) = floor(counts.factorisations, counts.chords);
+    let least = Bounds::new(&d, &r, 1.0, 1.0);
+    let run = Bounds::new(&d, &r, counts.factorisations, counts.chords);
     let per_eval = wall / counts.evaluations * 1e9;
     println!();
-    println!("| one evaluation | throughput bound | latency bound | floor | for {t_end} s | real-time factor |");
-    println!("|---|---|---|---|---|---|");
-    let row = |label: &str, tp: f64, lat: f64, fl: f64| {
-        let total = fl * counts.evaluations * 1e-9;
+    println!("| one evaluation | throughput bound | latency bound | floor (the larger) | for {t_end} s | real-time factor | each pass at its larger bound, in order | for {t_end} s |");
+    println!("|---|---|---|---|---|---|---|---|");
+    let seconds = |ns: f64| ns * counts.evaluations * 1e-9;
+    let row = |label: &str, b: &Bounds| {
+        let total = seconds(b.floor());
         println!(
-            "| {label} | {tp:.0} ns | {lat:.0} ns | {fl:.0} ns | {:.1} ms | {:.0}x |",
+            "| {label} | {:.0} ns | {:.0} ns | {:.0} ns | {:.1} ms | {:.0}x | {:.0} ns | {:.1} ms |",
+            b.throughput,
+            b.latency,
+            b.floor(),
             total * 1e3,
-            t_end / total
+            t_end / total,
+            b.phased,
+            seconds(b.phased) * 1e3
         );
     };
-    row(
-        "the least work (1 factorisation, 1 check)",
-        tp,
-        lat,
-        least_eval,
-    );
-    row("the work as run", tp_run, lat_run, run_eval);
+    row("the least work (1 factorisation, 1 check)", &least);
+    row("the work as run", &run);
     println!(
-        "| measured (median of 5 runs) | | | {per_eval:.0} ns | {:.1} ms | {:.0}x |",
+        "| measured (median of 5 runs) | | | {per_eval:.0} ns | {:.1} ms | {:.0}x | | |",
         wall * 1e3,
         t_end / wall
     );
     println!();
     println!(
         "Measured / floor of the least work: {:.2}; measured / floor of the work as run: {:.2}.",
-        per_eval / least_eval,
-        per_eval / run_eval
+        per_eval / least.floor(),
+        per_eval / run.floor()
+    );
+    println!(
+        "Measured / the passes in order, the least work: {:.2}; as run: {:.2}.",
+        per_eval / least.phased,
+        per_eval / run.phased
     );
 }

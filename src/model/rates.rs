@@ -401,8 +401,8 @@ impl RateSolver {
         for (l, rows) in own.into_iter().enumerate() {
             let (psi, offset) = (&mut self.own_psi, &mut self.own_offset);
             for ((psi, off), row) in psi.iter_mut().zip(offset.iter_mut()).zip(rows) {
-                for c in 0..3 {
-                    psi[c][l] = row.psi[c];
+                for (p, v) in psi.iter_mut().zip(row.psi) {
+                    p[l] = v;
                 }
                 off[l] = row.offset;
             }
