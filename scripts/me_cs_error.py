@@ -13,11 +13,10 @@ import tempfile
 import zipfile
 
 import numpy as np
-from fmpy.fmi2 import FMU2Slave
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "tests", "python"))
-import test_fmu_me_cvode as me_tests  # noqa: E402  (the test's own model, loop and torque)
+import test_fmu_me_cvode as me_tests  # noqa: E402  (the test's own model, loops and torque)
 
 FMU = os.path.join(ROOT, "target", "fmu", "LaminatedFin.fmu")
 PERIOD, T_END, H_CS = 1e-3, 2.0, 1e-4
@@ -43,30 +42,6 @@ def md_ref(md, name):
     return next(v.valueReference for v in md.modelVariables if v.name == name)
 
 
-def dormand_prince(fmu_dir, md, rtol, atol):
-    vr = {v.name: v.valueReference for v in md.modelVariables}
-    cs = FMU2Slave(guid=md.guid, unzipDirectory=fmu_dir, modelIdentifier="LaminatedFin",
-                   instanceName=f"dp-{rtol:g}")
-    cs.instantiate()
-    cs.setupExperiment(startTime=0.0)
-    cs.enterInitializationMode()
-    cs.setInteger([vr["integrator"]], [3])
-    cs.setReal([vr["rtol"], vr["atol"], vr["dt_internal"]], [rtol, atol, 1e-3])
-    cs.exitInitializationMode()
-    theta = np.empty(N + 1)
-    sub = round(PERIOD / H_CS)
-    for k in range(N + 1):
-        theta[k] = cs.getReal([vr["theta"]])[0]
-        if k < N:
-            for j in range(sub):
-                t = k * PERIOD + j * H_CS
-                cs.setReal([vr["tau_A"]], [me_tests.smooth_torque(t + H_CS / 2)])
-                cs.doStep(currentCommunicationPoint=t, communicationStepSize=H_CS)
-    cs.terminate()
-    cs.freeInstance()
-    return theta
-
-
 def main():
     if not os.path.exists(FMU):
         sys.exit("no FMU: run `cargo run --release -p fmu-build` first")
@@ -78,7 +53,8 @@ def main():
     for rtol in [1e-8, 1e-9, 1e-10, 1e-11]:
         runs[f"CVode rtol {rtol:g}"], md = model_exchange(fmu_dir, rtol)
     for rtol, atol in [(1e-9, 1e-12), (1e-10, 1e-13)]:
-        runs[f"Dormand-Prince rtol {rtol:g}"] = dormand_prince(fmu_dir, md, rtol, atol)
+        runs[f"Dormand-Prince rtol {rtol:g}"] = me_tests.dopri5_theta(md, fmu_dir, rtol, atol, N,
+                                                                      PERIOD, H_CS)
     ref = runs["Dormand-Prince rtol 1e-10"]
     print("| run | max abs(theta - Dormand-Prince at rtol 1e-10) [rad] |")
     print("|---|---|")

@@ -352,6 +352,32 @@ def smooth_torque(t):
     return 0.02 * math.sin(2 * math.pi * 1.5 * t) + 0.01 * math.sin(2 * math.pi * 3.5 * t + 0.3)
 
 
+def dopri5_theta(md, fmu_dir, rtol, atol, n, period, h_cs):
+    """theta at n + 1 instants `period` apart, from Co-Simulation with Dormand-Prince (rtol,
+    atol, dt_internal 1 ms) over steps of h_cs, each holding `smooth_torque` at its midpoint."""
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    cs = FMU2Slave(guid=md.guid, unzipDirectory=str(fmu_dir), modelIdentifier="LaminatedFin",
+                   instanceName=f"dopri5-{rtol:g}")
+    cs.instantiate()
+    cs.setupExperiment(startTime=0.0)
+    cs.enterInitializationMode()
+    cs.setInteger([vr["integrator"]], [3])  # dopri5
+    cs.setReal([vr["rtol"], vr["atol"], vr["dt_internal"]], [rtol, atol, 1e-3])
+    cs.exitInitializationMode()
+    theta = np.empty(n + 1)
+    sub = round(period / h_cs)
+    for k in range(n + 1):
+        theta[k] = cs.getReal([vr["theta"]])[0]
+        if k < n:
+            for j in range(sub):
+                t = k * period + j * h_cs
+                cs.setReal([vr["tau_A"]], [smooth_torque(t + h_cs / 2)])
+                cs.doStep(currentCommunicationPoint=t, communicationStepSize=h_cs)
+    cs.terminate()
+    cs.freeInstance()
+    return theta
+
+
 def test_model_exchange_and_dopri5_co_simulation_agree(fmu_path, fmu_dir):
     """ME sees the torque as a continuous function of time (set with the time at every
     evaluation, no events: CVode never restarts); CS holds the torque of each step's midpoint
@@ -379,27 +405,9 @@ def test_model_exchange_and_dopri5_co_simulation_agree(fmu_path, fmu_dir):
         counts = me.counts()
         me.freeInstance()
 
-    cs = FMU2Slave(guid=md.guid, unzipDirectory=str(fmu_dir), modelIdentifier="LaminatedFin",
-                   instanceName="dopri5")
-    cs.instantiate()
     t0 = time.perf_counter()
-    cs.setupExperiment(startTime=0.0)
-    cs.enterInitializationMode()
-    cs.setInteger([vr["integrator"]], [3])  # dopri5
-    cs.setReal([vr["rtol"], vr["atol"], vr["dt_internal"]], [1e-9, 1e-12, 1e-3])
-    cs.exitInitializationMode()
-    theta_cs = np.empty(n + 1)
-    sub = round(period / h_cs)
-    for k in range(n + 1):
-        theta_cs[k] = cs.getReal([vr["theta"]])[0]
-        if k < n:
-            for j in range(sub):
-                t = k * period + j * h_cs
-                cs.setReal([vr["tau_A"]], [smooth_torque(t + h_cs / 2)])
-                cs.doStep(currentCommunicationPoint=t, communicationStepSize=h_cs)
+    theta_cs = dopri5_theta(md, fmu_dir, 1e-9, 1e-12, n, period, h_cs)
     wall_cs = time.perf_counter() - t0
-    cs.terminate()
-    cs.freeInstance()
     d = np.max(np.abs(theta_me - theta_cs))
     print(f"ME (CVode rtol 1e-8, {wall_me:.2f} s wall, {counts}, {state_events} state events, {discards} fmi2Discard retried) vs "
           f"CS (dopri5 rtol 1e-9, atol 1e-12, dt_internal 1e-3, 0.1 ms steps, {wall_cs:.2f} s wall) "
