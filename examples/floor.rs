@@ -60,29 +60,15 @@ const fn serial(add: f64, mul: f64, div: f64, sum: f64) -> Serial {
 }
 
 /// The passes of `derivatives` (src/model/dynamics.rs and the stages it calls), the flops of
-/// each counted from the code: an addition, multiplication or division is one.
+/// each counted from the code: an addition, multiplication or division is one. Columns:
+/// flops per joint, link, row, touching joint, and a constant; the serial recursion.
+#[rustfmt::skip]
 const ALWAYS: &[Pass] = &[
     // film.rs: d = q - rest, t^2, 1 + t^2, its inverse, cos and sin of d from t, the link
     // rotation composed (4 mul, 2 add), the angle's prefix sum, the next joint (2 mul, 2 add).
-    pass(
-        "kinematics (without tan)",
-        20.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        serial(1.0, 1.0, 0.0, 0.0),
-    ),
+    pass("kinematics (without tan)", 20.0, 0.0, 0.0, 0.0, 0.0, serial(1.0, 1.0, 0.0, 0.0)),
     // film.rs: the closure residual and Jacobian (one difference per entry).
-    pass(
-        "closure residual and Jacobian",
-        2.0,
-        0.0,
-        0.0,
-        0.0,
-        10.0,
-        PARALLEL,
-    ),
+    pass("closure residual and Jacobian", 2.0, 0.0, 0.0, 0.0, 10.0, PARALLEL),
     // contact.rs: s = p . e, v = p . w (2 dot products) and the plate's depth.
     pass("contact geometry", 7.0, 0.0, 0.0, 0.0, 0.0, PARALLEL),
     // drag.rs: midpoint, normal, the row's features (p x n) and the stream offset.
@@ -90,36 +76,13 @@ const ALWAYS: &[Pass] = &[
     // dynamics.rs: kappa = k t; a contact row's features and fin-rate offset.
     pass("rows", 1.0, 0.0, 0.0, 8.0, 0.0, PARALLEL),
     // rates.rs make_feasible: G G^T and G u (9 dot products), the 3x3 solve, u -= G^T y.
-    pass(
-        "feasible warm start",
-        24.0,
-        0.0,
-        0.0,
-        0.0,
-        30.0,
-        serial(0.0, 0.0, 0.0, 1.0),
-    ),
+    pass("feasible warm start", 24.0, 0.0, 0.0, 0.0, 30.0, serial(0.0, 0.0, 0.0, 1.0)),
     // rates.rs gradient: prefix sums of u phi (6), row values (5 + offset), forces (3),
-    // the rows' scatter (6), the backward sum and gradient entry (11).
-    pass(
-        "gradient",
-        17.0,
-        0.0,
-        15.0,
-        0.0,
-        0.0,
-        serial(5.0, 0.0, 0.0, 0.0),
-    ),
+    // the rows' scatter (6), the backward sum and gradient entry (11); the backward sum and
+    // the row values' prefix sums chain one add a joint each (five passes).
+    pass("gradient", 17.0, 0.0, 15.0, 0.0, 0.0, serial(5.0, 0.0, 0.0, 0.0)),
     // dynamics.rs stage 5: joint velocities (prefix sums), per-contact outputs.
-    pass(
-        "joint velocities, contact outputs",
-        10.0,
-        0.0,
-        0.0,
-        15.0,
-        0.0,
-        PARALLEL,
-    ),
+    pass("joint velocities, contact outputs", 10.0, 0.0, 0.0, 15.0, 0.0, PARALLEL),
     // fluid.rs: the area and first moment of every slice (two triangles from a corner: 83
     // flops a slice of two links, with the moment and its rate) and the scaling.
     pass("fluid inertia", 0.0, 41.5, 0.0, 0.0, 10.0, PARALLEL),
@@ -127,8 +90,13 @@ const ALWAYS: &[Pass] = &[
     pass("loads and powers", 4.0, 6.0, 0.0, 6.0, 30.0, PARALLEL),
 ];
 
+/// A chain solve's step at a joint (6 adds and 5 multiplies on its path), then a sum over
+/// all the joints that waits on it (the Schur complement's, or the check's G x).
+const SOLVE: Serial = serial(6.0, 5.0, 0.0, 1.0);
+
 /// A factorisation: the rows' 3x3 inertias (15 a row), then per joint A += Q (6), U = A phi
-/// (15), D (6), 1/D, U/D (3), A -= U U^T / D (12).
+/// (15), D (6), 1/D, U/D (3), A -= U U^T / D (12); on its path 6 adds, 4 multiplies and the
+/// divide.
 const FACTOR: Pass = pass(
     "factorisation",
     43.0,
@@ -140,15 +108,7 @@ const FACTOR: Pass = pass(
 );
 /// A four-column KKT solve: backward (51 a joint) and forward (52) recursions, the Schur
 /// complement G H^-1 G^T and G H^-1 r (24), the step's assembly (7), a 3x3 LDL^T.
-const KKT4: Pass = pass(
-    "KKT solve, 4 columns",
-    134.0,
-    0.0,
-    0.0,
-    0.0,
-    30.0,
-    serial(6.0, 5.0, 0.0, 1.0),
-);
+const KKT4: Pass = pass("KKT solve, 4 columns", 134.0, 0.0, 0.0, 0.0, 30.0, SOLVE);
 /// The Newton decrement: the step's row values (6 a joint, 5 a row), two dot products.
 const DECREMENT: Pass = pass("Newton decrement", 10.0, 0.0, 8.0, 0.0, 0.0, PARALLEL);
 /// A simplified-Newton (convergence) step with the last factorisation: forces and gradient
@@ -161,7 +121,7 @@ const CHORD: Pass = pass(
     18.0,
     0.0,
     20.0,
-    serial(6.0, 5.0, 0.0, 1.0),
+    SOLVE,
 );
 
 const fn pass(
