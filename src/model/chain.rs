@@ -163,7 +163,8 @@ impl ChainPair {
         self.lanes
     }
 
-    /// The joint features in lanes (zero at padding), of the last [`ChainPair::begin`].
+    /// The joint features in lanes (zero at padding), of the last
+    /// [`ChainPair::set_features`].
     pub fn phi(&self) -> &[[L2; 3]] {
         &self.phi
     }

@@ -190,9 +190,6 @@ fn ldl3_solve(f: &Sym3, b: [f64; 3]) -> [f64; 3] {
 /// film order: the bits are those of the film-order passes.
 #[derive(Debug, Clone)]
 pub struct RateSolver {
-    nj: usize,
-    /// Film index where the left chain starts (the right chain is `0..split`).
-    split: usize,
     /// Use the dense Cholesky (the test oracle) instead of the O(n) chain recursion.
     pub dense: bool,
     /// Joint damping b (every joint) [N m s/rad].
@@ -296,8 +293,6 @@ impl RateSolver {
         let zero = vec![[0.0; 2]; len];
         let zero3 = vec![[[0.0; 2]; 3]; len];
         RateSolver {
-            nj,
-            split,
             dense: false,
             b: 0.0,
             drag_c: 0.0,
@@ -350,7 +345,12 @@ impl RateSolver {
 
     /// Number of joints.
     pub fn joints(&self) -> usize {
-        self.nj
+        self.chains.lanes().joints
+    }
+
+    /// Film index where the left chain starts (the right chain is `0..split`).
+    fn split(&self) -> usize {
+        self.chains.lanes().split
     }
 
     /// Removes all rows.
@@ -373,7 +373,8 @@ impl RateSolver {
     /// # Panics
     /// If a row's last joint is not a film joint.
     fn load(&mut self) {
-        let (nj, split, lanes) = (self.nj, self.split, self.chains.lanes());
+        let lanes = self.chains.lanes();
+        let (nj, split) = (lanes.joints, lanes.split);
         // The run of the joints' own drag rows from row 0 (row r ending at joint r).
         let lead = self
             .rows
@@ -418,10 +419,11 @@ impl RateSolver {
 
     /// The chain (as a film-index range) that joint `j` belongs to.
     fn chain_of(&self, j: usize) -> std::ops::Range<usize> {
-        if j < self.split {
-            0..self.split
+        let (split, nj) = (self.split(), self.joints());
+        if j < split {
+            0..split
         } else {
-            self.split..self.nj
+            split..nj
         }
     }
 
@@ -440,10 +442,11 @@ impl RateSolver {
     /// the right chain's, then the left's), as a film-order `sum` adds them.
     #[inline]
     fn own_fold(&self, mut acc: f64, mut term: impl FnMut(usize, usize) -> f64) -> f64 {
-        for k in 0..self.lead.min(self.split) {
+        let split = self.split();
+        for k in 0..self.lead.min(split) {
             acc += term(k, 0);
         }
-        for k in 0..self.lead.saturating_sub(self.split) {
+        for k in 0..self.lead.saturating_sub(split) {
             acc += term(k, 1);
         }
         acc
@@ -580,7 +583,7 @@ impl RateSolver {
     }
 
     fn factor_dense(&mut self) -> Result<(), RateError> {
-        let nj = self.nj;
+        let nj = self.joints();
         let nr = self.rows.len();
         self.dense_rows.clear();
         self.dense_rows.resize(nr * nj, 0.0);
@@ -921,7 +924,7 @@ impl RateSolver {
     /// problem's data at fixed `(u, mu)`, `(du, dmu)` are the derivatives of the solution
     /// (implicit function theorem). O(n).
     pub fn solve_tangent(&mut self, r1: &mut [f64], r2: [f64; 3]) -> Result<[f64; 3], RateError> {
-        assert_eq!(r1.len(), self.nj, "one tangent residual per joint");
+        assert_eq!(r1.len(), self.joints(), "one tangent residual per joint");
         let mut x = std::mem::take(&mut self.l_v);
         self.chains.lanes().film_to_lanes(r1, &mut x);
         let dmu = self.solve_kkt(&mut x, r2);
@@ -971,7 +974,7 @@ impl RateSolver {
     /// The dense oracle's `H^-1 [r1 | G^T]` into `rhs4` (`rhs4[j] = [(H^-1 r1)_j,
     /// (H^-1 G^T)_j0, _j1, _j2]`), and `G` times it.
     fn dense_closure_solve(&mut self, r1: &[L2]) -> [[f64; 4]; 3] {
-        let nj = self.nj;
+        let nj = self.joints();
         self.chains.lanes().lanes_to_film(r1, &mut self.film);
         for (j, (x, &v)) in self.rhs4.iter_mut().zip(self.film.iter()).enumerate() {
             *x = [v, self.g[j], self.g[nj + j], self.g[2 * nj + j]];
@@ -1010,7 +1013,7 @@ impl RateSolver {
 
     /// The dense oracle's `H^-1 r1` into `rhs1`, and `G` times it.
     fn dense_solve_again(&mut self, r1: &[L2]) -> [f64; 3] {
-        let nj = self.nj;
+        let nj = self.joints();
         self.chains.lanes().lanes_to_film(r1, &mut self.film);
         for (x, &v) in self.rhs1.iter_mut().zip(self.film.iter()) {
             *x = [v];
