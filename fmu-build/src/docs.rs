@@ -121,24 +121,62 @@ fn page(title: &str, body: &str, t: &Table) -> String {
     )
 }
 
+/// The binaries of an FMU as its page lists them: (path in the FMU, where it loads, how the
+/// project's tests check it), and the platforms missing with the reason.
+pub struct Platforms {
+    pub binaries: Vec<(String, String, String)>,
+    pub missing: Vec<(String, String)>,
+}
+
+impl Platforms {
+    /// The list of binaries, then a sentence on the missing platforms.
+    fn html(&self) -> String {
+        let mut s = String::from("<ul>\n");
+        for (name, loads_on, tested) in &self.binaries {
+            s.push_str(&format!(
+                "<li><code>{}</code>: loads on {}; {}.</li>\n",
+                esc(name),
+                esc(loads_on),
+                esc(tested)
+            ));
+        }
+        s.push_str("</ul>\n");
+        if !self.missing.is_empty() {
+            let names: Vec<String> = self
+                .missing
+                .iter()
+                .map(|(p, why)| format!("{} ({})", esc(p), esc(why)))
+                .collect();
+            s.push_str(&format!(
+                "<p><b>Not in this FMU</b>: {}. It was built without their tools; \
+                 <code>bash scripts/install-fmu-tools.sh</code> in the source tree brings them.</p>\n",
+                names.join(", ")
+            ));
+        }
+        s
+    }
+}
+
 /// The page of a small FMU (Servo, Hull): what it is, its equations and its variables.
-pub fn small_index_html(t: &Table, binary: &str) -> String {
+pub fn small_index_html(t: &Table, platforms: &Platforms) -> String {
     let id = t.info.identifier;
     let body = format!(
         r#"<h1>{id} (FMI 2.0, Model Exchange and Co-Simulation)</h1>
 <p>{description}.</p>
 <p>Part of the laminated fin robot's swimming system: LaminatedFin.fmu (the fin and its film),
 Servo.fmu (the chapter's PD servo) and Hull.fmu (the body in surge), wired in the project's
-swimming example (examples/swim). This FMU carries one binary, <code>{binary}</code>, the same
-library as the fin's. All units SI.</p>"#,
+swimming example (examples/swim). Its binaries are the same library as the fin's
+(<code>documentation/build-info.txt</code> says how each was built). All units SI.</p>
+<h2>Platforms</h2>
+{platforms}"#,
         description = esc(&t.info.description),
-        binary = esc(binary),
+        platforms = platforms.html(),
     );
     page(id, &body, t)
 }
 
-/// The page; `binary` is the library's path inside the FMU (`binaries/<platform>/<id>.<ext>`).
-pub fn index_html(t: &FinTable, binary: &str) -> Result<String, String> {
+/// The page; `platforms` the FMU's binaries.
+pub fn index_html(t: &FinTable, platforms: &Platforms) -> Result<String, String> {
     let example_out = example_output(t.refine)?;
     let fmu_name = fmu_file_name(t.refine);
     let body = format!(
@@ -159,15 +197,9 @@ inertia to the fin. After "Dynamic Modeling of a Serial Link Robot Laminated wit
 (IntechOpen, 2018). All units SI.</p>
 
 <h2>Platforms</h2>
-<p>This FMU carries one binary, <code>{binary}</code>, and so runs on that platform only
-(<code>documentation/build-info.txt</code> says how it was built and where it loads). The
-project's published FMU is built on Linux against glibc 2.17: <b>linux64 only</b>, for any x86-64
-Linux with glibc 2.17 or newer. On Windows or macOS, build the FMU from the source on that
-platform with the same command as on Linux, run from the source tree: <code>bash
-scripts/main.sh</code> builds the FMU, with a binary for that platform, and runs the chapter's
-experiment. <code>bash scripts/test-all.sh</code> runs every test; the test suite runs on Linux
-only.</p>
-
+<p>One shared library serves both interfaces; the FMU carries one for each platform below
+(<code>documentation/build-info.txt</code> says how each was built):</p>
+{platforms}
 <h2>Using it from Python (fmpy)</h2>
 <p>Co-Simulation for {stop} s under a constant motor torque tau_A = {torque} N m (a start value
 of the input), recording two outputs, then reading the fin's last angle:</p>
@@ -289,7 +321,7 @@ unpacked FMU:
         fmu_name = esc(&fmu_name),
         stop = EXAMPLE_STOP,
         torque = EXAMPLE_TORQUE,
-        binary = esc(binary),
+        platforms = platforms.html(),
     );
     Ok(page(
         &format!("{MODEL_IDENTIFIER}: the laminated fin robot"),

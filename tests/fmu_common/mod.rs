@@ -1,5 +1,7 @@
 //! The built FMUs' shared libraries as an importer sees them, shared by the adversarial FMU
-//! tests (state machine table, misuse, property-based sequences): the `.so` is unpacked from
+//! tests (state machine table, misuse, property-based sequences) and by fmu-drive, the same
+//! loader built for Windows and run under wine: the binary of this platform (`.so`; `.dll`
+//! under wine) is unpacked from
 //! `target/fmu/LaminatedFin.fmu` (or `LAMFIN_FMU`; `Servo.fmu` and `Hull.fmu` next to it) with
 //! its `resources/`, loaded with libloading, and every one of the 44 functions of
 //! fmi2Functions.h is reached through a raw C function pointer. Instances get the unpacked
@@ -206,9 +208,9 @@ fn load(id: &str) -> Api {
     let tag = exe.file_stem().unwrap().to_string_lossy().into_owned();
     let dir = std::env::temp_dir().join(format!("lamfin-{tag}-{id}-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let so = dir.join(format!("{id}.so"));
+    let so = dir.join(format!("{id}.{}", std::env::consts::DLL_EXTENSION));
     let mut bytes = Vec::new();
-    let entry = format!("binaries/linux64/{id}.so");
+    let entry = binary_entry(id);
     zip.by_name(&entry)
         .unwrap_or_else(|e| panic!("{entry} in the .fmu: {e}"))
         .read_to_end(&mut bytes)
@@ -239,7 +241,7 @@ fn load(id: &str) -> Api {
         "Servo" => (&servo::table().table, None),
         _ => (&hull::table().table, None),
     };
-    let uri = CString::new(format!("file://{}", resources.display())).unwrap();
+    let uri = CString::new(file_uri(&resources)).unwrap();
     // SAFETY: loading the FMU's library runs no initialisers beyond Rust's std.
     let lib = unsafe { libloading::Library::new(&so) }.expect("load the FMU's library");
     Api::load(
@@ -249,6 +251,33 @@ fn load(id: &str) -> Api {
         table,
         fin,
     )
+}
+
+/// The FMI 2.0 platform folder of the machine this runs on (the loader runs on Linux, and
+/// under wine as a Windows program: tests/fmu_win64.rs).
+pub const PLATFORM: &str = if cfg!(windows) {
+    "win64"
+} else if cfg!(target_os = "macos") {
+    "darwin64"
+} else {
+    "linux64"
+};
+
+/// The FMU's binary of model `id` for this platform: `binaries/<platform>/<id>.<ext>`.
+pub fn binary_entry(id: &str) -> String {
+    format!("binaries/{PLATFORM}/{id}.{}", std::env::consts::DLL_EXTENSION)
+}
+
+/// The `file:` URI of an absolute local directory, as importers pass `fmuResourceLocation`:
+/// `file:///dir` on Unix, `file:///C:/dir` on Windows (RFC 8089). Spaces and `%` escaped.
+pub fn file_uri(dir: &std::path::Path) -> String {
+    let path = dir.display().to_string().replace('\\', "/");
+    let path = path.replace('%', "%25").replace(' ', "%20");
+    if path.starts_with('/') {
+        format!("file://{path}")
+    } else {
+        format!("file:///{path}")
+    }
 }
 
 /// The fin's variable table (of the FMU under test).

@@ -49,22 +49,30 @@ pub fn parse_resource_json(text: &str) -> Result<usize, String> {
 /// Parses an FMI resource location into a directory path: `file:///dir`, `file:/dir` and
 /// `file://localhost/dir` (RFC 8089; fmpy passes Python's `Path.as_uri()`, i.e.
 /// `file:///dir` with %-escapes, no trailing slash), with or without trailing slashes,
-/// %-escapes decoded. None for another scheme, another host, a relative path or a malformed
-/// escape.
+/// %-escapes decoded. On Windows the path is a drive's (`file:///C:/dir` is `C:/dir`, as
+/// fmpy, Dymola and Simulink pass it) and another host names a UNC share
+/// (`file://server/share/dir` is `\\server\share\dir`). None for another scheme, another host
+/// (elsewhere than Windows), a relative path or a malformed escape.
 pub fn resource_dir(uri: &str) -> Option<PathBuf> {
+    parse_file_uri(uri, cfg!(windows)).map(PathBuf::from)
+}
+
+/// [`resource_dir`]'s parse, as a string, with the Windows rules or the Unix ones.
+fn parse_file_uri(uri: &str, windows: bool) -> Option<String> {
     let rest = uri.strip_prefix("file:")?;
-    let path = match rest.strip_prefix("//") {
+    let (host, path) = match rest.strip_prefix("//") {
         Some(auth_path) => {
             let slash = auth_path.find('/')?;
             let (host, path) = auth_path.split_at(slash);
-            if !(host.is_empty() || host.eq_ignore_ascii_case("localhost")) {
-                return None;
+            if host.eq_ignore_ascii_case("localhost") {
+                ("", path)
+            } else {
+                (host, path)
             }
-            path
         }
-        None => rest,
+        None => ("", rest),
     };
-    if !path.starts_with('/') {
+    if !path.starts_with('/') || (!host.is_empty() && !windows) {
         return None;
     }
     let b = path.as_bytes();
@@ -82,7 +90,19 @@ pub fn resource_dir(uri: &str) -> Option<PathBuf> {
         }
     }
     // A trailing slash needs no stripping: a path's components ignore it.
-    String::from_utf8(bytes).ok().map(PathBuf::from)
+    let path = String::from_utf8(bytes).ok()?;
+    if !windows {
+        return Some(path);
+    }
+    if !host.is_empty() {
+        return Some(format!("\\\\{host}{}", path.replace('/', "\\")));
+    }
+    // `/C:/dir` (or the old `/C|/dir`): the drive's path, without the slash before it.
+    let d = path.as_bytes();
+    if d.len() >= 3 && d[1].is_ascii_alphabetic() && (d[2] == b':' || d[2] == b'|') {
+        return Some(format!("{}:{}", &path[1..2], &path[3..]));
+    }
+    Some(path)
 }
 
 /// Tables and GUIDs computed so far, by m - 1.
@@ -304,6 +324,36 @@ mod tests {
             "file:///%FF",
         ] {
             assert_eq!(resource_dir(bad), None, "{bad}");
+        }
+    }
+
+    #[test]
+    fn windows_resource_locations_are_drive_and_share_paths() {
+        let win = |uri| parse_file_uri(uri, true);
+        for uri in [
+            "file:///C:/Users/a%20b/resources",
+            "file:///C|/Users/a%20b/resources",
+            "file://localhost/C:/Users/a%20b/resources",
+            "file:/C:/Users/a%20b/resources",
+        ] {
+            assert_eq!(win(uri).as_deref(), Some("C:/Users/a b/resources"), "{uri}");
+        }
+        assert_eq!(
+            win("file://server/share/fmu/resources").as_deref(),
+            Some("\\\\server\\share\\fmu\\resources")
+        );
+        // A path without a drive stays as it is (the current drive's root).
+        assert_eq!(win("file:///tmp/res").as_deref(), Some("/tmp/res"));
+        assert_eq!(win("file:///C").as_deref(), Some("/C"));
+        assert_eq!(win("file:///1:/x").as_deref(), Some("/1:/x"));
+        // The Unix rules: no drives, no shares.
+        assert_eq!(
+            parse_file_uri("file:///C:/x", false).as_deref(),
+            Some("/C:/x")
+        );
+        assert_eq!(parse_file_uri("file://server/share", false), None);
+        for bad in ["C:\\temp", "file:C:/x", "file:///a%zz"] {
+            assert_eq!(win(bad), None, "{bad}");
         }
     }
 
