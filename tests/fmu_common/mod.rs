@@ -162,7 +162,7 @@ pub fn api_of(id: &str) -> &'static Api {
 }
 
 /// Where the fin's FMU is: `LAMFIN_FMU`, or target/fmu/LaminatedFin.fmu built by fmu-build.
-fn fin_fmu() -> PathBuf {
+pub fn fin_fmu() -> PathBuf {
     static PATH: OnceLock<PathBuf> = OnceLock::new();
     PATH.get_or_init(|| match std::env::var_os("LAMFIN_FMU") {
         Some(p) => PathBuf::from(p),

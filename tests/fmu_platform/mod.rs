@@ -271,21 +271,29 @@ fn misuse() -> Vec<Record> {
     let api = api();
     let mut wrong_state = Record::new("misuse wrong state");
     let cs = Inst::new(CS, false);
-    // Before initialisation: no step; in Co-Simulation no Model Exchange call.
+    // Before initialisation: no step (the instance is then in the Error state, which only
+    // fmi2Reset leaves here).
     wrong_state.statuses.push(cs.step(0.0, 1e-3));
+    wrong_state.statuses.push(cs.step(0.0, 1e-3));
+    wrong_state.statuses.push(cs.reset());
     let me = Inst::new(ME, false);
     wrong_state.statuses.push(me.enter_ct());
+    wrong_state.statuses.push(me.reset());
     me.init();
+    // A Co-Simulation call on a Model Exchange instance, and the other way round.
     wrong_state.statuses.push(me.step(0.0, 1e-3));
     wrong_state.statuses.push(me.reset());
     cs.init();
     wrong_state.statuses.push(cs.derivatives().err().unwrap_or(OK));
+    wrong_state.statuses.push(cs.reset());
+    cs.init();
+    // Initialisation Mode again after it.
     wrong_state.statuses.push(cs.enter_init());
-    // The instance is in the Error state now; a reset brings it back.
-    wrong_state.statuses.push(cs.step(0.0, 1e-3));
     wrong_state.statuses.push(cs.reset());
     cs.init();
     wrong_state.statuses.push(cs.step(0.0, 1e-3));
+    wrong_state.statuses.push(cs.terminate());
+    wrong_state.statuses.push(cs.step(1e-3, 1e-3));
 
     let mut bad = Record::new("misuse bad arguments");
     let i = Inst::new(CS, false);

@@ -1,0 +1,248 @@
+//! The FMU's Windows binary, run: `binaries/win64/LaminatedFin.dll` (and the servo's and the
+//! hull's) out of the built FMUs, driven under wine by `fmu-drive`, the FMU tests' own loader
+//! (tests/fmu_common) built for `x86_64-pc-windows-gnu`. Its runs (tests/fmu_platform: the
+//! chapter's experiment for 1 s in Co-Simulation, a Model Exchange run with the tangent,
+//! the servo, the hull, a part of the misuse table) are made here too, on the Linux binary of
+//! the same FMU, and must agree: the same statuses, the numbers within a relative 1e-12 of
+//! each series' largest magnitude. The largest difference is printed.
+//!
+//! Needs wine (Debian: `apt-get install wine64`), the rustup target `x86_64-pc-windows-gnu`
+//! and the portable build's cargo-zigbuild and zig (`bash scripts/install-fmu-tools.sh`
+//! installs the last two and the target). scripts/test-all.sh skips these tests, with a line
+//! that says so, when any of them is missing; here a missing one is a failure naming it.
+//!
+//! wine 8 (Debian 12) lacks `ProcessPrng`, which Rust's standard library on Windows calls; a
+//! small `bcryptprimitives.dll` giving it (tests/wine/) is built next to `fmu-drive.exe`.
+//! It is test scaffolding: no FMU carries it, and Windows 10 and later have the real one.
+#![cfg(all(target_os = "linux", target_arch = "x86_64"))]
+
+mod fmu_common;
+mod fmu_platform;
+
+use fmu_platform::{Record, RUNS};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::OnceLock;
+
+const TRIPLE: &str = "x86_64-pc-windows-gnu";
+/// The relative agreement asked of the same code on two platforms.
+const TOLERANCE: f64 = 1e-12;
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// wine's 64-bit loader: `LAMFIN_WINE`, `wine64` or `wine` on PATH, or Debian's
+/// `/usr/lib/wine/wine64` (the wine64 package puts no command on PATH).
+fn wine() -> PathBuf {
+    if let Some(w) = std::env::var_os("LAMFIN_WINE") {
+        return PathBuf::from(w);
+    }
+    for name in ["wine64", "wine"] {
+        if let Ok(out) = Command::new("sh")
+            .args(["-c", &format!("command -v {name}")])
+            .output()
+        {
+            let p = String::from_utf8_lossy(&out.stdout).trim().to_string();
+            if out.status.success() && !p.is_empty() {
+                return PathBuf::from(p);
+            }
+        }
+    }
+    let debian = PathBuf::from("/usr/lib/wine/wine64");
+    assert!(
+        debian.is_file(),
+        "no wine (Debian: apt-get install wine64; or set LAMFIN_WINE)"
+    );
+    debian
+}
+
+/// A zig-based cross build command: cargo-zigbuild and zig from where
+/// scripts/install-fmu-tools.sh puts them, their caches in target/tools/cache.
+fn zig_env(c: &mut Command) {
+    let root = root();
+    let cache = root.join("target/tools/cache");
+    c.env("CARGO_ZIGBUILD_PYTHON_PATH", root.join("venv/bin/python"))
+        .env("CARGO_ZIGBUILD_CACHE_DIR", cache.join("cargo-zigbuild"))
+        .env("ZIG_GLOBAL_CACHE_DIR", cache.join("zig"));
+}
+
+/// `target/wine/bin` with `fmu-drive.exe` and the `bcryptprimitives.dll` shim, built once.
+fn driver_dir() -> &'static Path {
+    static DIR: OnceLock<PathBuf> = OnceLock::new();
+    DIR.get_or_init(|| {
+        let root = root();
+        let zigbuild = root.join("target/tools/bin/cargo-zigbuild");
+        assert!(
+            zigbuild.is_file(),
+            "{} missing: bash scripts/install-fmu-tools.sh",
+            zigbuild.display()
+        );
+        let mut c = Command::new(&zigbuild);
+        c.current_dir(&root)
+            .args(["zigbuild", "--target", TRIPLE, "-p", "fmu-drive"])
+            .args(["--profile", "fmu-lib", "--target-dir"])
+            .arg(root.join("target"));
+        zig_env(&mut c);
+        let st = c.status().expect("run cargo-zigbuild");
+        assert!(
+            st.success(),
+            "the Windows build of fmu-drive failed (rustup target add {TRIPLE}?)"
+        );
+        let dir = root.join("target/wine/bin");
+        std::fs::create_dir_all(&dir).unwrap();
+        let exe = root.join(format!("target/{TRIPLE}/fmu-lib/fmu-drive.exe"));
+        std::fs::copy(&exe, dir.join("fmu-drive.exe"))
+            .unwrap_or_else(|e| panic!("{}: {e}", exe.display()));
+        let shim = root.join("tests/wine");
+        let st = Command::new(root.join("venv/bin/python"))
+            .args(["-m", "ziglang", "cc", "-target", "x86_64-windows-gnu", "-shared", "-O2"])
+            .arg(shim.join("bcryptprimitives.c"))
+            .arg(shim.join("bcryptprimitives.def"))
+            .args(["-lbcrypt", "-o"])
+            .arg(dir.join("bcryptprimitives.dll"))
+            .env(
+                "ZIG_GLOBAL_CACHE_DIR",
+                root.join("target/tools/cache/zig"),
+            )
+            .status()
+            .expect("run zig cc");
+        assert!(st.success(), "zig cc failed on tests/wine/bcryptprimitives.c");
+        dir
+    })
+}
+
+/// A Windows path for wine (its drive Z: is the Unix root).
+fn windows_path(p: &Path) -> String {
+    format!("Z:{}", p.display()).replace('/', "\\")
+}
+
+/// Every run's records from the Windows binary under wine, by label; and what fmu-drive said
+/// on stderr (each run's wall time).
+fn windows() -> &'static (BTreeMap<String, Record>, String) {
+    static OUT: OnceLock<(BTreeMap<String, Record>, String)> = OnceLock::new();
+    OUT.get_or_init(|| {
+        let fmu = fmu_common::fin_fmu();
+        let dir = driver_dir();
+        let prefix = root().join("target/wine/prefix");
+        std::fs::create_dir_all(&prefix).unwrap();
+        let out = Command::new(wine())
+            .arg(dir.join("fmu-drive.exe"))
+            .arg(windows_path(&fmu))
+            .env("WINEPREFIX", &prefix)
+            .env("WINEDEBUG", "-all")
+            // No Mono or Gecko installer at the prefix's first start; no window.
+            .env("WINEDLLOVERRIDES", "mscoree,mshtml=")
+            .env_remove("DISPLAY")
+            .env_remove("LAMFIN_FMU")
+            .output()
+            .expect("run wine");
+        let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+        assert!(
+            out.status.success(),
+            "fmu-drive.exe under wine failed ({}):\n{stderr}",
+            out.status
+        );
+        let records = String::from_utf8_lossy(&out.stdout)
+            .lines()
+            .map(|l| Record::parse(l).unwrap_or_else(|e| panic!("{e}")))
+            .map(|r| (r.label.clone(), r))
+            .collect();
+        let said = stderr
+            .lines()
+            .filter(|l| l.starts_with("fmu-drive:"))
+            .collect::<Vec<_>>()
+            .join("\n");
+        (records, said)
+    })
+}
+
+/// Runs `name` on the Linux binary and compares it with the Windows binary's records: the
+/// largest relative difference over its series.
+fn compare(name: &str) -> f64 {
+    let (win, said) = windows();
+    let linux = fmu_platform::run(name);
+    assert!(!linux.is_empty(), "run {name} made no records");
+    let mut worst: f64 = 0.0;
+    for l in &linux {
+        let w = win
+            .get(&l.label)
+            .unwrap_or_else(|| panic!("no record {:?} from the Windows binary", l.label));
+        assert_eq!(
+            w.statuses, l.statuses,
+            "{}: the statuses differ (Windows, Linux)",
+            l.label
+        );
+        assert_eq!(w.values.len(), l.values.len(), "{}: lengths", l.label);
+        assert!(
+            l.values.iter().all(|v| v.is_finite()),
+            "{}: a non-finite number on Linux",
+            l.label
+        );
+        let scale = l.values.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        for (k, (a, b)) in w.values.iter().zip(&l.values).enumerate() {
+            let d = if scale > 0.0 {
+                (a - b).abs() / scale
+            } else {
+                (a - b).abs()
+            };
+            assert!(
+                d <= TOLERANCE,
+                "{} [{k}]: Windows {a:e}, Linux {b:e}: {d:e} of the series' largest {scale:e}",
+                l.label
+            );
+            worst = worst.max(d);
+        }
+    }
+    let values: usize = linux.iter().map(|r| r.values.len()).sum();
+    let statuses: usize = linux.iter().map(|r| r.statuses.len()).sum();
+    println!(
+        "win64 {name}: {} records, {values} numbers, {statuses} statuses; largest relative \
+         difference {worst:e}\n{said}",
+        linux.len()
+    );
+    worst
+}
+
+#[test]
+fn win64_runs_the_chapters_experiment_in_co_simulation_as_linux_does() {
+    compare("cs_chapter");
+}
+
+#[test]
+fn win64_runs_model_exchange_and_its_tangent_as_linux_does() {
+    compare("me_rk4");
+}
+
+#[test]
+fn win64_runs_the_servo_and_the_hull_as_linux_does() {
+    compare("servo");
+    compare("hull");
+}
+
+#[test]
+fn win64_refuses_misuse_with_the_statuses_linux_returns() {
+    compare("misuse");
+    let (win, _) = windows();
+    // The table's refusals are there at all: fmi2Error for the wrong-state calls.
+    let wrong = &win["misuse wrong state"].statuses;
+    assert!(wrong.contains(&fmu_common::ERROR), "{wrong:?}");
+}
+
+#[test]
+fn win64_driver_makes_every_run() {
+    let (win, _) = windows();
+    for name in RUNS {
+        let prefix = match name {
+            "cs_chapter" => "cs ",
+            "me_rk4" => "me ",
+            other => other,
+        };
+        assert!(
+            win.keys().any(|k| k.starts_with(prefix)),
+            "no record of run {name} from the Windows binary: {:?}",
+            win.keys().collect::<Vec<_>>()
+        );
+    }
+}
