@@ -14,7 +14,7 @@ fn main() {
     println!("cargo:rerun-if-changed=tests/fmi2_functions/mod.rs");
     let target = std::env::var("TARGET").unwrap_or_default();
     let host = std::env::var("HOST").unwrap_or_default();
-    if !(target.ends_with("-windows-gnu") && !host.contains("-windows-")) {
+    if !target.ends_with("-windows-gnu") || host.contains("-windows-") {
         return;
     }
     let out = std::path::PathBuf::from(std::env::var_os("OUT_DIR").expect("OUT_DIR"));

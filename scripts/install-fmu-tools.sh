@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
-# The tools of the portable FMU build, inside the repository: no root, nothing written outside
-# it. cargo-zigbuild goes to target/tools/bin (cargo install --root), the zig compiler comes
-# from PyPI's ziglang package into ./venv (made if missing). fmu-build looks for both there and
-# builds the FMU's library against glibc 2.17; without them it makes a host build and says so.
-# Installs only what is missing. A failed install is a warning: fmu-build then falls back to the
-# host build, and tests/fmu_binary.rs tells why that FMU is not portable.
+# The tools of the FMU's portable and cross builds, inside the repository: no root, nothing
+# written outside it but rustup's own targets. cargo-zigbuild goes to target/tools/bin (cargo
+# install --root), the zig compiler comes from PyPI's ziglang package into ./venv (made if
+# missing), and rustup adds the Windows and macOS targets' standard libraries. fmu-build looks
+# for them and builds the FMU's library for linux64 (against glibc 2.17), win64 and darwin64;
+# without them it makes what it can (a host build at worst) and names what is missing.
+# Installs only what is missing. A failed install is a warning: fmu-build then leaves that
+# platform out, and test-all.sh skips its tests with a SKIP: line.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # Pinned, so that every machine builds the same binary.
@@ -23,4 +25,20 @@ if [ -x venv/bin/python ] && ! venv/bin/python -m ziglang version >/dev/null 2>&
     echo "install-fmu-tools: pip install ziglang==$ZIGLANG_VERSION into ./venv"
     venv/bin/python -m pip install -q --disable-pip-version-check "ziglang==$ZIGLANG_VERSION" \
         || echo "WARNING: install-fmu-tools: ziglang not installed: fmu-build will make a host build (not portable)"
+fi
+# The cross builds' standard libraries (rustup's own store, as rustup installs Rust itself).
+TARGETS=(x86_64-pc-windows-gnu x86_64-apple-darwin aarch64-apple-darwin)
+if command -v rustup >/dev/null 2>&1; then
+    installed=$(rustup target list --installed 2>/dev/null || true)
+    missing=()
+    for t in "${TARGETS[@]}"; do
+        grep -qx "$t" <<<"$installed" || missing+=("$t")
+    done
+    if [ ${#missing[@]} -gt 0 ]; then
+        echo "install-fmu-tools: rustup target add ${missing[*]}"
+        rustup target add "${missing[@]}" \
+            || echo "WARNING: install-fmu-tools: rustup target add ${missing[*]} failed: fmu-build will leave those platforms out"
+    fi
+else
+    echo "WARNING: install-fmu-tools: no rustup: the FMU gets no win64 and darwin64 binaries"
 fi

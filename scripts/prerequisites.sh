@@ -41,3 +41,20 @@ have_libclang() {
 have_python_venv() {
     [ -x venv/bin/python ] || "${PYTHON:-python3}" -c 'import ensurepip, venv' >/dev/null 2>&1
 }
+
+# wine's 64-bit loader, for the Windows binary's tests (tests/fmu_win64.rs): wine64 or wine on
+# PATH, or Debian's /usr/lib/wine/wine64 (Debian's wine64 package puts no command on PATH).
+have_wine() {
+    [ -n "${LAMFIN_WINE:-}" ] || command -v wine64 >/dev/null 2>&1 \
+        || command -v wine >/dev/null 2>&1 || [ -x /usr/lib/wine/wine64 ]
+}
+
+# skip_platform PLATFORM WHY: the tests of an FMU binary fmu-build left out (the cross tools
+# were missing), with the command that brings them. Fails instead under LAMFIN_REQUIRE_ALL=1.
+skip_platform() {
+    if [ "${LAMFIN_REQUIRE_ALL:-0}" = 1 ]; then
+        echo "FAIL: the FMUs have no $1 binary ($2) (LAMFIN_REQUIRE_ALL=1: nothing may be skipped)" >&2
+        exit 1
+    fi
+    echo "SKIP: the tests of the FMU's $1 binary: fmu-build left it out ($2); install with: bash scripts/install-fmu-tools.sh"
+}

@@ -30,6 +30,20 @@ cargo clippy "${members[@]}" --all-targets --release -- -D warnings
 # The FMU first: the Rust FMU tests load the .so out of target/fmu/LaminatedFin.fmu.
 bash scripts/install-fmu-tools.sh
 cargo run --release -p fmu-build
+# The platforms fmu-build left out (no rustup target or cross tool): their tests are skipped.
+# Without wine the Windows binary is checked but not run.
+while IFS=: read -r platform why; do
+    [ -n "$platform" ] || continue
+    skip_platform "$platform" "${why# }"
+    [ ${#test_skips[@]} -gt 0 ] || test_skips=(--)
+    test_skips+=(--skip "${platform}_")
+    [ "$platform" != win64 ] || test_skips+=(--skip under_wine_)
+done < target/fmu/missing-platforms.txt
+if ! have_wine; then
+    skip "the FMU's Windows binary run under wine (tests/fmu_win64.rs)" wine64
+    [ ${#test_skips[@]} -gt 0 ] || test_skips=(--)
+    test_skips+=(--skip under_wine_)
+fi
 cargo test "${members[@]}" --release "${test_skips[@]}"
 bash scripts/memcheck.sh
 if [ "$python" = 1 ]; then

@@ -1,7 +1,8 @@
-//! The FMU's shared library as a file: `binaries/linux64/LaminatedFin.so` out of
-//! `target/fmu/LaminatedFin.fmu` (built by fmu-build first, as the other FMU tests do, unless
-//! `LAMFIN_FMU` names one), read with the `object` crate.
+//! The FMU's binaries as files, out of `target/fmu/LaminatedFin.fmu` (built by fmu-build
+//! first, as the other FMU tests do, unless `LAMFIN_FMU` names one), read with the `object`
+//! crate.
 //!
+//! `binaries/linux64/LaminatedFin.so`:
 //! - portable: no symbol version it needs from the C library is newer than GLIBC_2.17 (the
 //!   manylinux2014 floor fmu-build's cargo-zigbuild build targets); a host build on a recent
 //!   distribution needs e.g. hypot@GLIBC_2.35 and fails here, naming the symbols;
@@ -9,11 +10,25 @@
 //!   profile strips them;
 //! - and the stripping kept what importers look up: the 44 functions of fmi2Functions.h are
 //!   exported, and nothing else is.
+//!
+//! `binaries/win64/LaminatedFin.dll` (run under wine by tests/fmu_win64.rs): the 44 exports
+//! and nothing else, and only DLLs that every Windows 10 has (no MinGW runtime DLL).
+//!
+//! `binaries/darwin64/LaminatedFin.dylib` (not run: no macOS machine here): one universal file
+//! with an x86_64 and an arm64 slice, each exporting the 44 and nothing else, linking
+//! `/usr/lib/libSystem.B.dylib` only, with the deployment targets macOS 10.12 and 11.0; the
+//! arm64 slice carries a code signature (arm64 macOS loads no unsigned code).
+//!
+//! Every binary is at most 2.5 MB. The tests of a platform are named after it (`win64_`,
+//! `darwin64_`): scripts/test-all.sh skips those of a platform fmu-build could not build.
 #![cfg(all(target_os = "linux", target_arch = "x86_64"))]
 
 mod fmi2_functions;
 use fmi2_functions::FMI2_FUNCTIONS;
+use object::macho;
 use object::read::elf::ElfFile64;
+use object::read::macho::{LoadCommandVariant, MachOFatFile32, MachOFile64};
+use object::read::pe::PeFile64;
 use object::{Endianness, Object, ObjectSection, ObjectSymbol};
 use std::collections::{BTreeMap, BTreeSet};
 use std::io::Read;
@@ -24,10 +39,15 @@ use std::sync::OnceLock;
 const GLIBC_FLOOR: (u32, u32) = (2, 17);
 const SO: &str = "binaries/linux64/LaminatedFin.so";
 
-/// The FMU's path and its .so's bytes, read once per test process.
-fn so() -> &'static (PathBuf, Vec<u8>) {
-    static SO_BYTES: OnceLock<(PathBuf, Vec<u8>)> = OnceLock::new();
-    SO_BYTES.get_or_init(|| {
+const DLL: &str = "binaries/win64/LaminatedFin.dll";
+const DYLIB: &str = "binaries/darwin64/LaminatedFin.dylib";
+/// The largest binary the FMU may carry, in bytes.
+const MAX_BYTES: usize = 2_500_000;
+
+/// The FMU's path and its binaries (path in the FMU -> bytes), read once per test process.
+fn fmu() -> &'static (PathBuf, BTreeMap<String, Vec<u8>>) {
+    static FMU: OnceLock<(PathBuf, BTreeMap<String, Vec<u8>>)> = OnceLock::new();
+    FMU.get_or_init(|| {
         let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
         let fmu = match std::env::var_os("LAMFIN_FMU") {
             Some(p) => PathBuf::from(p),
@@ -45,13 +65,36 @@ fn so() -> &'static (PathBuf, Vec<u8>) {
         };
         let file = std::fs::File::open(&fmu).unwrap_or_else(|e| panic!("{}: {e}", fmu.display()));
         let mut zip = zip::ZipArchive::new(file).expect("the .fmu is a zip archive");
-        let mut bytes = Vec::new();
-        zip.by_name(SO)
-            .unwrap_or_else(|e| panic!("{SO} in {}: {e}", fmu.display()))
-            .read_to_end(&mut bytes)
-            .unwrap();
-        (fmu, bytes)
+        let mut binaries = BTreeMap::new();
+        for k in 0..zip.len() {
+            let mut f = zip.by_index(k).unwrap();
+            if f.name().starts_with("binaries/") && !f.is_dir() {
+                let mut bytes = Vec::new();
+                f.read_to_end(&mut bytes).unwrap();
+                binaries.insert(f.name().to_string(), bytes);
+            }
+        }
+        (fmu, binaries)
     })
+}
+
+/// The bytes of the FMU's binary `name`; a failure naming the FMU's build-info if absent.
+fn binary(name: &str) -> &'static [u8] {
+    let (fmu, binaries) = fmu();
+    binaries.get(name).map(Vec::as_slice).unwrap_or_else(|| {
+        panic!(
+            "{name} is not in {} (its binaries: {:?}); documentation/build-info.txt says which \
+             platforms fmu-build left out and why (bash scripts/install-fmu-tools.sh brings \
+             their tools)",
+            fmu.display(),
+            binaries.keys().collect::<Vec<_>>()
+        )
+    })
+}
+
+/// The FMU's path and the Linux .so's bytes.
+fn so() -> (&'static PathBuf, &'static [u8]) {
+    (&fmu().0, binary(SO))
 }
 
 fn elf(bytes: &[u8]) -> ElfFile64<'_, Endianness> {
@@ -175,14 +218,20 @@ fn exports_the_44_fmi2_functions_and_nothing_else() {
         .filter(|s| s.is_definition() && s.is_global())
         .filter_map(|s| s.name().ok())
         .collect();
+    exports_exactly_the_fmi2_functions(SO, &exported);
+}
+
+/// `exported` is the 44 function names of fmi2Functions.h, no more and no fewer.
+fn exports_exactly_the_fmi2_functions(what: &str, exported: &BTreeSet<&str>) {
     let standard: BTreeSet<&str> = FMI2_FUNCTIONS.into_iter().collect();
     assert_eq!(standard.len(), 44);
-    let missing: Vec<_> = standard.difference(&exported).collect();
-    let extra: Vec<_> = exported.difference(&standard).collect();
-    assert!(missing.is_empty(), "{SO} does not export {missing:?}");
+    let missing: Vec<_> = standard.difference(exported).collect();
+    let extra: Vec<_> = exported.difference(&standard).take(20).collect();
+    assert!(missing.is_empty(), "{what} does not export {missing:?}");
     assert!(
         extra.is_empty(),
-        "{SO} exports more than fmi2Functions.h: {extra:?}"
+        "{what} exports more than fmi2Functions.h ({} names), among them {extra:?}",
+        exported.len()
     );
 }
 
@@ -203,5 +252,212 @@ fn the_readme_states_the_size_of_the_binary() {
     assert!(
         (actual - stated).abs() <= 0.05,
         "the README says about {stated} MB; the .so is {actual:.3} MB"
+    );
+}
+
+#[test]
+fn every_binary_is_at_most_2_5_mb() {
+    let (fmu, binaries) = fmu();
+    assert!(binaries.contains_key(SO), "no {SO} in {}", fmu.display());
+    for (name, bytes) in binaries {
+        println!("{name}: {:.2} MB", bytes.len() as f64 / 1e6);
+        assert!(
+            bytes.len() <= MAX_BYTES,
+            "{name} is {} bytes, above {MAX_BYTES}",
+            bytes.len()
+        );
+    }
+}
+
+fn pe(bytes: &[u8]) -> PeFile64<'_> {
+    PeFile64::parse(bytes).expect("the .dll is a 64-bit PE file")
+}
+
+#[test]
+fn win64_dll_exports_the_44_fmi2_functions_and_nothing_else() {
+    let file = pe(binary(DLL));
+    assert_eq!(file.architecture(), object::Architecture::X86_64);
+    let exports = file.exports().expect("the DLL's export table");
+    let names: Vec<String> = exports
+        .map(|e| {
+            String::from_utf8_lossy(e.expect("an export").name().name().unwrap_or(b"<ordinal>"))
+                .into_owned()
+        })
+        .collect();
+    exports_exactly_the_fmi2_functions(DLL, &names.iter().map(String::as_str).collect());
+}
+
+/// The DLLs of every Windows 10 and later (lower case): the kernel, the C runtime's API sets
+/// (the Universal C Runtime), and the few system libraries Rust's standard library links.
+fn is_system_dll(name: &str) -> bool {
+    let n = name.to_ascii_lowercase();
+    n.starts_with("api-ms-win-")
+        || [
+            "kernel32.dll",
+            "ntdll.dll",
+            "ws2_32.dll",
+            "userenv.dll",
+            "advapi32.dll",
+            "bcrypt.dll",
+            "bcryptprimitives.dll",
+            "ucrtbase.dll",
+        ]
+        .contains(&n.as_str())
+}
+
+#[test]
+fn win64_dll_needs_system_dlls_only() {
+    let file = pe(binary(DLL));
+    let libraries: BTreeSet<String> = file
+        .imports()
+        .expect("the DLL's import table")
+        .map(|i| String::from_utf8_lossy(i.expect("an import").library()).into_owned())
+        .collect();
+    assert!(
+        libraries
+            .iter()
+            .any(|l| l.eq_ignore_ascii_case("kernel32.dll")),
+        "the import table was not read: {libraries:?}"
+    );
+    let foreign: Vec<&String> = libraries.iter().filter(|l| !is_system_dll(l)).collect();
+    assert!(
+        foreign.is_empty(),
+        "{DLL} needs DLLs a Windows user may lack (a MinGW runtime?): {foreign:?}"
+    );
+    assert!(!is_system_dll("libgcc_s_seh-1.dll") && !is_system_dll("libwinpthread-1.dll"));
+    println!("{DLL} imports from {libraries:?}");
+}
+
+/// The slices of the universal dylib: (architecture, bytes).
+fn darwin_slices() -> Vec<(object::Architecture, &'static [u8])> {
+    let bytes = binary(DYLIB);
+    let fat = MachOFatFile32::parse(bytes).expect("the .dylib is a universal (fat) Mach-O file");
+    fat.arches()
+        .iter()
+        .map(|a| {
+            use object::read::macho::FatArch;
+            (a.architecture(), a.data(bytes).expect("the slice's bytes"))
+        })
+        .collect()
+}
+
+fn macho_slice(bytes: &[u8]) -> MachOFile64<'_, Endianness> {
+    MachOFile64::parse(bytes).expect("a 64-bit Mach-O slice")
+}
+
+#[test]
+fn darwin64_dylib_is_universal_with_x86_64_and_arm64_slices() {
+    let arches: Vec<object::Architecture> = darwin_slices().iter().map(|(a, _)| *a).collect();
+    assert_eq!(
+        arches,
+        [object::Architecture::X86_64, object::Architecture::Aarch64],
+        "{DYLIB}'s slices"
+    );
+    for (arch, bytes) in darwin_slices() {
+        let file = macho_slice(bytes);
+        assert_eq!(file.architecture(), arch, "the slice's own header");
+        assert_eq!(
+            file.kind(),
+            object::ObjectKind::Dynamic,
+            "{arch:?}: a dylib"
+        );
+    }
+}
+
+#[test]
+fn darwin64_slices_export_the_44_fmi2_functions_and_nothing_else() {
+    for (arch, bytes) in darwin_slices() {
+        let file = macho_slice(bytes);
+        let names: Vec<String> = file
+            .exports()
+            .expect("the export trie")
+            .map(|e| {
+                String::from_utf8_lossy(e.expect("an export").name().name().unwrap_or(b"<ordinal>"))
+                    .into_owned()
+            })
+            .collect();
+        // Mach-O symbol names carry the C compiler's leading underscore.
+        let names: BTreeSet<&str> = names
+            .iter()
+            .map(|n| n.strip_prefix('_').unwrap_or(n))
+            .collect();
+        exports_exactly_the_fmi2_functions(&format!("{DYLIB} ({arch:?})"), &names);
+    }
+}
+
+/// A slice's load commands of interest: the libraries it loads, its deployment target
+/// (`LC_VERSION_MIN_MACOSX` or `LC_BUILD_VERSION`'s minos, as (major, minor)) and whether it
+/// has `LC_CODE_SIGNATURE`.
+fn load_commands(bytes: &[u8]) -> (Vec<String>, Option<(u32, u32)>, bool) {
+    let file = macho_slice(bytes);
+    let endian = file.endian();
+    let mut libs = Vec::new();
+    let mut floor = None;
+    let mut signed = false;
+    let version = |v: macho::Version| (u32::from(v.major()), u32::from(v.minor()));
+    let mut commands = file.macho_load_commands().expect("load commands");
+    while let Some(cmd) = commands.next().expect("a load command") {
+        match cmd.variant().expect("a known load command") {
+            LoadCommandVariant::Dylib(d) => {
+                let name = cmd.string(endian, d.dylib.name).expect("a dylib name");
+                libs.push(String::from_utf8_lossy(name).into_owned());
+            }
+            LoadCommandVariant::VersionMin(v) if cmd.cmd() == macho::LC_VERSION_MIN_MACOSX => {
+                floor = Some(version(v.version.get(endian)));
+            }
+            LoadCommandVariant::BuildVersion(b, _)
+                if b.platform.get(endian) == macho::PLATFORM_MACOS =>
+            {
+                floor = Some(version(b.minos.get(endian)));
+            }
+            LoadCommandVariant::LinkeditData(_) if cmd.cmd() == macho::LC_CODE_SIGNATURE => {
+                signed = true;
+            }
+            _ => {}
+        }
+    }
+    (libs, floor, signed)
+}
+
+#[test]
+fn darwin64_slices_link_only_libsystem() {
+    for (arch, bytes) in darwin_slices() {
+        let (libs, _, _) = load_commands(bytes);
+        assert_eq!(
+            libs,
+            ["/usr/lib/libSystem.B.dylib"],
+            "{DYLIB} ({arch:?}) loads libraries beyond libSystem"
+        );
+    }
+}
+
+#[test]
+fn darwin64_deployment_targets_are_macos_10_12_and_11_0() {
+    let want = [
+        (object::Architecture::X86_64, (10, 12)),
+        (object::Architecture::Aarch64, (11, 0)),
+    ];
+    for ((arch, bytes), (want_arch, floor)) in darwin_slices().into_iter().zip(want) {
+        assert_eq!(arch, want_arch);
+        let (_, got, _) = load_commands(bytes);
+        assert_eq!(
+            got,
+            Some(floor),
+            "{DYLIB} ({arch:?}): the macOS it needs at least"
+        );
+    }
+}
+
+#[test]
+fn darwin64_arm64_slice_is_code_signed() {
+    let slices = darwin_slices();
+    let (_, arm64) = slices
+        .iter()
+        .find(|(a, _)| *a == object::Architecture::Aarch64)
+        .expect("an arm64 slice");
+    let (_, _, signed) = load_commands(arm64);
+    assert!(
+        signed,
+        "{DYLIB}'s arm64 slice has no LC_CODE_SIGNATURE: arm64 macOS refuses to load it"
     );
 }

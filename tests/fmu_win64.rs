@@ -8,8 +8,9 @@
 //!
 //! Needs wine (Debian: `apt-get install wine64`), the rustup target `x86_64-pc-windows-gnu`
 //! and the portable build's cargo-zigbuild and zig (`bash scripts/install-fmu-tools.sh`
-//! installs the last two and the target). scripts/test-all.sh skips these tests, with a line
-//! that says so, when any of them is missing; here a missing one is a failure naming it.
+//! installs the last two and the target). scripts/test-all.sh skips these tests (all named
+//! `under_wine_*`), with a line that says so, when any of them is missing; here a missing one
+//! is a failure naming it.
 //!
 //! wine 8 (Debian 12) lacks `ProcessPrng`, which Rust's standard library on Windows calls; a
 //! small `bcryptprimitives.dll` giving it (tests/wine/) is built next to `fmu-drive.exe`.
@@ -97,18 +98,26 @@ fn driver_dir() -> &'static Path {
             .unwrap_or_else(|e| panic!("{}: {e}", exe.display()));
         let shim = root.join("tests/wine");
         let st = Command::new(root.join("venv/bin/python"))
-            .args(["-m", "ziglang", "cc", "-target", "x86_64-windows-gnu", "-shared", "-O2"])
+            .args([
+                "-m",
+                "ziglang",
+                "cc",
+                "-target",
+                "x86_64-windows-gnu",
+                "-shared",
+                "-O2",
+            ])
             .arg(shim.join("bcryptprimitives.c"))
             .arg(shim.join("bcryptprimitives.def"))
             .args(["-lbcrypt", "-o"])
             .arg(dir.join("bcryptprimitives.dll"))
-            .env(
-                "ZIG_GLOBAL_CACHE_DIR",
-                root.join("target/tools/cache/zig"),
-            )
+            .env("ZIG_GLOBAL_CACHE_DIR", root.join("target/tools/cache/zig"))
             .status()
             .expect("run zig cc");
-        assert!(st.success(), "zig cc failed on tests/wine/bcryptprimitives.c");
+        assert!(
+            st.success(),
+            "zig cc failed on tests/wine/bcryptprimitives.c"
+        );
         dir
     })
 }
@@ -206,23 +215,23 @@ fn compare(name: &str) -> f64 {
 }
 
 #[test]
-fn win64_runs_the_chapters_experiment_in_co_simulation_as_linux_does() {
+fn under_wine_win64_runs_the_chapters_experiment_in_co_simulation_as_linux_does() {
     compare("cs_chapter");
 }
 
 #[test]
-fn win64_runs_model_exchange_and_its_tangent_as_linux_does() {
+fn under_wine_win64_runs_model_exchange_and_its_tangent_as_linux_does() {
     compare("me_rk4");
 }
 
 #[test]
-fn win64_runs_the_servo_and_the_hull_as_linux_does() {
+fn under_wine_win64_runs_the_servo_and_the_hull_as_linux_does() {
     compare("servo");
     compare("hull");
 }
 
 #[test]
-fn win64_refuses_misuse_with_the_statuses_linux_returns() {
+fn under_wine_win64_refuses_misuse_with_the_statuses_linux_returns() {
     compare("misuse");
     let (win, _) = windows();
     // The table's refusals are there at all: fmi2Error for the wrong-state calls.
@@ -231,7 +240,7 @@ fn win64_refuses_misuse_with_the_statuses_linux_returns() {
 }
 
 #[test]
-fn win64_driver_makes_every_run() {
+fn under_wine_win64_driver_makes_every_run() {
     let (win, _) = windows();
     for name in RUNS {
         let prefix = match name {

@@ -64,7 +64,11 @@ pub struct Library {
 impl Library {
     /// The name of the library in the FMU of `id`: `binaries/<platform>/<id>.<ext>`.
     pub fn fmu_name(&self, id: &str) -> String {
-        format!("binaries/{}/{id}.{}", self.platform, extension(self.platform))
+        format!(
+            "binaries/{}/{id}.{}",
+            self.platform,
+            extension(self.platform)
+        )
     }
 
     /// The FMU entry `(binaries/<platform>/<id>.<ext>, bytes)`.
@@ -486,7 +490,9 @@ pub fn universal(slices: &[Vec<u8>]) -> Result<Vec<u8>, String> {
                 .map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]))
         };
         if word(0) != Some(MH_MAGIC_64) {
-            return Err(format!("slice {k} is not a 64-bit little-endian Mach-O file"));
+            return Err(format!(
+                "slice {k} is not a 64-bit little-endian Mach-O file"
+            ));
         }
         let (cputype, cpusubtype) = (word(4).unwrap_or(0), word(8).unwrap_or(0));
         offset = offset.div_ceil(1 << ALIGN) << ALIGN;
@@ -643,4 +649,119 @@ fn command_version(c: &mut Command) -> Option<String> {
     let text = String::from_utf8(out.stdout).ok()?;
     let line = text.lines().next()?.trim();
     (out.status.success() && !line.is_empty()).then(|| line.to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tbd_target_lists_drop_arm64e_x1_and_gain_arm64() {
+        let text = "targets: [ x86_64-macos, arm64e-macos, arm64e.x1-macos ]\n\
+                    - targets: [ x86_64-maccatalyst, arm64e.x1-maccatalyst ]\n\
+                    - targets: [ x86_64-macos, arm64-macos, arm64e-macos ]\n\
+                    symbols: [ _a, 'R8$_b', _arm64e-macos_c ]\n\
+                    re: [ '/usr/lib/x-macos.dylib' ]\nend [ open";
+        let want = "targets: [ x86_64-macos, arm64-macos, arm64e-macos ]\n\
+                    - targets: [ x86_64-maccatalyst ]\n\
+                    - targets: [ x86_64-macos, arm64-macos, arm64e-macos ]\n\
+                    symbols: [ _a, 'R8$_b', _arm64e-macos_c ]\n\
+                    re: [ '/usr/lib/x-macos.dylib' ]\nend [ open";
+        assert_eq!(tbd_for_lld(text), want);
+        // A symbol list (no target in it) keeps its layout to the byte.
+        let symbols = "symbols:  [ _x,\n   _y ]";
+        assert_eq!(tbd_for_lld(symbols), symbols);
+        assert_eq!(tbd_for_lld("no lists"), "no lists");
+    }
+
+    /// A thin 64-bit Mach-O header of CPU `cputype`/`subtype`, padded to `len` bytes.
+    fn slice(cputype: u32, subtype: u32, len: usize, fill: u8) -> Vec<u8> {
+        let mut s = Vec::new();
+        for w in [0xfeed_facf_u32, cputype, subtype] {
+            s.extend(w.to_le_bytes());
+        }
+        s.resize(len, fill);
+        s
+    }
+
+    fn be(b: &[u8], at: usize) -> u32 {
+        u32::from_be_bytes(b[at..at + 4].try_into().unwrap())
+    }
+
+    #[test]
+    fn universal_file_has_a_fat_header_and_aligned_slices() {
+        let x86 = slice(0x0100_0007, 3, 20_000, 0xaa);
+        let arm = slice(0x0100_000c, 0, 5_000, 0xbb);
+        let fat = universal(&[x86.clone(), arm.clone()]).unwrap();
+        assert_eq!(be(&fat, 0), 0xcafe_babe);
+        assert_eq!(be(&fat, 4), 2);
+        let mut end = 0;
+        for (k, (s, cpu, sub)) in [(&x86, 0x0100_0007, 3), (&arm, 0x0100_000c, 0)]
+            .into_iter()
+            .enumerate()
+        {
+            let e = 8 + 20 * k;
+            assert_eq!(
+                (be(&fat, e), be(&fat, e + 4)),
+                (cpu, sub),
+                "slice {k}'s CPU"
+            );
+            let (off, size) = (be(&fat, e + 8) as usize, be(&fat, e + 12) as usize);
+            assert_eq!(be(&fat, e + 16), 14, "alignment 2^14");
+            assert_eq!(off % (1 << 14), 0, "slice {k} at {off}");
+            assert!(off >= end, "slice {k} overlaps the one before");
+            assert_eq!(size, s.len());
+            assert_eq!(&fat[off..off + size], &s[..]);
+            end = off + size;
+        }
+        assert_eq!(fat.len(), end, "nothing after the last slice");
+        assert_eq!(
+            be(&fat, 8 + 8),
+            1 << 14,
+            "the first slice on the first aligned offset"
+        );
+        assert_eq!(
+            be(&fat, 28 + 8),
+            3 << 14,
+            "the second at the next aligned offset"
+        );
+    }
+
+    #[test]
+    fn universal_file_refuses_what_is_not_a_thin_mach_o_slice() {
+        let mut not_macho = slice(7, 3, 64, 0);
+        not_macho[0] = 0;
+        assert!(universal(&[not_macho]).unwrap_err().contains("slice 0"));
+        assert!(universal(&[vec![0xcf, 0xfa]]).is_err());
+    }
+
+    #[test]
+    fn builds_info_names_each_binary_and_each_missing_platform() {
+        let builds = Builds {
+            libs: vec![Library {
+                path: PathBuf::from("x.dll"),
+                platform: "win64",
+                built_by: "zig".into(),
+                loads_on: "Windows 10".into(),
+                tested: "under wine",
+            }],
+            missing: vec![Missing {
+                platform: "darwin64",
+                why: "no rustup target".into(),
+            }],
+        };
+        assert_eq!(
+            builds.info("Hull"),
+            format!(
+                "binaries/win64/Hull.dll\nbuilt by: zig\nloads on: Windows 10\ntested: under \
+                 wine\nnot in this FMU: darwin64 (no rustup target; {INSTALL_HINT} brings what \
+                 it needs)\n"
+            )
+        );
+        assert_eq!(extension("darwin64"), "dylib");
+        assert_eq!(extension("win64"), "dll");
+        assert_eq!(extension("win32"), "dll");
+        assert_eq!(extension("darwin32"), "dylib");
+        assert_eq!(extension("linux64"), "so");
+    }
 }

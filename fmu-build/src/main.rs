@@ -97,6 +97,7 @@ fn try_main() -> Result<(), String> {
         .to_path_buf();
     let m = opts.refine;
     let builds = build::build_all(&root, &root.join("target"))?;
+    write_missing(&root.join("target").join("fmu"), &builds)?;
     let table = Table::new(m);
     let xml = render(&table);
     let out = opts.out.unwrap_or_else(|| {
@@ -191,6 +192,19 @@ fn platforms(builds: &build::Builds, id: &str) -> docs::Platforms {
             .map(|m| (m.platform.to_string(), m.why.clone()))
             .collect(),
     }
+}
+
+/// `target/fmu/missing-platforms.txt`: a line per platform left out of the FMUs (`win64:
+/// why`), empty when none is; scripts/test-all.sh reads it to skip that platform's tests.
+fn write_missing(dir: &Path, builds: &build::Builds) -> Result<(), String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let text: String = builds
+        .missing
+        .iter()
+        .map(|m| format!("{}: {}\n", m.platform, m.why))
+        .collect();
+    let path = dir.join("missing-platforms.txt");
+    std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))
 }
 
 /// The FMI Cross-Check reference files next to the FMU: `<stem>_in.csv`, `_ref.csv`, `_ref.opt`.

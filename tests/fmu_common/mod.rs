@@ -265,7 +265,10 @@ pub const PLATFORM: &str = if cfg!(windows) {
 
 /// The FMU's binary of model `id` for this platform: `binaries/<platform>/<id>.<ext>`.
 pub fn binary_entry(id: &str) -> String {
-    format!("binaries/{PLATFORM}/{id}.{}", std::env::consts::DLL_EXTENSION)
+    format!(
+        "binaries/{PLATFORM}/{id}.{}",
+        std::env::consts::DLL_EXTENSION
+    )
 }
 
 /// The `file:` URI of an absolute local directory, as importers pass `fmuResourceLocation`:

@@ -124,7 +124,9 @@ fn cs_chapter() -> Vec<Record> {
     for k in 0..1000 {
         let t = k as f64 * h;
         let x = i.get(&[theta, omega]).expect("theta, omega");
-        steps.statuses.push(i.set(&[tau], &[servo.torque(t, x[0], x[1])]));
+        steps
+            .statuses
+            .push(i.set(&[tau], &[servo.torque(t, x[0], x[1])]));
         let s = i.step(t, h);
         if s != OK {
             steps.statuses.push(s);
@@ -182,18 +184,18 @@ fn me_rk4() -> Vec<Record> {
         deriv(t + h, &x, &mut calls);
         let (mut enter_event, mut terminate) = (0, 0);
         // SAFETY: valid out-pointers.
-        calls.statuses.push(unsafe {
-            (api.completed_step)(i.c, 1, &mut enter_event, &mut terminate)
-        });
+        calls
+            .statuses
+            .push(unsafe { (api.completed_step)(i.c, 1, &mut enter_event, &mut terminate) });
         calls.statuses.push(enter_event);
         calls.statuses.push(terminate);
         if (k + 1) % 10 == 0 {
             read_outputs(&i, &mut records);
             let mut z = vec![0.0; i.t.n_event_indicators()];
             // SAFETY: room for every event indicator.
-            calls.statuses.push(unsafe {
-                (api.get_event_indicators)(i.c, z.as_mut_ptr(), z.len())
-            });
+            calls
+                .statuses
+                .push(unsafe { (api.get_event_indicators)(i.c, z.as_mut_ptr(), z.len()) });
             calls.values.extend(z);
         }
     }
@@ -284,7 +286,9 @@ fn misuse() -> Vec<Record> {
     wrong_state.statuses.push(me.step(0.0, 1e-3));
     wrong_state.statuses.push(me.reset());
     cs.init();
-    wrong_state.statuses.push(cs.derivatives().err().unwrap_or(OK));
+    wrong_state
+        .statuses
+        .push(cs.derivatives().err().unwrap_or(OK));
     wrong_state.statuses.push(cs.reset());
     cs.init();
     // Initialisation Mode again after it.
@@ -308,11 +312,15 @@ fn misuse() -> Vec<Record> {
         bad.statuses
             .push((api.set_real)(i.c, std::ptr::null(), 1, std::ptr::null()));
         let mut v = 0.0;
-        bad.statuses.push((api.get_real)(i.c, std::ptr::null(), 1, &mut v));
-        bad.statuses.push((api.get_real)(i.c, &tau, 1, std::ptr::null_mut()));
+        bad.statuses
+            .push((api.get_real)(i.c, std::ptr::null(), 1, &mut v));
+        bad.statuses
+            .push((api.get_real)(i.c, &tau, 1, std::ptr::null_mut()));
         // A NULL instance.
-        bad.statuses.push((api.do_step)(std::ptr::null_mut(), 0.0, 1e-3, 0));
-        bad.statuses.push((api.get_real)(std::ptr::null_mut(), &tau, 1, &mut v));
+        bad.statuses
+            .push((api.do_step)(std::ptr::null_mut(), 0.0, 1e-3, 0));
+        bad.statuses
+            .push((api.get_real)(std::ptr::null_mut(), &tau, 1, &mut v));
     }
     bad.statuses.push(i.step(0.0, -1e-3));
     bad.statuses.push(i.reset());
@@ -343,7 +351,9 @@ fn misuse() -> Vec<Record> {
         for k in 20..40 {
             state.statuses.push(i.step(k as f64 * 1e-3, 1e-3));
         }
-        state.values.push(i.get(&[theta]).map_or(f64::NAN, |v| v[0]));
+        state
+            .values
+            .push(i.get(&[theta]).map_or(f64::NAN, |v| v[0]));
     };
     run(&i, &mut state);
     state.statuses.push(i.set_state(saved));
@@ -386,7 +396,9 @@ fn misuse() -> Vec<Record> {
             size / 2,
             &mut junk,
         ));
-        state.statuses.push((api.deserialize)(i.c, std::ptr::null(), size, &mut junk));
+        state
+            .statuses
+            .push((api.deserialize)(i.c, std::ptr::null(), size, &mut junk));
         state.statuses.push(i.set_state(std::ptr::null_mut()));
     }
     state.statuses.push(i.reset());
