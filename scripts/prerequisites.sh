@@ -49,12 +49,12 @@ have_wine() {
         || command -v wine >/dev/null 2>&1 || [ -x /usr/lib/wine/wine64 ]
 }
 
-# skip_platform PLATFORM WHY: the tests of an FMU binary fmu-build left out (the cross tools
-# were missing), with the command that brings them. Fails instead under LAMFIN_REQUIRE_ALL=1.
+# skip_platform PLATFORM WHY: the tests of an FMU binary fmu-build left out (a cross tool was
+# missing); WHY ends with the command that brings it. Fails instead under LAMFIN_REQUIRE_ALL=1.
 skip_platform() {
     if [ "${LAMFIN_REQUIRE_ALL:-0}" = 1 ]; then
-        echo "FAIL: the FMUs have no $1 binary ($2) (LAMFIN_REQUIRE_ALL=1: nothing may be skipped)" >&2
+        echo "FAIL: the FMUs have no $1 binary: $2 (LAMFIN_REQUIRE_ALL=1: nothing may be skipped)" >&2
         exit 1
     fi
-    echo "SKIP: the tests of the FMU's $1 binary: fmu-build left it out ($2); install with: bash scripts/install-fmu-tools.sh"
+    echo "SKIP: the tests of the FMU's $1 binary: fmu-build left it out: $2"
 }

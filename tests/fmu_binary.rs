@@ -236,23 +236,27 @@ fn exports_exactly_the_fmi2_functions(what: &str, exported: &BTreeSet<&str>) {
 }
 
 #[test]
-fn the_readme_states_the_size_of_the_binary() {
+fn the_readme_states_the_size_of_each_binary() {
     let readme =
         std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
-    let claim = format!("`{SO}`: about ");
-    let at = readme
-        .find(&claim)
-        .unwrap_or_else(|| panic!("the README has no {claim:?}... MB"));
-    let figure = &readme[at + claim.len()..];
-    let stated: f64 = figure[..figure.find(" MB").expect("a size in MB")]
-        .parse()
-        .expect("a number of MB");
-    let actual = so().1.len() as f64 / 1e6;
-    // "about 0.8 MB": the figure rounded to its one decimal.
-    assert!(
-        (actual - stated).abs() <= 0.05,
-        "the README says about {stated} MB; the .so is {actual:.3} MB"
-    );
+    let (_, binaries) = fmu();
+    assert!(binaries.contains_key(SO));
+    for (name, bytes) in binaries {
+        let claim = format!("`{name}`: about ");
+        let at = readme
+            .find(&claim)
+            .unwrap_or_else(|| panic!("the README has no {claim:?}... MB"));
+        let figure = &readme[at + claim.len()..];
+        let stated: f64 = figure[..figure.find(" MB").expect("a size in MB")]
+            .parse()
+            .expect("a number of MB");
+        let actual = bytes.len() as f64 / 1e6;
+        // "about 0.8 MB": the figure rounded to its one decimal.
+        assert!(
+            (actual - stated).abs() <= 0.05,
+            "the README says about {stated} MB; {name} is {actual:.3} MB"
+        );
+    }
 }
 
 #[test]
@@ -287,8 +291,9 @@ fn win64_dll_exports_the_44_fmi2_functions_and_nothing_else() {
     exports_exactly_the_fmi2_functions(DLL, &names.iter().map(String::as_str).collect());
 }
 
-/// The DLLs of every Windows 10 and later (lower case): the kernel, the C runtime's API sets
-/// (the Universal C Runtime), and the few system libraries Rust's standard library links.
+/// The DLLs of every Windows 10 and later (lower case): the kernel, the system C runtime
+/// (msvcrt, or the Universal C Runtime and its API sets), and the few system libraries Rust's
+/// standard library links.
 fn is_system_dll(name: &str) -> bool {
     let n = name.to_ascii_lowercase();
     n.starts_with("api-ms-win-")
@@ -300,6 +305,7 @@ fn is_system_dll(name: &str) -> bool {
             "advapi32.dll",
             "bcrypt.dll",
             "bcryptprimitives.dll",
+            "msvcrt.dll",
             "ucrtbase.dll",
         ]
         .contains(&n.as_str())

@@ -7,13 +7,15 @@
 //! each series' largest magnitude. The largest difference is printed.
 //!
 //! Needs wine (Debian: `apt-get install wine64`), the rustup target `x86_64-pc-windows-gnu`
-//! and the portable build's cargo-zigbuild and zig (`bash scripts/install-fmu-tools.sh`
-//! installs the last two and the target). scripts/test-all.sh skips these tests (all named
+//! (`bash scripts/install-fmu-tools.sh` adds it) and MinGW-w64's gcc (Debian: `apt-get install
+//! gcc-mingw-w64-x86-64-win32`), as the FMU's Windows build does. scripts/test-all.sh skips
+//! these tests (all named
 //! `under_wine_*`), with a line that says so, when any of them is missing; here a missing one
 //! is a failure naming it.
 //!
 //! wine 8 (Debian 12) lacks `ProcessPrng`, which Rust's standard library on Windows calls; a
-//! small `bcryptprimitives.dll` giving it (tests/wine/) is built next to `fmu-drive.exe`.
+//! small `bcryptprimitives.dll` giving it (tests/wine/) is built next to `fmu-drive.exe`
+//! (wine looks for a DLL in the program's folder first).
 //! It is test scaffolding: no FMU carries it, and Windows 10 and later have the real one.
 #![cfg(all(target_os = "linux", target_arch = "x86_64"))]
 
@@ -27,6 +29,8 @@ use std::process::Command;
 use std::sync::OnceLock;
 
 const TRIPLE: &str = "x86_64-pc-windows-gnu";
+const MINGW_GCC: &str = "x86_64-w64-mingw32-gcc";
+const MINGW_PACKAGE: &str = "gcc-mingw-w64-x86-64-win32";
 /// The relative agreement asked of the same code on two platforms.
 const TOLERANCE: f64 = 1e-12;
 
@@ -59,37 +63,24 @@ fn wine() -> PathBuf {
     debian
 }
 
-/// A zig-based cross build command: cargo-zigbuild and zig from where
-/// scripts/install-fmu-tools.sh puts them, their caches in target/tools/cache.
-fn zig_env(c: &mut Command) {
-    let root = root();
-    let cache = root.join("target/tools/cache");
-    c.env("CARGO_ZIGBUILD_PYTHON_PATH", root.join("venv/bin/python"))
-        .env("CARGO_ZIGBUILD_CACHE_DIR", cache.join("cargo-zigbuild"))
-        .env("ZIG_GLOBAL_CACHE_DIR", cache.join("zig"));
-}
-
-/// `target/wine/bin` with `fmu-drive.exe` and the `bcryptprimitives.dll` shim, built once.
+/// `target/wine/bin` with `fmu-drive.exe` and the `bcryptprimitives.dll` shim, built once
+/// with MinGW-w64's gcc as the linker and compiler (as fmu-build links the FMU's DLL).
 fn driver_dir() -> &'static Path {
     static DIR: OnceLock<PathBuf> = OnceLock::new();
     DIR.get_or_init(|| {
         let root = root();
-        let zigbuild = root.join("target/tools/bin/cargo-zigbuild");
-        assert!(
-            zigbuild.is_file(),
-            "{} missing: bash scripts/install-fmu-tools.sh",
-            zigbuild.display()
-        );
-        let mut c = Command::new(&zigbuild);
-        c.current_dir(&root)
-            .args(["zigbuild", "--target", TRIPLE, "-p", "fmu-drive"])
+        let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+        let st = Command::new(cargo)
+            .current_dir(&root)
+            .args(["build", "-q", "--target", TRIPLE, "-p", "fmu-drive"])
             .args(["--profile", "fmu-lib", "--target-dir"])
-            .arg(root.join("target"));
-        zig_env(&mut c);
-        let st = c.status().expect("run cargo-zigbuild");
+            .arg(root.join("target"))
+            .status()
+            .expect("run cargo");
         assert!(
             st.success(),
-            "the Windows build of fmu-drive failed (rustup target add {TRIPLE}?)"
+            "the Windows build of fmu-drive failed (rustup target add {TRIPLE}; apt-get \
+             install {MINGW_PACKAGE})"
         );
         let dir = root.join("target/wine/bin");
         std::fs::create_dir_all(&dir).unwrap();
@@ -97,26 +88,17 @@ fn driver_dir() -> &'static Path {
         std::fs::copy(&exe, dir.join("fmu-drive.exe"))
             .unwrap_or_else(|e| panic!("{}: {e}", exe.display()));
         let shim = root.join("tests/wine");
-        let st = Command::new(root.join("venv/bin/python"))
-            .args([
-                "-m",
-                "ziglang",
-                "cc",
-                "-target",
-                "x86_64-windows-gnu",
-                "-shared",
-                "-O2",
-            ])
+        let st = Command::new(MINGW_GCC)
+            .args(["-shared", "-O2", "-s", "-o"])
+            .arg(dir.join("bcryptprimitives.dll"))
             .arg(shim.join("bcryptprimitives.c"))
             .arg(shim.join("bcryptprimitives.def"))
-            .args(["-lbcrypt", "-o"])
-            .arg(dir.join("bcryptprimitives.dll"))
-            .env("ZIG_GLOBAL_CACHE_DIR", root.join("target/tools/cache/zig"))
+            .arg("-lbcrypt")
             .status()
-            .expect("run zig cc");
+            .unwrap_or_else(|e| panic!("run {MINGW_GCC}: {e} (apt-get install {MINGW_PACKAGE})"));
         assert!(
             st.success(),
-            "zig cc failed on tests/wine/bcryptprimitives.c"
+            "{MINGW_GCC} failed on tests/wine/bcryptprimitives.c"
         );
         dir
     })

@@ -4,21 +4,25 @@
 //! | folder | target | linker | deployment floor |
 //! |---|---|---|---|
 //! | `linux64` | `x86_64-unknown-linux-gnu.2.17` | cargo-zigbuild (zig cc) | glibc 2.17 |
-//! | `win64` | `x86_64-pc-windows-gnu` | cargo-zigbuild (zig cc, MinGW-w64 and the UCRT) | Windows 10 |
+//! | `win64` | `x86_64-pc-windows-gnu` | MinGW-w64's gcc (Debian's `gcc-mingw-w64-x86-64-win32`) | Windows 10 |
 //! | `darwin64` | `x86_64-apple-darwin` + `aarch64-apple-darwin` | rust-lld (ld64.lld), one universal file | macOS 10.12 / 11.0 |
 //!
 //! All in the `fmu-lib` profile (fat LTO, one codegen unit, stripped). The cross builds are
-//! made on x86_64 Linux hosts only, from the rustup targets and the tools
-//! `scripts/install-fmu-tools.sh` puts inside the repository; a platform whose tools are
-//! missing is left out of the FMUs and named (on the terminal and in
-//! `documentation/build-info.txt`), with the command that brings them. A build whose tools are
-//! there but which fails is an error, never a silent omission.
+//! made on x86_64 Linux hosts only, from the rustup targets and tools that
+//! `scripts/install-fmu-tools.sh` brings (and, for Windows, Debian's MinGW-w64 linker); a
+//! platform whose tools are missing is left out of the FMUs and named (on the terminal, in
+//! `documentation/build-info.txt` and in `target/fmu/missing-platforms.txt`), with the command
+//! that brings them. A build whose tools are there but which fails is an error, never a silent
+//! omission.
 //!
-//! Why rust-lld for macOS and not zig: zig's Mach-O linker ignores `-exported_symbols_list`,
-//! so a dylib it links exports every Rust symbol (about 2,200), and its default deployment
-//! target is the newest macOS. ld64.lld takes rustc's export list and `-platform_version`,
-//! and signs the arm64 slice ad hoc, as Apple's linker does. Its one input from outside is
-//! the stub of `libSystem` (a `.tbd` text file), taken from the ziglang package.
+//! Why these linkers. zig (cargo-zigbuild) links the Linux binary against an old glibc, but
+//! its Mach-O linker ignores `-exported_symbols_list`, so a dylib it links exports every Rust
+//! symbol (about 2,200) and declares the newest macOS as its floor; its Windows linker drops
+//! rustc's `.def` export list the same way, and on a fresh machine it first spends about three
+//! minutes compiling the MinGW C runtime. rust-lld in its ld64 flavour takes rustc's export
+//! list and `-platform_version` and signs the arm64 slice ad hoc, as Apple's linker does (its
+//! one input from outside is the stub of `libSystem`, a `.tbd` text file from the ziglang
+//! package); MinGW-w64's GNU ld takes rustc's `.def` and links in seconds.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -33,9 +37,13 @@ pub const PROFILE: &str = "fmu-lib";
 /// `target/x86_64-unknown-linux-gnu/`, apart from the host builds.
 const PORTABLE_TARGET: &str = "x86_64-unknown-linux-gnu.2.17";
 const PORTABLE_TRIPLE: &str = "x86_64-unknown-linux-gnu";
-/// The Windows build's target: MinGW-w64's ABI, linked by zig against the Universal C
-/// Runtime (a part of Windows 10 and later), so the DLL needs no MinGW runtime DLL.
+/// The Windows build's target: MinGW-w64's ABI. Rust links MinGW's own runtime (libgcc's
+/// unwinder included) statically, so the DLL needs only Windows' system DLLs.
 pub const WINDOWS_TRIPLE: &str = "x86_64-pc-windows-gnu";
+/// The linker rustc calls for [`WINDOWS_TRIPLE`] on a Linux host (its default there), and the
+/// Debian package that has it.
+const MINGW_GCC: &str = "x86_64-w64-mingw32-gcc";
+const MINGW_PACKAGE: &str = "gcc-mingw-w64-x86-64-win32";
 /// The macOS slices and their deployment targets (the oldest macOS each loads on: Rust's own
 /// floors for the two targets).
 pub const DARWIN_SLICES: [(&str, &str); 2] = [
@@ -79,10 +87,11 @@ impl Library {
     }
 }
 
-/// A platform left out of the FMUs: why, and what brings it.
+/// A platform left out of the FMUs: why, and the command that brings what it lacks.
 pub struct Missing {
     pub platform: &'static str,
     pub why: String,
+    pub remedy: String,
 }
 
 /// Every binary built, and the platforms left out.
@@ -107,8 +116,8 @@ impl Builds {
         }
         for m in &self.missing {
             s.push_str(&format!(
-                "not in this FMU: {} ({}; {INSTALL_HINT} brings what it needs)\n",
-                m.platform, m.why
+                "not in this FMU: {} ({}; install with: {})\n",
+                m.platform, m.why, m.remedy
             ));
         }
         s
@@ -167,20 +176,16 @@ pub fn build_all(root: &Path, target: &Path) -> Result<Builds, String> {
     };
     let host_platform = host.platform;
     builds.libs.push(host);
-    let z = match &tools {
-        Ok(z) if host_platform == "linux64" => z,
-        _ => {
-            let why = match &tools {
-                Err(why) => format!("made with the portable build's tools, and {why}"),
-                Ok(_) => "cross builds are made on x86_64 Linux hosts only".into(),
-            };
-            for platform in ["win64", "darwin64"] {
-                let why = why.clone();
-                builds.missing.push(Missing { platform, why });
-            }
-            return finish(builds, &rustc);
+    if !(host_platform == "linux64" && cfg!(all(target_os = "linux", target_arch = "x86_64"))) {
+        for platform in ["win64", "darwin64"] {
+            builds.missing.push(Missing {
+                platform,
+                why: "the cross builds are made on x86_64 Linux hosts".into(),
+                remedy: "build the FMU on x86_64 Linux".into(),
+            });
         }
-    };
+        return finish(builds, &rustc);
+    }
     let sysroot = command_version(Command::new(rustc_program()).args(["--print", "sysroot"]))
         .map(PathBuf::from);
     // The rustup targets that are not installed (their standard library is not in the sysroot).
@@ -196,17 +201,25 @@ pub fn build_all(root: &Path, target: &Path) -> Result<Builds, String> {
             .collect();
         (!absent.is_empty()).then(|| format!("no rustup target {}", absent.join(", ")))
     };
-    match lacking(&[WINDOWS_TRIPLE]) {
-        None => builds
+    let mingw = command_version(Command::new(MINGW_GCC).arg("--version"));
+    match (lacking(&[WINDOWS_TRIPLE]), mingw) {
+        (None, Some(gcc)) => builds
             .libs
-            .push(timed("win64", || build_windows(root, target, z))?),
-        Some(why) => builds.missing.push(Missing {
+            .push(timed("win64", || build_windows(root, target, &gcc))?),
+        (Some(why), _) => builds.missing.push(Missing {
             platform: "win64",
             why,
+            remedy: INSTALL_HINT.into(),
+        }),
+        (None, None) => builds.missing.push(Missing {
+            platform: "win64",
+            why: format!("no {MINGW_GCC}, the MinGW-w64 linker"),
+            remedy: format!("apt-get install {MINGW_PACKAGE}"),
         }),
     }
     let triples: Vec<&str> = DARWIN_SLICES.iter().map(|(t, _)| *t).collect();
-    match (lacking(&triples), libsystem_tbd(z)) {
+    let python = tools.as_ref().ok().and_then(|z| z.python.clone());
+    match (lacking(&triples), libsystem_tbd(root, python)) {
         (None, Some(tbd)) => builds
             .libs
             .push(timed("darwin64", || build_darwin(root, target, &tbd))?),
@@ -218,6 +231,7 @@ pub fn build_all(root: &Path, target: &Path) -> Result<Builds, String> {
             builds.missing.push(Missing {
                 platform: "darwin64",
                 why: why.join("; "),
+                remedy: INSTALL_HINT.into(),
             });
         }
     }
@@ -245,12 +259,9 @@ fn finish(mut builds: Builds, rustc: &str) -> Result<Builds, String> {
         let names: Vec<String> = builds
             .missing
             .iter()
-            .map(|m| format!("{} ({})", m.platform, m.why))
+            .map(|m| format!("{} ({}; install with: {})", m.platform, m.why, m.remedy))
             .collect();
-        println!(
-            "fmu-build: MISSING PLATFORMS: {}; for them: {INSTALL_HINT}",
-            names.join(", ")
-        );
+        println!("fmu-build: MISSING PLATFORMS: {}", names.join(", "));
     }
     Ok(builds)
 }
@@ -334,23 +345,24 @@ fn build_portable(root: &Path, target: &Path, z: &ZigTools) -> Result<Library, S
     })
 }
 
-/// The Windows build: cargo-zigbuild for `x86_64-pc-windows-gnu`. The export list is the
-/// lamfin crate's build script's (`build.rs`): the 44 functions of fmi2Functions.h.
-fn build_windows(root: &Path, target: &Path, z: &ZigTools) -> Result<Library, String> {
-    let how = format!("{}, --target {WINDOWS_TRIPLE}", zig_how(z));
+/// The Windows build: `cargo build --target x86_64-pc-windows-gnu`, linked by MinGW-w64's gcc
+/// (`gcc`: its version line), which takes rustc's `.def` list of the cdylib's exports.
+fn build_windows(root: &Path, target: &Path, gcc: &str) -> Result<Library, String> {
+    let how = format!("cargo build --target {WINDOWS_TRIPLE}, linked by {gcc}");
     println!("fmu-build: Windows build of the library: {how}, profile {PROFILE}");
-    let mut c = zigbuild_command(root, z);
-    c.args(["--target", WINDOWS_TRIPLE]);
+    let mut c = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()));
+    c.arg("build").args(["--target", WINDOWS_TRIPLE]);
     run_build(c, root, target).map_err(|e| format!("{e} (the win64 build)"))?;
     Ok(Library {
         path: target.join(WINDOWS_TRIPLE).join(PROFILE).join("lamfin.dll"),
         platform: "win64",
         built_by: how,
-        loads_on: "Windows 10 or later, x86-64 (system DLLs only: KERNEL32, ntdll, the \
-                   Universal C Runtime's api-ms-win-crt-*, bcryptprimitives)"
+        loads_on: "Windows 10 or later, x86-64 (system DLLs only: KERNEL32, ntdll, msvcrt, \
+                   bcryptprimitives, WS2_32, USERENV, api-ms-win-core-synch)"
             .into(),
         tested: "run under wine by the project's tests (tests/fmu_win64.rs), its results \
-                 compared with the Linux binary's; its exports checked (tests/fmu_binary.rs)",
+                 compared with the Linux binary's; its exports and imports checked \
+                 (tests/fmu_binary.rs)",
     })
 }
 
@@ -402,15 +414,20 @@ fn build_darwin(root: &Path, target: &Path, tbd: &Path) -> Result<Library, Strin
     })
 }
 
-/// The `libSystem` stub of the ziglang package beside the zig the portable build uses.
-fn libsystem_tbd(z: &ZigTools) -> Option<PathBuf> {
-    let py = z.python.as_ref()?;
-    let dir = command_version(Command::new(py).args([
-        "-c",
-        "import ziglang, os; print(os.path.dirname(ziglang.__file__))",
-    ]))?;
-    let tbd = Path::new(&dir).join("lib/libc/darwin/libSystem.tbd");
-    tbd.is_file().then_some(tbd)
+/// The `libSystem` stub of the ziglang package: that of the Python the portable build uses
+/// (`python`), else of `./venv`'s or `python3`'s.
+fn libsystem_tbd(root: &Path, python: Option<PathBuf>) -> Option<PathBuf> {
+    let candidates = python
+        .into_iter()
+        .chain([root.join("venv/bin/python"), PathBuf::from("python3")]);
+    candidates.into_iter().find_map(|py| {
+        let dir = command_version(Command::new(py).args([
+            "-c",
+            "import ziglang, os; print(os.path.dirname(ziglang.__file__))",
+        ]))?;
+        let tbd = Path::new(&dir).join("lib/libc/darwin/libSystem.tbd");
+        tbd.is_file().then_some(tbd)
+    })
 }
 
 /// A minimal macOS SDK for rust-lld in `sdk`: `usr/lib/libSystem.tbd` (and `libc.tbd`,
@@ -748,14 +765,14 @@ mod tests {
             missing: vec![Missing {
                 platform: "darwin64",
                 why: "no rustup target".into(),
+                remedy: "bash x.sh".into(),
             }],
         };
         assert_eq!(
             builds.info("Hull"),
             format!(
                 "binaries/win64/Hull.dll\nbuilt by: zig\nloads on: Windows 10\ntested: under \
-                 wine\nnot in this FMU: darwin64 (no rustup target; {INSTALL_HINT} brings what \
-                 it needs)\n"
+                 wine\nnot in this FMU: darwin64 (no rustup target; install with: bash x.sh)\n"
             )
         );
         assert_eq!(extension("darwin64"), "dylib");

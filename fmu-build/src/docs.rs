@@ -148,8 +148,8 @@ impl Platforms {
                 .map(|(p, why)| format!("{} ({})", esc(p), esc(why)))
                 .collect();
             s.push_str(&format!(
-                "<p><b>Not in this FMU</b>: {}. It was built without their tools; \
-                 <code>bash scripts/install-fmu-tools.sh</code> in the source tree brings them.</p>\n",
+                "<p><b>Not in this FMU</b>: {}. It was built without their tools, which the \
+                 commands named bring (run in the source tree).</p>\n",
                 names.join(", ")
             ));
         }

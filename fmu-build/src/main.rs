@@ -189,7 +189,12 @@ fn platforms(builds: &build::Builds, id: &str) -> docs::Platforms {
         missing: builds
             .missing
             .iter()
-            .map(|m| (m.platform.to_string(), m.why.clone()))
+            .map(|m| {
+                (
+                    m.platform.to_string(),
+                    format!("{}; install with: {}", m.why, m.remedy),
+                )
+            })
             .collect(),
     }
 }
@@ -201,7 +206,7 @@ fn write_missing(dir: &Path, builds: &build::Builds) -> Result<(), String> {
     let text: String = builds
         .missing
         .iter()
-        .map(|m| format!("{}: {}\n", m.platform, m.why))
+        .map(|m| format!("{}: {}; install with: {}\n", m.platform, m.why, m.remedy))
         .collect();
     let path = dir.join("missing-platforms.txt");
     std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))

@@ -27,6 +27,12 @@ def xml_root(fmu_path):
 
 def test_zip_layout(fmu_path):
     names = set(zipfile.ZipFile(fmu_path).namelist())
+    # Each platform's binary, unless fmu-build said it left the platform out (no cross tools).
+    listing = Path(fmu_path).with_name("missing-platforms.txt")
+    missing = {l.split(":")[0] for l in listing.read_text().splitlines()} if listing.is_file() else set()
+    for platform, ext in [("win64", "dll"), ("darwin64", "dylib")]:
+        if platform not in missing:
+            assert f"binaries/{platform}/LaminatedFin.{ext}" in names
     for required in [
         "modelDescription.xml",
         "binaries/linux64/LaminatedFin.so",

@@ -75,17 +75,39 @@ def test_start_values_are_printed_in_their_variables_type(page, fmu_path):
     assert checked >= 27
 
 
-def test_page_names_the_binary_the_fmu_carries_and_how_to_build_elsewhere(page, fmu_dir):
+def missing_platforms(fmu_path):
+    """The platforms fmu-build left out of the FMU (its missing-platforms.txt beside it)."""
+    listing = Path(fmu_path).with_name("missing-platforms.txt")
+    if not listing.is_file():
+        return {}
+    lines = [l.split(":", 1) for l in listing.read_text().splitlines() if l.strip()]
+    return {p.strip(): why.strip() for p, why in lines}
+
+
+def test_page_lists_each_binary_where_it_loads_and_how_it_is_tested(page, fmu_dir, fmu_path):
     text = re.sub(r"\s+", " ", re.sub(r"<[^>]+>", "", page))
-    binaries = [p.relative_to(fmu_dir).as_posix() for p in (fmu_dir / "binaries").glob("*/*")]
-    assert len(binaries) == 1, binaries
-    assert f"This FMU carries one binary, {binaries[0]}, and so runs on that platform only" in text
-    assert "linux64 only" in text
-    assert "On Windows or macOS, build the FMU from the source on that platform" in text
-    assert "bash scripts/main.sh builds the FMU, with a binary for that platform," in text
-    assert "bash scripts/test-all.sh runs every test" in text
-    root = Path(__file__).resolve().parents[2]
-    assert (root / "scripts" / "main.sh").is_file() and (root / "scripts" / "test-all.sh").is_file()
+    binaries = sorted(p.relative_to(fmu_dir).as_posix() for p in (fmu_dir / "binaries").glob("*/*"))
+    missing = missing_platforms(fmu_path)
+    platforms = {b.split("/")[1] for b in binaries}
+    assert platforms | set(missing) == {"linux64", "win64", "darwin64"}, (binaries, missing)
+    assert not platforms & set(missing)
+    how = {
+        "linux64": "loads on Linux x86_64 with glibc 2.17 or newer",
+        "win64": "run under wine by the project's tests",
+        "darwin64": "not run: the tests have no macOS machine",
+    }
+    for b in binaries:
+        assert f"{b}: loads on" in text, b
+        assert how[b.split("/")[1]] in text, b
+    if missing:
+        assert "Not in this FMU: " + ", ".join(f"{p} ({w})" for p, w in missing.items()) in text
+    else:
+        assert "Not in this FMU" not in text
+    info = (fmu_dir / "documentation" / "build-info.txt").read_text()
+    for b in binaries:
+        assert b + "\nbuilt by: " in info
+    for p in missing:
+        assert f"not in this FMU: {p} (" in info
 
 
 def test_film_files_load_as_start_values_as_the_page_says(page, fmu_dir):

@@ -31,8 +31,11 @@ def test_refined_fmu_validates_and_runs(refined, fmu_path):
     vrs = [int(v.get("valueReference")) for v in
            ET.fromstring(zipfile.ZipFile(refined).read("modelDescription.xml")).iter("ScalarVariable")]
     assert len(vrs) == len(set(vrs))
-    so = "binaries/linux64/LaminatedFin.so"
-    assert zipfile.ZipFile(refined).read(so) == zipfile.ZipFile(fmu_path).read(so)
+    # Every platform's binary is the very same file in the FMUs of every m.
+    binaries = [n for n in zipfile.ZipFile(fmu_path).namelist() if n.startswith("binaries/")]
+    assert "binaries/linux64/LaminatedFin.so" in binaries
+    for b in binaries:
+        assert zipfile.ZipFile(refined).read(b) == zipfile.ZipFile(fmu_path).read(b), b
     assert json.loads(zipfile.ZipFile(refined).read("resources/refinement.json")) == {"refine": 2}
     assert json.loads(zipfile.ZipFile(fmu_path).read("resources/refinement.json")) == {"refine": 1}
     r = simulate_fmu(refined, fmi_type="CoSimulation", stop_time=0.1, output_interval=1e-3,
