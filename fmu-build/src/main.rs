@@ -112,17 +112,7 @@ fn try_main() -> Result<(), String> {
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     }
     let page = docs::index_html(&table, &platforms(&builds, MODEL_IDENTIFIER))?;
-    let mut entries: Vec<(String, Vec<u8>)> =
-        vec![("modelDescription.xml".into(), xml.clone().into_bytes())];
-    for lib in &builds.libs {
-        entries.push(lib.entry(MODEL_IDENTIFIER)?);
-    }
-    entries.push(("documentation/index.html".into(), page.into_bytes()));
-    // How each binary was built, where it loads, how it is tested; the platforms missing.
-    entries.push((
-        "documentation/build-info.txt".into(),
-        builds.info(MODEL_IDENTIFIER).into_bytes(),
-    ));
+    let mut entries = model_entries(&builds, MODEL_IDENTIFIER, xml, page)?;
     // The icon importers show, at the root, and the same picture for the documentation page.
     let png = icon::model_png(m)?;
     entries.push(("documentation/model.png".into(), png.clone()));
@@ -156,16 +146,7 @@ fn try_main() -> Result<(), String> {
         let id = t.info.identifier;
         let path = out.with_file_name(format!("{id}.fmu"));
         let page = docs::small_index_html(t, &platforms(&builds, id));
-        let mut entries: Vec<(String, Vec<u8>)> =
-            vec![("modelDescription.xml".into(), render(t).into_bytes())];
-        for lib in &builds.libs {
-            entries.push(lib.entry(id)?);
-        }
-        entries.push(("documentation/index.html".into(), page.into_bytes()));
-        entries.push((
-            "documentation/build-info.txt".into(),
-            builds.info(id).into_bytes(),
-        ));
+        let entries = model_entries(&builds, id, render(t), page)?;
         write_zip(&path, &entries)?;
         println!(
             "fmu-build: wrote {} (modelIdentifier {id}, {} variables, {} states)",
@@ -175,6 +156,30 @@ fn try_main() -> Result<(), String> {
         );
     }
     Ok(())
+}
+
+/// The files of an FMU: (path in the archive, bytes).
+type Entries = Vec<(String, Vec<u8>)>;
+
+/// What every FMU of model `id` holds: its modelDescription.xml, each platform's binary, its
+/// documentation page and `documentation/build-info.txt` (how each binary was built, where it
+/// loads, how it is tested; the platforms missing).
+fn model_entries(
+    builds: &build::Builds,
+    id: &str,
+    xml: String,
+    page: String,
+) -> Result<Entries, String> {
+    let mut entries: Entries = vec![("modelDescription.xml".into(), xml.into_bytes())];
+    for lib in &builds.libs {
+        entries.push(lib.entry(id)?);
+    }
+    entries.push(("documentation/index.html".into(), page.into_bytes()));
+    entries.push((
+        "documentation/build-info.txt".into(),
+        builds.info(id).into_bytes(),
+    ));
+    Ok(entries)
 }
 
 /// The FMU's binaries for its documentation page: each one's path in the FMU of `id`, where
