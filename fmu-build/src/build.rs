@@ -745,6 +745,17 @@ mod tests {
     }
 
     #[test]
+    fn universal_file_puts_the_first_slice_past_the_fat_header() {
+        // 820 entries of 20 bytes and the 8 of the header pass 2^14 bytes: the first slice
+        // goes to the next aligned offset, and none overlaps the header.
+        let slices = vec![slice(0x0100_0007, 3, 12, 1); 820];
+        let fat = universal(&slices).unwrap();
+        assert_eq!(be(&fat, 16), 2 << 14);
+        assert_eq!(be(&fat, 36), 3 << 14);
+        assert_eq!(fat.len(), (821 << 14) + 12);
+    }
+
+    #[test]
     fn universal_file_refuses_what_is_not_a_thin_mach_o_slice() {
         let mut not_macho = slice(7, 3, 64, 0);
         not_macho[0] = 0;
