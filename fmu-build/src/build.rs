@@ -94,6 +94,13 @@ pub struct Missing {
     pub remedy: String,
 }
 
+impl Missing {
+    /// `why; install with: remedy`, as every report of a missing platform says it.
+    pub fn note(&self) -> String {
+        format!("{}; install with: {}", self.why, self.remedy)
+    }
+}
+
 /// Every binary built, and the platforms left out.
 pub struct Builds {
     pub libs: Vec<Library>,
@@ -115,10 +122,7 @@ impl Builds {
             ));
         }
         for m in &self.missing {
-            s.push_str(&format!(
-                "not in this FMU: {} ({}; install with: {})\n",
-                m.platform, m.why, m.remedy
-            ));
+            s.push_str(&format!("not in this FMU: {} ({})\n", m.platform, m.note()));
         }
         s
     }
@@ -154,14 +158,13 @@ struct ZigTools {
 /// cargo-zigbuild itself follows: `CARGO_ZIGBUILD_PYTHON_PATH` and `CARGO_ZIGBUILD_ZIG_PATH`
 /// are honoured). Their caches go to `target/tools/cache`, not the user's home. Otherwise, or
 /// with `LAMFIN_FMU_HOST_BUILD=1`, it is a plain `cargo build` for the host, in the host's FMI
-/// platform folder: an FMU for machines like this one (and no cross builds).
+/// platform folder: an FMU for machines like this one.
 ///
-/// Then, on x86_64 Linux, the Windows and macOS builds ([`build_windows`], [`build_darwin`]).
+/// Then, on x86_64 Linux (after either Linux build), the Windows and macOS builds
+/// ([`build_windows`], [`build_darwin`]), each with its own tools.
 pub fn build_all(root: &Path, target: &Path) -> Result<Builds, String> {
-    let rustc = command_version(
-        Command::new(std::env::var("RUSTC").unwrap_or_else(|_| "rustc".into())).arg("-V"),
-    )
-    .unwrap_or_else(|| "rustc (version unknown)".into());
+    let rustc = command_version(Command::new(rustc_program()).arg("-V"))
+        .unwrap_or_else(|| "rustc (version unknown)".into());
     let tools = match std::env::var(HOST_BUILD_VAR) {
         Ok(v) if !v.is_empty() && v != "0" => Err(format!("{HOST_BUILD_VAR}={v} is set")),
         _ => find_zig_tools(root),
@@ -259,7 +262,7 @@ fn finish(mut builds: Builds, rustc: &str) -> Result<Builds, String> {
         let names: Vec<String> = builds
             .missing
             .iter()
-            .map(|m| format!("{} ({}; install with: {})", m.platform, m.why, m.remedy))
+            .map(|m| format!("{} ({})", m.platform, m.note()))
             .collect();
         println!("fmu-build: MISSING PLATFORMS: {}", names.join(", "));
     }
@@ -281,6 +284,11 @@ fn timed<T>(what: &str, f: impl FnOnce() -> Result<T, String>) -> Result<T, Stri
 
 fn rustc_program() -> String {
     std::env::var("RUSTC").unwrap_or_else(|_| "rustc".into())
+}
+
+/// A `cargo` command: the cargo running fmu-build (`CARGO`), else the one on PATH.
+fn cargo_command() -> Command {
+    Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
 }
 
 /// A cargo-zigbuild command with the zig it found and its caches inside the repository's
@@ -350,7 +358,7 @@ fn build_portable(root: &Path, target: &Path, z: &ZigTools) -> Result<Library, S
 fn build_windows(root: &Path, target: &Path, gcc: &str) -> Result<Library, String> {
     let how = format!("cargo build --target {WINDOWS_TRIPLE}, linked by {gcc}");
     println!("fmu-build: Windows build of the library: {how}, profile {PROFILE}");
-    let mut c = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()));
+    let mut c = cargo_command();
     c.arg("build").args(["--target", WINDOWS_TRIPLE]);
     run_build(c, root, target).map_err(|e| format!("{e} (the win64 build)"))?;
     Ok(Library {
@@ -379,7 +387,7 @@ fn build_darwin(root: &Path, target: &Path, tbd: &Path) -> Result<Library, Strin
              MACOSX_DEPLOYMENT_TARGET={floor}, profile {PROFILE}"
         );
         let env_name = triple.to_uppercase().replace('-', "_");
-        let mut c = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()));
+        let mut c = cargo_command();
         c.arg("build")
             .args(["--target", triple])
             .env(format!("CARGO_TARGET_{env_name}_LINKER"), "rust-lld")
@@ -393,6 +401,7 @@ fn build_darwin(root: &Path, target: &Path, tbd: &Path) -> Result<Library, Strin
         let path = target.join(triple).join(PROFILE).join("liblamfin.dylib");
         slices.push(std::fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))?);
     }
+    let [(x86, x86_floor), (arm, arm_floor)] = DARWIN_SLICES;
     let fat = universal(&slices)?;
     let dir = target.join("universal-apple-darwin").join(PROFILE);
     std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
@@ -401,13 +410,14 @@ fn build_darwin(root: &Path, target: &Path, tbd: &Path) -> Result<Library, Strin
     Ok(Library {
         path,
         platform: "darwin64",
-        built_by: "cargo build with rust-lld (ld64.lld) for x86_64-apple-darwin \
-                   (MACOSX_DEPLOYMENT_TARGET=10.12) and aarch64-apple-darwin (11.0, signed ad \
-                   hoc), joined into one universal file by fmu-build"
-            .into(),
-        loads_on: "macOS 10.12 or later on Intel, macOS 11 or later on Apple silicon (links \
-                   only /usr/lib/libSystem.B.dylib)"
-            .into(),
+        built_by: format!(
+            "cargo build with rust-lld (ld64.lld) for {x86} (MACOSX_DEPLOYMENT_TARGET={x86_floor}) \
+             and {arm} ({arm_floor}, signed ad hoc), joined into one universal file by fmu-build"
+        ),
+        loads_on: format!(
+            "macOS {x86_floor} or later on Intel, macOS {arm_floor} or later on Apple silicon \
+             (links only /usr/lib/libSystem.B.dylib)"
+        ),
         tested: "built and inspected by the project's tests (tests/fmu_binary.rs: both slices, \
                  the exports, the linked libraries, the arm64 signature, the deployment \
                  targets), not run: the tests have no macOS machine",
@@ -539,7 +549,7 @@ fn build_host(root: &Path, target: &Path, why: &str) -> Result<Library, String> 
     if cfg!(all(target_os = "linux", target_arch = "x86_64")) {
         println!("  for the portable build and the Windows and macOS ones: {INSTALL_HINT}");
     }
-    let mut c = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()));
+    let mut c = cargo_command();
     c.arg("build");
     run_build(c, root, target)?;
     let name = format!(
@@ -605,6 +615,7 @@ fn host_platform() -> Result<&'static str, String> {
         }
     })
 }
+
 /// cargo-zigbuild and a zig for the portable build, or why there are none.
 fn find_zig_tools(root: &Path) -> Result<ZigTools, String> {
     if !cfg!(all(

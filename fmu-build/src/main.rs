@@ -194,24 +194,19 @@ fn platforms(builds: &build::Builds, id: &str) -> docs::Platforms {
         missing: builds
             .missing
             .iter()
-            .map(|m| {
-                (
-                    m.platform.to_string(),
-                    format!("{}; install with: {}", m.why, m.remedy),
-                )
-            })
+            .map(|m| (m.platform.to_string(), m.note()))
             .collect(),
     }
 }
 
 /// `target/fmu/missing-platforms.txt`: a line per platform left out of the FMUs (`win64:
-/// why`), empty when none is; scripts/test-all.sh reads it to skip that platform's tests.
+/// why; install with: command`), empty when none is; scripts/test-all.sh reads it to skip that platform's tests.
 fn write_missing(dir: &Path, builds: &build::Builds) -> Result<(), String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     let text: String = builds
         .missing
         .iter()
-        .map(|m| format!("{}: {}; install with: {}\n", m.platform, m.why, m.remedy))
+        .map(|m| format!("{}: {}\n", m.platform, m.note()))
         .collect();
     let path = dir.join("missing-platforms.txt");
     std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))

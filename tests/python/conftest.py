@@ -29,6 +29,17 @@ def fmu_path():
 
 
 @pytest.fixture(scope="session")
+def missing_platforms(fmu_path):
+    """The platforms fmu-build left out of the FMU (its missing-platforms.txt beside it): the
+    platform -> why, and the command that brings it."""
+    listing = Path(fmu_path).with_name("missing-platforms.txt")
+    if not listing.is_file():
+        return {}
+    lines = [l.split(":", 1) for l in listing.read_text().splitlines() if l.strip()]
+    return {p.strip(): why.strip() for p, why in lines}
+
+
+@pytest.fixture(scope="session")
 def fmu_dir(fmu_path, tmp_path_factory):
     """The FMU unpacked (for its resources and its modelDescription.xml)."""
     d = tmp_path_factory.mktemp("fmu")

@@ -25,13 +25,11 @@ def xml_root(fmu_path):
         return ET.fromstring(z.read("modelDescription.xml"))
 
 
-def test_zip_layout(fmu_path):
+def test_zip_layout(fmu_path, missing_platforms):
     names = set(zipfile.ZipFile(fmu_path).namelist())
     # Each platform's binary, unless fmu-build said it left the platform out (no cross tools).
-    listing = Path(fmu_path).with_name("missing-platforms.txt")
-    missing = {l.split(":")[0] for l in listing.read_text().splitlines()} if listing.is_file() else set()
     for platform, ext in [("win64", "dll"), ("darwin64", "dylib")]:
-        if platform not in missing:
+        if platform not in missing_platforms:
             assert f"binaries/{platform}/LaminatedFin.{ext}" in names
     for required in [
         "modelDescription.xml",

@@ -75,19 +75,10 @@ def test_start_values_are_printed_in_their_variables_type(page, fmu_path):
     assert checked >= 27
 
 
-def missing_platforms(fmu_path):
-    """The platforms fmu-build left out of the FMU (its missing-platforms.txt beside it)."""
-    listing = Path(fmu_path).with_name("missing-platforms.txt")
-    if not listing.is_file():
-        return {}
-    lines = [l.split(":", 1) for l in listing.read_text().splitlines() if l.strip()]
-    return {p.strip(): why.strip() for p, why in lines}
-
-
-def test_page_lists_each_binary_where_it_loads_and_how_it_is_tested(page, fmu_dir, fmu_path):
+def test_page_lists_each_binary_where_it_loads_and_how_it_is_tested(page, fmu_dir, missing_platforms):
     text = re.sub(r"\s+", " ", re.sub(r"<[^>]+>", "", page))
     binaries = sorted(p.relative_to(fmu_dir).as_posix() for p in (fmu_dir / "binaries").glob("*/*"))
-    missing = missing_platforms(fmu_path)
+    missing = missing_platforms
     platforms = {b.split("/")[1] for b in binaries}
     assert platforms | set(missing) == {"linux64", "win64", "darwin64"}, (binaries, missing)
     assert not platforms & set(missing)
