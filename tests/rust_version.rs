@@ -11,10 +11,15 @@ fn version(v: &str) -> Vec<u32> {
 }
 
 /// Packages of the workspace and of its resolved dependency graph, with their `rust-version`.
+///
+/// Every package of the lock file, for every platform: cargo downloads the ones the build did
+/// not need (the `fmi` crate's when `examples/fmi-importer` is skipped, Android's and
+/// Windows' when building on Linux), so this is not `--offline`: on a cold crate cache that
+/// stopped at the first crate no build had fetched. `--locked` keeps the lock file as it is.
 fn packages() -> Vec<(String, Option<String>, bool)> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let out = Command::new(cargo)
-        .args(["metadata", "--format-version", "1", "--offline", "--locked"])
+        .args(["metadata", "--format-version", "1", "--locked"])
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()
         .expect("cargo metadata runs");
