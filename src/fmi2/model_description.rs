@@ -259,6 +259,15 @@ fn render_template(table: &Table) -> String {
         if let Some(d) = v.display_unit {
             let _ = write!(inner, r#" displayUnit="{}""#, esc(d));
         }
+        // FMI's bounds are closed: an open end is written as its value (the FMU refuses it).
+        if let Some(r) = v.range {
+            if let Some(min) = r.fmi_min() {
+                let _ = write!(inner, r#" min="{}""#, real(min));
+            }
+            if let Some(max) = r.fmi_max() {
+                let _ = write!(inner, r#" max="{}""#, real(max));
+            }
+        }
         if let Role::Derivative(i) = v.role {
             let _ = write!(inner, r#" derivative="{}""#, table.state_vr[i] + 1);
         }

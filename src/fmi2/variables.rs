@@ -5,7 +5,8 @@
 //! (see [`super::models`]). The value reference of a variable is its position in the table
 //! (0-based); its FMI index is that + 1.
 
-use std::ops::Range;
+use crate::model::params::Range;
+use std::ops;
 
 /// FMI causality.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -78,14 +79,14 @@ pub struct Enumeration {
 #[derive(Debug, Clone, PartialEq, Eq, Default)]
 pub struct Deps {
     /// State entries.
-    pub states: Range<usize>,
+    pub states: ops::Range<usize>,
     /// Input indices.
     pub inputs: Vec<usize>,
 }
 
 impl Deps {
     /// The dependencies on `states` and `inputs`.
-    pub fn on(states: Range<usize>, inputs: &[usize]) -> Deps {
+    pub fn on(states: ops::Range<usize>, inputs: &[usize]) -> Deps {
         Deps {
             states,
             inputs: inputs.to_vec(),
@@ -118,6 +119,8 @@ pub struct Variable {
     pub display_unit: Option<&'static str>,
     /// Start value (parameters, inputs).
     pub start: Option<f64>,
+    /// The values a parameter accepts (its `min` and `max`; None: no range stated).
+    pub range: Option<Range>,
     /// Dependencies of an output or a state derivative (None for the others).
     pub deps: Option<Deps>,
 }
@@ -237,6 +240,7 @@ impl Table {
             unit,
             display_unit,
             start,
+            range: None,
             deps: None,
         });
         vr
@@ -261,6 +265,11 @@ impl Table {
             (unit, None),
             start,
         )
+    }
+
+    /// Sets the range of variable `vr` (a parameter's: the FMU refuses values outside it).
+    pub fn bound(&mut self, vr: u32, range: Range) {
+        self.vars[vr as usize].range = Some(range);
     }
 
     /// Sets the dependencies of variable `vr`.

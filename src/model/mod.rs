@@ -1,5 +1,6 @@
 //! The physics, in safe Rust, with no FMI in sight: one physical stage per file.
 
+pub mod bag;
 mod chain;
 pub mod contact;
 pub mod drag;

@@ -12,6 +12,7 @@
 //! of the first format (`ei`, `dt`, `"integrator": "rk-gill"`) are still read, with a note
 //! ([`ParamsFile::notes`]) that the caller shows as a deprecation warning.
 
+use super::bag;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use std::fmt;
@@ -115,15 +116,157 @@ fn integrator_of(v: &Value) -> Result<Integrator, String> {
     found.ok_or_else(|| format!("`integrator` = {v}: expected {}", Integrator::expected()))
 }
 
-/// What values a field accepts (besides being finite, which every field must be).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Check {
+/// The values a parameter accepts: an interval whose ends are open or closed (an infinite end:
+/// no bound), and the reason for it. Every value must also be finite.
+///
+/// A parameter states it once, in the table ([`ParamInfo::range`]); the library's checks, the
+/// CLI, the FMU (`min` and `max` in its modelDescription, which are closed bounds: an open end
+/// is written as its value and the FMU refuses the value itself) and the sweep tool read it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Range {
+    /// Lower end (`-inf`: none).
+    pub min: f64,
+    /// Whether the lower end itself is refused.
+    pub min_open: bool,
+    /// Upper end (`+inf`: none).
+    pub max: f64,
+    /// Whether the upper end itself is refused.
+    pub max_open: bool,
+    /// Why the values outside are refused (empty where the bound says it all).
+    pub why: &'static str,
+}
+
+impl Range {
+    /// Every finite value.
+    pub const ANY: Range = Range {
+        min: f64::NEG_INFINITY,
+        min_open: true,
+        max: f64::INFINITY,
+        max_open: true,
+        why: "",
+    };
+
     /// Strictly positive.
-    Positive,
+    pub const fn positive(why: &'static str) -> Range {
+        Range {
+            min: 0.0,
+            ..Range::ANY
+        }
+        .because(why)
+    }
+
     /// Zero or positive.
-    NonNegative,
-    /// Any finite value.
-    Finite,
+    pub const fn non_negative(why: &'static str) -> Range {
+        Range {
+            min: 0.0,
+            min_open: false,
+            ..Range::ANY
+        }
+        .because(why)
+    }
+
+    /// From `min` to `max`, both included.
+    pub const fn closed(min: f64, max: f64, why: &'static str) -> Range {
+        Range {
+            min,
+            min_open: false,
+            max,
+            max_open: false,
+            why,
+        }
+    }
+
+    /// This range with the upper end `max` (refused itself if `open`).
+    pub const fn up_to(self, max: f64, open: bool) -> Range {
+        Range {
+            max,
+            max_open: open,
+            ..self
+        }
+    }
+
+    /// `v` if this range holds it, else `+inf`: a bound made of another parameter is no bound
+    /// while that parameter is itself out of range (its own check says so, by its name).
+    pub fn or_none(&self, v: f64) -> f64 {
+        if self.contains(v) {
+            v
+        } else {
+            f64::INFINITY
+        }
+    }
+
+    /// This range with its reason.
+    pub const fn because(self, why: &'static str) -> Range {
+        Range { why, ..self }
+    }
+
+    /// Whether `v` is finite and inside.
+    pub fn contains(&self, v: f64) -> bool {
+        let above = if self.min_open {
+            v > self.min
+        } else {
+            v >= self.min
+        };
+        let below = if self.max_open {
+            v < self.max
+        } else {
+            v <= self.max
+        };
+        v.is_finite() && above && below
+    }
+
+    /// The lower end as FMI's `min` (closed), if there is one.
+    pub fn fmi_min(&self) -> Option<f64> {
+        self.min.is_finite().then_some(self.min)
+    }
+
+    /// The upper end as FMI's `max` (closed), if there is one.
+    pub fn fmi_max(&self) -> Option<f64> {
+        self.max.is_finite().then_some(self.max)
+    }
+
+    /// The interval in words, with the unit: `must be positive`, `must be in (0, 0.1] m`.
+    pub fn requirement(&self, unit: &str) -> String {
+        let unit = if unit.is_empty() {
+            String::new()
+        } else {
+            format!(" {unit}")
+        };
+        match (self.min.is_finite(), self.max.is_finite()) {
+            (false, false) => "must be finite".into(),
+            (true, false) if self.min == 0.0 && self.min_open => "must be positive".into(),
+            (true, false) if self.min == 0.0 => "must not be negative".into(),
+            (true, false) => {
+                let rel = if self.min_open { ">" } else { ">=" };
+                format!("must be {rel} {}{unit}", self.min)
+            }
+            (false, true) => {
+                let rel = if self.max_open { "<" } else { "<=" };
+                format!("must be {rel} {}{unit}", self.max)
+            }
+            (true, true) => format!(
+                "must be in {}{}, {}{}{unit}",
+                if self.min_open { "(" } else { "[" },
+                self.min,
+                self.max,
+                if self.max_open { ")" } else { "]" },
+            ),
+        }
+    }
+
+    /// Why `v` is refused (the requirement and the reason), or None if it is inside.
+    pub fn refusal(&self, v: f64, unit: &str) -> Option<String> {
+        if self.contains(v) {
+            return None;
+        }
+        if !v.is_finite() {
+            return Some("must be finite".into());
+        }
+        Some(match self.why {
+            "" => self.requirement(unit),
+            why => format!("{}: {why}", self.requirement(unit)),
+        })
+    }
 }
 
 /// Whether a field may change during a run (FMI `tunable`) or only shapes the initial state
@@ -149,8 +292,9 @@ pub struct ParamInfo {
     pub description: &'static str,
     /// Default value.
     pub default: f64,
-    /// Accepted range.
-    pub check: Check,
+    /// The values it accepts, given the other parameters (most ranges ignore them): see
+    /// [`ParamInfo::declared`] for the one the FMU states.
+    pub range: fn(&Params) -> Range,
     /// Tunable or fixed.
     pub tuning: Tuning,
     /// Reads the field.
@@ -170,7 +314,7 @@ macro_rules! key_of {
 }
 
 macro_rules! params {
-    ($( #[doc = $doc:literal] $field:ident $(as $key:literal)? [$unit:literal] = $default:expr, $check:ident, $tuning:ident; )*) => {
+    ($( #[doc = $doc:literal] $field:ident $(as $key:literal)? [$unit:literal] = $default:expr, $range:expr, $tuning:ident; )*) => {
         /// Every constant of the model; fixed during a run unless marked tunable.
         ///
         /// Defaults are the chapter's Table 1 and Section 4, with the errata of docs/model.md applied
@@ -199,7 +343,7 @@ macro_rules! params {
                 unit: $unit,
                 description: $doc,
                 default: $default,
-                check: Check::$check,
+                range: $range,
                 tuning: Tuning::$tuning,
                 get: |p| p.$field,
                 set: |p, v| p.$field = v,
@@ -210,56 +354,80 @@ macro_rules! params {
 
 params! {
     /// Moment of inertia of the rigid fin about its pivot, I_R [kg m^2].
-    inertia_fin ["kg.m2"] = 4.033e-4, Positive, Tunable;
+    inertia_fin ["kg.m2"] = 4.033e-4, |_| POSITIVE, Tunable;
     /// Length of the fin plate from the pivot to the start of its round tip cap, L_fin [m].
-    fin_length ["m"] = 0.08, Positive, Tunable;
+    fin_length ["m"] = 0.08, |p| POSITIVE.up_to(bag::fin_reach(p), false).because(FITS_BAG), Tunable;
     /// Half-thickness of the fin plate, h (also the tip cap's radius) [m].
-    fin_half_thickness ["m"] = 0.001, Positive, Tunable;
+    fin_half_thickness ["m"] = 0.001, |p| POSITIVE.up_to(POSITIVE.or_none(p.base_half_width), true).because(
+        "the fin must fit between the base joints (base_half_width)"
+    ), Tunable;
     /// Half the distance between the film's fixed base joints, a: R1 at (+a, 0), L1 at (-a, 0) [m].
-    base_half_width ["m"] = 0.01, Positive, Fixed;
+    base_half_width ["m"] = 0.01, |_| POSITIVE, Fixed;
     /// Length of one film link of the chapter's film (refinement m divides it), l [m].
-    link_length ["m"] = 0.005, Positive, Fixed;
+    link_length ["m"] = 0.005, |_| POSITIVE, Fixed;
     /// Depth of fin and film out of the plane, d [m].
-    depth ["m"] = 0.1, Positive, Tunable;
+    depth ["m"] = 0.1, |_| POSITIVE, Tunable;
     /// Flexural rigidity of the film, EI; joint stiffness k = 2 EI / l (3.14 gf cm^2) [N m^2].
-    ei as "EI" ["N.m2"] = PROTOTYPE_EI_GFCM2 * GF_CM2, Positive, Tunable;
+    ei as "EI" ["N.m2"] = PROTOTYPE_EI_GFCM2 * GF_CM2, |_| POSITIVE, Tunable;
     /// Damping of one film joint of the chapter's 5 mm link, b [N m s/rad].
-    joint_damping ["N.m.s/rad"] = 0.004, Positive, Tunable;
+    joint_damping ["N.m.s/rad"] = 0.004, |_| Range::positive(
+        "the massless film's joint rates are its damping's balance of the joint torques"
+    ), Tunable;
     /// Penalty stiffness of one fin-joint contact of the chapter's film, K_p [N/m].
-    contact_stiffness ["N/m"] = 300.0, Positive, Tunable;
+    contact_stiffness ["N/m"] = 300.0, |_| POSITIVE, Tunable;
     /// Penalty damping of one fin-joint contact of the chapter's film, B_p [N s/m].
-    contact_damping ["N.s/m"] = 0.1, Positive, Tunable;
+    contact_damping ["N.s/m"] = 0.1, |_| POSITIVE, Tunable;
     /// Density of the enclosed insulating fluid (Fluorinert FC-3283), rho [kg/m^3].
-    fluid_density ["kg/m3"] = 1830.0, NonNegative, Tunable;
+    fluid_density ["kg/m3"] = 1830.0, |_| NON_NEGATIVE, Tunable;
     /// Density of the surrounding water, rho_w [kg/m^3].
-    water_density ["kg/m3"] = 1000.0, NonNegative, Tunable;
+    water_density ["kg/m3"] = 1000.0, |_| NON_NEGATIVE, Tunable;
     /// Drag coefficient of a film link moving outward, C_d [1].
-    drag_coefficient [""] = 1.3, NonNegative, Tunable;
+    drag_coefficient [""] = 1.3, |_| NON_NEGATIVE, Tunable;
     /// Actuator torque limit: the applied torque is the input clamped to +-tau_max [N m].
-    tau_max ["N.m"] = 0.0588, Positive, Tunable;
+    tau_max ["N.m"] = 0.0588, |_| POSITIVE, Tunable;
     /// Rest angle of joint R1 (Eq. 18), also its initial angle [rad].
-    rest_r1 ["rad"] = 92.86241_f64.to_radians(), Finite, Fixed;
+    rest_r1 ["rad"] = 92.86241_f64.to_radians(), |_| HALF_TURN, Fixed;
     /// Rest angle of joint R17, the right bend at the fin's tip height (Eq. 18) [rad].
-    rest_r17 ["rad"] = 14.59520_f64.to_radians(), Finite, Fixed;
+    rest_r17 ["rad"] = 14.59520_f64.to_radians(), |_| HALF_TURN, Fixed;
     /// Rest angle of joint R21, the apex (Eq. 18) [rad].
-    rest_r21 ["rad"] = 145.08480_f64.to_radians(), Finite, Fixed;
+    rest_r21 ["rad"] = 145.08480_f64.to_radians(), |_| HALF_TURN, Fixed;
     /// Rest angle of joint L1 (Eq. 18) [rad].
-    rest_l1 ["rad"] = 87.13760_f64.to_radians(), Finite, Fixed;
+    rest_l1 ["rad"] = 87.13760_f64.to_radians(), |_| HALF_TURN, Fixed;
     /// Rest angle of joint L17, the left bend at the fin's tip height (Eq. 18) [rad].
-    rest_l17 ["rad"] = -14.59520_f64.to_radians(), Finite, Fixed;
+    rest_l17 ["rad"] = -14.59520_f64.to_radians(), |_| HALF_TURN, Fixed;
     /// Initial fin angle, counter-clockwise from +x (pi/2: along +y, at rest) [rad].
-    theta_start ["rad"] = std::f64::consts::FRAC_PI_2, Finite, Fixed;
+    theta_start ["rad"] = std::f64::consts::FRAC_PI_2, |_| Range::closed(
+        0.0, std::f64::consts::PI, "the fin starts on the film's side of the base line"
+    ), Fixed;
     /// Initial fin angular rate [rad/s].
-    omega_start ["rad/s"] = 0.0, Finite, Fixed;
+    omega_start ["rad/s"] = 0.0, |_| Range::ANY, Fixed;
     /// Baumgarte gain holding the loop closure: the residual decays as exp(-beta t) [1/s].
-    closure_gain ["1/s"] = 20.0, NonNegative, Tunable;
+    closure_gain ["1/s"] = 20.0, |_| NON_NEGATIVE, Tunable;
     /// Largest internal integration step (the fixed step of RK-Gill and RK4) [s].
-    dt as "dt_internal" ["s"] = 1e-3, Positive, Tunable;
+    dt as "dt_internal" ["s"] = 1e-3, |_| POSITIVE, Tunable;
     /// Relative tolerance of the adaptive integrator [1].
-    rtol [""] = 1e-6, Positive, Tunable;
+    rtol [""] = 1e-6, |_| POSITIVE.up_to(1.0, true).because(
+        "a relative error of 1 or more bounds nothing"
+    ), Tunable;
     /// Absolute tolerance of the adaptive integrator (on angles and rates) [1].
-    atol [""] = 1e-9, Positive, Tunable;
+    atol [""] = 1e-9, |_| POSITIVE, Tunable;
 }
+
+/// The range of most parameters: strictly positive, the bound saying it all.
+const POSITIVE: Range = Range::positive("");
+
+/// Zero or positive.
+const NON_NEGATIVE: Range = Range::non_negative("");
+
+/// A rest angle of the film: a joint bent by more than half a turn folds the film.
+const HALF_TURN: Range = Range::closed(
+    -std::f64::consts::PI,
+    std::f64::consts::PI,
+    "a joint bent by more than half a turn folds the film onto itself",
+);
+
+/// Why `fin_length` has an upper end ([`bag::fin_reach`]).
+const FITS_BAG: &str = "the fin, at its start angle theta_start, must end inside the bag's rest shape: its tip (fin_length + fin_half_thickness from the pivot) no farther than the film (contact acts at the film's joints only: a fin reaching past the film would meet nothing there)";
 
 /// A field that was refused, with the value and the reason.
 #[derive(Debug, Clone, PartialEq)]
@@ -285,25 +453,28 @@ impl fmt::Display for ParamError {
 impl std::error::Error for ParamError {}
 
 impl ParamInfo {
-    /// Checks one value against this field's range; the error names the field (by its file
-    /// key) and the value.
+    /// The range the FMU states for this field (its modelDescription's `min` and `max`): the
+    /// field's range at the default values of the others. Most ranges ignore them; the
+    /// exceptions are `fin_length` (the bag it must fit) and `fin_half_thickness`.
+    pub fn declared(&self) -> Range {
+        (self.range)(&Params::default())
+    }
+
+    /// Checks one value against the declared range ([`ParamInfo::declared`]); the error names
+    /// the field (by its file key) and the value. [`Params::validate`] then checks each field
+    /// against its range at the parameters as set.
     pub fn check_value(&self, v: f64) -> Result<(), ParamError> {
-        let reason = if !v.is_finite() {
-            Some("must be finite")
-        } else {
-            match self.check {
-                Check::Positive if v <= 0.0 => Some("must be positive"),
-                Check::NonNegative if v < 0.0 => Some("must not be negative"),
-                _ => None,
-            }
-        };
-        match reason {
-            Some(r) => Err(ParamError {
-                field: self.key.to_string(),
-                value: format!("{v}"),
-                reason: r.to_string(),
-            }),
+        match self.declared().refusal(v, self.unit) {
+            Some(reason) => Err(self.refused(v, reason)),
             None => Ok(()),
+        }
+    }
+
+    fn refused(&self, v: f64, reason: String) -> ParamError {
+        ParamError {
+            field: self.key.to_string(),
+            value: format!("{v}"),
+            reason,
         }
     }
 }
@@ -332,21 +503,14 @@ impl Params {
         }
     }
 
-    /// Checks every field; the first refused one is reported by name and value.
+    /// Checks every field against its range at these parameters; the first refused one is
+    /// reported by name and value.
     pub fn validate(&self) -> Result<(), ParamError> {
         for info in REAL_PARAMS {
-            info.check_value((info.get)(self))?;
-        }
-        // Geometry the rest shape needs: the fin must fit between the base joints.
-        if self.fin_half_thickness >= self.base_half_width {
-            return Err(ParamError {
-                field: "fin_half_thickness".into(),
-                value: format!("{}", self.fin_half_thickness),
-                reason: format!(
-                    "must be smaller than base_half_width ({}): the fin would start inside the film",
-                    self.base_half_width
-                ),
-            });
+            let v = (info.get)(self);
+            if let Some(reason) = (info.range)(self).refusal(v, info.unit) {
+                return Err(info.refused(v, reason));
+            }
         }
         Ok(())
     }
@@ -588,18 +752,112 @@ mod tests {
     }
 
     #[test]
-    fn non_negative_fields_take_zero_and_positive_ones_do_not() {
+    fn every_range_takes_its_ends_as_stated_and_refuses_beyond() {
+        let mut open_ends = 0;
         for info in REAL_PARAMS {
-            let zero = info.check_value(0.0);
-            match info.check {
-                Check::NonNegative => assert!(zero.is_ok(), "{}: {zero:?}", info.key),
-                Check::Positive => assert!(zero.is_err(), "{}", info.key),
-                _ => {}
+            let r = info.declared();
+            assert!(r.contains(info.default), "{}: default outside", info.key);
+            for (end, open, outward) in [(r.min, r.min_open, -1.0), (r.max, r.max_open, 1.0)] {
+                if !end.is_finite() {
+                    continue;
+                }
+                open_ends += usize::from(open);
+                assert_eq!(
+                    info.check_value(end).is_ok(),
+                    !open,
+                    "{} at {end}",
+                    info.key
+                );
+                let beyond = end + outward * (end.abs() * 1e-9).max(1e-300);
+                let e = info.check_value(beyond).unwrap_err();
+                assert!(e.reason.starts_with("must"), "{}: {e}", info.key);
             }
             assert!(info.check_value(f64::NAN).is_err(), "{}", info.key);
+            assert!(info.check_value(f64::INFINITY).is_err(), "{}", info.key);
         }
-        assert!(REAL_PARAMS
-            .iter()
-            .any(|i| matches!(i.check, Check::NonNegative)));
+        assert!(open_ends >= 10, "{open_ends}");
+    }
+
+    #[test]
+    fn requirements_in_words() {
+        let r = Range::positive("");
+        assert_eq!(r.requirement("m"), "must be positive");
+        assert_eq!(r.refusal(0.0, "m").unwrap(), "must be positive");
+        assert_eq!(r.refusal(1e-300, "m"), None);
+        assert_eq!(
+            Range::non_negative("").requirement(""),
+            "must not be negative"
+        );
+        let r = Range::closed(-1.0, 2.5, "why not");
+        assert_eq!(r.requirement("rad"), "must be in [-1, 2.5] rad");
+        assert_eq!(
+            r.refusal(3.0, "rad").unwrap(),
+            "must be in [-1, 2.5] rad: why not"
+        );
+        assert_eq!(r.refusal(2.5, "rad"), None);
+        assert_eq!(r.refusal(-1.0, "rad"), None);
+        assert_eq!(r.refusal(f64::NAN, "rad").unwrap(), "must be finite");
+        let r = Range::positive("").up_to(1.0, true);
+        assert_eq!(r.requirement(""), "must be in (0, 1)");
+        assert_eq!((r.fmi_min(), r.fmi_max()), (Some(0.0), Some(1.0)));
+        assert_eq!((Range::ANY.fmi_min(), Range::ANY.fmi_max()), (None, None));
+        assert_eq!(Range::ANY.requirement("m"), "must be finite");
+        let r = Range {
+            min: 1.0,
+            ..Range::ANY
+        };
+        assert_eq!(r.requirement("s"), "must be > 1 s");
+        let r = Range {
+            min: 1.0,
+            min_open: false,
+            ..Range::ANY
+        };
+        assert_eq!(r.requirement("s"), "must be >= 1 s");
+        let r = Range {
+            max: 2.0,
+            ..Range::ANY
+        };
+        assert_eq!(r.requirement("s"), "must be < 2 s");
+        assert_eq!(r.up_to(2.0, false).requirement("s"), "must be <= 2 s");
+    }
+
+    #[test]
+    fn the_fin_must_fit_the_bag() {
+        let reach = crate::model::bag::fin_reach(&Params::default());
+        let info = param_info("fin_length").unwrap();
+        assert_eq!(info.declared().fmi_max(), Some(reach));
+        for length in [0.1, 0.2, 1.0] {
+            let p = Params {
+                fin_length: length,
+                ..Params::default()
+            };
+            let e = p.validate().unwrap_err();
+            assert_eq!(e.field, "fin_length");
+            assert!(e.reason.contains(&format!("(0, {reach}] m")), "{e}");
+            assert!(e.reason.contains("inside the bag"), "{e}");
+        }
+        // Its range follows the start angle: tilted far, the chapter's fin reaches the side.
+        let tilted = Params {
+            theta_start: 0.3,
+            ..Params::default()
+        };
+        let e = tilted.validate().unwrap_err();
+        assert_eq!(e.field, "fin_length", "{e}");
+        // A bad shape is reported by its own name, not as a fin too long.
+        let e = Params {
+            link_length: 0.0,
+            ..Params::default()
+        }
+        .validate()
+        .unwrap_err();
+        assert_eq!(e.field, "link_length");
+        let e = Params {
+            fin_half_thickness: 0.01,
+            ..Params::default()
+        }
+        .validate()
+        .unwrap_err();
+        assert_eq!(e.field, "fin_half_thickness");
+        assert!(e.reason.contains("(0, 0.01) m"), "{e}");
     }
 }

@@ -1,9 +1,10 @@
 """examples/paper_experiment.py runs headless on a shortened horizon, writes every file it
 promises, and its table equals the CLI's (`lamfin run --all-films`) for the same horizon, to
-the CLI's printed precision."""
+the CLI's printed precision, printed as the CLI prints it and with a legend of its columns."""
 
 import csv
 import importlib.util
+import re
 import subprocess
 from pathlib import Path
 
@@ -37,8 +38,22 @@ def cli_table(t_end):
     return rows
 
 
-def test_example_writes_its_files_and_matches_the_cli(fmu_path, tmp_path):
+def test_scientific_numbers_are_printed_the_rust_way():
+    sci = load_example().sci
+    assert [sci(v) for v in (5.9142e-4, 8.16e-4, 3.0769e-3, -2.5e-12, 1.0, 123456.0)] == [
+        "5.9142e-4", "8.1600e-4", "3.0769e-3", "-2.5000e-12", "1.0000e0", "1.2346e5"]
+    assert sci(1.56e-9, 2) == "1.56e-9"
+    assert [sci(float(v)) for v in ("nan", "inf", "-inf")] == ["NaN", "inf", "-inf"]
+
+
+def shape(word):
+    """A printed number with its digits masked: 5.9142e-4 -> d.dddde-d."""
+    return re.sub(r"\d", "d", word)
+
+
+def test_example_writes_its_files_and_matches_the_cli(fmu_path, tmp_path, capsys):
     load_example().main(["--fmu", fmu_path, "--t-end", "1", "--out", str(tmp_path)])
+    terminal = capsys.readouterr().out.splitlines()
     for name in FILES:
         assert (tmp_path / name).stat().st_size > 500, name
     for name in FILES[:3]:
@@ -61,3 +76,13 @@ def test_example_writes_its_files_and_matches_the_cli(fmu_path, tmp_path):
             exponent = int(printed.split("e")[1]) if "e" in printed else 0
             half_unit = 0.5 * 10.0 ** (exponent - digits)
             assert abs(float(row[name]) * scale - values[col]) <= half_unit * (1 + 1e-9), (name, row[name], printed)
+
+    # The example's table prints its numbers as the CLI's does (5.9142e-4, not 5.9142e-04),
+    # and a legend of its columns under it.
+    table = [line.split() for line in terminal if line.split()[:1] in (["3.14"], ["31.4"], ["314"])]
+    assert len(table) == 3
+    for words, (cli_words, _) in zip(table, cli):
+        assert [shape(w) for w in words[6:8]] == [shape(w) for w in cli_words[6:8]] == ["d.dddde-d"] * 2
+    legend = terminal[-3:-1]  # between the table and the "wrote ..." line
+    assert legend[0].startswith("max, min: fin angle from rest (theta - 90 deg)") and "sat: " in legend[0]
+    assert legend[1].startswith("peak f: ") and "I_F: " in legend[1]

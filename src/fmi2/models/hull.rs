@@ -7,6 +7,7 @@ use super::small::{self, Core, Equations, Small, Spec};
 use super::{push_params, Built, Param};
 use crate::fmi2::instance::Resolved;
 use crate::fmi2::variables::{Deps, ModelInfo, Role, Table, Variable, INPUT, LOCAL, OUTPUT};
+use crate::model::params::Range;
 use std::sync::OnceLock;
 
 /// The model identifier.
@@ -17,7 +18,7 @@ const fn param(
     unit: &'static str,
     description: &'static str,
     start: f64,
-    min_allowed: bool,
+    range: Range,
 ) -> Param {
     Param {
         name,
@@ -25,8 +26,7 @@ const fn param(
         display_unit: None,
         description,
         start,
-        min: Some(0.0),
-        min_allowed,
+        range,
         tunable: true,
     }
 }
@@ -39,21 +39,38 @@ pub const PARAMS: [Param; 5] = [
         "kg",
         "Mass of the body plus its added mass in surge",
         0.4,
-        false,
+        Range::positive("the body's equation divides by it"),
     ),
     param(
         "C_hull",
         "",
         "Drag coefficient of the hull (on its frontal area)",
         0.3,
-        true,
+        Range::non_negative(""),
     ),
-    param("A_hull", "m2", "Frontal area of the hull", 0.004, true),
-    param("rho_w", "kg/m3", "Density of the water", 1000.0, false),
+    param(
+        "A_hull",
+        "m2",
+        "Frontal area of the hull",
+        0.004,
+        Range::non_negative(""),
+    ),
+    param(
+        "rho_w",
+        "kg/m3",
+        "Density of the water",
+        1000.0,
+        Range::positive(""),
+    ),
     Param {
-        min: None,
         tunable: false,
-        ..param("U_start", "m/s", "Swimming speed at the start", 0.0, true)
+        ..param(
+            "U_start",
+            "m/s",
+            "Swimming speed at the start",
+            0.0,
+            Range::ANY,
+        )
     },
 ];
 

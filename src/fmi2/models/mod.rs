@@ -16,11 +16,12 @@ pub mod small;
 
 use super::instance::{FmiError, FmiResult, Resolved};
 use super::variables::{Role, Table, Type, FIXED, TUNABLE};
+use crate::model::params::Range;
 
 /// The identifiers of the FMUs this library serves.
 pub const IDENTIFIERS: [&str; 3] = [fin::MODEL_IDENTIFIER, servo::IDENTIFIER, hull::IDENTIFIER];
 
-/// One parameter of a small model: real, with a lower bound.
+/// One parameter of a small model: real, with its range.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Param {
     /// FMI name.
@@ -33,29 +34,22 @@ pub struct Param {
     pub description: &'static str,
     /// Start value.
     pub start: f64,
-    /// Lower bound (None: any finite value).
-    pub min: Option<f64>,
-    /// Whether the bound itself is allowed.
-    pub min_allowed: bool,
+    /// The values it accepts (its modelDescription's `min` and `max`).
+    pub range: Range,
     /// Whether it may change after initialisation.
     pub tunable: bool,
 }
 
 impl Param {
-    /// Checks a value against the bound (the layer refused non-finite ones).
+    /// Checks a value against the range, as the fin's parameters are checked.
     pub fn check(&self, x: f64) -> FmiResult {
-        let Some(min) = self.min else {
-            return Ok(());
-        };
-        let ok = if self.min_allowed { x >= min } else { x > min };
-        if ok {
-            return Ok(());
+        match self.range.refusal(x, self.unit) {
+            None => Ok(()),
+            Some(reason) => Err(FmiError::error(format!(
+                "{}: {reason} (got {x})",
+                self.name
+            ))),
         }
-        let rel = if self.min_allowed { ">=" } else { ">" };
-        Err(FmiError::error(format!(
-            "{}: must be {rel} {min} (got {x})",
-            self.name
-        )))
     }
 }
 
@@ -63,7 +57,7 @@ impl Param {
 pub fn push_params(t: &mut Table, params: &[Param]) {
     for (k, p) in params.iter().enumerate() {
         let declared = if p.tunable { TUNABLE } else { FIXED };
-        t.push(
+        let vr = t.push(
             p.name,
             p.description.to_string(),
             Role::Param(k),
@@ -72,6 +66,7 @@ pub fn push_params(t: &mut Table, params: &[Param]) {
             (p.unit, p.display_unit),
             Some(p.start),
         );
+        t.bound(vr, p.range);
     }
 }
 
@@ -126,18 +121,32 @@ mod tests {
             display_unit: None,
             description: "",
             start: 1.0,
-            min: Some(0.0),
-            min_allowed: false,
+            range: Range::positive(""),
             tunable: true,
         };
         assert!(p.check(1e-9).is_ok());
-        assert_eq!(p.check(0.0).unwrap_err().message, "M: must be > 0 (got 0)");
+        assert_eq!(
+            p.check(0.0).unwrap_err().message,
+            "M: must be positive (got 0)"
+        );
         let q = Param {
-            min_allowed: true,
+            range: Range::non_negative(""),
             ..p
         };
         assert!(q.check(0.0).is_ok() && q.check(-1e-12).is_err());
-        let any = Param { min: None, ..p };
+        let any = Param {
+            range: Range::ANY,
+            ..p
+        };
         assert!(any.check(-1e300).is_ok());
+        let gait = Param {
+            range: Range::closed(0.0, 1.0, "a share"),
+            unit: "",
+            ..p
+        };
+        assert_eq!(
+            gait.check(1.5).unwrap_err().message,
+            "M: must be in [0, 1]: a share (got 1.5)"
+        );
     }
 }

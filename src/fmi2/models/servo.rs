@@ -8,6 +8,7 @@ use super::small::{self, Core, Equations, Small, Spec};
 use super::{push_params, Built, Param};
 use crate::fmi2::instance::Resolved;
 use crate::fmi2::variables::{Deps, ModelInfo, Role, Table, Type, Variable, INPUT, OUTPUT};
+use crate::model::params::Range;
 use crate::servo::Servo;
 use std::f64::consts::{FRAC_PI_2, PI};
 use std::sync::OnceLock;
@@ -21,7 +22,7 @@ const fn param(
     display_unit: Option<&'static str>,
     description: &'static str,
     start: f64,
-    min: Option<f64>,
+    range: Range,
 ) -> Param {
     Param {
         name,
@@ -29,22 +30,28 @@ const fn param(
         display_unit,
         description,
         start,
-        min,
-        min_allowed: true,
+        range,
         tunable: true,
     }
 }
 
 /// The parameters, in the order of `Role::Param` (the chapter's values).
 pub const PARAMS: [Param; 6] = [
-    param("K_P", "N.m/rad", None, "Proportional gain", 30.0, Some(0.0)),
+    param(
+        "K_P",
+        "N.m/rad",
+        None,
+        "Proportional gain",
+        30.0,
+        Range::non_negative(""),
+    ),
     param(
         "K_D",
         "N.m.s/rad",
         None,
         "Derivative gain on the fin rate",
         0.1,
-        Some(0.0),
+        Range::non_negative(""),
     ),
     param(
         "amplitude",
@@ -52,7 +59,7 @@ pub const PARAMS: [Param; 6] = [
         Some("deg"),
         "Amplitude of the reference",
         PI / 18.0,
-        None,
+        Range::ANY,
     ),
     param(
         "frequency",
@@ -60,7 +67,7 @@ pub const PARAMS: [Param; 6] = [
         None,
         "Frequency of the reference",
         2.0,
-        Some(0.0),
+        Range::non_negative(""),
     ),
     param(
         "theta_center",
@@ -68,7 +75,7 @@ pub const PARAMS: [Param; 6] = [
         Some("deg"),
         "Centre of the reference",
         FRAC_PI_2,
-        None,
+        Range::ANY,
     ),
     param(
         "tau_max",
@@ -76,7 +83,7 @@ pub const PARAMS: [Param; 6] = [
         None,
         "Torque limit: the command is clamped to +-tau_max",
         0.0588,
-        Some(0.0),
+        Range::non_negative(""),
     ),
 ];
 
@@ -229,7 +236,11 @@ mod tests {
         assert_eq!(m.get_real(v("tau_A")).unwrap(), s.torque(0.1, 1.5, 0.3));
         assert_eq!(m.get_real(v("theta_ref")).unwrap(), s.reference(0.1));
         let e = m.set_reals(&[(v("tau_max"), -1.0)], false).unwrap_err();
-        assert!(e.message.contains("tau_max: must be >= 0"), "{}", e.message);
+        assert!(
+            e.message.contains("tau_max: must not be negative"),
+            "{}",
+            e.message
+        );
         assert_eq!(
             m.get_real(v("tau_max")).unwrap(),
             0.0588,

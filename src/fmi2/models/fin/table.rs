@@ -429,7 +429,7 @@ fn push_param(t: &mut Table, i: usize, info: &ParamInfo, start: f64) {
         "dt" | "rtol" | "atol" => format!("{desc} (Co-Simulation only)"),
         _ => desc,
     };
-    t.push(
+    let vr = t.push(
         param_fmi_name(info.name),
         desc,
         Role::Param(i),
@@ -438,6 +438,7 @@ fn push_param(t: &mut Table, i: usize, info: &ParamInfo, start: f64) {
         (info.unit, param_display_unit(info.name)),
         Some(start),
     );
+    t.bound(vr, info.declared());
 }
 
 #[cfg(test)]
