@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Hull" guid="{1c4f606b-766e-0000-911d-733dabce1254}" description="A hull in surge: M dU/dt = thrust - 1/2 rho_w C_hull A_hull U |U|, d distance/dt = U" author="lamfin" version="0.1.0" generationTool="lamfin fmu-build" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Hull" guid="{bdd11d5f-3740-0000-7618-2977d8b112f4}" description="A hull in surge: M dU/dt = thrust - 1/2 rho_w C_hull A_hull U |U|, d distance/dt = U" author="lamfin" version="0.1.0" generationTool="lamfin fmu-build" variableNamingConvention="structured" numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="Hull" needsExecutionTool="false" completedIntegratorStepNotNeeded="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="Hull" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
@@ -21,19 +21,19 @@
   <ModelVariables>
     <!-- index 1 -->
     <ScalarVariable name="M" valueReference="0" description="Mass of the body plus its added mass in surge" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="kg" start="0.4"/>
+      <Real unit="kg" min="0" start="0.4"/>
     </ScalarVariable>
     <!-- index 2 -->
     <ScalarVariable name="C_hull" valueReference="1" description="Drag coefficient of the hull (on its frontal area)" causality="parameter" variability="tunable" initial="exact">
-      <Real start="0.3"/>
+      <Real min="0" start="0.3"/>
     </ScalarVariable>
     <!-- index 3 -->
     <ScalarVariable name="A_hull" valueReference="2" description="Frontal area of the hull" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="m2" start="0.004"/>
+      <Real unit="m2" min="0" start="0.004"/>
     </ScalarVariable>
     <!-- index 4 -->
     <ScalarVariable name="rho_w" valueReference="3" description="Density of the water" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="kg/m3" start="1000"/>
+      <Real unit="kg/m3" min="0" start="1000"/>
     </ScalarVariable>
     <!-- index 5 -->
     <ScalarVariable name="U_start" valueReference="4" description="Swimming speed at the start" causality="parameter" variability="fixed" initial="exact">

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Servo" guid="{82ac8b70-1c02-0000-d09d-8ad4c705821c}" description="The chapter's PD servo: tau_A = clamp(K_P (theta_ref - theta) - K_D omega, +-tau_max), theta_ref = theta_center - amplitude sin(2 pi frequency t)" author="lamfin" version="0.1.0" generationTool="lamfin fmu-build" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Servo" guid="{78fbede4-a13b-0000-0c62-0396a176ef18}" description="The chapter's PD servo: tau_A = clamp(K_P (theta_ref - theta) - K_D omega, +-tau_max), theta_ref = theta_center - amplitude sin(2 pi frequency t)" author="lamfin" version="0.1.0" generationTool="lamfin fmu-build" variableNamingConvention="structured" numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="Servo" needsExecutionTool="false" completedIntegratorStepNotNeeded="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="Servo" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
@@ -23,11 +23,11 @@
   <ModelVariables>
     <!-- index 1 -->
     <ScalarVariable name="K_P" valueReference="0" description="Proportional gain" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="N.m/rad" start="30"/>
+      <Real unit="N.m/rad" min="0" start="30"/>
     </ScalarVariable>
     <!-- index 2 -->
     <ScalarVariable name="K_D" valueReference="1" description="Derivative gain on the fin rate" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="N.m.s/rad" start="0.1"/>
+      <Real unit="N.m.s/rad" min="0" start="0.1"/>
     </ScalarVariable>
     <!-- index 3 -->
     <ScalarVariable name="amplitude" valueReference="2" description="Amplitude of the reference" causality="parameter" variability="tunable" initial="exact">
@@ -35,7 +35,7 @@
     </ScalarVariable>
     <!-- index 4 -->
     <ScalarVariable name="frequency" valueReference="3" description="Frequency of the reference" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="Hz" start="2"/>
+      <Real unit="Hz" min="0" start="2"/>
     </ScalarVariable>
     <!-- index 5 -->
     <ScalarVariable name="theta_center" valueReference="4" description="Centre of the reference" causality="parameter" variability="tunable" initial="exact">
@@ -43,7 +43,7 @@
     </ScalarVariable>
     <!-- index 6 -->
     <ScalarVariable name="tau_max" valueReference="5" description="Torque limit: the command is clamped to +-tau_max" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="N.m" start="0.0588"/>
+      <Real unit="N.m" min="0" start="0.0588"/>
     </ScalarVariable>
     <!-- index 7 -->
     <ScalarVariable name="theta" valueReference="6" description="Fin angle, counter-clockwise from +x" causality="input" variability="continuous">

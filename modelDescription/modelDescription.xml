@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="LaminatedFin" guid="{c259615b-24ff-0001-2ee0-7c97bb1a4f7d}" description="Laminated fin robot: a rigid fin on a motor joint inside a closed loop of 40 massless film links (refinement m = 1), penalty contact, one-sided drag, enclosed-fluid inertia" author="lamfin" version="0.1.0" generationTool="lamfin fmu-build" variableNamingConvention="structured" numberOfEventIndicators="41">
+<fmiModelDescription fmiVersion="2.0" modelName="LaminatedFin" guid="{8cfbdf65-d387-0001-bbe6-679ad33c0e89}" description="Laminated fin robot: a rigid fin on a motor joint inside a closed loop of 40 massless film links (refinement m = 1), penalty contact, one-sided drag, enclosed-fluid inertia" author="lamfin" version="0.1.0" generationTool="lamfin fmu-build" variableNamingConvention="structured" numberOfEventIndicators="41">
   <ModelExchange modelIdentifier="LaminatedFin" needsExecutionTool="false" completedIntegratorStepNotNeeded="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="LaminatedFin" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
@@ -45,83 +45,83 @@
   <ModelVariables>
     <!-- index 1 -->
     <ScalarVariable name="inertia_fin" valueReference="0" description="Moment of inertia of the rigid fin about its pivot, I_R" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="kg.m2" start="0.0004033"/>
+      <Real unit="kg.m2" min="0" start="0.0004033"/>
     </ScalarVariable>
     <!-- index 2 -->
     <ScalarVariable name="fin_length" valueReference="1" description="Length of the fin plate from the pivot to the start of its round tip cap, L_fin" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="m" start="0.08"/>
+      <Real unit="m" min="0" max="0.09797858921465329" start="0.08"/>
     </ScalarVariable>
     <!-- index 3 -->
     <ScalarVariable name="fin_half_thickness" valueReference="2" description="Half-thickness of the fin plate, h (also the tip cap's radius)" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="m" start="0.001"/>
+      <Real unit="m" min="0" max="0.01" start="0.001"/>
     </ScalarVariable>
     <!-- index 4 -->
     <ScalarVariable name="base_half_width" valueReference="3" description="Half the distance between the film's fixed base joints, a: R1 at (+a, 0), L1 at (-a, 0)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.01"/>
+      <Real unit="m" min="0" start="0.01"/>
     </ScalarVariable>
     <!-- index 5 -->
     <ScalarVariable name="link_length" valueReference="4" description="Length of one film link of the chapter's film (refinement m divides it), l" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.005"/>
+      <Real unit="m" min="0" start="0.005"/>
     </ScalarVariable>
     <!-- index 6 -->
     <ScalarVariable name="depth" valueReference="5" description="Depth of fin and film out of the plane, d" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="m" start="0.1"/>
+      <Real unit="m" min="0" start="0.1"/>
     </ScalarVariable>
     <!-- index 7 -->
     <ScalarVariable name="EI" valueReference="6" description="Flexural rigidity of the film, EI; joint stiffness k = 2 EI / l (3.14 gf cm^2)" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="N.m2" displayUnit="gf.cm2" start="3.0792881000000003e-6"/>
+      <Real unit="N.m2" displayUnit="gf.cm2" min="0" start="3.0792881000000003e-6"/>
     </ScalarVariable>
     <!-- index 8 -->
     <ScalarVariable name="joint_damping" valueReference="7" description="Damping of one film joint of the chapter's 5 mm link, b" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="N.m.s/rad" start="0.004"/>
+      <Real unit="N.m.s/rad" min="0" start="0.004"/>
     </ScalarVariable>
     <!-- index 9 -->
     <ScalarVariable name="contact_stiffness" valueReference="8" description="Penalty stiffness of one fin-joint contact of the chapter's film, K_p" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="N/m" start="300"/>
+      <Real unit="N/m" min="0" start="300"/>
     </ScalarVariable>
     <!-- index 10 -->
     <ScalarVariable name="contact_damping" valueReference="9" description="Penalty damping of one fin-joint contact of the chapter's film, B_p" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="N.s/m" start="0.1"/>
+      <Real unit="N.s/m" min="0" start="0.1"/>
     </ScalarVariable>
     <!-- index 11 -->
     <ScalarVariable name="fluid_density" valueReference="10" description="Density of the enclosed insulating fluid (Fluorinert FC-3283), rho" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="kg/m3" start="1830"/>
+      <Real unit="kg/m3" min="0" start="1830"/>
     </ScalarVariable>
     <!-- index 12 -->
     <ScalarVariable name="water_density" valueReference="11" description="Density of the surrounding water, rho_w" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="kg/m3" start="1000"/>
+      <Real unit="kg/m3" min="0" start="1000"/>
     </ScalarVariable>
     <!-- index 13 -->
     <ScalarVariable name="drag_coefficient" valueReference="12" description="Drag coefficient of a film link moving outward, C_d" causality="parameter" variability="tunable" initial="exact">
-      <Real start="1.3"/>
+      <Real min="0" start="1.3"/>
     </ScalarVariable>
     <!-- index 14 -->
     <ScalarVariable name="tau_max" valueReference="13" description="Actuator torque limit: the applied torque is the input clamped to +-tau_max" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="N.m" start="0.0588"/>
+      <Real unit="N.m" min="0" start="0.0588"/>
     </ScalarVariable>
     <!-- index 15 -->
     <ScalarVariable name="rest_r1" valueReference="14" description="Rest angle of joint R1 (Eq. 18), also its initial angle" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" start="1.6207548058369075"/>
+      <Real unit="rad" displayUnit="deg" min="-3.141592653589793" max="3.141592653589793" start="1.6207548058369075"/>
     </ScalarVariable>
     <!-- index 16 -->
     <ScalarVariable name="rest_r17" valueReference="15" description="Rest angle of joint R17, the right bend at the fin's tip height (Eq. 18)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" start="0.2547342949870764"/>
+      <Real unit="rad" displayUnit="deg" min="-3.141592653589793" max="3.141592653589793" start="0.2547342949870764"/>
     </ScalarVariable>
     <!-- index 17 -->
     <ScalarVariable name="rest_r21" valueReference="16" description="Rest angle of joint R21, the apex (Eq. 18)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" start="2.532207454597469"/>
+      <Real unit="rad" displayUnit="deg" min="-3.141592653589793" max="3.141592653589793" start="2.532207454597469"/>
     </ScalarVariable>
     <!-- index 18 -->
     <ScalarVariable name="rest_l1" valueReference="17" description="Rest angle of joint L1 (Eq. 18)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" start="1.520838022285811"/>
+      <Real unit="rad" displayUnit="deg" min="-3.141592653589793" max="3.141592653589793" start="1.520838022285811"/>
     </ScalarVariable>
     <!-- index 19 -->
     <ScalarVariable name="rest_l17" valueReference="18" description="Rest angle of joint L17, the left bend at the fin's tip height (Eq. 18)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" start="-0.2547342949870764"/>
+      <Real unit="rad" displayUnit="deg" min="-3.141592653589793" max="3.141592653589793" start="-0.2547342949870764"/>
     </ScalarVariable>
     <!-- index 20 -->
     <ScalarVariable name="theta_start" valueReference="19" description="Initial fin angle, counter-clockwise from +x (pi/2: along +y, at rest)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" start="1.5707963267948966"/>
+      <Real unit="rad" displayUnit="deg" min="0" max="3.141592653589793" start="1.5707963267948966"/>
     </ScalarVariable>
     <!-- index 21 -->
     <ScalarVariable name="omega_start" valueReference="20" description="Initial fin angular rate" causality="parameter" variability="fixed" initial="exact">
@@ -129,19 +129,19 @@
     </ScalarVariable>
     <!-- index 22 -->
     <ScalarVariable name="closure_gain" valueReference="21" description="Baumgarte gain holding the loop closure: the residual decays as exp(-beta t)" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="1/s" start="20"/>
+      <Real unit="1/s" min="0" start="20"/>
     </ScalarVariable>
     <!-- index 23 -->
     <ScalarVariable name="dt_internal" valueReference="22" description="Largest internal integration step (the fixed step of RK-Gill and RK4) (Co-Simulation only)" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="s" start="0.001"/>
+      <Real unit="s" min="0" start="0.001"/>
     </ScalarVariable>
     <!-- index 24 -->
     <ScalarVariable name="rtol" valueReference="23" description="Relative tolerance of the adaptive integrator (Co-Simulation only)" causality="parameter" variability="tunable" initial="exact">
-      <Real start="1e-6"/>
+      <Real min="0" max="1" start="1e-6"/>
     </ScalarVariable>
     <!-- index 25 -->
     <ScalarVariable name="atol" valueReference="24" description="Absolute tolerance of the adaptive integrator (on angles and rates) (Co-Simulation only)" causality="parameter" variability="tunable" initial="exact">
-      <Real start="1e-9"/>
+      <Real min="0" start="1e-9"/>
     </ScalarVariable>
     <!-- index 26 -->
     <ScalarVariable name="integrator" valueReference="25" description="Integrator of the Co-Simulation interface (unused in Model Exchange)" causality="parameter" variability="tunable" initial="exact">

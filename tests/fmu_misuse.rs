@@ -392,7 +392,21 @@ fn non_finite_and_out_of_range_values_are_refused_with_the_reason() {
         ("link_length", 0.0, "must be positive"),
         ("fluid_density", -1.0, "must not be negative"),
         ("dt_internal", 0.0, "must be positive"),
-        ("rtol", -1e-6, "must be positive"),
+        ("rtol", -1e-6, "must be in (0, 1)"),
+        (
+            "rtol",
+            1.0,
+            "must be in (0, 1): a relative error of 1 or more",
+        ),
+        (
+            "fin_half_thickness",
+            0.01,
+            "must be in (0, 0.01) m: the fin must fit",
+        ),
+        ("rest_r21", 3.2, "must be in [-3.14159"),
+        ("theta_start", -0.1, "must be in [0, 3.14159"),
+        ("fin_length", 0.2, "must be in (0, 0.0979"),
+        ("fin_length", 1.0, "inside the bag"),
     ] {
         refused(&i, i.set1(name, v), &["fmi2SetReal", name, why]);
         assert_eq!(i.reset(), OK);
@@ -404,17 +418,42 @@ fn non_finite_and_out_of_range_values_are_refused_with_the_reason() {
     assert_eq!(i.setup(), OK);
     assert_eq!(i.enter_init(), OK);
     assert_eq!(i.get1("tau_A"), Ok(0.0));
-    // Each value valid alone, the pair not: refused at fmi2ExitInitializationMode.
-    assert_eq!(i.set1("fin_half_thickness", 0.02), OK);
+    // Each value valid alone (in its declared range), the pair not: refused at
+    // fmi2ExitInitializationMode, by the range at the values set.
+    assert_eq!(i.set1("base_half_width", 0.005), OK);
+    assert_eq!(i.set1("fin_half_thickness", 0.006), OK);
     refused(
         &i,
         i.exit_init(),
         &[
             "fmi2ExitInitializationMode",
             "fin_half_thickness",
-            "must be smaller than base_half_width",
+            "must be in (0, 0.005) m: the fin must fit between the base joints",
         ],
     );
+    assert_eq!(i.reset(), OK);
+    // The chapter's fin started 17 degrees off its rest angle reaches past the bag's side.
+    assert_eq!(i.setup(), OK);
+    assert_eq!(i.enter_init(), OK);
+    assert_eq!(i.set1("theta_start", 1.27), OK);
+    refused(
+        &i,
+        i.exit_init(),
+        &[
+            "fmi2ExitInitializationMode",
+            "fin_length",
+            "= 0.08: must be in (0, 0.0",
+            "theta_start",
+        ],
+    );
+    assert_eq!(i.reset(), OK);
+    // After initialisation, a tunable change is checked against the parameters in force and
+    // reverted if refused: a fin long enough for the bag upright but not 17 degrees off.
+    assert_eq!(i.setup(), OK);
+    assert_eq!(i.enter_init(), OK);
+    assert_eq!(i.exit_init(), OK);
+    assert_eq!(i.set1("fin_length", 0.09), OK);
+    assert_eq!(i.get1("fin_length"), Ok(0.09));
     assert_eq!(i.reset(), OK);
     // A rest angle far from Eq. 18's: in range alone, but the film's loop cannot close.
     let rest = i.t.by_name("rest_r1").unwrap().start.unwrap();

@@ -126,3 +126,78 @@ fn derivatives_point_at_states_and_every_unit_is_defined() {
     let factor: f64 = gf.split('"').next().unwrap().parse().unwrap();
     assert!((factor * 9.80665e-7 - 1.0).abs() < 1e-15, "{factor}");
 }
+
+/// The attribute `attr` of the ScalarVariable named `name`, if it has it.
+fn attr_of<'a>(xml: &'a str, name: &str, attr: &str) -> Option<&'a str> {
+    let start = xml.find(&format!("<ScalarVariable name=\"{name}\""))?;
+    let block = &xml[start..];
+    let block = &block[..block.find("</ScalarVariable>").unwrap()];
+    attrs(block, attr).first().copied()
+}
+
+/// Every parameter carries the `min` and `max` its table states (closed ends: an open end is
+/// written as its value), and no other variable has any.
+#[test]
+fn every_parameter_carries_the_range_its_table_states() {
+    use lamfin::fmi2::models::fin::table::param_fmi_name;
+    use lamfin::fmi2::models::{hull, servo};
+    use lamfin::model::REAL_PARAMS;
+    let fin = Table::new(1);
+    let xml = render(&fin);
+    let number = |s: Option<&str>| s.map(|s| s.parse::<f64>().unwrap());
+    for info in REAL_PARAMS {
+        let name = param_fmi_name(info.name);
+        let r = info.declared();
+        assert_eq!(
+            number(attr_of(&xml, name, "min")),
+            r.fmi_min(),
+            "{name} min"
+        );
+        assert_eq!(
+            number(attr_of(&xml, name, "max")),
+            r.fmi_max(),
+            "{name} max"
+        );
+    }
+    // The ranges that matter to a designer, as stated.
+    assert_eq!(number(attr_of(&xml, "EI", "min")), Some(0.0));
+    let reach = lamfin::model::bag::fin_reach(&Params::default());
+    assert_eq!(number(attr_of(&xml, "fin_length", "max")), Some(reach));
+    assert!((0.0979..0.0980).contains(&reach), "{reach}");
+    assert_eq!(
+        number(attr_of(&xml, "theta_start", "max")),
+        Some(std::f64::consts::PI)
+    );
+    assert_eq!(attr_of(&xml, "omega_start", "min"), None);
+    for (b, params) in [
+        (servo::table(), &servo::PARAMS[..]),
+        (hull::table(), &hull::PARAMS[..]),
+    ] {
+        let xml = render(&b.table);
+        for p in params {
+            assert_eq!(
+                number(attr_of(&xml, p.name, "min")),
+                p.range.fmi_min(),
+                "{}",
+                p.name
+            );
+            assert_eq!(
+                number(attr_of(&xml, p.name, "max")),
+                p.range.fmi_max(),
+                "{}",
+                p.name
+            );
+        }
+        assert_eq!(
+            xml.matches(" min=\"").count(),
+            params
+                .iter()
+                .filter(|p| p.range.fmi_min().is_some())
+                .count()
+        );
+    }
+    let bounded = REAL_PARAMS
+        .iter()
+        .filter(|i| i.declared().fmi_min().is_some());
+    assert_eq!(xml.matches(" min=\"").count(), bounded.count());
+}

@@ -15,6 +15,7 @@ use super::film::{film_kinematics, project_closure, FilmLayout, Kinematics};
 use super::params::{param_info, Params};
 use super::state::PROJECTION_TOL;
 use super::vec2::{cross, sub, unit, V2};
+use crate::integrate::simulator::CLOSURE_LIMIT;
 
 /// The parameters the rest shape and the fin's start are made of (besides `fin_length`).
 const SHAPE: [&str; 9] = [
@@ -29,26 +30,32 @@ const SHAPE: [&str; 9] = [
     "theta_start",
 ];
 
-/// The film's rest shape at refinement 1: R1, R2, ..., the apex R21, then L20, ..., L1 [m].
-pub fn rest_polygon(p: &Params) -> Vec<V2> {
+/// The film's rest shape at refinement 1: R1, R2, ..., the apex R21, then L20, ..., L1 [m];
+/// None if the rest angles give no closed loop (the simulator then refuses them, past its
+/// [`CLOSURE_LIMIT`]).
+pub fn rest_polygon(p: &Params) -> Option<Vec<V2>> {
     let film = FilmLayout::new(p, 1);
     let mut q = film.rest.clone();
-    project_closure(&film, &mut q, PROJECTION_TOL);
+    let residual = project_closure(&film, &mut q, PROJECTION_TOL);
+    if residual.is_nan() || residual > CLOSURE_LIMIT {
+        return None;
+    }
     let mut kin = Kinematics::new(&film);
     film_kinematics(&film, &q, &mut kin);
     let n = film.n;
     let mut points: Vec<V2> = kin.right[..=n].to_vec();
     points.extend(kin.left[..n].iter().rev());
-    points
+    Some(points)
 }
 
 /// The largest `fin_length` at which the fin's tip, at its start angle `theta_start`, is inside
 /// the bag's rest shape: the distance from the pivot to the film along the fin, less the tip
 /// cap's radius `fin_half_thickness` [m].
 ///
-/// `+inf` when a parameter the shape is made of is itself out of its range (that parameter's
-/// own check then says so, so that a bad `link_length` is not reported as a fin too long), or
-/// when the fin's line meets no link (it cannot, from the base line between the base joints).
+/// `+inf` when a parameter the shape is made of is itself out of its range or the rest angles
+/// close no loop (that parameter's own check, or the simulator's closure check, then says so:
+/// a bad `link_length` is not reported as a fin too long), or when the fin's line meets no
+/// link (it cannot, from the base line between the base joints).
 pub fn fin_reach(p: &Params) -> f64 {
     let shape_is_valid = SHAPE.iter().all(|name| {
         let info = param_info(name).expect("a parameter of the table");
@@ -57,8 +64,11 @@ pub fn fin_reach(p: &Params) -> f64 {
     if !shape_is_valid {
         return f64::INFINITY;
     }
+    let Some(polygon) = rest_polygon(p) else {
+        return f64::INFINITY;
+    };
     let e = unit(p.theta_start);
-    let film = rest_polygon(p)
+    let film = polygon
         .windows(2)
         .filter_map(|link| ray_hit(e, link[0], link[1]))
         .fold(f64::INFINITY, f64::min);
@@ -100,7 +110,7 @@ mod tests {
     #[test]
     fn the_rest_polygon_is_the_closed_chapter_film() {
         let p = Params::default();
-        let poly = rest_polygon(&p);
+        let poly = rest_polygon(&p).unwrap();
         assert_eq!(poly.len(), 41);
         assert_eq!(poly[0], [p.base_half_width, 0.0]);
         assert_eq!(poly[40], [-p.base_half_width, 0.0]);
@@ -116,7 +126,7 @@ mod tests {
     fn the_chapter_fin_fits_and_reaches_to_the_apex() {
         let p = Params::default();
         let reach = fin_reach(&p);
-        let apex = rest_polygon(&p)[20];
+        let apex = rest_polygon(&p).unwrap()[20];
         // The apex sits 2e-9 m off the axis (the projection's correction), beside links as
         // steep as 72 degrees: the fin's line meets one of them some 6e-9 m under the apex.
         assert!(apex[0].abs() < 1e-8, "{apex:?}");
@@ -171,6 +181,10 @@ mod tests {
             },
             Params {
                 fin_half_thickness: 0.02,
+                ..p.clone()
+            },
+            Params {
+                rest_r1: 1.85 * p.rest_r1,
                 ..p.clone()
             },
         ] {
