@@ -9,8 +9,8 @@ loop the design sweeps use). Writes, into --out (out/paper):
   fig10_tracking.png   desired and actual fin angle against time, and below them the tracking
                        error (actual - desired), for each film
   fig11_torque.png     actuator torque against time, with the limits
-  fig9_film.png        the film outline and the fin at eight instants of the last cycle,
-                       coloured by time (colour bar)
+  fig9_film.png        the film outline (lines) and the fin (bars) at eight instants of the
+                       last cycle, coloured by time (colour bar; a legend tells them apart)
   cycle.gif            the softest film through the last cycle
   figures.csv          amplitude, tracking error, saturation, peak contact force, I_F range
 
@@ -33,6 +33,8 @@ import numpy as np  # noqa: E402
 from matplotlib.animation import FuncAnimation, PillowWriter  # noqa: E402
 from matplotlib.cm import ScalarMappable  # noqa: E402
 from matplotlib.colors import BoundaryNorm, ListedColormap  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
+from matplotlib.patches import Patch  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "python"))
@@ -53,6 +55,15 @@ COLUMNS = [
     ("I_F_min", "kg.m2"),
     ("I_F_max", "kg.m2"),
 ]
+
+
+def sci(value, digits=4):
+    """A number in scientific notation as Rust's `{:.4e}` prints it (the library's table):
+    `digits` decimals, then the exponent without "+" or leading zeros, e.g. 5.9142e-4."""
+    if not math.isfinite(value):
+        return "NaN" if math.isnan(value) else ("inf" if value > 0 else "-inf")
+    mantissa, exponent = f"{value:.{digits}e}".split("e")
+    return f"{mantissa}e{int(exponent)}"
 
 
 def run_film(unpacked, ei_gfcm2, t_end, step):
@@ -179,6 +190,10 @@ def plot_film(runs, path):
         ax.set_title(film_title(ei), fontsize=10)
         ax.grid(alpha=0.3)
     axes[0].set_ylabel(Y_LABEL)
+    key = [Line2D([], [], color="0.3", lw=1, label="film outline (line)"),
+           Patch(color="0.3", alpha=0.6, label="fin plate (bar), pivot at the origin")]
+    fig.legend(handles=key, loc="outside lower center", ncols=2, fontsize=9,
+               title="colour: the instant's time (colour bar)", title_fontsize=9)
     # A discrete colour bar: one band per instant, labelled with its time.
     times = t[picks]
     eighth = (t[cycle[-1]] - t[cycle[0]]) / 8
@@ -252,8 +267,12 @@ def main(argv=None):
         print(
             f"{r['EI_gfcm2']:>7g} {r['amplitude_max_deg']:>8.3f} {r['amplitude_min_deg']:>8.3f} "
             f"{r['rms_tracking_error_deg']:>8.4f} {100 * r['saturation_fraction']:>6.2f} "
-            f"{r['peak_contact_force']:>8.4f} {r['I_F_min']:>10.4e} {r['I_F_max']:>10.4e}"
+            f"{r['peak_contact_force']:>8.4f} {sci(r['I_F_min']):>10} {sci(r['I_F_max']):>10}"
         )
+    print("max, min: fin angle from rest (theta - 90 deg), extremes; RMS err: tracking error; "
+          "sat: samples at the torque limit")
+    print("peak f: largest contact force on one film joint; I_F: inertia of the fluid the film encloses, "
+          "carried by the fin")
     print(f"wrote {out}/: fig9_film.png fig10_tracking.png fig11_torque.png cycle.gif figures.csv")
 
 

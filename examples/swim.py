@@ -8,7 +8,8 @@ next) by lamfin_sweep.swim, the master the sweep's --swim mode uses (docs/swim.m
 is not fmpy.ssp's).
 
 Prints the steady speed, mean thrust, mean actuator power, propulsive efficiency and cost of
-transport, and writes into --out (out/swim):
+transport (the last stroke cycle's means, to 4 significant figures; a run not steady by --t-end
+calls its speed the last-cycle mean speed), and writes into --out (out/swim):
 
   swim.png     swimming speed, thrust (with the hull's drag) and efficiency against time
   cycles.csv   the means of every stroke cycle: end time, U, thrust, hull drag, P_actuator,
@@ -57,26 +58,49 @@ def parser():
     return p
 
 
-def report(system, run, params):
+def sig(x):
+    """A figure to 4 significant figures, trailing zeros kept: 2.100, 12.89, 0.03300."""
+    return f"{x:#.4g}"
+
+
+def film_and_fin(system, params):
+    """(EI [gf cm2], fin length [mm]) of the run: the case's values over the parameter set's."""
     values = {**system.structure.parameters, **swim.resolve(params, system)}
+    return values[("fin", "EI")] / GF_CM2, values[("fin", "fin_length")] * 1e3
+
+
+def report(system, run, params):
+    ei, fin_mm = film_and_fin(system, params)
     f, h = run.figures, run.hull
     last = {k: v[-1] for k, v in run.cycles.items()}
     state = (f"steady after {run.t_steady:g} s ({len(run.cycles['U'])} cycles)" if run.steady
              else f"NOT steady by {run.t_steady:g} s: the figures are those of the last cycle")
+    speed = "steady swimming speed U" if run.steady else "last-cycle mean speed U"
     lines = [
-        f"film EI {values[('fin', 'EI')] / GF_CM2:g} gf cm2, fin {values[('fin', 'fin_length')] * 1e3:g} mm; "
+        f"film EI {ei:g} gf cm2, fin {fin_mm:g} mm; "
         f"hull M {h['M']:g} kg, C_hull {h['C_hull']:g}, A_hull {h['A_hull'] * 1e4:g} cm2, rho_w {h['rho_w']:g} kg/m3, "
         f"U_start {h['U_start']:g} m/s",
         state,
-        f"steady swimming speed U    {f['steady_speed'] * 1e3:10.4g} mm/s   ({f['steady_speed'] / values[('fin', 'fin_length')]:.3g} fin lengths/s)",
-        f"mean thrust T              {f['mean_thrust'] * 1e3:10.4g} mN     (hull drag 1/2 rho C A U|U|: {last['drag'] * 1e3:.4g} mN)",
-        f"mean actuator power P      {f['mean_power'] * 1e3:10.4g} mW",
-        f"propulsive efficiency      {f['efficiency'] * 100:10.4g} %      mean(U T) / mean(P) = "
-        f"{last['P_thrust'] * 1e3:.4g} mW / {last['P_actuator'] * 1e3:.4g} mW",
-        f"cost of transport          {f['cost_of_transport']:10.4g}        mean(P) / (M g U), M = {h['M']:g} kg",
-        f"distance swum              {run.series['hull.distance'][-1]:10.4g} m",
+        f"{speed:<27}{sig(f['steady_speed'] * 1e3):>10} mm/s   ({sig(f['steady_speed'] * 1e3 / fin_mm)} fin lengths/s)",
+        f"mean thrust T              {sig(f['mean_thrust'] * 1e3):>10} mN     (hull drag 1/2 rho C A U|U|: "
+        f"{sig(last['drag'] * 1e3)} mN)",
+        f"mean actuator power P      {sig(f['mean_power'] * 1e3):>10} mW",
+        f"propulsive efficiency      {sig(f['efficiency'] * 100):>10} %      mean(U T) / mean(P) = "
+        f"{sig(last['P_thrust'] * 1e3)} mW / {sig(last['P_actuator'] * 1e3)} mW",
+        f"cost of transport          {sig(f['cost_of_transport']):>10}        mean(P) / (M g U), M = {h['M']:g} kg",
+        f"distance swum              {sig(run.series['hull.distance'][-1]):>10} m",
     ]
     return "\n".join(lines)
+
+
+def title(system, run, params):
+    """The plot's title: the film and the fin, then the figures (the last cycle's means)."""
+    ei, fin_mm = film_and_fin(system, params)
+    f = run.figures
+    state = "steady" if run.steady else f"not steady by {run.t_steady:g} s, last cycle"
+    return (f"swimming robot from rest, film EI {ei:g} gf cm², fin {fin_mm:g} mm\n"
+            f"{state}: U = {sig(f['steady_speed'] * 1e3)} mm/s, T = {sig(f['mean_thrust'] * 1e3)} mN, "
+            f"P = {sig(f['mean_power'] * 1e3)} mW, efficiency {sig(f['efficiency'] * 100)} %")
 
 
 def write_cycles(run, path):
@@ -135,11 +159,7 @@ def main(argv=None):
     write_cycles(run, out / "cycles.csv")
     print(f"table: {out / 'cycles.csv'}")
     if not args.no_plot:
-        f = run.figures
-        title = (f"swimming robot from rest: U = {f['steady_speed'] * 1e3:.3g} mm/s, T = {f['mean_thrust'] * 1e3:.3g} mN, "
-                 f"P = {f['mean_power'] * 1e3:.3g} mW, efficiency {f['efficiency'] * 100:.3g} %"
-                 + ("" if run.steady else " (not steady)"))
-        plot(run, title, out / "swim.png")
+        plot(run, title(system, run, params), out / "swim.png")
         print(f"plot: {out / 'swim.png'}")
     return 0
 

@@ -6,7 +6,9 @@
 # Arguments go to examples/swim.py: e.g. --set EI_gfcm2=314, --t-end 5 (see --help).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cargo run --release -q -p fmu-build >/dev/null  # its listing of the .fmu files; errors still show
+# Its stdout (the listing of the .fmu files) is dropped. CARGO_TERM_QUIET, which the cargo builds
+# that fmu-build runs inherit, drops their "Finished" lines; errors and warnings still show.
+CARGO_TERM_QUIET=true cargo run --release -q -p fmu-build >/dev/null
 PY="${PYTHON:-python3}"
 if [ ! -x venv/bin/python ]; then
     "$PY" -m venv venv

@@ -35,6 +35,8 @@ again, the failed ones included (see --retry-failed and --fresh).
 through the swimming speed) run until it swims steadily; names also take the hull's M, C_hull,
 A_hull, rho_w (the water, also the fin's), U_start, any component.parameter, and amplitude_deg;
 the default is EI_gfcm2 3.14, 31.4, 314 x fin_length 0.07, 0.08, 0.09 (docs/swim.md).
+sweep.csv: a row per case; a column with a unit has it in its heading (fin_length [m],
+mean_thrust [N], efficiency [1]: a fraction); the printed table gives its units under its names.
 """
 
 
@@ -137,12 +139,14 @@ def reason(message, width=REASON_WIDTH):
 
 
 def summary(outcome, names, figures=FIGURES):
-    """The table in short, for the terminal; a failed case's row ends in its reason."""
+    """The table in short, for the terminal: a line of column names, a line of their units (the
+    table's), then a line per case. When some case failed, a column of reasons ends the table."""
     head = [*names, "status", *figures]
-    lines = ["  ".join(f"{h:>14}" for h in head) + "  reason"]
+    widths = [max(14, len(h)) for h in head]
+    lines = ["  ".join(f"{h:>{w}}" for h, w in zip(head, widths)) + ("  reason" if outcome.failed else ""),
+             "  ".join(f"{outcome.units.get(h, ''):>{w}}" for h, w in zip(head, widths)).rstrip()]
     for r in outcome.rows:
-        cells = [f"{r[n]:14.6g}" for n in names] + [f"{r['status']:>14}"]
-        cells += [f"{r[f]:14.6g}" for f in figures]
+        cells = [f"{r[h]:>{w}}" if h == "status" else f"{r[h]:{w}.6g}" for h, w in zip(head, widths)]
         if r["status"] != "ok":
             cells.append(reason(r["message"]))
         lines.append("  ".join(cells))

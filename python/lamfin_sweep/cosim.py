@@ -26,6 +26,9 @@ SERVO_DEFAULTS = {"K_P": 30.0, "K_D": 0.1, "amplitude_deg": 10.0, "frequency": 2
 # Names a case may use instead of an FMU parameter: name -> (FMU parameter, factor).
 ALIASES = {"EI_gfcm2": ("EI", GF_CM2)}
 
+# The units of the names that are not FMU parameters (an FMU parameter's is the FMU's).
+UNITS = {"K_P": "N.m/rad", "K_D": "N.m.s/rad", "amplitude_deg": "deg", "frequency": "Hz", "EI_gfcm2": "gf.cm2"}
+
 FIGURES = {
     "mean_thrust": "N",
     "mean_power": "W",
@@ -60,6 +63,11 @@ def check_names(names, variables):
     for alias, (target, _) in ALIASES.items():
         if alias in names and target in names:
             raise ValueError(f"{alias} and {target} name the same parameter; give one of them")
+
+
+def unit(name, variables):
+    """The unit of a case's name (a checked one), "" if it has none."""
+    return UNITS[name] if name in UNITS else variables.unit(name)
 
 
 def check_case(params, t_end, step, _variables):

@@ -55,7 +55,7 @@ class FmuFile:
 
 
 class Variables:
-    """The FMU's variables by name: value reference, type and causality."""
+    """The FMU's variables by name: value reference, type, causality and unit."""
 
     def __init__(self, model_description):
         self._vars = {v.name: v for v in model_description.modelVariables}
@@ -76,6 +76,10 @@ class Variables:
 
     def type(self, name):
         return self._vars[name].type
+
+    def unit(self, name):
+        """The variable's unit as the FMU declares it ("m", "N.m2"), "" if it declares none."""
+        return self._vars[name].unit or ""
 
     def check_outputs(self, where):
         for name, use in REQUIRED_OUTPUTS.items():

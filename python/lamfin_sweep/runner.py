@@ -37,10 +37,11 @@ class Sweep:
 class Outcome:
     table: Path
     rows: list
-    header: list
+    header: list  # the columns, as the rows' keys
     ran: int
     skipped: int
     failed: int
+    units: dict = field(default_factory=dict)  # column -> its unit ("" or absent: none)
 
 
 def serial_results(fmu_file, todo, t_end, step, engine=cosim):
@@ -83,11 +84,12 @@ def run(fmu_path, sweep, out_dir, *, scheduler=None, scheduler_file=None, worker
     header = columns(names, engine.FIGURES)
     if len(set(header)) < len(header):
         raise ValueError(f"a parameter name is also a column of the table: {', '.join(names)}")
+    units = {**{n: engine.unit(n, variables) for n in names}, **engine.FIGURES}
     for point in sweep.points:
         engine.check_case({**sweep.fixed, **point}, sweep.t_end, sweep.step, variables)
     cases = design.cases(sweep.points, sweep.fixed, sweep.t_end, sweep.step, fmu_file.sha256)
 
-    table = Table(Path(out_dir) / "sweep.csv", header)
+    table = Table(Path(out_dir) / "sweep.csv", header, units)
     planned = {c.key for c in cases}
     done = {}
     if not fresh:
@@ -136,10 +138,10 @@ def run(fmu_path, sweep, out_dir, *, scheduler=None, scheduler_file=None, worker
     rows = [{**done[c.key], "case": c.index} for c in cases]
     table.write(rows)
     failed = sum(r["status"] != "ok" for r in rows)
-    return Outcome(table.path, rows, header, len(todo), skipped, failed)
+    return Outcome(table.path, rows, header, len(todo), skipped, failed, units)
 
 
 def write_parquet_table(outcome):
     path = outcome.table.with_suffix(".parquet")
-    write_parquet(path, outcome.header, outcome.rows)
+    write_parquet(path, Table(outcome.table, outcome.header, outcome.units), outcome.rows)
     return path

@@ -76,7 +76,7 @@ FIGURES = {
     "efficiency": "1",
     "cost_of_transport": "1",
     "t_steady": "s",
-    "steady": "1",
+    "steady": "",  # a flag, no unit
 }
 PLOTTED = ("steady_speed", "mean_thrust", "mean_power", "efficiency", "cost_of_transport", "t_steady")
 
@@ -90,6 +90,9 @@ ALIASES = {
     "rho_w": [("hull", "rho_w", 1.0), ("fin", "water_density", 1.0)],
     "water_density": [("hull", "rho_w", 1.0), ("fin", "water_density", 1.0)],
 }
+
+# The units of the aliases that scale their parameter (the others are in their parameter's unit).
+UNITS = {"EI_gfcm2": "gf.cm2", "amplitude_deg": "deg"}
 
 # The default swim sweep: the chapter's three films at three fin lengths about its 80 mm.
 DEFAULT_AXES = {"EI_gfcm2": [3.14, 31.4, 314.0], "fin_length": [0.07, 0.08, 0.09]}
@@ -299,24 +302,29 @@ def load(ssp_file):
     return _SYSTEMS[key]
 
 
+def _targets(name, members):
+    """[(component, parameter, factor)] that a case's name sets. Raises ValueError on a name
+    that is no parameter."""
+    if name in ALIASES:
+        targets = ALIASES[name]
+    elif "." in name:
+        component, _, parameter = name.partition(".")
+        targets = [(component, parameter, 1.0)]
+    else:
+        targets = [(m, name, 1.0) for m in members if members[m].causality.get(name) == "parameter"]
+    if not targets or any(c not in members or members[c].causality.get(p) != "parameter" for c, p, _ in targets):
+        known = sorted(ALIASES) + sorted({p for m in members.values() for p, c in m.causality.items()
+                                          if c == "parameter"})
+        raise ValueError(f"unknown parameter {name}; known: {', '.join(known)} (or component.parameter)")
+    return targets
+
+
 def resolve(params, system):
     """{(component, parameter): value} of a case's names. Raises ValueError on a name that is
     no parameter, or on two names of the same parameter."""
-    members = system.members
     out, by = {}, {}
     for name, value in params.items():
-        if name in ALIASES:
-            targets = ALIASES[name]
-        elif "." in name:
-            component, _, parameter = name.partition(".")
-            targets = [(component, parameter, 1.0)]
-        else:
-            targets = [(m, name, 1.0) for m in members if members[m].causality.get(name) == "parameter"]
-        if not targets or any(c not in members or members[c].causality.get(p) != "parameter" for c, p, _ in targets):
-            known = sorted(ALIASES) + sorted({p for m in members.values() for p, c in m.causality.items()
-                                              if c == "parameter"})
-            raise ValueError(f"unknown parameter {name}; known: {', '.join(known)} (or component.parameter)")
-        for c, p, factor in targets:
+        for c, p, factor in _targets(name, system.members):
             if (c, p) in by:
                 raise ValueError(f"{by[(c, p)]} and {name} name the same parameter ({c}.{p}); give one of them")
             by[(c, p)] = name
@@ -444,6 +452,14 @@ def inspect(ssp_file):
 
 def check_names(names, system):
     resolve(dict.fromkeys(names, 1.0), system)
+
+
+def unit(name, system):
+    """The unit of a case's name: an alias's own, else its (first) parameter's in the FMU."""
+    if name in UNITS:
+        return UNITS[name]
+    component, parameter, _ = _targets(name, system.members)[0]
+    return system.members[component].unpacked.variables.unit(parameter)
 
 
 def check_case(params, t_end, step, system):

@@ -1,6 +1,7 @@
 """The results table: one CSV row per case, appended as cases finish (so an interrupted
 sweep keeps what it finished), rewritten in case order at the end. Floats are written with
-repr, which reads back to the same double: two runs of the same sweep give the same bytes."""
+repr, which reads back to the same double: two runs of the same sweep give the same bytes.
+A column that has a unit carries it in its heading, in brackets: `mean_thrust [N]`."""
 
 import csv
 import io
@@ -12,6 +13,11 @@ from .cosim import FIGURES
 
 def columns(param_names, figures=FIGURES):
     return ["case", "key", *param_names, "status", *figures, "message"]
+
+
+def heading(column, unit):
+    """A column's heading: its name, and its unit in brackets if it has one."""
+    return f"{column} [{unit}]" if unit else column
 
 
 def _text(value):
@@ -27,11 +33,13 @@ def _value(column, text):
 
 
 class Table:
-    """The CSV at `path` with `header`; rows are dicts keyed by column."""
+    """The CSV at `path` with `columns`, each headed by heading(column, units.get(column));
+    rows are dicts keyed by column."""
 
-    def __init__(self, path, header):
+    def __init__(self, path, columns, units=None):
         self.path = Path(path)
-        self.header = header
+        self.columns = columns
+        self.header = [heading(c, (units or {}).get(c, "")) for c in columns]
 
     def read(self):
         """(rows, discarded): the complete rows of a file with this header; a file with another
@@ -50,7 +58,7 @@ class Table:
             try:
                 if len(line) != len(self.header):
                     raise ValueError
-                rows.append({c: _value(c, t) for c, t in zip(self.header, line)})
+                rows.append({c: _value(c, t) for c, t in zip(self.columns, line)})
             except ValueError:
                 discarded += 1
         return rows, discarded
@@ -63,21 +71,21 @@ class Table:
             w = csv.writer(f, lineterminator="\n")
             w.writerow(self.header)
             for row in rows:
-                w.writerow([_text(row[c]) for c in self.header])
+                w.writerow([_text(row[c]) for c in self.columns])
         os.replace(tmp, self.path)
 
     def append(self, row):
         with self.path.open("a", newline="") as f:
-            csv.writer(f, lineterminator="\n").writerow([_text(row[c]) for c in self.header])
+            csv.writer(f, lineterminator="\n").writerow([_text(row[c]) for c in self.columns])
             f.flush()
             os.fsync(f.fileno())
 
 
-def write_parquet(path, header, rows):
-    """The table as Parquet (needs pyarrow)."""
+def write_parquet(path, table, rows):
+    """The rows of `table` as Parquet, under the CSV's headings (needs pyarrow)."""
     import pyarrow as pa
     import pyarrow.parquet as pq
 
-    data = {c: [row[c] for row in rows] for c in header}
+    data = {h: [row[c] for row in rows] for c, h in zip(table.columns, table.header)}
     pq.write_table(pa.table(data), path)
 

@@ -1,8 +1,8 @@
 """Sweeps on the built FMU: a LocalCluster of 2 workers gives the table of a serial run, byte
 for byte; refused parameters and blow-ups are failed rows carrying the FMU's message; an
 interrupted sweep resumes without redoing finished cases, and --retry-failed redoes the failed
-ones (only); the terminal's table gives a failed case's reason; an FMU without the needed
-outputs is refused by name."""
+ones (only); the table's headings and the terminal's give the units; the terminal's table
+gives a failed case's reason; an FMU without the needed outputs is refused by name."""
 
 import csv
 import math
@@ -154,11 +154,21 @@ def test_retry_failed_runs_the_failed_cases_again_and_only_them(fmu_path, small_
     assert f"retrying: 3 failed case(s) of {retried.table}" in logs
 
 
-def terminal_rows(text):
-    """{first cell: line} of the terminal table's rows (a line per case, its parameter first)."""
+# The terminal table's two header lines and the CSV's header, for a sweep of EI_gfcm2.
+NAMES = ["EI_gfcm2", "status", *cosim.FIGURES]
+UNITS = ["gf.cm2", "N", "W", "N/W", "N.m", "deg", "deg"]
+CSV_HEADER = ("case,key,EI_gfcm2 [gf.cm2],status,mean_thrust [N],mean_power [W],thrust_per_watt [N/W],"
+              "peak_torque [N.m],achieved_amplitude_deg [deg],rms_error_deg [deg],message")
+
+
+def terminal_rows(text, reasons=True):
+    """{first cell: line} of the terminal table's rows (a line per case, its parameter first),
+    after its line of names (ending in "reason" if `reasons`) and its line of units."""
     lines = text.splitlines()
     start = next(i for i, line in enumerate(lines) if line.split()[:2] == ["EI_gfcm2", "status"])
-    return {line.split()[0]: line for line in lines[start + 1:] if line.startswith(" ")}
+    assert lines[start].split() == NAMES + ["reason"] * reasons
+    assert lines[start + 1].split() == UNITS
+    return {line.split()[0]: line for line in lines[start + 2:] if line.startswith(" ")}
 
 
 def mark_failed(table, ei, message):
@@ -167,18 +177,18 @@ def mark_failed(table, ei, message):
         rows = list(csv.reader(f))
     header = rows[0]
     for row in rows[1:]:
-        if float(row[header.index("EI_gfcm2")]) == ei:
+        if float(row[header.index("EI_gfcm2 [gf.cm2]")]) == ei:
             row[header.index("status")], row[header.index("message")] = "failed", message
-            for name in cosim.FIGURES:
-                row[header.index(name)] = "nan"
+            for name, unit in cosim.FIGURES.items():
+                row[header.index(f"{name} [{unit}]")] = "nan"
     with table.open("w", newline="") as f:
         csv.writer(f, lineterminator="\n").writerows(rows)
 
 
-def by_row_figure(out, ei, figure="rms_error_deg"):
-    """A figure of the row of EI_gfcm2 = ei in out/sweep.csv."""
+def by_row_figure(out, ei, figure="rms_error_deg [deg]"):
+    """A figure (by its heading) of the row of EI_gfcm2 = ei in out/sweep.csv."""
     with (out / "sweep.csv").open() as f:
-        return next(float(r[figure]) for r in csv.DictReader(f) if float(r["EI_gfcm2"]) == ei)
+        return next(float(r[figure]) for r in csv.DictReader(f) if float(r["EI_gfcm2 [gf.cm2]"]) == ei)
 
 
 def test_cli_prints_why_a_case_failed_and_retries_the_failed_ones(fmu_path, tmp_path, capsys):
@@ -193,6 +203,7 @@ def test_cli_prints_why_a_case_failed_and_retries_the_failed_ones(fmu_path, tmp_
     assert rows["-3.14"].endswith("  fmi2SetReal: EI: must be positive (got -0.0000030792881000000003)")
     assert rows["3.14"].split()[1] == "ok" and rows["3.14"].endswith(f"{by_row_figure(out, 3.14):14.6g}")
     original = (out / "sweep.csv").read_bytes()
+    assert original.decode().splitlines()[0] == CSV_HEADER
 
     mark_failed(out / "sweep.csv", 3.14, "made to fail by the test")
     assert main(args) == 0
@@ -210,6 +221,28 @@ def test_cli_prints_why_a_case_failed_and_retries_the_failed_ones(fmu_path, tmp_
     with pytest.raises(SystemExit):
         main([*args, "--retry-failed", "--fresh"])
     assert "choose --fresh (every case again) or --retry-failed" in capsys.readouterr().err
+
+
+def test_cli_table_gives_every_unit_and_no_reason_column_when_no_case_failed(fmu_path, tmp_path, capsys):
+    out = tmp_path / "cli"
+    args = ["--fmu", str(fmu_path), "--serial", "--grid", "EI_gfcm2=3.14,314", "--grid", "fin_length=0.07,0.08",
+            "--set", "K_D=0.1", "--t-end", "1", "--out", str(out), "--no-plots", "--no-progress"]
+    assert main(args) == 0
+    lines = capsys.readouterr().out.splitlines()
+    names = ["EI_gfcm2", "fin_length", "status", *cosim.FIGURES]
+    start = lines.index(next(line for line in lines if line.split()[:2] == names[:2]))
+    assert lines[start].split() == names  # no "reason": every case ran
+    assert lines[start + 1].split() == ["gf.cm2", "m"] + UNITS[1:]
+    # Each unit stands over its column's values (right-aligned, as the names).
+    units, first_row = lines[start + 1], lines[start + 2]
+    assert len(units) == len(first_row) == len(lines[start])
+    for unit in ("gf.cm2", "N.m", "deg"):
+        end = units.index(unit) + len(unit)
+        assert first_row[end - 1] != " " and first_row[end:end + 2] == "  "
+    with (out / "sweep.csv").open() as f:
+        header = next(csv.reader(f))
+    assert header == ["case", "key", "EI_gfcm2 [gf.cm2]", "fin_length [m]", "K_D [N.m.s/rad]", "status",
+                      *(f"{n} [{u}]" for n, u in cosim.FIGURES.items()), "message"]
 
 
 def test_cli_without_a_table_lists_the_failed_cases_and_why(fmu_path, tmp_path, capsys):

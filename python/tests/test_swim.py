@@ -4,7 +4,9 @@ closed form; the coupled run from rest becomes steady with figures that agree wi
 (thrust against hull drag, momentum, efficiency, power); the example script and a two-case
 --swim sweep (serial, command line, on a LocalCluster and through a scheduler) run."""
 
+import importlib.util
 import math
+import re
 import shutil
 import subprocess
 import sys
@@ -210,6 +212,38 @@ def test_the_coupled_run_becomes_steady_with_consistent_figures(steady_run):
     assert s["hull.distance"][-1] == pytest.approx(np.sum(u[:-1]) * 1e-3, rel=2e-3)
 
 
+def load_example():
+    spec = importlib.util.spec_from_file_location("swim_example", ROOT / "examples" / "swim.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def assert_four_significant_figures(lines):
+    """Every figure in the report's lines (or a title's) has 4 significant figures, trailing
+    zeros included (2.100, 0.03394); the hull's mass, a parameter, is left out."""
+    numbers = [n for line in lines for n in re.findall(r"\d+\.\d+", line.split(", M = ")[0])]
+    assert numbers, lines
+    for n in numbers:
+        assert len(n.replace(".", "").lstrip("0")) == 4, (n, lines)
+
+
+def test_the_example_reports_a_steady_run_to_four_figures_and_titles_the_film_and_fin(system, steady_run):
+    example = load_example()
+    lines = example.report(system, steady_run, {}).splitlines()
+    assert lines[1].startswith("steady after ") and lines[2].startswith("steady swimming speed U ")
+    assert_four_significant_figures(lines[2:])
+    head, figures = example.title(system, steady_run, {}).split("\n")
+    assert head == "swimming robot from rest, film EI 31.4 gf cm², fin 80 mm"
+    assert figures.startswith("steady: U = ")
+    assert_four_significant_figures([figures.split(": ", 1)[1]])
+    short = swim.simulate(system, {"EI_gfcm2": 314.0, "fin_length": 0.09}, t_end=1.5)
+    head, figures = example.title(system, short, {"EI_gfcm2": 314.0, "fin_length": 0.09}).split("\n")
+    assert head == "swimming robot from rest, film EI 314 gf cm², fin 90 mm"
+    assert figures.startswith("not steady by 1.5 s, last cycle: U = ")
+    assert_four_significant_figures([figures.split(": ", 1)[1]])
+
+
 def test_a_short_run_is_not_steady_and_the_example_says_so(ssp_path, tmp_path):
     done = subprocess.run([sys.executable, str(ROOT / "examples" / "swim.py"), "--ssp", str(ssp_path), "--t-end", "2",
                            "--set", "EI_gfcm2=3.14", "--out", str(tmp_path)], capture_output=True, text=True,
@@ -218,6 +252,9 @@ def test_a_short_run_is_not_steady_and_the_example_says_so(ssp_path, tmp_path):
     print(done.stdout)
     assert "film EI 3.14 gf cm2, fin 80 mm" in done.stdout
     assert "NOT steady by 2 s" in done.stdout
+    lines = done.stdout.splitlines()
+    assert lines[2].startswith("last-cycle mean speed U ") and "steady swimming" not in done.stdout
+    assert_four_significant_figures(lines[2:8])
     assert (tmp_path / "swim.png").stat().st_size > 10_000
     rows = (tmp_path / "cycles.csv").read_text().splitlines()
     assert len(rows) == 1 + 4  # header and the four cycles of 2 s at 2 Hz
@@ -237,6 +274,11 @@ def test_names_resolve_to_the_components_parameters(system):
         swim.resolve({"EI_gfcm2": 3.14, "fin.EI": 1e-6}, system)
     with pytest.raises(ValueError, match="unknown parameter hull.EI"):
         swim.resolve({"hull.EI": 1.0}, system)
+    # The units of the sweep table's columns: an alias's own, else the FMU's (none for C_hull).
+    units = {n: swim.unit(n, system) for n in ("EI_gfcm2", "amplitude_deg", "tau_max", "rho_w", "hull.M", "K_P",
+                                               "fin.EI", "C_hull")}
+    assert units == {"EI_gfcm2": "gf.cm2", "amplitude_deg": "deg", "tau_max": "N.m", "rho_w": "kg/m3",
+                     "hull.M": "kg", "K_P": "N.m/rad", "fin.EI": "N.m2", "C_hull": ""}
 
 
 def test_a_two_case_swim_sweep_runs_serially_and_on_dask(ssp_path, tmp_path, capsys):
@@ -244,7 +286,14 @@ def test_a_two_case_swim_sweep_runs_serially_and_on_dask(ssp_path, tmp_path, cap
     assert main([*args, "--serial", "--out", str(tmp_path / "serial")]) == 0
     printed = capsys.readouterr().out
     assert "2 case(s): 2 run, 0 already done, 0 failed" in printed
+    lines = printed.splitlines()
+    start = next(i for i, line in enumerate(lines) if line.split()[:2] == ["EI_gfcm2", "status"])
+    assert lines[start].split() == ["EI_gfcm2", "status", *swim.FIGURES]  # no case failed: no reason column
+    assert lines[start + 1].split() == ["gf.cm2", "m/s", "N", "W", "1", "1", "s"]  # steady, a flag, has none
     assert (tmp_path / "serial" / "figures_vs_EI_gfcm2.png").exists()
+    assert (tmp_path / "serial" / "sweep.csv").read_text().splitlines()[0] == (
+        "case,key,EI_gfcm2 [gf.cm2],status,steady_speed [m/s],mean_thrust [N],mean_power [W],efficiency [1],"
+        "cost_of_transport [1],t_steady [s],steady,message")
     sweep = Sweep(grid({"EI_gfcm2": [3.14, 314.0]}), t_end=1.5, step=1e-3)
     local = run(ssp_path, sweep, tmp_path / "dask", workers=2, progress=False, engine=swim)
     serial_table = (tmp_path / "serial" / "sweep.csv").read_bytes()
