@@ -1,30 +1,14 @@
 //! The chapter's experiment (Section 4): the servo drives the plant at a fixed control period
 //! (sample and hold, as an FMU co-simulation master does), and the figures of the run.
 
+use crate::integrate::stiffness::stiffness_number;
+pub use crate::integrate::stiffness::{
+    TooStiff, DOPRI5_STIFFNESS_LIMIT, FIXED_STEP_STIFFNESS_LIMIT,
+};
 use crate::integrate::{Energy, SimError, Simulator, Stats};
-use crate::model::{Integrator, ParamError, Params, Powers, GF_CM2};
+use crate::model::{ParamError, Params, Powers, GF_CM2};
 use crate::servo::Servo;
 use std::fmt;
-
-/// Largest stiffness number `2 EI h / (l b)` (h the internal step, l and b the chapter's link
-/// length and joint damping) at which the fixed-step integrators stay stable on the film.
-///
-/// The film is massless: its joint angles follow a first-order relaxation whose fastest rate
-/// grows as k / b = 2 EI / (l b), and an explicit Runge-Kutta method of order 4 is stable only
-/// for h |lambda| <= 2.785 (its stability interval): the limit below puts the fastest rate at
-/// about k / (2 b). Measured by bisection on EI over a 3 s
-/// run: RK-Gill 5.54, RK4 5.51, the same at h = 1 ms and 0.1 ms (so EI h at the limit is a
-/// constant), at refinement 1 and 2 (the per-joint k and b both scale as m), and with b
-/// doubled (the limit doubles). Beyond it the film's angles oscillate with growing amplitude
-/// from the first step: the run fails on the loop closure or a folded joint.
-pub const FIXED_STEP_STIFFNESS_LIMIT: f64 = 5.5;
-
-/// The same number for dopri5's first trial step (of `dt`): beyond it the trial step folds a
-/// film joint, which fails the run (a model error in a trial stage is not a step rejection).
-/// Measured: 3010 at dt = 1 ms (EI 3.07e7 gf cm^2), between 2940 and 5880 at 0.1 ms. Below
-/// it dopri5 runs, but its steps are bounded by the same stability (it is explicit too): at
-/// EI = 3e8 gf cm^2 it takes 17 s for 0.05 s of motion.
-pub const DOPRI5_STIFFNESS_LIMIT: f64 = 3000.0;
 
 /// The chapter's three films, EI in gf cm^2.
 #[allow(clippy::approx_constant)] // 3.14 gf cm^2 is the prototype's film, not pi
@@ -148,22 +132,8 @@ pub enum RunError {
     Sim(SimError),
     /// Experiment settings out of range.
     Settings(String),
-    /// The simulation failed with a film too stiff for the step (see
-    /// [`FIXED_STEP_STIFFNESS_LIMIT`]): the cause, and what to change.
-    TooStiff {
-        /// The failure.
-        cause: SimError,
-        /// The integrator.
-        integrator: Integrator,
-        /// Flexural rigidity asked for [gf cm^2].
-        ei_gfcm2: f64,
-        /// Internal step used [s].
-        step: f64,
-        /// Largest stable EI at this step [gf cm^2].
-        ei_limit_gfcm2: f64,
-        /// Largest stable step at this EI [s].
-        step_limit: f64,
-    },
+    /// The simulation failed with a film too stiff for the step: the cause, and what to change.
+    TooStiff(TooStiff),
 }
 
 impl fmt::Display for RunError {
@@ -172,57 +142,15 @@ impl fmt::Display for RunError {
             RunError::Params(e) => write!(f, "{e}"),
             RunError::Sim(e) => write!(f, "simulation failed {e}"),
             RunError::Settings(s) => write!(f, "{s}"),
-            RunError::TooStiff {
-                cause,
-                integrator: Integrator::Dopri5,
-                ei_gfcm2,
-                step,
-                step_limit,
-                ..
-            } => write!(
+            RunError::TooStiff(e) => write!(
                 f,
-                "simulation failed {cause}: the film (EI = {} gf cm^2) is too stiff for \
-                 dopri5's first trial step of dt_internal = {step} s, and a trial step that folds \
-                 the film fails the run: give dt_internal <= {step_limit:.2e} s (--dt) \
-                 (2 EI dt / (link_length joint_damping) <= {DOPRI5_STIFFNESS_LIMIT})",
-                Sig3(*ei_gfcm2),
-            ),
-            RunError::TooStiff {
-                cause,
-                integrator,
-                ei_gfcm2,
-                step,
-                ei_limit_gfcm2,
-                step_limit,
-            } => write!(
-                f,
-                "simulation failed {cause}: the film is too stiff for {} steps of {step} s \
-                 (EI = {} gf cm^2, stable up to about {ei_limit} gf cm^2 at this step: \
-                 2 EI dt / (link_length joint_damping) <= {FIXED_STEP_STIFFNESS_LIMIT}); give \
-                 dt_internal <= {step_limit:.2e} s (--dt), or EI <= {ei_limit} gf cm^2",
-                integrator.name(),
-                Sig3(*ei_gfcm2),
-                ei_limit = Sig3(*ei_limit_gfcm2),
+                "simulation failed {e} (on the command line: --dt, --ei-gfcm2)"
             ),
         }
     }
 }
 
 impl std::error::Error for RunError {}
-
-/// A number to 3 significant digits, without an exponent where that reads better (56100, 1e9).
-struct Sig3(f64);
-
-impl fmt::Display for Sig3 {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let v: f64 = format!("{:.2e}", self.0).parse().unwrap_or(self.0);
-        if (1e-3..1e7).contains(&v.abs()) {
-            write!(f, "{v}")
-        } else {
-            write!(f, "{v:e}")
-        }
-    }
-}
 
 impl Experiment {
     /// The chapter's experiment for a film of flexural rigidity `ei_gfcm2`.
@@ -249,29 +177,16 @@ impl Experiment {
     /// The stiffness number `2 EI h / (l b)` of the film at the internal step h (see
     /// [`FIXED_STEP_STIFFNESS_LIMIT`]).
     pub fn stiffness_number(&self) -> f64 {
-        let p = &self.params;
-        2.0 * p.ei * self.internal_step() / (p.link_length * p.joint_damping)
+        stiffness_number(&self.params, self.internal_step())
     }
 
     /// Runs the experiment.
     pub fn run(&self) -> Result<Run, RunError> {
-        let limit = match self.params.integrator {
-            Integrator::Dopri5 => DOPRI5_STIFFNESS_LIMIT,
-            _ => FIXED_STEP_STIFFNESS_LIMIT,
-        };
         self.run_inner().map_err(|e| match e {
-            // Near the limit or beyond it, a failure is the film's stiffness (the limits are
-            // measured, so a margin of 10 %).
-            RunError::Sim(cause) if self.stiffness_number() > 0.9 * limit => {
-                let p = &self.params;
-                let ratio = limit / self.stiffness_number();
-                RunError::TooStiff {
-                    cause,
-                    integrator: p.integrator,
-                    ei_gfcm2: p.ei / GF_CM2,
-                    step: self.internal_step(),
-                    ei_limit_gfcm2: p.ei / GF_CM2 * ratio,
-                    step_limit: self.internal_step() * ratio,
+            RunError::Sim(cause) => {
+                match TooStiff::diagnose(&self.params, self.internal_step(), &cause) {
+                    Some(stiff) => RunError::TooStiff(stiff),
+                    None => RunError::Sim(cause),
                 }
             }
             e => e,

@@ -6,6 +6,7 @@
 //! - [`integrate`]: RK-Gill, RK4 and Dormand-Prince, and the [`integrate::Simulator`].
 //! - [`servo`]: the chapter's PD servo, outside the plant.
 //! - [`experiment`]: the chapter's experiment (servo + plant) and its summary figures.
+//! - [`text`]: numbers as text.
 //! - [`fmi2`]: the FMI 2.0 FMU (Model Exchange and Co-Simulation), the crate's only unsafe code.
 #![deny(unsafe_code)]
 #![warn(missing_docs)]
@@ -15,3 +16,4 @@ pub mod fmi2;
 pub mod integrate;
 pub mod model;
 pub mod servo;
+pub mod text;

@@ -331,7 +331,8 @@ fn a_film_too_stiff_for_the_step_says_what_to_change() {
         "too stiff for rk_gill steps of 0.001 s",
         "EI = 1e9 gf cm^2",
         "stable up to about 56100 gf cm^2",
-        "dt_internal <= 5.61e-8 s (--dt)",
+        "give dt_internal <= 5.61e-8 s, or EI <= 56100 gf cm^2",
+        "(on the command line: --dt, --ei-gfcm2)",
     ] {
         assert!(err.contains(want), "{want} not in {err}");
     }
@@ -421,4 +422,57 @@ fn swim_speed_reaches_the_run_and_the_thrust_table_prints_the_librarys_figure() 
         );
         assert!((row[2] - u * want).abs() <= 5e-5 * want.abs(), "{row:?}");
     }
+}
+
+/// `--all-films` runs the chapter's films: `--ei-gfcm2` with it is refused (it was ignored), a
+/// parameter file's EI is named as not used, and the header lists what differs from the
+/// chapter's parameters, so that a saved table says what it ran.
+#[test]
+fn the_header_names_the_parameters_that_differ_and_all_films_takes_no_ei() {
+    let err = failure(&["run", "--all-films", "--ei-gfcm2", "10", "--t-end", "0.01"]);
+    assert!(
+        err.contains("'--all-films' cannot be used with '--ei-gfcm2"),
+        "{err}"
+    );
+    let text = stdout(&lamfin(&["run", "--t-end", "0.01"]));
+    assert!(
+        text.lines()
+            .any(|l| l == "parameters: the chapter's (lamfin params)"),
+        "{text}"
+    );
+    // Held in still water the thrust table has no useful-power column (it would be 0).
+    assert!(
+        text.contains("in still water") && !text.contains("U thrust"),
+        "{text}"
+    );
+    let dir = scratch("header");
+    let file = dir.join("p.json");
+    std::fs::write(
+        &file,
+        r#"{"EI": 1e-5, "fin_length": 0.09, "integrator": 2}"#,
+    )
+    .unwrap();
+    let path = file.to_str().unwrap();
+    let text = stdout(&lamfin(&["run", "--t-end", "0.01", "--params", path]));
+    assert!(
+        text.contains(
+            "parameters: the chapter's (lamfin params) but fin_length = 0.09 m, EI = 1e-5 N.m2, integrator = rk4\n"
+        ),
+        "{text}"
+    );
+    let all = ["run", "--all-films", "--t-end", "0.01", "--params", path];
+    let text = stdout(&lamfin(&all));
+    assert!(
+        text.contains(
+            "but fin_length = 0.09 m, integrator = rk4 (EI = 1e-5 N.m2 from the parameter file is not used: the films are the chapter's)\n"
+        ),
+        "{text}"
+    );
+    // A fin longer than the bag is refused with its range and the reason.
+    std::fs::write(&file, r#"{"fin_length": 0.2}"#).unwrap();
+    let err = failure(&["run", "--t-end", "0.01", "--params", path]);
+    assert!(
+        err.contains("`fin_length` = 0.2: must be in (0, 0.0979") && err.contains("inside the bag"),
+        "{err}"
+    );
 }

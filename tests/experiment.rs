@@ -6,7 +6,9 @@
 //! The chapter's "+-8 deg" is not asserted: docs/model.md (the chapter's experiment) explains
 //! why a faithful reading gives the full +-10 deg; docs/experiment.md reports the figures.
 
-use lamfin::experiment::{Experiment, RunError, CHAPTER_FILMS_GFCM2, FIXED_STEP_STIFFNESS_LIMIT};
+use lamfin::experiment::{
+    Experiment, RunError, TooStiff, CHAPTER_FILMS_GFCM2, FIXED_STEP_STIFFNESS_LIMIT,
+};
 use lamfin::model::Integrator;
 use std::process::Command;
 
@@ -86,12 +88,12 @@ fn a_film_too_stiff_for_the_step_names_the_stable_step_and_ei() {
     let mut exp = Experiment::chapter(1e9);
     exp.t_end = 0.01;
     let e = exp.run().unwrap_err();
-    let RunError::TooStiff {
+    let RunError::TooStiff(TooStiff {
         ei_limit_gfcm2,
         step_limit,
         step,
         ..
-    } = e
+    }) = e
     else {
         panic!("not TooStiff: {e}")
     };
@@ -112,10 +114,7 @@ fn a_film_too_stiff_for_the_step_names_the_stable_step_and_ei() {
         exp.t_end = 1.0;
         match exp.run() {
             Ok(_) => assert!(ok, "EI {ei} gf cm^2 ran"),
-            Err(e) => assert!(
-                !ok && matches!(e, RunError::TooStiff { .. }),
-                "EI {ei}: {e}"
-            ),
+            Err(e) => assert!(!ok && matches!(e, RunError::TooStiff(_)), "EI {ei}: {e}"),
         }
     }
 }
@@ -269,11 +268,11 @@ fn dopri5_has_its_own_stiffness_limit() {
     exp.params.integrator = Integrator::Dopri5;
     exp.t_end = 0.01;
     let e = exp.run().unwrap_err();
-    let RunError::TooStiff {
+    let RunError::TooStiff(TooStiff {
         integrator,
         ei_limit_gfcm2,
         ..
-    } = e
+    }) = e
     else {
         panic!("not TooStiff: {e}")
     };

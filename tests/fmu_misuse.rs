@@ -564,9 +564,17 @@ fn bad_steps_are_refused_and_the_instance_comes_back() {
 fn a_simulation_that_cannot_go_on_is_an_error_with_time_and_cause_never_nan() {
     let _g = shared();
     // Co-Simulation: an internal step far too long for the film, a contact far too stiff,
-    // an adaptive tolerance no step can meet, a closure gain that folds the film.
+    // an adaptive tolerance no step can meet, a closure gain that folds the film, a film too
+    // stiff for the internal step (named with the remedy the CLI gives: the stable step and
+    // EI, 5.5 / (2 EI dt / (l b)) of each).
     for (name, v, h, cause) in [
         ("dt_internal", 0.05, 0.05, "closure residual"),
+        (
+            "EI",
+            1e9 * lamfin::model::GF_CM2,
+            0.01,
+            "too stiff for rk_gill steps of 0.001 s (EI = 1e9 gf cm^2, stable up to about 56100 gf cm^2 at this step: 2 EI dt / (link_length joint_damping) <= 5.5); give dt_internal <= 5.61e-8 s, or EI <= 56100 gf cm^2",
+        ),
         ("contact_stiffness", 1e12, 0.01, "closure residual"),
         ("rtol", 1e-300, 0.01, "fell under the minimum"),
         ("closure_gain", 1e9, 0.01, "folded to 180 degrees"),

@@ -14,6 +14,7 @@ use clap::{Parser, Subcommand};
 use lamfin::experiment::{Experiment, Run, Summary, CHAPTER_FILMS_GFCM2};
 use lamfin::model::params::param_info;
 use lamfin::model::{Integrator, Params, Powers, GF_CM2};
+use lamfin::text::shortest;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -42,7 +43,7 @@ enum Command {
 #[derive(clap::Args)]
 struct RunArgs {
     /// Flexural rigidity of the film in gf cm^2 (overrides the parameter file's `EI`, in N m^2).
-    #[arg(long, allow_hyphen_values = true, value_parser = number)]
+    #[arg(long, allow_hyphen_values = true, value_parser = number, conflicts_with = "all_films")]
     ei_gfcm2: Option<Number>,
     /// Duration [s] (the amplitude, tracking and saturation figures need more than 0.5 s).
     #[arg(long, default_value = "3", allow_hyphen_values = true, value_parser = number)]
@@ -63,7 +64,8 @@ struct RunArgs {
     /// Write the time series as CSV (with --all-films, one file per film: NAME_<EI>.csv).
     #[arg(long)]
     csv: Option<PathBuf>,
-    /// Run the chapter's three films (3.14, 31.4, 314 gf cm^2) and print one table.
+    /// Run the chapter's three films (3.14, 31.4, 314 gf cm^2) and print one table (not with
+    /// --ei-gfcm2; a parameter file's EI is not used).
     #[arg(long)]
     all_films: bool,
     /// Swimming speed U of the body [m/s]: it moves toward -y (the fin points to +y, pivot to
@@ -236,9 +238,32 @@ fn run(args: RunArgs) -> Result<(), String> {
             "window for amplitude, tracking, saturation and thrust: t >= {window} s; other figures: whole run"
         );
     }
+    println!("{}", settings_text(&base, args.all_films));
     print_table(&rows);
     print_thrust(&rows, setup.swim_speed);
     Ok(())
+}
+
+/// The parameters that differ from the chapter's, so that a saved table says what it ran
+/// (with --all-films, EI is the table's first column and the file's is not used).
+fn settings_text(p: &Params, all_films: bool) -> String {
+    let mut changed = p.differences(&Params::default());
+    let file_ei = changed.iter().position(|c| c.starts_with("EI ="));
+    let mut note = String::new();
+    if let (true, Some(k)) = (all_films, file_ei) {
+        note = format!(
+            " ({} from the parameter file is not used: the films are the chapter's)",
+            changed.remove(k)
+        );
+    }
+    if changed.is_empty() {
+        format!("parameters: the chapter's (lamfin params){note}")
+    } else {
+        format!(
+            "parameters: the chapter's (lamfin params) but {}{note}",
+            changed.join(", ")
+        )
+    }
 }
 
 /// The duration run: t_end, or the whole number of servo periods it was rounded to.
@@ -311,10 +336,30 @@ fn print_table(rows: &[(Summary, f64)]) {
             wall
         );
     }
+    for line in [
+        "max, min  fin angle from rest (theta - 90 deg), extremes over the window",
+        "RMS err   tracking error over the window; sat: servo samples at the torque limit, same window",
+        "peak f    largest contact force on one film joint; I_F: inertia of the enclosed fluid on the fin",
+        "closure   largest film loop closure residual (these three over the whole run); wall: wall time",
+    ] {
+        println!("{line}");
+    }
 }
 
-/// The thrust on the body over the figures' window, and the useful power at the swim speed.
+/// The thrust on the body over the figures' window, and the useful power when swimming.
 fn print_thrust(rows: &[(Summary, f64)], swim_speed: f64) {
+    if swim_speed == 0.0 {
+        println!(
+            "thrust on the body (-F_hydro_y), time mean over the window, in still water \
+             (--swim-speed sets U):"
+        );
+        println!("{:>9} {:>11}", "EI", "thrust");
+        println!("{:>9} {:>11}", "gf.cm2", "N");
+        for (s, _) in rows {
+            println!("{:>9} {:>11.4e}", shortest(s.ei_gfcm2), s.mean_thrust);
+        }
+        return;
+    }
     println!(
         "thrust on the body (-F_hydro_y), time mean over the window, swimming at U = {} m/s:",
         shortest(swim_speed)
@@ -359,44 +404,4 @@ fn write_csv(path: &Path, run: &Run) -> std::io::Result<()> {
         w.write_all(line.as_bytes())?;
     }
     w.flush()
-}
-
-/// The shortest text that parses back to `v` exactly: Rust's `{}` and `{:e}` are both the
-/// shortest round-trip digits, the first without an exponent (up to 68 characters for
-/// 2.48e-32), the second always with one (`1e0`): the shorter of the two. Zero is `0`, of
-/// either sign (a `-0` is noise, e.g. a power of an exactly zero rate times a negative factor).
-fn shortest(v: f64) -> String {
-    if v == 0.0 {
-        return "0".into();
-    }
-    let plain = format!("{v}");
-    let sci = format!("{v:e}");
-    // On a tie the plain form, which reads more easily (100, not 1e2).
-    if sci.len() < plain.len() {
-        sci
-    } else {
-        plain
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::shortest;
-
-    #[test]
-    fn shortest_takes_the_shorter_form_and_the_plain_one_on_a_tie() {
-        for (v, want) in [
-            (100.0, "100"),
-            (0.001, "1e-3"),
-            (0.0125, "0.0125"),
-            (2.4807438848978993e-32, "2.4807438848978993e-32"),
-            (-0.0, "0"),
-            (0.0, "0"),
-            (-1.5, "-1.5"),
-            (1e21, "1e21"),
-        ] {
-            assert_eq!(shortest(v), want, "{v:e}");
-            assert_eq!(shortest(v).parse::<f64>().unwrap(), v);
-        }
-    }
 }

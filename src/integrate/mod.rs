@@ -3,6 +3,7 @@
 
 pub mod rk;
 pub mod simulator;
+pub mod stiffness;
 pub mod tableau;
 
 pub use simulator::{Energy, SimError, Simulator, Stats};

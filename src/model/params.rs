@@ -13,6 +13,7 @@
 //! ([`ParamsFile::notes`]) that the caller shows as a deprecation warning.
 
 use super::bag;
+use crate::text::shortest;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use std::fmt;
@@ -513,6 +514,27 @@ impl Params {
             }
         }
         Ok(())
+    }
+
+    /// The fields that differ from `other`'s, as `key = value unit` (the integrator by name), in
+    /// the table's order.
+    pub fn differences(&self, other: &Params) -> Vec<String> {
+        let mut out: Vec<String> = REAL_PARAMS
+            .iter()
+            .filter(|i| (i.get)(self).to_bits() != (i.get)(other).to_bits())
+            .map(|i| {
+                let unit = if i.unit.is_empty() {
+                    String::new()
+                } else {
+                    format!(" {}", i.unit)
+                };
+                format!("{} = {}{unit}", i.key, shortest((i.get)(self)))
+            })
+            .collect();
+        if self.integrator != other.integrator {
+            out.push(format!("integrator = {}", self.integrator.name()));
+        }
+        out
     }
 
     /// Parses and validates JSON; unknown fields and bad values are refused by name. The

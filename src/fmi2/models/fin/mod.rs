@@ -18,6 +18,7 @@ use crate::fmi2::instance::{EventInfo, FmiError, FmiResult, Kind, Log};
 use crate::fmi2::model::{FmuModel, Reader, Writer};
 use crate::fmi2::variables::{Role, Variable};
 use crate::integrate::simulator::{RateHistory, Snapshot, CLOSURE_LIMIT};
+use crate::integrate::stiffness::TooStiff;
 use crate::integrate::{SimError, Simulator, Stats};
 use crate::model::film::{
     closure_norm, closure_residual, film_kinematics, project_closure, FilmLayout, Kinematics,
@@ -450,8 +451,15 @@ impl FmuModel for FinModel {
             Err(e @ SimError::BadStep { .. }) => Err(FmiError::error(e.to_string())),
             Err(e) => {
                 let kept = self.sim.restore(&before).is_ok();
+                // The same diagnosis as the library's experiment: a film too stiff for the
+                // internal step is named, with the step and the EI that would do.
+                let step = h / Simulator::uniform_steps(h, self.params.dt) as f64;
+                let why = match TooStiff::diagnose(&self.params, step, &e) {
+                    Some(stiff) => stiff.to_string(),
+                    None => e.to_string(),
+                };
                 Err(FmiError::error(format!(
-                    "the simulation cannot go on in the step {t} -> {}: {e}{}",
+                    "the simulation cannot go on in the step {t} -> {}: {why}{}",
                     t + h,
                     if kept {
                         format!("; the state stays at t = {}", before.t)
