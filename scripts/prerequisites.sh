@@ -19,6 +19,12 @@ skip() {
         exit 1
     fi
     echo "SKIP: $what: needs $*; install with: $cmd"
+    noted_skip "$what"
+}
+
+# noted_skip WHAT: adds WHAT to the file $LAMFIN_SKIPPED names (test-all.sh's summary reads it).
+noted_skip() {
+    [ -z "${LAMFIN_SKIPPED:-}" ] || echo "$1" >>"$LAMFIN_SKIPPED"
 }
 
 # libclang, for bindgen in fmi-sys (examples/fmi-importer). A LIBCLANG_PATH decides alone, as
@@ -57,4 +63,5 @@ skip_platform() {
         exit 1
     fi
     echo "SKIP: the tests of the FMU's $1 binary: fmu-build left it out: $2"
+    noted_skip "the tests of the FMU's $1 binary"
 }

@@ -19,6 +19,8 @@ if [ ! -x venv/bin/python ]; then
 fi
 venv/bin/python -m pip install -q --disable-pip-version-check \
     -r tests/python/requirements.txt -r python/requirements.txt
-# -rP shows the figures the tests print (ME/CS agreement, FMU vs library).
-PATH="$PWD/venv/bin:$PATH" venv/bin/python -m pytest -rP tests/python
+# A passing test's output stays hidden (the FMU's expected error logs, fmpy's warnings); the
+# figures the tests measure (ME/CS agreement, FMU vs library) end the run, under their heading
+# (tests/python/conftest.py); a failing test shows everything it printed.
+PATH="$PWD/venv/bin:$PATH" venv/bin/python -m pytest tests/python
 PATH="$PWD/venv/bin:$PATH" venv/bin/python -m pytest -q python/tests

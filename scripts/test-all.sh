@@ -6,9 +6,15 @@
 # that test alone is skipped, on a line starting SKIP: with the command that installs it.
 # The portable build's own tools (cargo-zigbuild, zig) go inside the repository:
 # scripts/install-fmu-tools.sh.
+# Ends with one line: what passed (with the number of tests) and what was skipped.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/prerequisites.sh
+logs=target/test-all
+mkdir -p "$logs"
+export LAMFIN_SKIPPED="$PWD/$logs/skipped.txt"
+: >"$LAMFIN_SKIPPED"
+passed=()
 # examples/fmi-importer: the fmi crate runs bindgen (fmi-sys), which needs libclang. The other
 # members do not depend on it, so the workspace builds and tests without that one member.
 members=(--workspace)
@@ -26,7 +32,9 @@ if ! have_python_venv; then
     python=0
 fi
 cargo fmt --all -- --check
+passed+=("rustfmt")
 cargo clippy "${members[@]}" --all-targets --release -- -D warnings
+passed+=("clippy")
 # The FMU first: the Rust FMU tests load the .so out of target/fmu/LaminatedFin.fmu.
 bash scripts/install-fmu-tools.sh
 cargo run --release -p fmu-build
@@ -44,10 +52,22 @@ if ! have_wine; then
     [ ${#test_skips[@]} -gt 0 ] || test_skips=(--)
     test_skips+=(--skip under_wine_)
 fi
-cargo test "${members[@]}" --release "${test_skips[@]}"
-bash scripts/memcheck.sh
+cargo test "${members[@]}" --release "${test_skips[@]}" | tee "$logs/cargo-test.log"
+passed+=("$(awk '/^test result: ok/ { n += $4 } END { print n }' "$logs/cargo-test.log") Rust tests")
+bash scripts/memcheck.sh | tee "$logs/memcheck.log"
+if grep -q "^memcheck: clean" "$logs/memcheck.log"; then passed+=("memcheck"); fi
 if [ "$python" = 1 ]; then
-    bash scripts/python-tests.sh
+    bash scripts/python-tests.sh | tee "$logs/python-tests.log"
+    count=$(grep -Eo '[0-9]+ passed' "$logs/python-tests.log" | awk '{ n += $1 } END { print n }')
+    passed+=("$count Python tests")
     # The README's first command, as a newcomer runs it: the FMU, the table, the pictures.
     bash scripts/main.sh
+    passed+=("scripts/main.sh")
 fi
+summary="test-all: passed: $(IFS=,; echo "${passed[*]}" | sed 's/,/, /g')"
+if [ -s "$LAMFIN_SKIPPED" ]; then
+    summary+="; skipped (see the SKIP: lines): $(paste -sd ';' "$LAMFIN_SKIPPED" | sed 's/;/; /g')"
+else
+    summary+="; nothing skipped"
+fi
+echo "$summary"

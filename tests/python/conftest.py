@@ -58,3 +58,25 @@ def reference(tmp_path_factory):
         check=True,
     )
     return json.loads(out.read_text())["films"]
+
+
+FIGURES = []
+
+
+@pytest.fixture
+def figures(request):
+    """Records a line of figures a test measured (agreement, errors, counts): the session ends
+    with them, under "figures the tests measured", while a passing test's other output (the
+    FMU's expected error logs, fmpy's warnings) stays hidden. A failing test shows both."""
+
+    def record(*parts):
+        FIGURES.append((request.node.nodeid, " ".join(str(p) for p in parts)))
+
+    return record
+
+
+def pytest_terminal_summary(terminalreporter):
+    if FIGURES:
+        terminalreporter.section("figures the tests measured")
+        for nodeid, line in FIGURES:
+            terminalreporter.write_line(f"{nodeid.split('::', 1)[-1]}: {line}")

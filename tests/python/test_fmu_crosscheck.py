@@ -70,7 +70,7 @@ def test_reference_files_follow_the_cross_check_rules(crosscheck):
     assert np.ptp(ref["theta"]) > 0.3 and np.ptp(ref["tau_p"]) > 0.01
 
 
-def test_co_simulation_reproduces_the_reference_within_reltol(fmu_path, crosscheck):
+def test_co_simulation_reproduces_the_reference_within_reltol(fmu_path, crosscheck, figures):
     opts, ref = crosscheck["opts"], crosscheck["ref"]
     result = simulate_fmu(
         fmu_path, fmi_type="CoSimulation", start_time=opts["StartTime"],
@@ -80,12 +80,12 @@ def test_co_simulation_reproduces_the_reference_within_reltol(fmu_path, crossche
     assert len(result) == len(ref)
     assert np.array_equal(result["time"], ref["time"])
     dev = deviations(result, ref)
-    print("CS deviation / range:", {k: f"{v:.1e}" for k, v in dev.items()}, f"(RelTol {opts['RelTol']})")
+    figures("CS deviation / range:", {k: f"{v:.1e}" for k, v in dev.items()}, f"(RelTol {opts['RelTol']})")
     for name, d in dev.items():
         assert d <= opts["RelTol"], (name, d)
 
 
-def test_model_exchange_reproduces_the_reference_loosely(fmu_path, crosscheck):
+def test_model_exchange_reproduces_the_reference_loosely(fmu_path, crosscheck, figures):
     opts, ref = crosscheck["opts"], crosscheck["ref"]
     result = simulate_fmu(
         fmu_path, fmi_type="ModelExchange", solver="Euler", step_size=ME_STEP,
@@ -94,7 +94,7 @@ def test_model_exchange_reproduces_the_reference_loosely(fmu_path, crosscheck):
     )
     assert result["time"][-1] == pytest.approx(opts["StopTime"])
     dev, rms = deviations(result, ref), deviations(result, ref, rms=True)
-    print("ME deviation / range:", {k: f"{v:.1e}" for k, v in dev.items()},
+    figures("ME deviation / range:", {k: f"{v:.1e}" for k, v in dev.items()},
           "RMS:", {k: f"{v:.1e}" for k, v in rms.items()},
           f"(tolerance {ME_TOL}; tau_p RMS {ME_TAU_P_RMS})")
     for name in ("theta", "omega", "I_F"):

@@ -141,7 +141,7 @@ OPEN_LOOP_THETA_TOL = {None: 0.05, 1e-6: 0.01, 1e-8: 0.01}
 
 @pytest.mark.parametrize("rtol", RTOLS, ids=rtol_id)
 @pytest.mark.parametrize("kind", ["crosscheck", "sine", "sine_steps"])
-def test_open_loop_cvode_runs_to_3s(fmu_path, fmu_dir, kind, rtol, monkeypatch):
+def test_open_loop_cvode_runs_to_3s(fmu_path, fmu_dir, kind, rtol, monkeypatch, figures):
     md, fmu = model(fmu_path, fmu_dir, f"me-{kind}")
     # simulate_fmu's CVode, with the right-hand side passing an fmi2Discard on to CVode as a
     # recoverable failure (fmpy's own callback cannot; see RetryingCVode). With the held
@@ -160,7 +160,7 @@ def test_open_loop_cvode_runs_to_3s(fmu_path, fmu_dir, kind, rtol, monkeypatch):
     m = on_grid(r, [t for t in r["time"] if abs(round(t * 1000) - t * 1000) < 1e-6])
     ref = cs[np.rint(m["time"] * 1000).astype(int)]
     d_theta = np.max(np.abs(m["theta"] - ref["theta"]))
-    print(f"ME CVode rtol {rtol_label(rtol)}, {kind}: reached t = {r['time'][-1]:.6f} s in {wall:.2f} s wall, "
+    figures(f"ME CVode rtol {rtol_label(rtol)}, {kind}: reached t = {r['time'][-1]:.6f} s in {wall:.2f} s wall, "
           f"{counts}; max closure residual {np.max(r['closure_residual']):.3e} m; "
           f"theta {np.degrees(r['theta'].min() - np.pi / 2):+.2f}..{np.degrees(r['theta'].max() - np.pi / 2):+.2f} deg "
           f"from rest; max |theta_ME - theta_CS| = {d_theta:.3e} rad")
@@ -327,11 +327,11 @@ SERVO_THETA_TOL = {None: 3e-3, 1e-6: 5e-4, 1e-8: 3e-5}
 
 @pytest.mark.parametrize("rtol", RTOLS, ids=rtol_id)
 @pytest.mark.parametrize("k", [0, 1, 2], ids=["EI=3.14", "EI=31.4", "EI=314"])
-def test_closed_servo_loop_in_model_exchange(fmu_path, fmu_dir, reference, k, rtol):
+def test_closed_servo_loop_in_model_exchange(fmu_path, fmu_dir, reference, k, rtol, figures):
     film = reference[k]
     got = run_me_servo(fmu_path, fmu_dir, film, rtol)
     d_theta = np.max(np.abs(got["theta"] - np.array(film["theta"])))
-    print(f"ME servo loop, EI = {film['ei_gfcm2']} gf cm2, CVode rtol {rtol_label(rtol)}: reached "
+    figures(f"ME servo loop, EI = {film['ei_gfcm2']} gf cm2, CVode rtol {rtol_label(rtol)}: reached "
           f"t = {film['t_end']} s in {got['wall']:.2f} s wall, {got['counts']}; amplitude "
           f"{got['amplitude_min_deg']:+.4f} / {got['amplitude_max_deg']:+.4f} deg (CS loop "
           f"{film['amplitude_min_deg']:+.4f} / {film['amplitude_max_deg']:+.4f}); max closure "
@@ -378,7 +378,7 @@ def dopri5_theta(md, fmu_dir, rtol, atol, n, period, h_cs):
     return theta
 
 
-def test_model_exchange_and_dopri5_co_simulation_agree(fmu_path, fmu_dir):
+def test_model_exchange_and_dopri5_co_simulation_agree(fmu_path, fmu_dir, figures):
     """ME sees the torque as a continuous function of time (set with the time at every
     evaluation, no events: CVode never restarts); CS holds the torque of each step's midpoint
     over 0.1 ms steps (the midpoint rule: the hold's error is second order, ~1e-11 N m here).
@@ -409,7 +409,7 @@ def test_model_exchange_and_dopri5_co_simulation_agree(fmu_path, fmu_dir):
     theta_cs = dopri5_theta(md, fmu_dir, 1e-9, 1e-12, n, period, h_cs)
     wall_cs = time.perf_counter() - t0
     d = np.max(np.abs(theta_me - theta_cs))
-    print(f"ME (CVode rtol 1e-8, {wall_me:.2f} s wall, {counts}, {state_events} state events, {discards} fmi2Discard retried) vs "
+    figures(f"ME (CVode rtol 1e-8, {wall_me:.2f} s wall, {counts}, {state_events} state events, {discards} fmi2Discard retried) vs "
           f"CS (dopri5 rtol 1e-9, atol 1e-12, dt_internal 1e-3, 0.1 ms steps, {wall_cs:.2f} s wall) "
           f"over {t_end} s: max |d theta| = {d:.3e} rad (theta range {np.ptp(theta_cs):.3f} rad, "
           f"peak contact force {f_max[0]:.3e} N)")

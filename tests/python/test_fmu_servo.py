@@ -79,11 +79,11 @@ def run_servo_loop(fmu_path, fmu_dir, film):
 
 
 @pytest.mark.parametrize("k", [0, 1, 2], ids=["EI=3.14", "EI=31.4", "EI=314"])
-def test_servo_loop_reproduces_the_library(fmu_path, fmu_dir, reference, k):
+def test_servo_loop_reproduces_the_library(fmu_path, fmu_dir, reference, k, figures):
     ref = reference[k]
     got = run_servo_loop(fmu_path, fmu_dir, ref)
     d_theta = np.max(np.abs(got["theta"] - np.array(ref["theta"])))
-    print(f"EI = {ref['ei_gfcm2']} gf cm2: FMU amplitude {got['amplitude_min_deg']:+.6f} / "
+    figures(f"EI = {ref['ei_gfcm2']} gf cm2: FMU amplitude {got['amplitude_min_deg']:+.6f} / "
           f"{got['amplitude_max_deg']:+.6f} deg (library {ref['amplitude_min_deg']:+.6f} / "
           f"{ref['amplitude_max_deg']:+.6f}), rms tracking {got['rms_tracking_error_deg']:.6f} deg "
           f"(library {ref['rms_tracking_error_deg']:.6f}), saturation {got['saturation_fraction']:.4f} "

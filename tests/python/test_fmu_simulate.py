@@ -90,10 +90,10 @@ def differences(cs, me):
     )
 
 
-def test_model_exchange_and_co_simulation_agree(cs, cs_fine, me):
+def test_model_exchange_and_co_simulation_agree(cs, cs_fine, me, figures):
     for label, run in [("RK-Gill, dt_internal 1 ms", cs), ("RK-Gill, dt_internal 0.1 ms", cs_fine)]:
         d = differences(run, me)
-        print(f"ME (CVode, rtol 1e-8) vs CS ({label}) over {STOP} s: "
+        figures(f"ME (CVode, rtol 1e-8) vs CS ({label}) over {STOP} s: "
               f"max |d theta| = {d[0]:.3e} rad, max |d omega| = {d[1]:.3e} rad/s, "
               f"max |d I_F|/I_F = {d[2]:.3e}, max |d tau_p| = {d[3]:.3e} N.m "
               f"(theta range {np.ptp(run['theta']):.3f} rad)")
@@ -110,7 +110,7 @@ def test_model_exchange_and_co_simulation_agree(cs, cs_fine, me):
 
 
 @pytest.mark.parametrize("ei", [3.14, 31.4, 314.0])
-def test_model_exchange_from_exact_rest_under_a_sine_torque(fmu_path, ei):
+def test_model_exchange_from_exact_rest_under_a_sine_torque(fmu_path, ei, figures):
     """Regression: from the exact equilibrium with zero torque, CVode's difference-quotient
     Jacobian needs derivatives that are a function of the state alone (no warm-start history):
     with them it runs, and follows Co-Simulation (which holds the input over each 1 ms step,
@@ -123,6 +123,6 @@ def test_model_exchange_from_exact_rest_under_a_sine_torque(fmu_path, ei):
     cs = simulate_fmu(fmu_path, fmi_type="CoSimulation", stop_time=1.0, output_interval=1e-3,
                       input=sig, start_values=start, output=["theta"])
     d = np.degrees(np.max(np.abs(on_grid(me, cs["time"])["theta"] - cs["theta"])))
-    print(f"EI = {ei}: ME from rest vs CS, max |d theta| = {d:.3e} deg "
+    figures(f"EI = {ei}: ME from rest vs CS, max |d theta| = {d:.3e} deg "
           f"(swing {np.degrees(np.ptp(cs['theta'])):.1f} deg)")
     assert d < 0.5

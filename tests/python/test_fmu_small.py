@@ -39,7 +39,7 @@ def hull_speed(t, thrust):
 
 
 @pytest.mark.parametrize("fmi_type", ["ModelExchange", "CoSimulation"])
-def test_the_hull_follows_the_closed_form(fmu_path, fmi_type):
+def test_the_hull_follows_the_closed_form(fmu_path, fmi_type, figures):
     path = str(Path(fmu_path).with_name("Hull.fmu"))
     thrust = 0.003
     signal = np.array([(0.0, thrust), (20.0, thrust)], dtype=[("time", float), ("thrust", float)])
@@ -47,7 +47,7 @@ def test_the_hull_follows_the_closed_form(fmu_path, fmi_type):
                      relative_tolerance=1e-10, output=["swim_speed", "distance", "hull_drag"])
     want = hull_speed(r["time"], thrust)
     err = np.max(np.abs(r["swim_speed"] - want))
-    print(f"Hull {fmi_type}: largest |U - U_exact| over 20 s = {err:.2e} m/s (U(20 s) = {want[-1]:.5f})")
+    figures(f"Hull {fmi_type}: largest |U - U_exact| over 20 s = {err:.2e} m/s (U(20 s) = {want[-1]:.5f})")
     assert err < (1e-9 if fmi_type == "CoSimulation" else 1e-6)
     assert np.allclose(r["hull_drag"], K_HULL * r["swim_speed"] ** 2, rtol=1e-12, atol=0)
 
