@@ -1,8 +1,9 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Hull" guid="{bdd11d5f-3740-0000-7618-2977d8b112f4}" description="A hull in surge: M dU/dt = thrust - 1/2 rho_w C_hull A_hull U |U|, d distance/dt = U" author="lamfin" version="0.1.0" generationTool="lamfin fmu-build" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Hull" guid="{75a08643-2355-0000-56ef-89157ea716fc}" description="A hull in surge: M dU/dt = thrust - 1/2 rho_w C_hull A_hull U |U|, d distance/dt = U" author="lamfin" version="0.1.0" generationTool="lamfin fmu-build" variableNamingConvention="structured" numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="Hull" needsExecutionTool="false" completedIntegratorStepNotNeeded="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="Hull" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
+    <Unit name="1"><BaseUnit/></Unit>
     <Unit name="N"><BaseUnit kg="1" m="1" s="-2"/></Unit>
     <Unit name="kg"><BaseUnit kg="1"/></Unit>
     <Unit name="kg/m3"><BaseUnit kg="1" m="-3"/></Unit>
@@ -25,7 +26,7 @@
     </ScalarVariable>
     <!-- index 2 -->
     <ScalarVariable name="C_hull" valueReference="1" description="Drag coefficient of the hull (on its frontal area)" causality="parameter" variability="tunable" initial="exact">
-      <Real min="0" start="0.3"/>
+      <Real unit="1" min="0" start="0.3"/>
     </ScalarVariable>
     <!-- index 3 -->
     <ScalarVariable name="A_hull" valueReference="2" description="Frontal area of the hull" causality="parameter" variability="tunable" initial="exact">

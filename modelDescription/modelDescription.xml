@@ -1,8 +1,9 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="LaminatedFin" guid="{8cfbdf65-d387-0001-bbe6-679ad33c0e89}" description="Laminated fin robot: a rigid fin on a motor joint inside a closed loop of 40 massless film links (refinement m = 1), penalty contact, one-sided drag, enclosed-fluid inertia" author="lamfin" version="0.1.0" generationTool="lamfin fmu-build" variableNamingConvention="structured" numberOfEventIndicators="41">
+<fmiModelDescription fmiVersion="2.0" modelName="LaminatedFin" guid="{65fa60de-1c8c-0001-ba81-74a28da114cd}" description="Laminated fin robot: a rigid fin on a motor joint inside a closed loop of 40 massless film links (refinement m = 1), penalty contact, one-sided drag, enclosed-fluid inertia" author="lamfin" version="0.1.0" generationTool="lamfin fmu-build" variableNamingConvention="structured" numberOfEventIndicators="41">
   <ModelExchange modelIdentifier="LaminatedFin" needsExecutionTool="false" completedIntegratorStepNotNeeded="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="LaminatedFin" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
+    <Unit name="1"><BaseUnit/></Unit>
     <Unit name="1/s"><BaseUnit s="-1"/></Unit>
     <Unit name="N"><BaseUnit kg="1" m="1" s="-2"/></Unit>
     <Unit name="N.m"><BaseUnit kg="1" m="2" s="-2"/></Unit>
@@ -93,7 +94,7 @@
     </ScalarVariable>
     <!-- index 13 -->
     <ScalarVariable name="drag_coefficient" valueReference="12" description="Drag coefficient of a film link moving outward, C_d" causality="parameter" variability="tunable" initial="exact">
-      <Real min="0" start="1.3"/>
+      <Real unit="1" min="0" start="1.3"/>
     </ScalarVariable>
     <!-- index 14 -->
     <ScalarVariable name="tau_max" valueReference="13" description="Actuator torque limit: the applied torque is the input clamped to +-tau_max" causality="parameter" variability="tunable" initial="exact">
@@ -137,11 +138,11 @@
     </ScalarVariable>
     <!-- index 24 -->
     <ScalarVariable name="rtol" valueReference="23" description="Relative tolerance of the adaptive integrator (Co-Simulation only)" causality="parameter" variability="tunable" initial="exact">
-      <Real min="0" max="1" start="1e-6"/>
+      <Real unit="1" min="0" max="1" start="1e-6"/>
     </ScalarVariable>
     <!-- index 25 -->
     <ScalarVariable name="atol" valueReference="24" description="Absolute tolerance of the adaptive integrator (on angles and rates) (Co-Simulation only)" causality="parameter" variability="tunable" initial="exact">
-      <Real min="0" start="1e-9"/>
+      <Real unit="1" min="0" start="1e-9"/>
     </ScalarVariable>
     <!-- index 26 -->
     <ScalarVariable name="integrator" valueReference="25" description="Integrator of the Co-Simulation interface (unused in Model Exchange)" causality="parameter" variability="tunable" initial="exact">

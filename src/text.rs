@@ -20,6 +20,12 @@ pub fn shortest(v: f64) -> String {
     }
 }
 
+/// `v` rounded to `digits` significant digits (at least 1), written as [`shortest`] writes it.
+pub fn significant(v: f64, digits: usize) -> String {
+    let rounded: f64 = format!("{v:.*e}", digits.max(1) - 1).parse().unwrap_or(v);
+    shortest(rounded)
+}
+
 /// A number to 3 significant digits, without an exponent where that reads better (56100, 1e9).
 pub struct Sig3(pub f64);
 
@@ -53,6 +59,15 @@ mod tests {
             assert_eq!(shortest(v), want, "{v:e}");
             assert_eq!(shortest(v).parse::<f64>().unwrap(), v);
         }
+    }
+
+    #[test]
+    fn significant_digits_rounded_then_shortest() {
+        assert_eq!(significant(3.0792881000000003e-6, 10), "3.0792881e-6");
+        assert_eq!(significant(1.6207548058369075, 7), "1.620755");
+        assert_eq!(significant(0.0, 7), "0");
+        assert_eq!(significant(123456.0, 2), "1.2e5");
+        assert_eq!(significant(0.5, 0), "0.5");
     }
 
     #[test]

@@ -476,3 +476,22 @@ fn the_header_names_the_parameters_that_differ_and_all_films_takes_no_ei() {
         "{err}"
     );
 }
+
+/// `lamfin params --describe`: every parameter with its unit and range, the same ranges the
+/// checks use (the JSON of `lamfin params` stays the parameter file).
+#[test]
+fn params_describe_lists_every_parameter_with_unit_and_range() {
+    let text = stdout(&lamfin(&["params", "--describe"]));
+    for info in lamfin::model::REAL_PARAMS {
+        let row = text
+            .lines()
+            .find(|l| l.split_whitespace().next() == Some(info.key))
+            .unwrap_or_else(|| panic!("no row for {}: {text}", info.key));
+        assert!(row.contains(&format!(" {} ", info.unit)), "{row}");
+        assert!(row.contains(&info.declared().interval()), "{row}");
+    }
+    let reach = lamfin::model::bag::fin_reach(&lamfin::model::Params::default());
+    assert!(text.contains(&format!("(0, {reach}]")), "{text}");
+    let json = stdout(&lamfin(&["params"]));
+    assert!(json.trim_start().starts_with('{'), "{json}");
+}

@@ -5,11 +5,13 @@
 //! computed here by the physics library the way the FMU runs it (Co-Simulation at the default
 //! parameters: RK-Gill, steps of dt_internal = 1 ms, landing on each 1 ms communication point).
 
+use lamfin::fmi2::model_description::DISPLAY_UNITS;
 use lamfin::fmi2::models::fin::refinement::RESOURCE_FILE;
 use lamfin::fmi2::models::fin::{FinTable, MODEL_IDENTIFIER};
 use lamfin::fmi2::variables::{Causality, Initial, Table, Type, Variability, Variable};
 use lamfin::integrate::Simulator;
 use lamfin::model::Params;
+use lamfin::text::significant;
 
 fn esc(s: &str) -> String {
     s.replace('&', "&amp;")
@@ -47,12 +49,17 @@ fn example_line(t: f64, theta: f64) -> String {
     format!("theta({t:.1} s) = {theta:.4} rad")
 }
 
-/// The start value as the variable's type shows it: a Real as its shortest round-trip
-/// decimal, an Enumeration as its item's name with its value, `rk_gill (1)`. (The table has no
-/// Integer, Boolean or String variables; a new type must say here how it is printed.)
+/// The start value as the variable's type shows it: a Real to 10 significant digits (the
+/// modelDescription has it exactly), followed by its value in its display unit where it has
+/// one, `3.0792881e-6 (3.14 gf.cm2)`; an Enumeration as its item's name with its value,
+/// `rk_gill (1)`. (The table has no Integer, Boolean or String variables; a new type must say
+/// here how it is printed.)
 fn start_text(t: &Table, v: &Variable) -> String {
     match (v.start, v.ty) {
-        (Some(s), Type::Real) => format!("{s:?}"),
+        (Some(s), Type::Real) => match v.display_unit.and_then(|d| display_value(d, s)) {
+            Some(shown) => format!("{} ({shown})", significant(s, 10)),
+            None => significant(s, 10),
+        },
         (Some(s), Type::Enumeration(e)) => {
             let items = t.enumerations[e].items;
             let k = s as i64;
@@ -66,11 +73,64 @@ fn start_text(t: &Table, v: &Variable) -> String {
     }
 }
 
-/// The rows of the variable table of a page: index, name, causality, variability, unit,
-/// start and description.
+/// `v` (in SI) in the display unit `name`, to 7 significant digits, with the unit.
+fn display_value(name: &str, v: f64) -> Option<String> {
+    let (_, _, factor) = DISPLAY_UNITS.iter().find(|(_, d, _)| *d == name)?;
+    Some(format!("{} {name}", significant(factor * v, 7)))
+}
+
+/// Which rows come first: what a user connects and reads (inputs, then the scalar outputs),
+/// then the parameters, then the per-joint arrays, then the states and derivatives.
+fn rank(v: &Variable) -> u8 {
+    let array = v.name.contains('[');
+    match (v.causality, array) {
+        (Causality::Input, _) => 0,
+        (Causality::Output, false) => 1,
+        (Causality::Parameter, _) => 2,
+        (Causality::Output, true) => 3,
+        (Causality::Local, _) => 4,
+    }
+}
+
+/// The name `base[k]rest` as (base, k, rest), if it has an index.
+fn indexed(name: &str) -> Option<(&str, usize, &str)> {
+    let open = name.find('[')?;
+    let close = open + name[open..].find(']')?;
+    let k = name[open + 1..close].parse().ok()?;
+    Some((&name[..open], k, &name[close + 1..]))
+}
+
+/// The rows of the variable table of a page, in the order of [`rank`] (value references in
+/// the first column): value reference, name, causality, variability, unit, start, range and
+/// description. The elements of an array (`f_contact[1]` to `f_contact[41]`) share one row.
 fn variable_rows(t: &Table) -> String {
+    let mut order: Vec<&Variable> = t.vars.iter().collect();
+    order.sort_by_key(|v| (rank(v), v.vr));
     let mut rows = String::new();
-    for v in &t.vars {
+    let mut k = 0;
+    while k < order.len() {
+        let v = order[k];
+        // The run of elements of the same array that follow (consecutive indices).
+        let mut end = k + 1;
+        if let Some((base, first, rest)) = indexed(&v.name) {
+            while end < order.len()
+                && indexed(&order[end].name) == Some((base, first + end - k, rest))
+                && order[end].vr == v.vr + (end - k) as u32
+            {
+                end += 1;
+            }
+        }
+        let last = order[end - 1];
+        let (vr, name, description) = if end - k > 1 {
+            let (base, first, rest) = indexed(&v.name).unwrap_or_default();
+            (
+                format!("{}..{}", v.vr, last.vr),
+                format!("{base}[{first}..{}]{rest}", first + end - k - 1),
+                format!("{} … {}", v.description, last.description),
+            )
+        } else {
+            (v.vr.to_string(), v.name.clone(), v.description.clone())
+        };
         let causality = match v.causality {
             Causality::Parameter => "parameter",
             Causality::Input => "input",
@@ -83,18 +143,21 @@ fn variable_rows(t: &Table) -> String {
             Variability::Continuous => "continuous",
         };
         let start = start_text(t, v);
-        let unit = match v.display_unit {
-            Some(d) => format!("{} (display {d})", v.unit),
-            None => v.unit.to_string(),
+        let unit = match (v.unit, v.display_unit) {
+            ("", _) => String::new(),
+            (u, Some(d)) => format!("{u} (display {d})"),
+            (u, None) => u.to_string(),
         };
+        let range = v.range.map(|r| r.interval()).unwrap_or_default();
         rows += &format!(
-            "<tr><td>{}</td><td><code>{}</code></td><td>{causality}</td><td>{variability}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
-            v.vr,
-            esc(&v.name),
+            "<tr><td>{vr}</td><td><code>{}</code></td><td>{causality}</td><td>{variability}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            esc(&name),
             esc(&unit),
             esc(&start),
-            esc(&v.description)
+            esc(&range),
+            esc(&description)
         );
+        k = end;
     }
     rows
 }
@@ -110,8 +173,12 @@ fn page(title: &str, body: &str, t: &Table) -> String {
 <body>
 {body}
 <h2>Variables</h2>
+<p>Inputs and outputs first, then the parameters, then the per-joint arrays (one row each),
+the states and their derivatives. vr: the value reference. range: the values a parameter
+accepts (its <code>min</code> and <code>max</code>; a round bracket excludes the end, which the
+FMU then refuses); a value outside is refused with the reason.</p>
 <table>
-<tr><th>vr</th><th>name</th><th>causality</th><th>variability</th><th>unit</th><th>start</th><th>description</th></tr>
+<tr><th>vr</th><th>name</th><th>causality</th><th>variability</th><th>unit</th><th>start</th><th>range</th><th>description</th></tr>
 {rows}</table>
 </body>
 </html>
@@ -267,33 +334,46 @@ rolls over the tip cap for about 0.1 s of each stroke and the link behind it cro
 </ul>
 
 <h2>Errors and how to recover</h2>
-<ul>
-<li>Every call is checked against the FMI 2.0 state machine; a call not allowed in the current
-state returns fmi2Error and logs (category logStatusError) the function and the state. After an
-fmi2Error only what the standard allows then is accepted (fmi2Reset, fmi2SetFMUstate with a state
-saved before the error, getters for diagnostics, fmi2FreeInstance); a refused call there repeats
-the message of the error that led to it.</li>
-<li>Refused with a message: NULL arrays with a count, unknown value references or ones of
-another type, setting an output, a fixed parameter after initialisation or a parameter in
-continuous-time mode, NaN or infinite values (by variable name), values out of range (at the
-call; sets of values that only fail together, at fmi2ExitInitializationMode), a
-currentCommunicationPoint more than 1e-9 (relative) from the FMU's time, a step that is not
-positive or goes past stopTime, FMU states that are not this FMU's live ones or whose bytes do
-not parse. fmi2Instantiate returns NULL for a wrong GUID, an unknown fmuType, no logger, a
-resource location that is not a file URI, or a <code>resources/{refinement_file}</code> that does not
-parse or names another refinement than the GUID's (the message names both).</li>
-<li>A simulation that cannot go on (non-finite state, film loop closure beyond its bound, the
-rate solve's Newton iteration failing, the adaptive step under its minimum) makes fmi2DoStep
-return fmi2Error with the time and the cause in the log; the instance keeps the state of the last
-communication point (outputs stay finite). In Model Exchange a point that does not evaluate (the
-rate solve failing, a film joint folded, a non-finite number) makes fmi2GetDerivatives (and the
-getters that evaluate) return fmi2Discard with the cause: the standard's "evaluate again after a
-smaller step", for an implicit integrator's trial points; the instance stays usable. An
-accepted state off the closed loop by more than 1 mm, or a projection that does not converge,
-is fmi2Error from fmi2CompletedIntegratorStep or fmi2NewDiscreteStates; no call ever returns a
-NaN.</li>
-<li>Instances are independent: several may run on several threads at once.</li>
-</ul>
+<p>Every refusal is logged (category <code>logStatusError</code>) with the function, and the
+variable, value and reason where there is one; no call ever returns a NaN. Instances are
+independent: several may run on several threads at once.</p>
+<table>
+<tr><th>what</th><th>the FMU</th><th>what to do</th></tr>
+<tr><td>a call the FMI 2.0 state machine does not allow now</td><td>fmi2Error, naming the
+function and the state</td><td>call it where the standard allows it</td></tr>
+<tr><td>a NULL array with a count, an unknown value reference or one of another type, setting
+an output, a fixed parameter after initialisation or a parameter in continuous-time
+mode</td><td>fmi2Error, naming the variable; nothing is changed</td><td>fix the call</td></tr>
+<tr><td>a value that is NaN or infinite, or outside the variable's range (the table
+below)</td><td>fmi2Error from the fmi2Set call, with the range and its reason; nothing is
+changed</td><td>give a value in range</td></tr>
+<tr><td>values each in range but not together (a fin past the bag at its start angle, a fin
+thicker than the base)</td><td>fmi2Error at fmi2ExitInitializationMode (at the fmi2Set call
+for a tunable change after it), with the range at the values set</td><td>change either
+value</td></tr>
+<tr><td>a Co-Simulation step that is not positive, goes past stopTime, or starts more than
+1e-9 (relative) away from the FMU's time</td><td>fmi2Error</td><td>fix the step</td></tr>
+<tr><td>fmi2DoStep that cannot go on: the film loop torn, the rate solve failing, the adaptive
+step under its minimum, a film too stiff for the internal step</td><td>fmi2Error with the time
+and the cause; for a film too stiff, the largest stable <code>dt_internal</code> and the
+stiffest <code>EI</code> at this step. The state stays at the last communication point
+(outputs stay finite).</td><td>fmi2Reset, or fmi2SetFMUstate to a state saved before; then
+what the message says</td></tr>
+<tr><td>Model Exchange: a point that does not evaluate (the rate solve failing, a film joint
+folded)</td><td>fmi2Discard from fmi2GetDerivatives (and the getters that evaluate), with the
+cause; the instance stays usable</td><td>evaluate again after a smaller step (CVode and DASSL
+do)</td></tr>
+<tr><td>Model Exchange: an accepted state off the closed loop by more than 1 mm, or a projection
+that does not converge</td><td>fmi2Error from fmi2CompletedIntegratorStep or
+fmi2NewDiscreteStates</td><td>tighten the integrator's tolerance</td></tr>
+<tr><td>fmi2Instantiate with a wrong GUID, an unknown fmuType, no logger, a resource location
+that is not a file URI, or a <code>resources/{refinement_file}</code> that does not parse or
+names another refinement than the GUID's</td><td>NULL, with the message (on standard error
+without a logger)</td><td>use the FMU's own modelDescription.xml and resources</td></tr>
+<tr><td>any call after an fmi2Error</td><td>only fmi2Reset, fmi2SetFMUstate (a state saved
+before the error), the getters (for diagnostics) and fmi2FreeInstance are accepted; the others
+repeat the message of the error</td><td>fmi2Reset, or fmi2SetFMUstate</td></tr>
+</table>
 
 <h2>Resources</h2>
 <ul>

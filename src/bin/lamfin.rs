@@ -13,8 +13,8 @@
 use clap::{Parser, Subcommand};
 use lamfin::experiment::{Experiment, Run, Summary, CHAPTER_FILMS_GFCM2};
 use lamfin::model::params::param_info;
-use lamfin::model::{Integrator, Params, Powers, GF_CM2};
-use lamfin::text::shortest;
+use lamfin::model::{Integrator, Params, Powers, GF_CM2, REAL_PARAMS};
+use lamfin::text::{shortest, significant};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -37,7 +37,11 @@ enum Command {
     Run(RunArgs),
     /// Print the default parameters as JSON: the FMU's variable names and SI units, the
     /// integrator as the FMU's enumeration value (1 rk_gill, 2 rk4, 3 dopri5).
-    Params,
+    Params {
+        /// Instead, a table of every parameter: default, unit, the range it accepts, meaning.
+        #[arg(long)]
+        describe: bool,
+    },
 }
 
 #[derive(clap::Args)]
@@ -113,12 +117,47 @@ fn main() -> ExitCode {
 fn try_main() -> Result<(), String> {
     let cli = Cli::parse();
     match cli.command {
-        Command::Params => {
+        Command::Params { describe: false } => {
             println!("{}", Params::default().to_json());
+            Ok(())
+        }
+        Command::Params { describe: true } => {
+            print!("{}", describe_params());
             Ok(())
         }
         Command::Run(args) => run(args),
     }
+}
+
+/// The parameter table for a reader: name (the file's key), default, unit, range, meaning.
+fn describe_params() -> String {
+    let defaults = Params::default();
+    let mut out = format!(
+        "{:<20} {:>12} {:<10} {:<28} meaning\n",
+        "name", "default", "unit", "range"
+    );
+    for info in REAL_PARAMS {
+        let meaning = info.description.trim_end_matches('.');
+        let meaning = meaning.rfind(" [").map_or(meaning, |k| &meaning[..k]);
+        out += &format!(
+            "{:<20} {:>12} {:<10} {:<28} {meaning}\n",
+            info.key,
+            significant((info.get)(&defaults), 7),
+            info.unit,
+            info.declared().interval(),
+        );
+    }
+    out += &format!(
+        "{:<20} {:>12} {:<10} {:<28} integrator: {}\n",
+        "integrator",
+        defaults.integrator.value(),
+        "",
+        "1, 2 or 3",
+        Integrator::expected()
+    );
+    out += "fin_length's upper end is the chapter's bag at theta_start = 90 deg (docs/model.md);\n\
+            a run checks each range at the parameters it is given.\n";
+    out
 }
 
 /// Refuses a flag's value outside the range of the parameter it sets, naming the flag and the

@@ -48,6 +48,7 @@ pub fn base_unit(unit: &str) -> Option<[i32; 4]> {
         "m/s2" => [0, 1, -2, 0],
         "N.m/rad" => [1, 2, -2, -1],
         "Hz" => [0, 0, -1, 0],
+        "1" => [0, 0, 0, 0],
         _ => return None,
     })
 }

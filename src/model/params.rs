@@ -228,11 +228,7 @@ impl Range {
 
     /// The interval in words, with the unit: `must be positive`, `must be in (0, 0.1] m`.
     pub fn requirement(&self, unit: &str) -> String {
-        let unit = if unit.is_empty() {
-            String::new()
-        } else {
-            format!(" {unit}")
-        };
+        let unit = unit_suffix(unit);
         match (self.min.is_finite(), self.max.is_finite()) {
             (false, false) => "must be finite".into(),
             (true, false) if self.min == 0.0 && self.min_open => "must be positive".into(),
@@ -253,6 +249,33 @@ impl Range {
                 if self.max_open { ")" } else { "]" },
             ),
         }
+    }
+
+    /// The interval in brackets, `(0, 0.098]`, `[0, inf)`, `(-inf, inf)` (a round bracket: the
+    /// end is refused), the numbers as [`shortest`] writes them.
+    pub fn interval(&self) -> String {
+        let end = |v: f64| {
+            if v.is_infinite() {
+                if v > 0.0 { "inf" } else { "-inf" }.to_string()
+            } else {
+                shortest(v)
+            }
+        };
+        format!(
+            "{}{}, {}{}",
+            if self.min_open || self.min.is_infinite() {
+                "("
+            } else {
+                "["
+            },
+            end(self.min),
+            end(self.max),
+            if self.max_open || self.max.is_infinite() {
+                ")"
+            } else {
+                "]"
+            },
+        )
     }
 
     /// Why `v` is refused (the requirement and the reason), or None if it is inside.
@@ -287,7 +310,7 @@ pub struct ParamInfo {
     pub name: &'static str,
     /// Key in the parameter file: the FMU's variable name (`EI`, `dt_internal`, else `name`).
     pub key: &'static str,
-    /// SI unit, in FMI notation (`"N.m2"`, `"kg/m3"`, `""` for dimensionless).
+    /// SI unit, in FMI notation (`"N.m2"`, `"kg/m3"`, `"1"` for dimensionless).
     pub unit: &'static str,
     /// One-line meaning.
     pub description: &'static str,
@@ -383,7 +406,7 @@ params! {
     /// Density of the surrounding water, rho_w [kg/m^3].
     water_density ["kg/m3"] = 1000.0, |_| NON_NEGATIVE, Tunable;
     /// Drag coefficient of a film link moving outward, C_d [1].
-    drag_coefficient [""] = 1.3, |_| NON_NEGATIVE, Tunable;
+    drag_coefficient ["1"] = 1.3, |_| NON_NEGATIVE, Tunable;
     /// Actuator torque limit: the applied torque is the input clamped to +-tau_max [N m].
     tau_max ["N.m"] = 0.0588, |_| POSITIVE, Tunable;
     /// Rest angle of joint R1 (Eq. 18), also its initial angle [rad].
@@ -407,11 +430,19 @@ params! {
     /// Largest internal integration step (the fixed step of RK-Gill and RK4) [s].
     dt as "dt_internal" ["s"] = 1e-3, |_| POSITIVE, Tunable;
     /// Relative tolerance of the adaptive integrator [1].
-    rtol [""] = 1e-6, |_| POSITIVE.up_to(1.0, true).because(
+    rtol ["1"] = 1e-6, |_| POSITIVE.up_to(1.0, true).because(
         "a relative error of 1 or more bounds nothing"
     ), Tunable;
     /// Absolute tolerance of the adaptive integrator (on angles and rates) [1].
-    atol [""] = 1e-9, |_| POSITIVE, Tunable;
+    atol ["1"] = 1e-9, |_| POSITIVE, Tunable;
+}
+
+/// A unit after a number (` m`), nothing for a dimensionless one (`1`, or none).
+fn unit_suffix(unit: &str) -> String {
+    match unit {
+        "" | "1" => String::new(),
+        u => format!(" {u}"),
+    }
 }
 
 /// The range of most parameters: strictly positive, the bound saying it all.
@@ -523,12 +554,12 @@ impl Params {
             .iter()
             .filter(|i| (i.get)(self).to_bits() != (i.get)(other).to_bits())
             .map(|i| {
-                let unit = if i.unit.is_empty() {
-                    String::new()
-                } else {
-                    format!(" {}", i.unit)
-                };
-                format!("{} = {}{unit}", i.key, shortest((i.get)(self)))
+                format!(
+                    "{} = {}{}",
+                    i.key,
+                    shortest((i.get)(self)),
+                    unit_suffix(i.unit)
+                )
             })
             .collect();
         if self.integrator != other.integrator {
@@ -602,7 +633,7 @@ impl Params {
             let x = v.as_f64().ok_or_else(|| {
                 FileErrorKind::Format(format!(
                     "`{key}` = {v}: expected a number in {}",
-                    if info.unit.is_empty() {
+                    if unit_suffix(info.unit).is_empty() {
                         "SI units"
                     } else {
                         info.unit
@@ -824,6 +855,12 @@ mod tests {
         assert_eq!((r.fmi_min(), r.fmi_max()), (Some(0.0), Some(1.0)));
         assert_eq!((Range::ANY.fmi_min(), Range::ANY.fmi_max()), (None, None));
         assert_eq!(Range::ANY.requirement("m"), "must be finite");
+        assert_eq!(Range::ANY.interval(), "(-inf, inf)");
+        assert_eq!(Range::non_negative("").interval(), "[0, inf)");
+        assert_eq!(
+            Range::closed(-0.5, 1e-3, "").up_to(1e-3, true).interval(),
+            "[-0.5, 1e-3)"
+        );
         let r = Range {
             min: 1.0,
             ..Range::ANY

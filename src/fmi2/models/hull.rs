@@ -43,7 +43,7 @@ pub const PARAMS: [Param; 5] = [
     ),
     param(
         "C_hull",
-        "",
+        "1",
         "Drag coefficient of the hull (on its frontal area)",
         0.3,
         Range::non_negative(""),
