@@ -48,6 +48,8 @@ def variables(xml):
             "unit": kind.get("unit", ""),
             "display": kind.get("displayUnit", ""),
             "start": start,
+            "min": kind.get("min", ""),
+            "max": kind.get("max", ""),
             "description": v.get("description", ""),
             "type": kind.tag,
         })
@@ -93,15 +95,26 @@ def interface_table(vars_):
     return "\n".join(lines)
 
 
+def digits(text, n=10):
+    """A Real's start or bound to n significant digits (the modelDescription has it exactly)."""
+    try:
+        return f"{float(text):.{n}g}"
+    except (TypeError, ValueError):
+        return text or ""
+
+
 def parameter_table(vars_):
-    lines = ["| name | unit | default | variability | description |", "|---|---|---|---|---|"]
+    lines = ["| name | unit | default | min | max | variability | description |",
+             "|---|---|---|---|---|---|---|"]
     for v in vars_:
         if v["causality"] != "parameter":
             continue
         unit = esc(v["unit"]) or "1"
         if v["display"]:
             unit += f" (display {esc(v['display'])})"
-        lines.append(f"| `{v['name']}` | {unit} | {v['start']} | {v['variability']} | {esc(v['description'])} |")
+        cells = [f"`{v['name']}`", unit, digits(v["start"]), digits(v["min"]), digits(v["max"]),
+                 v["variability"], esc(v["description"])]
+        lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
 
