@@ -53,6 +53,30 @@ def test_refused_parameter_is_a_failed_row_with_the_fmu_message(fmu_path, small_
     assert text.count("EI: must be positive") == 2
 
 
+def test_a_design_outside_the_model_fails_its_row_with_the_range_and_the_others_run(fmu_path, tmp_path, capsys):
+    # A fin past the bag's apex (fin_length's max, stated by the FMU), and one that fits the
+    # bag upright but not at a start angle 17 degrees off (the range at the values set, checked
+    # at fmi2ExitInitializationMode).
+    sweep = Sweep(grid({"fin_length": [0.08, 0.2], "theta_start": [1.5707963267948966, 1.27]}), t_end=1.0)
+    outcome = run(fmu_path, sweep, tmp_path, serial=True, progress=False)
+    fits, tilted, long_, long_tilted = outcome.rows
+    assert fits["status"] == "ok" and fits["mean_power"] > 0
+    for r in (long_, long_tilted):
+        assert r["status"] == "failed"
+        assert "fmi2SetReal: fin_length: must be in (0, 0.0979" in r["message"]
+        assert "must end inside the bag's rest shape" in r["message"]
+    assert tilted["status"] == "failed"
+    assert "fmi2ExitInitializationMode" in tilted["message"]
+    assert "`fin_length` = 0.08: must be in (0, 0.028" in tilted["message"]
+    assert outcome.failed == 3
+    # The terminal's table gives each failed row its reason.
+    main(["--fmu", str(fmu_path), "--out", str(tmp_path / "cli"), "--serial", "--no-progress", "--no-plots",
+          "--t-end", "1", "--grid", "fin_length=0.08,0.2"])
+    lines = capsys.readouterr().out.splitlines()
+    assert lines[0].endswith("  reason")
+    assert any("failed" in l and "fin_length: must be in (0, 0.0979" in l for l in lines), lines
+
+
 def test_blow_up_is_a_failed_row_and_the_sweep_goes_on(fmu_path, tmp_path):
     sweep = Sweep(grid({"contact_stiffness": [1e7, 300.0], "integrator": [1.0, 2.5]}), t_end=1.0)
     outcome = run(fmu_path, sweep, tmp_path, serial=True, progress=False)
