@@ -48,22 +48,27 @@ def test_fmpy_example_runs_and_prints_what_the_page_says(page, fmu_path, tmp_pat
     assert re.fullmatch(r"theta\(0\.2 s\) = \d\.\d{4} rad", want)
 
 
-def start_cells(page):
-    """name -> the start column of the variable table."""
-    rows = re.findall(r"<tr><td>\d+</td><td><code>(.*?)</code></td>(?:<td>.*?</td>){3}<td>(.*?)</td>", page)
-    return {html.unescape(n): html.unescape(s) for n, s in rows}
+def variable_rows(page):
+    """The variable table's rows, in the page's order: (vr, name, start, range)."""
+    rows = re.findall(r"<tr><td>([\d.]+)</td><td><code>(.*?)</code></td>(?:<td>.*?</td>){3}<td>(.*?)</td><td>(.*?)</td>",
+                      page)
+    return [tuple(html.unescape(c) for c in row) for row in rows]
 
 
 def test_start_values_are_printed_in_their_variables_type(page, fmu_path):
-    cells = start_cells(page)
+    cells = {name: start for _, name, start, _ in variable_rows(page)}
     md = read_model_description(fmu_path)
     checked = 0
     for v in md.modelVariables:
-        if v.start is None:
+        if v.start is None or "[" in v.name:
             continue
         got = cells[v.name]
         if v.type == "Real":
-            assert float(got) == float(v.start), v.name
+            # To 10 significant digits, then the value in the display unit, if any.
+            shown, *display = got.split(" (", 1)
+            assert float(shown) == pytest.approx(float(v.start), rel=5e-10, abs=0), v.name
+            if v.declaredType is None and v.displayUnit:
+                assert display and display[0].endswith(f" {v.displayUnit})"), (v.name, got)
         elif v.type == "Enumeration":
             items = {int(i.value): i.name for i in v.declaredType.items}
             k = int(v.start)
@@ -72,7 +77,38 @@ def test_start_values_are_printed_in_their_variables_type(page, fmu_path):
             pytest.fail(f"{v.name}: a {v.type} variable the page test does not know")
         checked += 1
     assert cells["integrator"] == "rk_gill (1)"
+    assert cells["EI"] == "3.0792881e-6 (3.14 gf.cm2)"
+    assert cells["theta_start"] == "1.570796327 (90 deg)"
     assert checked >= 27
+
+
+def test_variables_come_in_the_order_a_user_reads_them_with_their_ranges(page, fmu_path):
+    rows = variable_rows(page)
+    names = [name for _, name, _, _ in rows]
+    md = read_model_description(fmu_path)
+    kind = {v.name: v.causality for v in md.modelVariables}
+    # Inputs, then the scalar outputs, then the parameters, then the arrays (one row each).
+    assert names[:2] == ["tau_A", "swim_speed"]
+    first_param = names.index("inertia_fin")
+    assert {kind[n] for n in names[2:first_param]} == {"output"}
+    assert "thrust" in names[:first_param] and "P_thrust" in names[:first_param]
+    assert names[first_param + len([v for v in md.modelVariables if v.causality == "parameter"])] == "f_contact[1..41]"
+    assert "x_joint[1..41]" in names and "q[1..41]" in names and "der(q[1..41])" in names
+    assert not any(re.fullmatch(r"\w+\[\d+\]", n) for n in names), "an array element alone"
+    by_name = {v.name: v for v in md.modelVariables}
+    for vr, name, _, interval in rows:
+        if kind.get(name) != "parameter" or name == "integrator":
+            continue
+        v = by_name[name]
+        low, high = re.fullmatch(r"[\[(](.*), (.*)[\])]", interval).groups()
+        assert (low in ("-inf",)) == (v.min is None), name
+        assert (high == "inf") == (v.max is None), name
+        if v.min is not None:
+            assert float(low) == float(v.min), name
+        if v.max is not None:
+            assert float(high) == float(v.max), name
+        assert int(vr) == v.valueReference
+    assert dict((n, r) for _, n, _, r in rows)["fin_length"].startswith("(0, 0.0979")
 
 
 def test_page_lists_each_binary_where_it_loads_and_how_it_is_tested(page, fmu_dir, missing_platforms):
