@@ -79,7 +79,13 @@ fn bad_arguments_and_calls_are_refused_by_name() {
             refused(&i, i.set1(param, f64::INFINITY), &[param, "must be finite"]);
             assert_eq!(i.reset(), OK);
             i.init();
-            refused(&i, i.set1(param, -1.0), &[param, "must be >", "(got -1)"]);
+            let refusal = i.set1(param, -1.0);
+            let m = i.last_error().unwrap_or_default();
+            assert!(
+                m.contains("must be positive") || m.contains("must not be negative"),
+                "{m}"
+            );
+            refused(&i, refusal, &[param, "must", "(got -1)"]);
             assert_eq!(i.reset(), OK);
             i.init();
             // The refused value was not applied.
