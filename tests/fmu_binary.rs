@@ -56,6 +56,7 @@ fn fmu() -> &'static (PathBuf, BTreeMap<String, Vec<u8>>) {
                 let st = std::process::Command::new(cargo)
                     .current_dir(&root)
                     .args(["run", "--release", "-q", "-p", "fmu-build"])
+                    .env("CARGO_TERM_QUIET", "true") // and fmu-build\'s own cargo builds
                     .stdout(std::process::Stdio::null())
                     .status()
                     .expect("run fmu-build");

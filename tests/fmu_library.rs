@@ -7,6 +7,7 @@
 //!
 //! Set `LAMFIN_FMU` to test another .fmu; otherwise fmu-build is run first.
 
+mod child;
 mod fmi2_functions;
 use fmi2_functions::FMI2_FUNCTIONS;
 use lamfin::fmi2::models::fin::refinement::{parse_resource_json, RESOURCE_FILE};
@@ -140,6 +141,7 @@ fn api() -> &'static Api {
                 let st = std::process::Command::new(cargo)
                     .current_dir(root())
                     .args(["run", "--release", "-q", "-p", "fmu-build"])
+                    .env("CARGO_TERM_QUIET", "true") // and fmu-build\'s own cargo builds
                     .stdout(std::process::Stdio::null())
                     .status()
                     .expect("run fmu-build");
@@ -627,6 +629,21 @@ fn model_exchange_with_our_own_rk4_loop_matches_the_library() {
 
 #[test]
 fn the_state_machine_refuses_wrong_calls_and_names_the_function() {
+    let name = "the_state_machine_refuses_wrong_calls_and_names_the_function";
+    if let Some(stderr) = child::standard_error_of(name) {
+        // Two calls on a NULL and a freed instance: their refusals go to standard error.
+        let lines = child::complaints(&stderr);
+        assert_eq!(lines.len(), 2, "{stderr}");
+        let not_live = "is NULL or not a live instance of this FMU (freed?)";
+        assert!(
+            lines.iter().all(
+                |l| l.starts_with("fmi2EnterInitializationMode: the instance ")
+                    && l.ends_with(not_live)
+            ),
+            "{stderr}"
+        );
+        return;
+    }
     let api = api();
     let cs = Inst::new(CS, false);
     // Before initialisation: no step, no outputs.

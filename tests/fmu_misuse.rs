@@ -6,6 +6,7 @@
 //! instance must stay usable where the standard allows. Also: 8 instances on 8 threads give
 //! the serial runs' numbers bit for bit.
 
+mod child;
 mod fmu_common;
 
 use fmu_common::*;
@@ -89,47 +90,13 @@ fn instantiate(
     }
 }
 
-/// Set in the child process of [`standard_error_of`].
-const CHILD: &str = "LAMFIN_MISUSE_CHILD";
-
-/// What the FMU writes to standard error (where a refusal goes when there is no instance or
-/// no logger to log it through) while this binary's test `name` runs: the test runs alone in a
-/// child process, this binary again, and its standard error comes back here, so that a passing
-/// test's expected complaints stay out of the log and the test can check them. In the child
-/// itself: None, and the test runs its body.
-fn standard_error_of(name: &str) -> Option<String> {
-    if std::env::var_os(CHILD).is_some() {
-        return None;
-    }
-    let out = std::process::Command::new(std::env::current_exe().unwrap())
-        .args([name, "--exact", "--nocapture", "--test-threads=1"])
-        .env(CHILD, "1")
-        .output()
-        .unwrap();
-    let (stdout, stderr) = (
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    );
-    assert!(
-        out.status.success() && stdout.contains("1 passed"),
-        "{name} failed in its own process:\n{stdout}\n{stderr}"
-    );
-    Some(stderr)
-}
-
-/// The FMU's lines on standard error (each starts with `lamfin FMU: `).
-fn complaints(stderr: &str) -> Vec<&str> {
-    stderr
-        .lines()
-        .filter_map(|l| l.strip_prefix("lamfin FMU: "))
-        .collect()
-}
-
 #[test]
 fn instantiation_refuses_bad_arguments_with_a_message() {
-    if let Some(stderr) = standard_error_of("instantiation_refuses_bad_arguments_with_a_message") {
+    if let Some(stderr) =
+        child::standard_error_of("instantiation_refuses_bad_arguments_with_a_message")
+    {
         // The two instantiations without a logger: their refusals, and nothing else.
-        let lines = complaints(&stderr);
+        let lines = child::complaints(&stderr);
         assert_eq!(
             lines,
             [
@@ -198,10 +165,10 @@ fn instantiation_refuses_bad_arguments_with_a_message() {
 #[test]
 fn null_freed_and_foreign_instances_are_refused_without_a_crash() {
     let name = "null_freed_and_foreign_instances_are_refused_without_a_crash";
-    if let Some(stderr) = standard_error_of(name) {
+    if let Some(stderr) = child::standard_error_of(name) {
         // No instance to log through: every refusal is a line on standard error, naming the
         // call and the pointer (six calls on five pointers; freeing NULL is no refusal).
-        let lines = complaints(&stderr);
+        let lines = child::complaints(&stderr);
         assert_eq!(lines.len(), 6 * 5 + 4, "{stderr}");
         let not_live = "is NULL or not a live instance of this FMU (freed?)";
         assert_eq!(lines.iter().filter(|l| l.contains(not_live)).count(), 30);

@@ -19,6 +19,7 @@
 //! It is test scaffolding: no FMU carries it, and Windows 10 and later have the real one.
 #![cfg(all(target_os = "linux", target_arch = "x86_64"))]
 
+mod child;
 mod fmu_common;
 mod fmu_platform;
 
@@ -214,6 +215,18 @@ fn under_wine_win64_runs_the_servo_and_the_hull_as_linux_does() {
 
 #[test]
 fn under_wine_win64_refuses_misuse_with_the_statuses_linux_returns() {
+    // The Linux side calls the FMU with a NULL instance, which can only complain to standard
+    // error: that part runs in a child process, which checks the lines.
+    let name = "under_wine_win64_refuses_misuse_with_the_statuses_linux_returns";
+    if let Some(stderr) = child::standard_error_of(name) {
+        let lines = child::complaints(&stderr);
+        assert_eq!(lines.len(), 2, "{stderr}");
+        assert!(
+            lines[0].starts_with("fmi2DoStep: the instance 0x0 "),
+            "{stderr}"
+        );
+        return;
+    }
     compare("misuse");
     let (win, _) = windows();
     // The table's refusals are there at all: fmi2Error for the wrong-state calls.

@@ -171,6 +171,8 @@ pub fn fin_fmu() -> PathBuf {
             let st = std::process::Command::new(cargo)
                 .current_dir(root())
                 .args(["run", "--release", "-q", "-p", "fmu-build"])
+                // Quiet too the cargo builds fmu-build runs (one per platform); errors show.
+                .env("CARGO_TERM_QUIET", "true")
                 .stdout(std::process::Stdio::null())
                 .status()
                 .expect("run fmu-build");
