@@ -277,6 +277,14 @@ fn dopri5_has_its_own_stiffness_limit() {
         panic!("not TooStiff: {e}")
     };
     assert_eq!(integrator, Integrator::Dopri5);
+    // Its own remedy: the first trial step, not a stable EI (dopri5's steps adapt).
+    let msg = e.to_string();
+    assert!(
+        msg.contains("too stiff for dopri5's first trial step of dt_internal = 0.001 s")
+            && msg.contains("give dt_internal <= ")
+            && !msg.contains("or EI <="),
+        "{msg}"
+    );
     // The limit is DOPRI5_STIFFNESS_LIMIT / stiffness number of EI: 3000 / 1.1e5 of 1e9.
     let want = 1e9 * lamfin::experiment::DOPRI5_STIFFNESS_LIMIT / exp.stiffness_number();
     assert!(
