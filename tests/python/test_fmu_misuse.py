@@ -209,14 +209,19 @@ def test_non_finite_and_out_of_range_values_are_refused_by_name(make):
         ("link_length", 0.0, "must be positive"),
         ("fluid_density", -1.0, "must not be negative"),
         ("dt_internal", 0.0, "must be positive"),
+        ("fin_length", 0.2, "must be in (0, 0.0979"),
+        ("fin_half_thickness", 0.02, "must be in (0, 0.01) m"),
     ]:
         i.refused(i.set(name, value), "fmi2SetReal", name, why)
         assert i.lib.fmi2Reset(i.c) == OK
+    # Each value within its stated range, the pair not: refused at fmi2ExitInitializationMode
+    # with the range at the values set.
     assert i.lib.fmi2SetupExperiment(i.c, 0, 0.0, 0.0, 0, 0.0) == OK
     assert i.lib.fmi2EnterInitializationMode(i.c) == OK
-    assert i.set("fin_half_thickness", 0.02) == OK
+    assert i.set("base_half_width", 0.005) == OK
+    assert i.set("fin_half_thickness", 0.006) == OK
     i.refused(i.lib.fmi2ExitInitializationMode(i.c), "fmi2ExitInitializationMode",
-              "fin_half_thickness", "must be smaller than base_half_width")
+              "fin_half_thickness", "must be in (0, 0.005) m: the fin must fit between the base joints")
 
 
 def test_bad_steps_are_refused_and_the_instance_comes_back(make):
