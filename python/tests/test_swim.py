@@ -278,7 +278,7 @@ def test_names_resolve_to_the_components_parameters(system):
     units = {n: swim.unit(n, system) for n in ("EI_gfcm2", "amplitude_deg", "tau_max", "rho_w", "hull.M", "K_P",
                                                "fin.EI", "C_hull")}
     assert units == {"EI_gfcm2": "gf.cm2", "amplitude_deg": "deg", "tau_max": "N.m", "rho_w": "kg/m3",
-                     "hull.M": "kg", "K_P": "N.m/rad", "fin.EI": "N.m2", "C_hull": ""}
+                     "hull.M": "kg", "K_P": "N.m/rad", "fin.EI": "N.m2", "C_hull": "1"}
 
 
 def test_a_two_case_swim_sweep_runs_serially_and_on_dask(ssp_path, tmp_path, capsys):
