@@ -255,8 +255,10 @@ impl Range {
     /// end is refused), the numbers as [`shortest`] writes them.
     pub fn interval(&self) -> String {
         let end = |v: f64| {
-            if v.is_infinite() {
-                if v > 0.0 { "inf" } else { "-inf" }.to_string()
+            if v == f64::INFINITY {
+                "inf".to_string()
+            } else if v == f64::NEG_INFINITY {
+                "-inf".to_string()
             } else {
                 shortest(v)
             }
