@@ -166,7 +166,7 @@ impl Experiment {
     /// [`Simulator::advance`] divides it), so never more than the control period. For dopri5,
     /// the largest step it may take.
     pub fn internal_step(&self) -> f64 {
-        self.control_period / Simulator::uniform_steps(self.control_period, self.params.dt) as f64
+        Simulator::uniform_step(self.control_period, self.params.dt)
     }
 
     /// The number of servo periods run: `t_end` rounded to whole periods, at least one.

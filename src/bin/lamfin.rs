@@ -137,14 +137,13 @@ fn describe_params() -> String {
         "name", "default", "unit", "range"
     );
     for info in REAL_PARAMS {
-        let meaning = info.description.trim_end_matches('.');
-        let meaning = meaning.rfind(" [").map_or(meaning, |k| &meaning[..k]);
         out += &format!(
-            "{:<20} {:>12} {:<10} {:<28} {meaning}\n",
+            "{:<20} {:>12} {:<10} {:<28} {}\n",
             info.key,
             significant((info.get)(&defaults), 7),
             info.unit,
             info.declared().interval(),
+            info.meaning(),
         );
     }
     out += &format!(

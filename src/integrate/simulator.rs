@@ -616,6 +616,12 @@ impl Simulator {
         (h_comm / dt * (1.0 - 1e-12)).ceil().max(1.0) as u64
     }
 
+    /// The internal step the fixed-step integrators take over `h_comm`: `h_comm` divided into
+    /// [`Simulator::uniform_steps`] equal steps (for dopri5, the largest step it may take).
+    pub fn uniform_step(h_comm: f64, dt: f64) -> f64 {
+        h_comm / Self::uniform_steps(h_comm, dt) as f64
+    }
+
     /// Advances from t to t + `h_comm` exactly, in internal steps of at most `dt`.
     ///
     /// On failure the state is that of the last good internal step.

@@ -241,20 +241,14 @@ impl Range {
                 let rel = if self.max_open { "<" } else { "<=" };
                 format!("must be {rel} {}{unit}", self.max)
             }
-            (true, true) => format!(
-                "must be in {}{}, {}{}{unit}",
-                if self.min_open { "(" } else { "[" },
-                self.min,
-                self.max,
-                if self.max_open { ")" } else { "]" },
-            ),
+            (true, true) => format!("must be in {}{unit}", self.bracketed(|v| v.to_string())),
         }
     }
 
     /// The interval in brackets, `(0, 0.098]`, `[0, inf)`, `(-inf, inf)` (a round bracket: the
     /// end is refused), the numbers as [`shortest`] writes them.
     pub fn interval(&self) -> String {
-        let end = |v: f64| {
+        self.bracketed(|v| {
             if v == f64::INFINITY {
                 "inf".to_string()
             } else if v == f64::NEG_INFINITY {
@@ -262,17 +256,23 @@ impl Range {
             } else {
                 shortest(v)
             }
-        };
+        })
+    }
+
+    /// `[min, max]`, the ends written by `end`, each bracket round where the end is refused
+    /// (an infinite end is).
+    fn bracketed(&self, end: impl Fn(f64) -> String) -> String {
+        let open = |v: f64, open: bool| open || v.is_infinite();
         format!(
             "{}{}, {}{}",
-            if self.min_open || self.min.is_infinite() {
+            if open(self.min, self.min_open) {
                 "("
             } else {
                 "["
             },
             end(self.min),
             end(self.max),
-            if self.max_open || self.max.is_infinite() {
+            if open(self.max, self.max_open) {
                 ")"
             } else {
                 "]"
@@ -492,6 +492,16 @@ impl ParamInfo {
     /// exceptions are `fin_length` (the bag it must fit) and `fin_half_thickness`.
     pub fn declared(&self) -> Range {
         (self.range)(&Params::default())
+    }
+
+    /// The one-line meaning without its closing ` [unit].` (the unit is a field of its own).
+    pub fn meaning(&self) -> &'static str {
+        let desc = self.description.trim().trim_end_matches('.');
+        let desc = match desc.rfind(" [") {
+            Some(k) if desc.ends_with(']') => &desc[..k],
+            _ => desc,
+        };
+        desc.trim_end_matches('.')
     }
 
     /// Checks one value against the declared range ([`ParamInfo::declared`]); the error names

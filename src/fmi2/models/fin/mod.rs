@@ -453,7 +453,7 @@ impl FmuModel for FinModel {
                 let kept = self.sim.restore(&before).is_ok();
                 // The same diagnosis as the library's experiment: a film too stiff for the
                 // internal step is named, with the step and the EI that would do.
-                let step = h / Simulator::uniform_steps(h, self.params.dt) as f64;
+                let step = Simulator::uniform_step(h, self.params.dt);
                 let why = match TooStiff::diagnose(&self.params, step, &e) {
                     Some(stiff) => stiff.to_string(),
                     None => e.to_string(),

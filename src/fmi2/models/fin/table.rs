@@ -418,13 +418,7 @@ fn push_param(t: &mut Table, i: usize, info: &ParamInfo, start: f64) {
         Tuning::Fixed => FIXED,
     };
     debug_assert!(declared.1 != Variability::Continuous);
-    // The physics docs end with " [unit].": the unit has its own attribute.
-    let desc = info.description.trim().trim_end_matches('.');
-    let desc = match desc.rfind(" [") {
-        Some(k) if desc.ends_with(']') => &desc[..k],
-        _ => desc,
-    };
-    let desc = desc.trim_end_matches('.').to_string();
+    let desc = info.meaning().to_string();
     let desc = match info.name {
         "dt" | "rtol" | "atol" => format!("{desc} (Co-Simulation only)"),
         _ => desc,
