@@ -353,6 +353,9 @@ for a tunable change after it), with the range at the values set</td><td>change 
 value</td></tr>
 <tr><td>a Co-Simulation step that is not positive, goes past stopTime, or starts more than
 1e-9 (relative) away from the FMU's time</td><td>fmi2Error</td><td>fix the step</td></tr>
+<tr><td>an FMU state that is not one of this instance's live ones, or serialized bytes that
+do not parse (another FMU's, another refinement's, cut short)</td><td>fmi2Error, saying
+which</td><td>use a state this instance saved, or its own serialized bytes</td></tr>
 <tr><td>fmi2DoStep that cannot go on: the film loop torn, the rate solve failing, the adaptive
 step under its minimum, a film too stiff for the internal step</td><td>fmi2Error with the time
 and the cause; for a film too stiff, the largest stable <code>dt_internal</code> and the
