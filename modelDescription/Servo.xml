@@ -1,8 +1,9 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Servo" guid="{78fbede4-a13b-0000-0c62-0396a176ef18}" description="The chapter's PD servo: tau_A = clamp(K_P (theta_ref - theta) - K_D omega, +-tau_max), theta_ref = theta_center - amplitude sin(2 pi frequency t)" author="lamfin" version="0.1.0" generationTool="lamfin fmu-build" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Servo" guid="{152df9f8-9037-0000-60eb-397b8d2790a6}" description="The chapter's PD servo: tau_A = clamp(K_P (theta_ref - theta) - K_D omega, +-tau_max), theta_ref = theta_center - amplitude sin(2 pi frequency t) (or a squarer gait, or the input theta_ref_in)" author="lamfin" version="0.1.0" generationTool="lamfin fmu-build" variableNamingConvention="structured" numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="Servo" needsExecutionTool="false" completedIntegratorStepNotNeeded="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="Servo" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
+    <Unit name="1"><BaseUnit/></Unit>
     <Unit name="Hz"><BaseUnit s="-1"/></Unit>
     <Unit name="N.m"><BaseUnit kg="1" m="2" s="-2"/></Unit>
     <Unit name="N.m.s/rad"><BaseUnit kg="1" m="2" s="-1" rad="-1"/></Unit>
@@ -13,6 +14,14 @@
     </Unit>
     <Unit name="rad/s"><BaseUnit s="-1" rad="1"/></Unit>
   </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="ReferenceSource">
+      <Enumeration>
+        <Item name="gait" value="1" description="the built-in gait: theta_center - amplitude * shape(2 pi frequency t)"/>
+        <Item name="input" value="2" description="the input theta_ref_in"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Initialisation, mode changes, events and steps"/>
     <Category name="logStatusWarning" description="Messages of calls that return fmi2Warning"/>
@@ -46,30 +55,42 @@
       <Real unit="N.m" min="0" start="0.0588"/>
     </ScalarVariable>
     <!-- index 7 -->
-    <ScalarVariable name="theta" valueReference="6" description="Fin angle, counter-clockwise from +x" causality="input" variability="continuous">
-      <Real unit="rad" displayUnit="deg" start="1.5707963267948966"/>
+    <ScalarVariable name="squareness" valueReference="6" description="Shape of the built-in gait: 0 is the chapter's sine, s &gt; 0 is tanh(s sin(2 pi frequency t)) / tanh(s), of the same amplitude and period, flatter at the turns (a square wave as s grows)" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="1" min="0" max="50" start="0"/>
     </ScalarVariable>
     <!-- index 8 -->
-    <ScalarVariable name="omega" valueReference="7" description="Fin angular rate" causality="input" variability="continuous">
-      <Real unit="rad/s" start="0"/>
+    <ScalarVariable name="reference" valueReference="7" description="Source of the reference: the built-in gait (1) or the input theta_ref_in (2)" causality="parameter" variability="tunable" initial="exact">
+      <Enumeration declaredType="ReferenceSource" start="1"/>
     </ScalarVariable>
     <!-- index 9 -->
-    <ScalarVariable name="tau_A" valueReference="8" description="Torque command for the fin's actuator" causality="output" variability="continuous" initial="calculated">
-      <Real unit="N.m"/>
+    <ScalarVariable name="theta" valueReference="8" description="Fin angle, counter-clockwise from +x" causality="input" variability="continuous">
+      <Real unit="rad" displayUnit="deg" start="1.5707963267948966"/>
     </ScalarVariable>
     <!-- index 10 -->
-    <ScalarVariable name="theta_ref" valueReference="9" description="Reference fin angle" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="omega" valueReference="9" description="Fin angular rate" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0"/>
+    </ScalarVariable>
+    <!-- index 11 -->
+    <ScalarVariable name="theta_ref_in" valueReference="10" description="Reference fin angle from outside, followed when reference = input (2)" causality="input" variability="continuous">
+      <Real unit="rad" displayUnit="deg" start="1.5707963267948966"/>
+    </ScalarVariable>
+    <!-- index 12 -->
+    <ScalarVariable name="tau_A" valueReference="11" description="Torque command for the fin's actuator" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 13 -->
+    <ScalarVariable name="theta_ref" valueReference="12" description="Reference fin angle" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="9" dependencies="7 8"/>
-      <Unknown index="10" dependencies=""/>
+      <Unknown index="12" dependencies="9 10 11"/>
+      <Unknown index="13" dependencies="11"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="9"/>
-      <Unknown index="10"/>
+      <Unknown index="12"/>
+      <Unknown index="13"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,10 +1,11 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="LaminatedFin" guid="{65fa60de-1c8c-0001-ba81-74a28da114cd}" description="Laminated fin robot: a rigid fin on a motor joint inside a closed loop of 40 massless film links (refinement m = 1), penalty contact, one-sided drag, enclosed-fluid inertia" author="lamfin" version="0.1.0" generationTool="lamfin fmu-build" variableNamingConvention="structured" numberOfEventIndicators="41">
+<fmiModelDescription fmiVersion="2.0" modelName="LaminatedFin" guid="{0618c737-82d6-0001-4992-07474a593d06}" description="Laminated fin robot: a rigid fin on a motor joint inside a closed loop of 40 massless film links (refinement m = 1), penalty contact, one-sided drag, enclosed-fluid inertia" author="lamfin" version="0.1.0" generationTool="lamfin fmu-build" variableNamingConvention="structured" numberOfEventIndicators="41">
   <ModelExchange modelIdentifier="LaminatedFin" needsExecutionTool="false" completedIntegratorStepNotNeeded="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="LaminatedFin" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="1"><BaseUnit/></Unit>
     <Unit name="1/s"><BaseUnit s="-1"/></Unit>
+    <Unit name="J"><BaseUnit kg="1" m="2" s="-2"/></Unit>
     <Unit name="N"><BaseUnit kg="1" m="1" s="-2"/></Unit>
     <Unit name="N.m"><BaseUnit kg="1" m="2" s="-2"/></Unit>
     <Unit name="N.m.s/rad"><BaseUnit kg="1" m="2" s="-1" rad="-1"/></Unit>
@@ -1084,6 +1085,70 @@
     <ScalarVariable name="der(q[41])" valueReference="259" description="Time derivative of q[41]" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad/s" derivative="217"/>
     </ScalarVariable>
+    <!-- index 261 -->
+    <ScalarVariable name="W_actuator" valueReference="260" description="Actuator work since the start, the integral of P_actuator; a state" causality="output" variability="continuous" initial="calculated">
+      <Real unit="J"/>
+    </ScalarVariable>
+    <!-- index 262 -->
+    <ScalarVariable name="W_joint_damping" valueReference="261" description="Energy dissipated by film joint damping since the start, the integral of P_joint_damping; a state" causality="output" variability="continuous" initial="calculated">
+      <Real unit="J"/>
+    </ScalarVariable>
+    <!-- index 263 -->
+    <ScalarVariable name="W_contact_damping" valueReference="262" description="Energy dissipated by contact damping since the start, the integral of P_contact_damping; a state" causality="output" variability="continuous" initial="calculated">
+      <Real unit="J"/>
+    </ScalarVariable>
+    <!-- index 264 -->
+    <ScalarVariable name="W_drag" valueReference="263" description="Energy dissipated by hydrodynamic drag on the film since the start, the integral of P_drag; a state" causality="output" variability="continuous" initial="calculated">
+      <Real unit="J"/>
+    </ScalarVariable>
+    <!-- index 265 -->
+    <ScalarVariable name="W_inertia_change" valueReference="264" description="Integral of P_inertia_change since the start (the energy the chapter's fin equation leaves unbalanced); a state" causality="output" variability="continuous" initial="calculated">
+      <Real unit="J"/>
+    </ScalarVariable>
+    <!-- index 266 -->
+    <ScalarVariable name="W_closure" valueReference="265" description="Work of the Baumgarte loop-closure correction since the start, the integral of P_closure; a state" causality="output" variability="continuous" initial="calculated">
+      <Real unit="J"/>
+    </ScalarVariable>
+    <!-- index 267 -->
+    <ScalarVariable name="W_stored" valueReference="266" description="Stored energy gained since the start (fin kinetic + film and contact elastic), the integral of P_stored_rate; a state" causality="output" variability="continuous" initial="calculated">
+      <Real unit="J"/>
+    </ScalarVariable>
+    <!-- index 268 -->
+    <ScalarVariable name="W_thrust" valueReference="267" description="Useful work delivered to the swimming body since the start, the integral of P_thrust = swim_speed * thrust; a state" causality="output" variability="continuous" initial="calculated">
+      <Real unit="J"/>
+    </ScalarVariable>
+    <!-- index 269 -->
+    <ScalarVariable name="der(W_actuator)" valueReference="268" description="Time derivative of W_actuator: P_actuator" causality="local" variability="continuous" initial="calculated">
+      <Real unit="W" derivative="261"/>
+    </ScalarVariable>
+    <!-- index 270 -->
+    <ScalarVariable name="der(W_joint_damping)" valueReference="269" description="Time derivative of W_joint_damping: P_joint_damping" causality="local" variability="continuous" initial="calculated">
+      <Real unit="W" derivative="262"/>
+    </ScalarVariable>
+    <!-- index 271 -->
+    <ScalarVariable name="der(W_contact_damping)" valueReference="270" description="Time derivative of W_contact_damping: P_contact_damping" causality="local" variability="continuous" initial="calculated">
+      <Real unit="W" derivative="263"/>
+    </ScalarVariable>
+    <!-- index 272 -->
+    <ScalarVariable name="der(W_drag)" valueReference="271" description="Time derivative of W_drag: P_drag" causality="local" variability="continuous" initial="calculated">
+      <Real unit="W" derivative="264"/>
+    </ScalarVariable>
+    <!-- index 273 -->
+    <ScalarVariable name="der(W_inertia_change)" valueReference="272" description="Time derivative of W_inertia_change: P_inertia_change" causality="local" variability="continuous" initial="calculated">
+      <Real unit="W" derivative="265"/>
+    </ScalarVariable>
+    <!-- index 274 -->
+    <ScalarVariable name="der(W_closure)" valueReference="273" description="Time derivative of W_closure: P_closure" causality="local" variability="continuous" initial="calculated">
+      <Real unit="W" derivative="266"/>
+    </ScalarVariable>
+    <!-- index 275 -->
+    <ScalarVariable name="der(W_stored)" valueReference="274" description="Time derivative of W_stored: P_stored_rate" causality="local" variability="continuous" initial="calculated">
+      <Real unit="W" derivative="267"/>
+    </ScalarVariable>
+    <!-- index 276 -->
+    <ScalarVariable name="der(W_thrust)" valueReference="275" description="Time derivative of W_thrust: P_thrust" causality="local" variability="continuous" initial="calculated">
+      <Real unit="W" derivative="268"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -1235,6 +1300,14 @@
       <Unknown index="174" dependencies="28 29 30 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214 215 216 217"/>
       <Unknown index="175" dependencies="28 29 30 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214 215 216 217"/>
       <Unknown index="176" dependencies="28 29 30 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214 215 216 217"/>
+      <Unknown index="261" dependencies="261"/>
+      <Unknown index="262" dependencies="262"/>
+      <Unknown index="263" dependencies="263"/>
+      <Unknown index="264" dependencies="264"/>
+      <Unknown index="265" dependencies="265"/>
+      <Unknown index="266" dependencies="266"/>
+      <Unknown index="267" dependencies="267"/>
+      <Unknown index="268" dependencies="268"/>
     </Outputs>
     <Derivatives>
       <Unknown index="218" dependencies="30"/>
@@ -1280,6 +1353,14 @@
       <Unknown index="258" dependencies="28 29 30 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214 215 216 217"/>
       <Unknown index="259" dependencies="28 29 30 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214 215 216 217"/>
       <Unknown index="260" dependencies="28 29 30 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214 215 216 217"/>
+      <Unknown index="269" dependencies="27 30"/>
+      <Unknown index="270" dependencies="28 29 30 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214 215 216 217"/>
+      <Unknown index="271" dependencies="28 29 30 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214 215 216 217"/>
+      <Unknown index="272" dependencies="28 29 30 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214 215 216 217"/>
+      <Unknown index="273" dependencies="28 29 30 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214 215 216 217"/>
+      <Unknown index="274" dependencies="28 29 30 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214 215 216 217"/>
+      <Unknown index="275" dependencies="27 28 29 30 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214 215 216 217"/>
+      <Unknown index="276" dependencies="28 29 30 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214 215 216 217"/>
     </Derivatives>
     <InitialUnknowns>
       <Unknown index="29"/>
@@ -1514,6 +1595,22 @@
       <Unknown index="258"/>
       <Unknown index="259"/>
       <Unknown index="260"/>
+      <Unknown index="261"/>
+      <Unknown index="262"/>
+      <Unknown index="263"/>
+      <Unknown index="264"/>
+      <Unknown index="265"/>
+      <Unknown index="266"/>
+      <Unknown index="267"/>
+      <Unknown index="268"/>
+      <Unknown index="269"/>
+      <Unknown index="270"/>
+      <Unknown index="271"/>
+      <Unknown index="272"/>
+      <Unknown index="273"/>
+      <Unknown index="274"/>
+      <Unknown index="275"/>
+      <Unknown index="276"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -569,6 +569,92 @@ fn swimming_thrust_matches_the_library_and_falls_with_speed() {
     assert!(means.windows(2).all(|w| w[1] < w[0]), "{means:?}");
 }
 
+/// The works (`W_*`, the integrals of the `P_*` powers) through Co-Simulation, in the servo
+/// loop with the body swimming: they are the library's energy account bit for bit; over the
+/// second half second the actuator's work is the sum of the held torque times each step's turn,
+/// `sum tau_k (theta_(k+1) - theta_k)`; the account balances; each work's derivative is its
+/// power; and a work read before or after the inputs change is the same (a state).
+#[test]
+fn the_works_integrate_the_powers_over_each_step() {
+    use lamfin::fmi2::models::fin::table::{POWERS, WORKS};
+    let servo = lamfin::servo::Servo::default();
+    let (h, u) = (1e-3, 0.05);
+    let fmu = Inst::new(CS, false);
+    fmu.init();
+    let mut sim = Simulator::new(Params::default(), 1).unwrap();
+    sim.set_swim_speed(u);
+    let (tau, speed) = (fmu.vr("tau_A"), fmu.vr("swim_speed"));
+    let (theta, omega, applied) = (fmu.vr("theta"), fmu.vr("omega"), fmu.vr("tau_applied"));
+    let works: Vec<u32> = WORKS.iter().map(|(n, _)| fmu.vr(n)).collect();
+    assert_eq!(fmu.set(&[speed], &[u]), OK);
+    let (mut turned, mut at_half) = (0.0, vec![]);
+    // The torque held over the last step, and the angle at its start.
+    let (mut held, mut last_theta) = (f64::NAN, f64::NAN);
+    for k in 0..=1000 {
+        let t = k as f64 * h;
+        let x = fmu.get(&[theta, omega]).unwrap();
+        let before = fmu.get(&works).unwrap();
+        assert_eq!(fmu.set(&[tau], &[servo.torque(t, x[0], x[1])]), OK);
+        assert_eq!(
+            fmu.get(&works).unwrap(),
+            before,
+            "a work moved with the input"
+        );
+        if k == 500 {
+            at_half = before.clone();
+        }
+        if k > 500 {
+            turned += held * (x[0] - last_theta);
+        }
+        last_theta = x[0];
+        if k < 1000 {
+            held = fmu.get(&[applied]).unwrap()[0];
+            assert_eq!(fmu.step(t, h), OK);
+            sim.set_input(servo.torque(t, x[0], x[1]));
+            sim.advance(h).unwrap();
+        }
+    }
+    let w = fmu.get(&works).unwrap();
+    assert_eq!(
+        w,
+        sim.energy().terms(),
+        "FMU works vs the library's account"
+    );
+    let actuator = w[0] - at_half[0];
+    assert!(actuator > 1e-4, "the actuator worked: {actuator:e} J");
+    let rel = (actuator - turned).abs() / actuator;
+    println!("W_actuator over [0.5, 1] s: {actuator:e} J; sum tau_k dtheta_k: {turned:e} J (relative difference {rel:e})");
+    assert!(
+        rel < 1e-12,
+        "W_actuator {actuator:e} vs sum tau dtheta {turned:e}"
+    );
+    // In = out: actuator + inertia change + closure = stored + the dissipations + thrust.
+    let [act, joint, contact, drag, inertia, closure, stored, thrust] = w[..] else {
+        panic!("{} works", w.len())
+    };
+    let residual = act + inertia + closure - (stored + joint + contact + drag + thrust);
+    assert!(thrust > 0.0 && drag > 0.0 && joint > 0.0, "{w:?}");
+    assert!(
+        residual.abs() < 1e-6 * act,
+        "account residual {residual:e} J of {act:e} J"
+    );
+    // The stored energy gained is the change of the stored energy, to the integrator's accuracy.
+    let mut start = Simulator::new(Params::default(), 1).unwrap();
+    let ws0 = start.evaluate().unwrap().clone();
+    let e0 = lamfin::model::stored_energy(start.model(), start.state(), &ws0);
+    let ws = sim.evaluate().unwrap().clone();
+    let e1 = lamfin::model::stored_energy(sim.model(), sim.state(), &ws);
+    assert!(
+        (stored - (e1 - e0)).abs() < 1e-4 * act,
+        "W_stored {stored:e} vs {:e}",
+        e1 - e0
+    );
+    // Each work's derivative is its power.
+    for ((work, _), (power, _)) in WORKS.iter().zip(POWERS) {
+        assert_eq!(fmu.get1(&format!("der({work})")), fmu.get1(power), "{work}");
+    }
+}
+
 #[test]
 fn model_exchange_with_our_own_rk4_loop_matches_the_library() {
     let fmu = Inst::new(ME, false);
@@ -586,7 +672,8 @@ fn model_exchange_with_our_own_rk4_loop_matches_the_library() {
         1,
     )
     .unwrap();
-    assert_eq!(x, sim.state(), "initial states");
+    // The plant's states, then the works (zero at the start).
+    assert_eq!(x, sim.state_and_energy(), "initial states");
     let api = fmu.api;
     for k in 0..300 {
         let t = k as f64 * h;
@@ -617,9 +704,12 @@ fn model_exchange_with_our_own_rk4_loop_matches_the_library() {
         sim.set_input(torque(k));
         sim.advance(h).unwrap();
     }
+    // The works too: integrated by the importer's RK4 from the powers it reads as their
+    // derivatives, they are the library's energy account.
+    assert_eq!(x.len(), sim.state_and_energy().len());
     let d = x
         .iter()
-        .zip(sim.state())
+        .zip(sim.state_and_energy())
         .map(|(a, b)| (a - b).abs())
         .fold(0.0, f64::max);
     println!("ME (own RK4 over fmi2GetDerivatives) vs library RK4: max state difference {d:e}");

@@ -76,12 +76,12 @@ fn assert_close(a: &Simulator, b: &Simulator, what: &str) {
     }
 }
 
-fn energies(s: &Simulator) -> [f64; 7] {
+fn energies(s: &Simulator) -> [f64; 8] {
     s.energy().terms()
 }
 
 /// The integrated powers, in the energy account's order.
-fn powers(s: &mut Simulator) -> [f64; 7] {
+fn powers(s: &mut Simulator) -> [f64; 8] {
     Energy::rates(&s.evaluate().unwrap().powers)
 }
 
@@ -98,7 +98,7 @@ fn the_energy_account_integrates_the_powers() {
         s.advance(h).unwrap();
         let (e1, p1) = (energies(&s), powers(&mut s));
         let mut checked = 0;
-        for i in 0..7 {
+        for i in 0..e0.len() {
             let (de, trap) = (e1[i] - e0[i], 0.5 * h * (p0[i] + p1[i]));
             if p0[i].abs().max(p1[i].abs()) < 1e-12 {
                 continue;

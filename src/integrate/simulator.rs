@@ -16,10 +16,12 @@ use std::fmt;
 pub const CLOSURE_LIMIT: f64 = 1e-5;
 /// Smallest step the adaptive integrator may take before it gives up [s].
 pub const MIN_STEP: f64 = 1e-10;
-/// Number of integrated energy terms appended to the state (see [`Energy`]).
-const N_ENERGY: usize = 7;
+/// Number of integrated energy terms appended to the state (see [`Energy`]): one per term of
+/// [`Powers`].
+pub const N_ENERGY: usize = Powers::NAMES.len();
 
-/// Energy integrated over the run [J], term by term as in [`crate::model::Powers`].
+/// Energy integrated over the run [J], term by term as in [`crate::model::Powers`] and in its
+/// order: each is the integral of its power, with the step's own stages.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Energy {
     /// Actuator work.
@@ -34,13 +36,16 @@ pub struct Energy {
     pub inertia_change: f64,
     /// Work of the Baumgarte closure correction.
     pub closure: f64,
+    /// Stored energy gained (fin kinetic + film and contact elastic), the integral of its rate:
+    /// the change of [`crate::model::stored_energy`] to the integrator's accuracy.
+    pub stored: f64,
     /// Useful work delivered to the swimming body, the integral of U * thrust.
     pub thrust: f64,
 }
 
 impl Energy {
-    /// The terms in the order the simulator stores them after the state (that of
-    /// [`Energy::rates`]) [J].
+    /// The terms in the order the simulator stores them after the state, that of
+    /// [`Powers::NAMES`] [J].
     pub fn terms(&self) -> [f64; N_ENERGY] {
         [
             self.actuator,
@@ -49,22 +54,28 @@ impl Energy {
             self.drag,
             self.inertia_change,
             self.closure,
+            self.stored,
             self.thrust,
         ]
     }
 
-    /// The powers integrated into the energy account, in the order of [`Energy::terms`]:
-    /// every term of [`Powers`] but the stored energy's rate [W].
+    /// The energy of terms in the order of [`Energy::terms`].
+    pub fn from_terms(e: &[f64]) -> Energy {
+        Energy {
+            actuator: e[0],
+            joint_damping: e[1],
+            contact_damping: e[2],
+            drag: e[3],
+            inertia_change: e[4],
+            closure: e[5],
+            stored: e[6],
+            thrust: e[7],
+        }
+    }
+
+    /// The powers integrated into the energy account, in the order of [`Energy::terms`] [W].
     pub fn rates(p: &Powers) -> [f64; N_ENERGY] {
-        [
-            p.actuator,
-            p.joint_damping,
-            p.contact_damping,
-            p.drag,
-            p.inertia_change,
-            p.closure,
-            p.thrust,
-        ]
+        p.terms()
     }
 }
 
@@ -403,16 +414,27 @@ impl Simulator {
 
     /// Energy integrated since the start [J].
     pub fn energy(&self) -> Energy {
-        let e = &self.y[self.model.state_len()..];
-        Energy {
-            actuator: e[0],
-            joint_damping: e[1],
-            contact_damping: e[2],
-            drag: e[3],
-            inertia_change: e[4],
-            closure: e[5],
-            thrust: e[6],
-        }
+        Energy::from_terms(self.energy_terms())
+    }
+
+    /// The energy integrated since the start [J], in the order of [`Energy::terms`]: the
+    /// entries after the state in the integrated vector.
+    pub fn energy_terms(&self) -> &[f64] {
+        &self.y[self.model.state_len()..]
+    }
+
+    /// The whole integrated vector: the state, then the energy terms (the continuous states of
+    /// the FMU).
+    pub fn state_and_energy(&self) -> &[f64] {
+        &self.y
+    }
+
+    /// Overwrites the state and the integrated energy (the length of
+    /// [`Simulator::state_and_energy`]), as a Model Exchange importer sets its states.
+    pub fn set_state_and_energy(&mut self, y: &[f64]) {
+        let ns = self.model.state_len();
+        self.set_state(&y[..ns]);
+        self.y[ns..].copy_from_slice(&y[ns..]);
     }
 
     /// Counters.
@@ -431,7 +453,9 @@ impl Simulator {
     }
 
     /// Evaluates the model at the current state and input; the workspace then holds every
-    /// output (positions, forces, I_F, powers). `dy` receives the state derivative.
+    /// output (positions, forces, I_F, powers). `dy` receives the state derivative, or, as long
+    /// as [`Simulator::state_and_energy`], the derivative of the whole integrated vector (the
+    /// powers of the energy account after the state's).
     ///
     /// The next step reuses this evaluation as its first stage while the state and the inputs
     /// stay as they are: an output read at a communication point costs no extra evaluation.
@@ -451,7 +475,8 @@ impl Simulator {
             &mut self.first_stage,
         )
         .map_err(|cause| SimError::Model { t: self.t, cause })?;
-        dy.copy_from_slice(&self.first_stage[..ns]);
+        debug_assert!(dy.len() == ns || dy.len() == self.y.len());
+        dy.copy_from_slice(&self.first_stage[..dy.len()]);
         self.first_stage_valid = true;
         Ok(&self.ws)
     }

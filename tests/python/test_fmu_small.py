@@ -82,3 +82,30 @@ def test_the_servo_commands_its_law(fmu_path, fmi_type):
     want = np.clip(0.5 * (ref - theta) - 0.1 * omega, -0.0588, 0.0588)
     assert np.max(np.abs(r["theta_ref"] - ref)) < 1e-12
     assert np.max(np.abs(r["tau_A"] - want)) < 1e-9
+
+
+@pytest.mark.parametrize("fmi_type", ["ModelExchange", "CoSimulation"])
+def test_the_servo_follows_a_gait_from_outside_or_a_squarer_one_of_its_own(fmu_path, fmi_type):
+    """reference = input (2): the reference is the input theta_ref_in (a table here) and the
+    command its PD law; squareness s: the built-in gait becomes tanh(s sin) / tanh(s)."""
+    path = str(Path(fmu_path).with_name("Servo.fmu"))
+    t = np.linspace(0.0, 1.0, 101)
+    gait = np.pi / 2 + 0.2 * np.sign(np.sin(2 * np.pi * t)) * np.abs(np.sin(2 * np.pi * t)) ** 0.5
+    signal = np.array(list(zip(t, np.full_like(t, np.pi / 2), np.zeros_like(t), gait)),
+                      dtype=[("time", float), ("theta", float), ("omega", float), ("theta_ref_in", float)])
+    r = simulate_fmu(path, fmi_type=fmi_type, stop_time=1.0, output_interval=0.01, input=signal,
+                     start_values={"reference": 2, "K_P": 0.2}, output=["tau_A", "theta_ref"])
+    held = r["time"] - (0.01 if fmi_type == "CoSimulation" else 0.0)
+    held[0] = 0.0
+    want = np.interp(held, t, gait)
+    assert np.max(np.abs(r["theta_ref"] - want)) < 1e-12
+    assert np.max(np.abs(r["tau_A"] - np.clip(0.2 * (want - np.pi / 2), -0.0588, 0.0588))) < 1e-12
+    assert np.ptp(r["theta_ref"]) > 0.3  # it moved with the input
+    # The built-in gait, squarer: same amplitude and period, another shape.
+    s = 3.0
+    r = simulate_fmu(path, fmi_type=fmi_type, stop_time=1.0, output_interval=0.01,
+                     start_values={"squareness": s}, output=["theta_ref"])
+    phase = 2 * np.pi * 2.0 * r["time"]
+    want = np.pi / 2 - np.pi / 18 * np.tanh(s * np.sin(phase)) / np.tanh(s)
+    assert np.max(np.abs(r["theta_ref"] - want)) < 1e-12
+    assert np.max(np.abs(r["theta_ref"] - (np.pi / 2 - np.pi / 18 * np.sin(phase)))) > 0.01

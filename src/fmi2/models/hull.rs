@@ -28,6 +28,7 @@ const fn param(
         start,
         range,
         tunable: true,
+        enumeration: None,
     }
 }
 
@@ -64,6 +65,7 @@ pub const PARAMS: [Param; 5] = [
     ),
     Param {
         tunable: false,
+        enumeration: None,
         ..param(
             "U_start",
             "m/s",

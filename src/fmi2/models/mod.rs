@@ -15,13 +15,14 @@ pub mod servo;
 pub mod small;
 
 use super::instance::{FmiError, FmiResult, Resolved};
-use super::variables::{Role, Table, Type, FIXED, TUNABLE};
+use super::variables::{Enumeration, Role, Table, Type, FIXED, TUNABLE};
 use crate::model::params::Range;
 
 /// The identifiers of the FMUs this library serves.
 pub const IDENTIFIERS: [&str; 3] = [fin::MODEL_IDENTIFIER, servo::IDENTIFIER, hull::IDENTIFIER];
 
-/// One parameter of a small model: real, with its range.
+/// One parameter of a small model: real, or an enumeration (its value 1, 2, ... kept as a
+/// real in the model's numbers), with its range.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Param {
     /// FMI name.
@@ -38,11 +39,25 @@ pub struct Param {
     pub range: Range,
     /// Whether it may change after initialisation.
     pub tunable: bool,
+    /// An enumeration's type (its items valued 1, 2, ...; the range is theirs), or None for a
+    /// real.
+    pub enumeration: Option<Enumeration>,
 }
 
 impl Param {
     /// Checks a value against the range, as the fin's parameters are checked.
     pub fn check(&self, x: f64) -> FmiResult {
+        if let Some(e) = self.enumeration {
+            let n = e.items.len();
+            return if x.fract() == 0.0 && (1.0..=n as f64).contains(&x) {
+                Ok(())
+            } else {
+                Err(FmiError::error(format!(
+                    "{}: {x} is no item of {} (1 to {n})",
+                    self.name, e.name
+                )))
+            };
+        }
         match self.range.refusal(x, self.unit) {
             None => Ok(()),
             Some(reason) => Err(FmiError::error(format!(
@@ -53,20 +68,30 @@ impl Param {
     }
 }
 
-/// Appends parameters to a table, as `Role::Param(k)` in their order.
+/// Appends parameters to a table, as `Role::Param(k)` in their order (an enumeration's type
+/// to the table's enumerations).
 pub fn push_params(t: &mut Table, params: &[Param]) {
     for (k, p) in params.iter().enumerate() {
         let declared = if p.tunable { TUNABLE } else { FIXED };
+        let ty = match p.enumeration {
+            Some(e) => {
+                t.enumerations.push(e);
+                Type::Enumeration(t.enumerations.len() - 1)
+            }
+            None => Type::Real,
+        };
         let vr = t.push(
             p.name,
             p.description.to_string(),
             Role::Param(k),
-            Type::Real,
+            ty,
             declared,
             (p.unit, p.display_unit),
             Some(p.start),
         );
-        t.bound(vr, p.range);
+        if p.enumeration.is_none() {
+            t.bound(vr, p.range);
+        }
     }
 }
 
@@ -123,6 +148,7 @@ mod tests {
             start: 1.0,
             range: Range::positive(""),
             tunable: true,
+            enumeration: None,
         };
         assert!(p.check(1e-9).is_ok());
         assert_eq!(

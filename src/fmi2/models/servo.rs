@@ -1,13 +1,18 @@
-//! `Servo.fmu`: the chapter's PD servo with its sinusoidal reference ([`crate::servo::Servo`]),
-//! as an FMU of its own, for a system that wires it to the fin: inputs `theta` and `omega`,
-//! output `tau_A = clamp(K_P (theta_ref - theta) - K_D omega, +-tau_max)`. No states: its
-//! outputs are functions of time and of the inputs of the same instant (direct feedthrough),
-//! in Model Exchange and in Co-Simulation, where a step only moves the time.
+//! `Servo.fmu`: the chapter's PD servo with its reference ([`crate::servo::Servo`]), as an FMU
+//! of its own, for a system that wires it to the fin: inputs `theta` and `omega`, output
+//! `tau_A = clamp(K_P (theta_ref - theta) - K_D omega, +-tau_max)`. The reference is the
+//! built-in periodic gait (the chapter's sine, or a squarer shape of the same amplitude and
+//! period), or, with the parameter `reference` = `input`, the input `theta_ref_in`: a gait from
+//! a table or from another FMU. No states: its outputs are functions of time and of the inputs
+//! of the same instant (direct feedthrough), in Model Exchange and in Co-Simulation, where a
+//! step only moves the time.
 
 use super::small::{self, Core, Equations, Small, Spec};
 use super::{push_params, Built, Param};
 use crate::fmi2::instance::Resolved;
-use crate::fmi2::variables::{Deps, ModelInfo, Role, Table, Type, Variable, INPUT, OUTPUT};
+use crate::fmi2::variables::{
+    Deps, Enumeration, ModelInfo, Role, Table, Type, Variable, INPUT, OUTPUT,
+};
 use crate::model::params::Range;
 use crate::servo::Servo;
 use std::f64::consts::{FRAC_PI_2, PI};
@@ -32,11 +37,24 @@ const fn param(
         start,
         range,
         tunable: true,
+        enumeration: None,
     }
 }
 
+/// The sources of the reference, the items of the parameter `reference` (values 1, 2).
+pub const REFERENCE_ITEMS: [(&str, &str); 2] = [
+    (
+        "gait",
+        "the built-in gait: theta_center - amplitude * shape(2 pi frequency t)",
+    ),
+    ("input", "the input theta_ref_in"),
+];
+
+/// The parameter index of `reference`.
+pub const REFERENCE: usize = 7;
+
 /// The parameters, in the order of `Role::Param` (the chapter's values).
-pub const PARAMS: [Param; 6] = [
+pub const PARAMS: [Param; 8] = [
     param(
         "K_P",
         "N.m/rad",
@@ -85,10 +103,41 @@ pub const PARAMS: [Param; 6] = [
         0.0588,
         Range::non_negative(""),
     ),
+    param(
+        "squareness",
+        "1",
+        None,
+        "Shape of the built-in gait: 0 is the chapter's sine, s > 0 is tanh(s sin(2 pi frequency t)) / tanh(s), of the same amplitude and period, flatter at the turns (a square wave as s grows)",
+        0.0,
+        Range::closed(
+            0.0,
+            50.0,
+            "beyond 50 the shape is a square wave to 1e-21, and tanh(s) rounds to 1",
+        ),
+    ),
+    Param {
+        enumeration: Some(Enumeration {
+            name: "ReferenceSource",
+            items: &REFERENCE_ITEMS,
+        }),
+        ..param(
+            "reference",
+            "",
+            None,
+            "Source of the reference: the built-in gait (1) or the input theta_ref_in (2)",
+            1.0,
+            Range::closed(1.0, 2.0, "an item of ReferenceSource"),
+        )
+    },
 ];
 
-/// The inputs (name, start), in the order of `Role::Input`: the fin at rest.
-pub const INPUTS: [(&str, f64); 2] = [("theta", FRAC_PI_2), ("omega", 0.0)];
+/// The inputs (name, start), in the order of `Role::Input`: the fin at rest, and the reference
+/// that `reference` = `input` follows.
+pub const INPUTS: [(&str, f64); 3] = [
+    ("theta", FRAC_PI_2),
+    ("omega", 0.0),
+    ("theta_ref_in", FRAC_PI_2),
+];
 
 /// The outputs, in the order of `Role::Output`.
 pub const OUTPUTS: [&str; 2] = ["tau_A", "theta_ref"];
@@ -116,6 +165,21 @@ pub fn servo(c: &Core) -> Servo {
         frequency: p[3],
         center: p[4],
         tau_max: p[5],
+        squareness: p[6],
+    }
+}
+
+/// Whether the reference is the input `theta_ref_in` (else the built-in gait).
+fn follows_input(c: &Core) -> bool {
+    c.params[REFERENCE] == 2.0
+}
+
+/// The reference at the instance's time [rad].
+fn reference(c: &Core) -> f64 {
+    if follows_input(c) {
+        c.inputs[2]
+    } else {
+        servo(c).reference(c.t)
     }
 }
 
@@ -127,7 +191,7 @@ impl Equations for ServoEquations {
     fn make_table() -> Table {
         let mut t = Table::new(ModelInfo {
             identifier: IDENTIFIER,
-            description: "The chapter's PD servo: tau_A = clamp(K_P (theta_ref - theta) - K_D omega, +-tau_max), theta_ref = theta_center - amplitude sin(2 pi frequency t)".into(),
+            description: "The chapter's PD servo: tau_A = clamp(K_P (theta_ref - theta) - K_D omega, +-tau_max), theta_ref = theta_center - amplitude sin(2 pi frequency t) (or a squarer gait, or the input theta_ref_in)".into(),
             variant: 0,
             default_experiment: [0.0, 3.0, 0.001],
         });
@@ -150,9 +214,18 @@ impl Equations for ServoEquations {
             "rad/s",
             Some(0.0),
         );
+        t.push(
+            INPUTS[2].0,
+            "Reference fin angle from outside, followed when reference = input (2)".into(),
+            Role::Input(2),
+            Type::Real,
+            INPUT,
+            ("rad", Some("deg")),
+            Some(INPUTS[2].1),
+        );
         let command = "Torque command for the fin's actuator";
         let tau = t.push_real(OUTPUTS[0], command, Role::Output(0), OUTPUT, "N.m", None);
-        t.depends(tau, Deps::on(0..0, &[0, 1]));
+        t.depends(tau, Deps::on(0..0, &[0, 1, 2]));
         let r = t.push(
             OUTPUTS[1],
             "Reference fin angle".into(),
@@ -162,29 +235,34 @@ impl Equations for ServoEquations {
             ("rad", Some("deg")),
             None,
         );
-        t.depends(r, Deps::default());
+        t.depends(r, Deps::on(0..0, &[2]));
         t
     }
 
     fn output(c: &Core, k: usize) -> f64 {
-        let s = servo(c);
+        let r = reference(c);
         match k {
-            0 => s.torque(c.t, c.inputs[0], c.inputs[1]),
-            _ => s.reference(c.t),
+            0 => servo(c).command(r, c.inputs[0], c.inputs[1]),
+            _ => r,
         }
     }
 
     fn rates(_c: &Core, _x: &[f64], _out: &mut [f64]) {}
 
-    /// tau_A: -K_P d theta - K_D d omega inside the limits, 0 where the command saturates;
-    /// theta_ref depends on neither input.
+    /// tau_A: K_P (d theta_ref - d theta) - K_D d omega inside the limits, 0 where the command
+    /// saturates; theta_ref moves with theta_ref_in when it follows it, else with no input.
     fn directional(c: &Core, unknowns: &[&Variable], _dx: &[f64], du: &[f64], out: &mut [f64]) {
         let s = servo(c);
-        let free = !s.saturates(c.t, c.inputs[0], c.inputs[1]);
+        let free = s
+            .unsaturated_command(reference(c), c.inputs[0], c.inputs[1])
+            .abs()
+            < s.tau_max;
+        let d_ref = if follows_input(c) { du[2] } else { 0.0 };
         for (o, v) in out.iter_mut().zip(unknowns) {
             *o = match v.role {
-                Role::Output(0) if free => -s.kp * du[0] - s.kd * du[1],
-                _ => 0.0,
+                Role::Output(0) if free => s.kp * (d_ref - du[0]) - s.kd * du[1],
+                Role::Output(0) => 0.0,
+                _ => d_ref,
             };
         }
     }
@@ -221,7 +299,64 @@ mod tests {
         let tau = t.by_name("tau_A").unwrap();
         assert_eq!(t.dependencies(tau), Some(t.input_vr.clone()));
         let reference = t.by_name("theta_ref").unwrap();
-        assert_eq!(t.dependencies(reference), Some(vec![]));
+        let outside = t.by_name("theta_ref_in").unwrap().vr;
+        assert_eq!(t.dependencies(reference), Some(vec![outside]));
+        let source = t.by_name("reference").unwrap();
+        assert_eq!(source.ty, Type::Enumeration(0));
+        assert_eq!(t.enumerations[0].items, &REFERENCE_ITEMS);
+    }
+
+    #[test]
+    fn the_reference_follows_the_input_when_asked_and_its_shape_otherwise() {
+        let t = &table().table;
+        let v = |n: &str| t.by_name(n).unwrap();
+        let mut m = ServoModel::new();
+        m.set_reals(&[(v("theta_ref_in"), 1.2), (v("theta"), 1.201)], true)
+            .unwrap();
+        m.set_time(0.1).unwrap();
+        // The built-in gait by default: the input is ignored.
+        assert_eq!(m.get_integer(v("reference")).unwrap(), 1);
+        let s = Servo::default();
+        assert_eq!(m.get_real(v("theta_ref")).unwrap(), s.reference(0.1));
+        // Following the input: the reference is the input, the command is the PD law toward it,
+        // and both move with it.
+        m.set_integers(&[(v("reference"), 2)], false).unwrap();
+        assert_eq!(m.get_real(v("theta_ref")).unwrap(), 1.2);
+        assert_eq!(m.get_real(v("tau_A")).unwrap(), s.command(1.2, 1.201, 0.0));
+        assert!(s.unsaturated_command(1.2, 1.201, 0.0).abs() < s.tau_max);
+        let unknowns = [v("tau_A"), v("theta_ref")];
+        let mut d = [9.0; 2];
+        m.directional_derivative(&unknowns, &[], &[0.0, 0.0, 1.0], &mut d)
+            .unwrap();
+        assert_eq!(d, [s.kp, 1.0]);
+        // Back to the gait, now squarer: the same extremes, another shape between them.
+        m.set_integers(&[(v("reference"), 1)], false).unwrap();
+        m.set_reals(&[(v("squareness"), 4.0)], false).unwrap();
+        let square = Servo {
+            squareness: 4.0,
+            ..s
+        };
+        assert_eq!(m.get_real(v("theta_ref")).unwrap(), square.reference(0.1));
+        assert_ne!(square.reference(0.1), s.reference(0.1));
+        m.directional_derivative(&unknowns, &[], &[0.0, 0.0, 1.0], &mut d)
+            .unwrap();
+        assert_eq!(d, [0.0, 0.0]);
+        // Refused: an item that is not one, a squareness out of its range.
+        assert!(ServoModel::new()
+            .core
+            .params
+            .iter()
+            .zip(&PARAMS)
+            .all(|(x, p)| p.check(*x).is_ok()));
+        let e = PARAMS[REFERENCE].check(3.0).unwrap_err();
+        assert!(
+            e.message.contains("no item of ReferenceSource"),
+            "{}",
+            e.message
+        );
+        assert!(PARAMS[REFERENCE].check(1.5).is_err());
+        let e = m.set_reals(&[(v("squareness"), -1.0)], false).unwrap_err();
+        assert!(e.message.contains("squareness"), "{}", e.message);
     }
 
     #[test]

@@ -212,6 +212,31 @@ impl<E: Equations> FmuModel for Small<E> {
         })
     }
 
+    /// An enumeration parameter's value (the layer checked that it is one).
+    fn get_integer(&mut self, v: &Variable) -> FmiResult<i32> {
+        match v.role {
+            Role::Param(k) => Ok(self.core.params[k] as i32),
+            _ => Err(FmiError::error(format!("{} has no integer value", v.name))),
+        }
+    }
+
+    /// Enumeration parameters (the layer checked their items), as [`Self::set_reals`] sets
+    /// the reals.
+    fn set_integers(&mut self, values: &[(&Variable, i32)], in_setup: bool) -> FmiResult {
+        let mut new = self.core.clone();
+        for &(v, x) in values {
+            match v.role {
+                Role::Param(k) => new.params[k] = f64::from(x),
+                _ => return Err(FmiError::error(format!("{} is not an integer", v.name))),
+            }
+        }
+        if in_setup {
+            new.x = E::initial_states(&new);
+        }
+        self.core = new;
+        Ok(())
+    }
+
     /// All or none: a batch with a parameter out of its bounds changes nothing. Parameters set
     /// during setup set the states they start from.
     fn set_reals(&mut self, values: &[(&Variable, f64)], in_setup: bool) -> FmiResult {

@@ -19,7 +19,7 @@ use crate::fmi2::model::{FmuModel, Reader, Writer};
 use crate::fmi2::variables::{Role, Variable};
 use crate::integrate::simulator::{RateHistory, Snapshot, CLOSURE_LIMIT};
 use crate::integrate::stiffness::TooStiff;
-use crate::integrate::{SimError, Simulator, Stats};
+use crate::integrate::{Energy, SimError, Simulator, Stats};
 use crate::model::film::{
     closure_norm, closure_residual, film_kinematics, project_closure, FilmLayout, Kinematics,
 };
@@ -176,14 +176,12 @@ impl FinModel {
                 // on the call history at rounding level, which ruins an importer's
                 // difference-quotient Jacobian near equilibrium (CVode from rest diverged).
                 self.ws.solver.u.fill(0.0);
-                derivatives(
-                    self.sim.model(),
-                    self.sim.state(),
-                    self.sim.inputs(),
-                    &mut self.ws,
-                    &mut self.dy,
-                )
-                .map_err(|e| fail(&e))?;
+                let model = self.sim.model();
+                let (dy, dw) = self.dy.split_at_mut(model.state_len());
+                derivatives(model, self.sim.state(), self.sim.inputs(), &mut self.ws, dy)
+                    .map_err(|e| fail(&e))?;
+                // The works' derivatives: the powers of this evaluation.
+                dw.copy_from_slice(&Energy::rates(&self.ws.powers));
                 // Any finite closure evaluates (see ME_CLOSURE_LIMIT: accepted states are
                 // checked in fmi2CompletedIntegratorStep, trial points are the importer's).
                 if self.ws.closure_norm.is_nan() {
@@ -290,7 +288,7 @@ impl FmuModel for FinModel {
             Role::Input(_) => self.sim.swim_speed(),
             Role::State(i) => {
                 self.ensure_sim()?;
-                self.sim.state()[i]
+                self.sim.state_and_energy()[i]
             }
             Role::Derivative(i) => {
                 self.ensure_evaluated()?;
@@ -358,12 +356,12 @@ impl FmuModel for FinModel {
 
     fn states(&mut self, out: &mut [f64]) -> FmiResult {
         self.ensure_sim()?;
-        out.copy_from_slice(self.sim.state());
+        out.copy_from_slice(self.sim.state_and_energy());
         Ok(())
     }
 
     fn set_states(&mut self, x: &[f64]) -> FmiResult {
-        self.sim.set_state(x);
+        self.sim.set_state_and_energy(x);
         self.evaluated = false;
         Ok(())
     }
@@ -529,7 +527,9 @@ impl FmuModel for FinModel {
     ) -> FmiResult {
         self.ensure_evaluated()?;
         let model = self.sim.model();
-        let (dir, dinputs) = (dx, Inputs::new(du[0], du[1]));
+        // The works are no input of anything: only the plant's entries of the seed count.
+        let ns = model.state_len();
+        let (dir, dinputs) = (&dx[..ns], Inputs::new(du[0], du[1]));
         let t = match &mut self.tangent {
             Some(t) if t.fits(model) => t,
             slot => slot.insert(Tangent::new(model)),
@@ -547,8 +547,10 @@ impl FmuModel for FinModel {
         let f = &model.film;
         for (o, v) in out.iter_mut().zip(unknowns) {
             *o = match v.role {
-                Role::Derivative(i) => t.dy[i],
-                Role::State(i) => dir[i],
+                Role::Derivative(i) if i < ns => t.dy[i],
+                // A work's derivative is its power.
+                Role::Derivative(i) => t.powers.terms()[i - ns],
+                Role::State(i) => dx[i],
                 Role::Output(k) => output_tangent(t, f, self.table.outputs[k]),
                 _ => unreachable!("the layer checked the unknowns"),
             };

@@ -77,6 +77,60 @@ pub const POWERS: [(&str, &str); 8] = [
 // One name for each term of the physics library's power account, in its order.
 const _: () = assert!(POWERS.len() == crate::model::Powers::NAMES.len());
 
+/// The works, the integrals of [`POWERS`] since the start, in their order: (name, meaning).
+/// They are continuous states (the simulator's energy account in Co-Simulation, integrated
+/// with each internal step's own stages; the importer's integrator in Model Exchange), so a
+/// mean power over any window is the difference of two readings divided by its length,
+/// whenever a master reads them.
+pub const WORKS: [(&str, &str); 8] = [
+    (
+        "W_actuator",
+        "Actuator work since the start, the integral of P_actuator; a state",
+    ),
+    (
+        "W_joint_damping",
+        "Energy dissipated by film joint damping since the start, the integral of P_joint_damping; a state",
+    ),
+    (
+        "W_contact_damping",
+        "Energy dissipated by contact damping since the start, the integral of P_contact_damping; a state",
+    ),
+    (
+        "W_drag",
+        "Energy dissipated by hydrodynamic drag on the film since the start, the integral of P_drag; a state",
+    ),
+    (
+        "W_inertia_change",
+        "Integral of P_inertia_change since the start (the energy the chapter's fin equation leaves unbalanced); a state",
+    ),
+    (
+        "W_closure",
+        "Work of the Baumgarte loop-closure correction since the start, the integral of P_closure; a state",
+    ),
+    (
+        "W_stored",
+        "Stored energy gained since the start (fin kinetic + film and contact elastic), the integral of P_stored_rate; a state",
+    ),
+    (
+        "W_thrust",
+        "Useful work delivered to the swimming body since the start, the integral of P_thrust = swim_speed * thrust; a state",
+    ),
+];
+
+const _: () = assert!(WORKS.len() == POWERS.len());
+
+/// What power term k of [`POWERS`] (and so the derivative of work k) depends on, among the
+/// `ns` plant states and the inputs (0 the torque, 1 the swimming speed): the actuator's power
+/// on the rate and the torque; the stored energy's rate on everything; the rest, which move
+/// with the film's rates, on every state and the stream.
+fn power_deps(k: usize, ns: usize) -> (std::ops::Range<usize>, &'static [usize]) {
+    match k {
+        0 => (1..2, &[0]),
+        6 => (0..ns, &[0, 1]),
+        _ => (0..ns, &[1]),
+    }
+}
+
 /// The forces on the body, in the order of [`Output::Load`]: (name, meaning).
 pub const LOADS: [(&str, &str); 8] = [
     (
@@ -262,8 +316,7 @@ impl FinTable {
                     let first = if j <= n { 0 } else { n + 1 };
                     (2 + first..2 + j, &[])
                 }
-                Output::Power(0) => (1..2, &[0]),
-                Output::Power(6) => (all.clone(), &[0, 1]),
+                Output::Power(k) => power_deps(k, ns),
                 _ => (all.clone(), &[1]),
             };
             t.depends(vr, Deps::on(states, inputs));
@@ -383,6 +436,32 @@ impl FinTable {
             };
             t.depends(vr, deps);
         }
+        // The works: one state per power term, its derivative that power. They come last, so
+        // that the value references of everything before them are those of the tables without.
+        for (k, (name, desc)) in WORKS.iter().enumerate() {
+            t.push(
+                name,
+                desc.to_string(),
+                Role::State(ns + k),
+                Type::Real,
+                OUTPUT,
+                ("J", None),
+                None,
+            );
+        }
+        for (k, (power, _)) in POWERS.iter().enumerate() {
+            let work = WORKS[k].0;
+            let vr = t.push_real(
+                &format!("der({work})"),
+                &format!("Time derivative of {work}: {power}"),
+                Role::Derivative(ns + k),
+                LOCAL,
+                "W",
+                None,
+            );
+            let (states, inputs) = power_deps(k, ns);
+            t.depends(vr, Deps::on(states, inputs));
+        }
         FinTable {
             table: t,
             refine,
@@ -447,7 +526,7 @@ mod tests {
         let names: HashSet<&str> = t.vars.iter().map(|v| v.name.as_str()).collect();
         assert_eq!(vrs.len(), t.vars.len());
         assert_eq!(names.len(), t.vars.len());
-        assert_eq!(t.n_states(), 43);
+        assert_eq!(t.n_states(), 43 + WORKS.len());
         assert_eq!(t.n_event_indicators(), 41);
         assert_eq!(t.check(), Ok(()));
         for (k, v) in t.vars.iter().enumerate() {
