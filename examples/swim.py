@@ -5,15 +5,17 @@ Hull) wired by examples/swim/SystemStructure.ssd with its parameter set resource
 packed with the FMUs of target/fmu into target/ssp/swim.ssp, and run from rest until the
 swimming is steady (the cycle-mean speed changes by less than 0.1 % from one stroke cycle to the
 next) by lamfin_sweep.swim, the master the sweep's --swim mode uses (docs/swim.md says why it
-is not fmpy.ssp's).
+is not fmpy.ssp's). --hull FILE.fmu swims your own hull instead of Hull.fmu (any FMI 2.0
+Co-Simulation FMU with a thrust input and a speed output; --hull-thrust, --hull-speed and
+--hull-mass map its names, --set hull.NAME=VALUE sets its parameters).
 
 Prints the steady speed, mean thrust, mean actuator power, propulsive efficiency and cost of
 transport (the last stroke cycle's means, to 4 significant figures; a run not steady by --t-end
 calls its speed the last-cycle mean speed), and writes into --out (out/swim):
 
   swim.png     swimming speed, thrust (with the hull's drag) and efficiency against time
-  cycles.csv   the means of every stroke cycle: end time, U, thrust, hull drag, P_actuator,
-               U*thrust, efficiency
+  cycles.csv   the means of every stroke cycle: end time, U, thrust, hull drag (if the hull
+               has an output hull_drag), P_actuator, U*thrust, efficiency
 """
 
 import argparse
@@ -49,6 +51,14 @@ def parser():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--ssp", help="the system (default: target/ssp/swim.ssp, packed afresh from examples/swim "
                                  "and target/fmu)")
+    p.add_argument("--hull", metavar="FILE.fmu",
+                   help="your own hull: an FMI 2.0 Co-Simulation FMU with a thrust input and a speed output, packed "
+                        "in place of Hull.fmu (its parameters: --set hull.NAME=VALUE)")
+    p.add_argument("--hull-thrust", metavar="NAME", help="--hull's input that takes the fin's thrust (default: thrust)")
+    p.add_argument("--hull-speed", metavar="NAME", help="--hull's output that is the swimming speed "
+                                                        "(default: swim_speed)")
+    p.add_argument("--hull-mass", metavar="NAME", help="--hull's parameter holding its mass, for the cost of transport "
+                                                       "(default: M; none: no cost of transport)")
     p.add_argument("--t-end", type=float, help="longest run [s] (default: the .ssd's stopTime)")
     p.add_argument("--set", type=setting, action="append", default=[], metavar="NAME=VALUE",
                    help="a parameter over the parameter set's: EI_gfcm2, fin_length, M, C_hull, A_hull, rho_w, "
@@ -69,27 +79,40 @@ def film_and_fin(system, params):
     return values[("fin", "EI")] / GF_CM2, values[("fin", "fin_length")] * 1e3
 
 
+def hull_line(system, run):
+    """What the hull is: ours with its parameters, or a designer's by model and mass."""
+    h, model = run.hull, system.members["hull"].model_identifier
+    if model == "Hull":
+        return (f"hull M {h['M']:g} kg, C_hull {h['C_hull']:g}, A_hull {h['A_hull'] * 1e4:g} cm2, "
+                f"rho_w {h['rho_w']:g} kg/m3, U_start {h['U_start']:g} m/s")
+    mass = system.structure.hull_mass
+    return f"hull {model}" + (f", {mass} {run.mass:g} kg" if mass else ", no mass parameter")
+
+
 def report(system, run, params):
     ei, fin_mm = film_and_fin(system, params)
-    f, h = run.figures, run.hull
+    f = run.figures
     last = {k: v[-1] for k, v in run.cycles.items()}
     state = (f"steady after {run.t_steady:g} s ({len(run.cycles['U'])} cycles)" if run.steady
              else f"NOT steady by {run.t_steady:g} s: the figures are those of the last cycle")
     speed = "steady swimming speed U" if run.steady else "last-cycle mean speed U"
+    mass = system.structure.hull_mass
+    drag = (f"(hull drag 1/2 rho C A U|U|: {sig(last['drag'] * 1e3)} mN)" if "hull.hull_drag" in run.series
+            else "(hull drag: n/a, the hull has no output hull_drag)")
+    cost = (f"{sig(f['cost_of_transport']):>10}        mean(P) / (M g U), M = {run.mass:g} kg" if mass
+            else f"{'n/a':>10}        the hull names no mass parameter (--hull-mass NAME)")
     lines = [
-        f"film EI {ei:g} gf cm2, fin {fin_mm:g} mm; "
-        f"hull M {h['M']:g} kg, C_hull {h['C_hull']:g}, A_hull {h['A_hull'] * 1e4:g} cm2, rho_w {h['rho_w']:g} kg/m3, "
-        f"U_start {h['U_start']:g} m/s",
+        f"film EI {ei:g} gf cm2, fin {fin_mm:g} mm; {hull_line(system, run)}",
         state,
         f"{speed:<27}{sig(f['steady_speed'] * 1e3):>10} mm/s   ({sig(f['steady_speed'] * 1e3 / fin_mm)} fin lengths/s)",
-        f"mean thrust T              {sig(f['mean_thrust'] * 1e3):>10} mN     (hull drag 1/2 rho C A U|U|: "
-        f"{sig(last['drag'] * 1e3)} mN)",
+        f"mean thrust T              {sig(f['mean_thrust'] * 1e3):>10} mN     {drag}",
         f"mean actuator power P      {sig(f['mean_power'] * 1e3):>10} mW",
         f"propulsive efficiency      {sig(f['efficiency'] * 100):>10} %      mean(U T) / mean(P) = "
         f"{sig(last['P_thrust'] * 1e3)} mW / {sig(last['P_actuator'] * 1e3)} mW",
-        f"cost of transport          {sig(f['cost_of_transport']):>10}        mean(P) / (M g U), M = {h['M']:g} kg",
-        f"distance swum              {sig(run.series['hull.distance'][-1]):>10} m",
+        f"cost of transport          {cost}",
     ]
+    if "hull.distance" in run.series:
+        lines.append(f"distance swum              {sig(run.series['hull.distance'][-1]):>10} m")
     return "\n".join(lines)
 
 
@@ -104,15 +127,18 @@ def title(system, run, params):
 
 
 def write_cycles(run, path):
+    """The cycle means, one row a cycle (no hull_drag column for a hull without that output)."""
     c = run.cycles
+    drag = "hull.hull_drag" in run.series
     with open(path, "w", newline="") as f:
         w = csv.writer(f, lineterminator="\n")
-        w.writerow(["t_end [s]", "U [m/s]", "thrust [N]", "hull_drag [N]", "P_actuator [W]", "U_thrust [W]",
-                    "efficiency [1]"])
+        w.writerow(["t_end [s]", "U [m/s]", "thrust [N]", *(["hull_drag [N]"] if drag else []), "P_actuator [W]",
+                    "U_thrust [W]", "efficiency [1]"])
         for i in range(len(c["U"])):
             eta = c["P_thrust"][i] / c["P_actuator"][i] if c["P_actuator"][i] > 0 else math.nan
-            w.writerow([repr(float(x)) for x in (c["t_end"][i], c["U"][i], c["thrust"][i], c["drag"][i],
-                                                 c["P_actuator"][i], c["P_thrust"][i], eta)])
+            w.writerow([repr(float(x)) for x in (c["t_end"][i], c["U"][i], c["thrust"][i],
+                                                 *([c["drag"][i]] if drag else []), c["P_actuator"][i],
+                                                 c["P_thrust"][i], eta)])
 
 
 def plot(run, title, path):
@@ -120,12 +146,13 @@ def plot(run, title, path):
     t_mid = c["t_end"] - 0.5 / run.frequency
     fig, (ax_u, ax_t, ax_e) = plt.subplots(3, 1, figsize=(9, 9), sharex=True, layout="constrained")
     fig.suptitle(title, fontsize=10)
-    ax_u.plot(s["t"], s["hull.swim_speed"] * 1e3, lw=0.8, label="U(t)")
+    ax_u.plot(s["t"], s[run.speed] * 1e3, lw=0.8, label="U(t)")
     ax_u.plot(t_mid, c["U"] * 1e3, "o", ms=3, label="mean of each stroke cycle")
     ax_u.set_ylabel("swimming speed U [mm/s]")
     ax_t.plot(s["t"], s["fin.thrust"] * 1e3, lw=0.4, color="0.6", label="thrust T(t)")
     ax_t.plot(t_mid, c["thrust"] * 1e3, "o", ms=3, color="C0", label="mean thrust of each cycle")
-    ax_t.plot(s["t"], s["hull.hull_drag"] * 1e3, color="C3", lw=1.2, label="hull drag ½ ρ C A U|U|")
+    if "hull.hull_drag" in s:  # a designer's hull may not say its drag
+        ax_t.plot(s["t"], s["hull.hull_drag"] * 1e3, color="C3", lw=1.2, label="hull drag ½ ρ C A U|U|")
     ax_t.set_ylabel("force [mN]")
     eta = np.where(c["P_actuator"] > 0, c["P_thrust"] / np.where(c["P_actuator"] > 0, c["P_actuator"], 1), np.nan)
     ax_e.plot(t_mid, eta * 100, "o-", ms=3, label="mean(U T) / mean(P_actuator), per cycle")
@@ -147,7 +174,7 @@ def main(argv=None):
     args = parser().parse_args(argv)
     params = dict(args.set)
     try:
-        path = Path(args.ssp) if args.ssp else swim.build_ssp()
+        path = swim.pack(args.ssp, args.hull, args.hull_thrust, args.hull_speed, args.hull_mass)
         system = swim.load(FmuFile.read(path))
         run = swim.simulate(system, params, args.t_end, name="swim")
     except (FmuError, ValueError, FileNotFoundError, CaseError) as e:

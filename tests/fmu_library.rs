@@ -638,17 +638,20 @@ fn the_works_integrate_the_powers_over_each_step() {
         residual.abs() < 1e-6 * act,
         "account residual {residual:e} J of {act:e} J"
     );
-    // The stored energy gained is the change of the stored energy, to the integrator's accuracy.
+    // The stored energy gained is the change of the stored energy, to the integrator's accuracy
+    // through the contacts' kinks (tests/model_energy.rs's bound at 1 ms: 1e-3 of the work).
     let mut start = Simulator::new(Params::default(), 1).unwrap();
     let ws0 = start.evaluate().unwrap().clone();
     let e0 = lamfin::model::stored_energy(start.model(), start.state(), &ws0);
     let ws = sim.evaluate().unwrap().clone();
     let e1 = lamfin::model::stored_energy(sim.model(), sim.state(), &ws);
-    assert!(
-        (stored - (e1 - e0)).abs() < 1e-4 * act,
-        "W_stored {stored:e} vs {:e}",
-        e1 - e0
+    let gap = (stored - (e1 - e0)).abs();
+    println!(
+        "W_stored {stored:e} J vs the stored energy's change {:e} J: {:e} of W_actuator",
+        e1 - e0,
+        gap / act
     );
+    assert!(gap < 1e-3 * act, "W_stored {stored:e} vs {:e}", e1 - e0);
     // Each work's derivative is its power.
     for ((work, _), (power, _)) in WORKS.iter().zip(POWERS) {
         assert_eq!(fmu.get1(&format!("der({work})")), fmu.get1(power), "{work}");
@@ -1418,9 +1421,11 @@ fn model_exchange_derivatives_are_a_function_of_the_point_alone() {
     b.set_states(&x1);
     let d1 = b.derivatives();
     assert_eq!(d1[0], 1e-20);
+    // (The works' derivatives, the powers after the film rates, do depend on omega.)
+    let ns = a.t.n_states() - lamfin::fmi2::models::fin::table::WORKS.len();
     assert_eq!(
-        d0[2..],
-        d1[2..],
+        d0[2..ns],
+        d1[2..ns],
         "film rates do not depend on omega without contact"
     );
 }

@@ -174,7 +174,9 @@ fn every_parameter_carries_the_range_its_table_states() {
         (hull::table(), &hull::PARAMS[..]),
     ] {
         let xml = render(&b.table);
-        for p in params {
+        // An enumeration's values are its items, not a range (Servo.fmu's `reference`).
+        let params: Vec<_> = params.iter().filter(|p| p.enumeration.is_none()).collect();
+        for p in &params {
             assert_eq!(
                 number(attr_of(&xml, p.name, "min")),
                 p.range.fmi_min(),

@@ -15,9 +15,10 @@
 mod fmu_common;
 
 use fmu_common::*;
+use lamfin::fmi2::models::fin::table::WORKS;
 use lamfin::fmi2::models::fin::{ME_CLOSURE_LIMIT, ME_EVENT_CLOSURE};
 use lamfin::fmi2::variables::{Causality, Role, Type, Variability};
-use lamfin::integrate::Simulator;
+use lamfin::integrate::{Energy, Simulator};
 use lamfin::model::film::{
     closure_norm, closure_residual, film_kinematics, project_closure, FilmLayout, Kinematics,
 };
@@ -162,7 +163,7 @@ impl Model {
             params: Params::default(),
             input: 0.0,
             start: 0.0,
-            x: sim.state().to_vec(),
+            x: sim.state_and_energy().to_vec(),
             reference: Some((sim, false)),
             time: 0.0,
         }
@@ -258,7 +259,7 @@ impl Run {
                     let mut s = Simulator::new(next.params.clone(), t.refine).unwrap();
                     s.set_time(next.start);
                     s.set_input(next.input);
-                    next.x = s.state().to_vec();
+                    next.x = s.state_and_energy().to_vec();
                     next.reference = Some((s, false));
                 }
             }
@@ -377,7 +378,7 @@ impl Run {
                         if m != Mode::Init {
                             for (&vr, &got) in vrs.iter().zip(values) {
                                 if let Role::State(k) = t.vars[vr as usize].role {
-                                    let want = s.state()[k];
+                                    let want = s.state_and_energy()[k];
                                     COMPARED.fetch_add(1, Relaxed);
                                     if got.to_bits() != want.to_bits() {
                                         return fail(format!(
@@ -462,7 +463,8 @@ impl Run {
                         (Some(_), r) if r.is_nan() || r > ME_CLOSURE_LIMIT => want = Some(ERROR),
                         (Some(_), r) if r > ME_EVENT_CLOSURE => {
                             let f = FilmLayout::new(&next.params, t.refine);
-                            project_closure(&f, &mut next.x[2..], PROJECTION_TOL);
+                            let ns = next.x.len() - WORKS.len();
+                            project_closure(&f, &mut next.x[2..ns], PROJECTION_TOL);
                         }
                         _ => {}
                     }
@@ -508,7 +510,11 @@ impl Run {
                     let mut ws = s.workspace().clone();
                     ws.solver.u.fill(0.0);
                     let mut want_dx = vec![0.0; dx.len()];
-                    derivatives(s.model(), &next.x, next.input, &mut ws, &mut want_dx).unwrap();
+                    // The plant's derivatives, then the works': the powers.
+                    let ns = next.x.len() - WORKS.len();
+                    let (plant, works) = want_dx.split_at_mut(ns);
+                    derivatives(s.model(), &next.x[..ns], next.input, &mut ws, plant).unwrap();
+                    works.copy_from_slice(&Energy::rates(&ws.powers));
                     let same = dx
                         .iter()
                         .zip(&want_dx)
@@ -580,7 +586,7 @@ impl Run {
 fn closure_of(p: &Params, x: &[f64]) -> f64 {
     let f = FilmLayout::new(p, table().refine);
     let mut kin = Kinematics::new(&f);
-    film_kinematics(&f, &x[2..], &mut kin);
+    film_kinematics(&f, &x[2..x.len() - WORKS.len()], &mut kin);
     closure_norm(&f, &closure_residual(&f, &kin))
 }
 

@@ -174,12 +174,13 @@ fn the_same_library_instantiates_a_refined_fmu_from_its_resources() {
     let logs = i.logs.lock().unwrap().clone();
     assert!(logs
         .iter()
-        .any(|l| l.message.contains("of LaminatedFin, 83 states")));
+        .any(|l| l.message.contains("of LaminatedFin, 91 states")));
     assert!(logs
         .iter()
         .any(|l| l.message.contains("refinement m = 2 (from")));
     i.init();
-    assert_eq!(i.get(&t2.state_vr).unwrap().len(), 83);
+    // The plant's 83 states and the eight works.
+    assert_eq!(i.get(&t2.state_vr).unwrap().len(), 83 + 8);
     // f_contact[81] exists for m = 2 only; the steps are the library's m = 2 run.
     assert_eq!(i.set1("tau_A", 0.02), OK);
     let mut sim = Simulator::new(Params::default(), 2).unwrap();
@@ -188,12 +189,12 @@ fn the_same_library_instantiates_a_refined_fmu_from_its_resources() {
         assert_eq!(i.step(k as f64 * 1e-3, 1e-3), OK);
         sim.advance(1e-3).unwrap();
     }
-    assert_eq!(i.get(&t2.state_vr).unwrap(), sim.state());
+    assert_eq!(i.get(&t2.state_vr).unwrap(), sim.state_and_energy());
     assert!(i.get1("f_contact[81]").is_ok());
     // An instance of m = 1 from the same library, at the same time, keeps its own table.
     let j = Inst::new(ME, false);
     j.init();
-    assert_eq!(j.states().unwrap().len(), 43);
+    assert_eq!(j.states().unwrap().len(), 43 + 8);
     // With a NULL resource location the GUID names the refinement (and a warning says so).
     let k = Inst::with(ME, true, &guid_c(2), None, t2).expect("m = 2 from its GUID");
     assert!(k
@@ -203,14 +204,14 @@ fn the_same_library_instantiates_a_refined_fmu_from_its_resources() {
         .iter()
         .any(|l| l.status == WARNING && l.message.contains("identified from fmuGUID")));
     k.init();
-    assert_eq!(k.states().unwrap().len(), 83);
-    // The instance's own table: m = 1's 43 states are the wrong length for it.
-    let mut x = vec![0.0; 43];
-    // SAFETY: room for 43 values.
+    assert_eq!(k.states().unwrap().len(), 91);
+    // The instance's own table: m = 1's 51 states are the wrong length for it.
+    let mut x = vec![0.0; 51];
+    // SAFETY: room for 51 values.
     let st = unsafe { (k.api.get_states)(k.c, x.as_mut_ptr(), x.len()) };
     assert_eq!(st, ERROR);
     assert!(
-        k.last_error().is_some_and(|e| e.contains("83")),
+        k.last_error().is_some_and(|e| e.contains("91")),
         "{:?}",
         k.last_error()
     );

@@ -35,6 +35,9 @@ again, the failed ones included (see --retry-failed and --fresh).
 through the swimming speed) run until it swims steadily; names also take the hull's M, C_hull,
 A_hull, rho_w (the water, also the fin's), U_start, any component.parameter, and amplitude_deg;
 the default is EI_gfcm2 3.14, 31.4, 314 x fin_length 0.07, 0.08, 0.09 (docs/swim.md).
+--swim --hull FILE.fmu: your own hull FMU in place of Hull.fmu; --hull-thrust, --hull-speed and
+--hull-mass map its names, hull.NAME its parameters (rho_w then sets the fin's water only,
+unless the hull has a parameter rho_w).
 sweep.csv: a row per case; a column with a unit has it in its heading (fin_length [m],
 mean_thrust [N], efficiency [1]: a fraction); the printed table gives its units under its names.
 """
@@ -100,6 +103,16 @@ def parser():
                           help="run the coupled servo + fin + hull system per case, to steady swimming")
     swimming.add_argument("--ssp", metavar="FILE",
                           help="the system (default: target/ssp/swim.ssp, packed from examples/swim and target/fmu)")
+    swimming.add_argument("--hull", metavar="FILE.fmu",
+                          help="your own hull: an FMI 2.0 Co-Simulation FMU with a thrust input and a speed output, "
+                               "packed in place of Hull.fmu (its parameters: hull.NAME)")
+    swimming.add_argument("--hull-thrust", metavar="NAME",
+                          help="--hull's input that takes the fin's thrust (default: thrust)")
+    swimming.add_argument("--hull-speed", metavar="NAME",
+                          help="--hull's output that is the swimming speed (default: swim_speed)")
+    swimming.add_argument("--hull-mass", metavar="NAME",
+                          help="--hull's parameter holding its mass, for the cost of transport (default: M; "
+                               "none: cost_of_transport NaN)")
     where = p.add_argument_group("where the cases run (default: a local Dask cluster, one worker per core)")
     where.add_argument("--workers", type=int, help="local workers (default: the number of cores)")
     where.add_argument("--serial", action="store_true", help="run in this process, one case after another")
@@ -171,6 +184,9 @@ def main(argv=None):
         parser().error("choose one of --serial, --scheduler, --scheduler-file")
     if args.fresh and args.retry_failed:
         parser().error("choose --fresh (every case again) or --retry-failed (the failed ones again)")
+    hull_options = [o for o in ("hull", "hull_thrust", "hull_speed", "hull_mass") if getattr(args, o) is not None]
+    if hull_options and not args.swim:
+        parser().error(f"--{hull_options[0].replace('_', '-')} belongs to --swim")
     if args.parquet and importlib.util.find_spec("pyarrow") is None:
         parser().error("--parquet needs pyarrow (pip install pyarrow)")
     start = time.perf_counter()

@@ -6,7 +6,9 @@ The SSP (target/ssp/swim.ssp, packed by build_ssp from examples/swim and the FMU
 target/fmu) holds the .ssd, the parameter set it binds (resources/swim.ssv) and the three FMUs.
 Everything the master uses comes from it: the components, the connections, the parameter values
 (name "component.parameter"), the horizon (DefaultExperiment stopTime) and, in an annotation
-(SSP 1.0 has no element for it), the step and the steadiness tolerance.
+(SSP 1.0 has no element for it), the step, the steadiness tolerance and the hull's mass
+parameter. build_ssp(hull=...) packs a designer's own hull FMU in place of ours, its names
+mapped (the input that takes the thrust, the output that is the speed, the mass parameter).
 
 At every communication point t_k = k h the master
 1. propagates every connection (reads the output, sets the input), in an order in which an
@@ -14,27 +16,33 @@ At every communication point t_k = k h the master
    read only after that input has been set at t_k. For the swimming robot that is: fin theta,
    omega -> servo; servo tau_A -> fin; hull swim_speed -> fin; fin thrust -> hull. A cycle of
    such dependencies (an algebraic loop, which this master does not iterate) is refused;
-2. reads the recorded outputs (so the samples of t_k are consistent with the inputs of t_k);
+2. reads the recorded outputs (so the samples of t_k are consistent with the inputs of t_k;
+   simulate(read="after") reads them after step 3 instead, as other masters do);
 3. steps every FMU from t_k to t_k + h, each holding its inputs over the step.
 
 Steady swimming: the mean swimming speed U over each whole stroke cycle (1/frequency, the
 servo's). The run stops at the end of the first cycle after the second whose mean differs from
 the previous cycle's by less than the tolerance (0.1 %) of itself, or at the last whole cycle
-before t_end (then it is not steady). The figures are the means over that last cycle:
+before t_end (then it is not steady). The figures are the means over that last cycle, from
+sample a to sample b: U and T the means of samples a .. b - 1, the powers from the fin's
+cumulative works W_actuator and W_thrust (states of the fin FMU), P = (W[b] - W[a]) / ((b - a) h):
 
   steady_speed       mean U [m/s]
   mean_thrust        mean fin thrust T [N] (the water's push on the film along the swimming
                      direction, as in the fin sweep)
-  mean_power         mean actuator power P_actuator [W]
-  efficiency         propulsive efficiency mean(U T) / mean(P_actuator) [1]
-  cost_of_transport  mean(P_actuator) / (M g mean(U)) [1]: the actuator's energy per distance
-                     travelled, per unit weight of the hull's mass M
+  mean_power         mean actuator power P_actuator [W], from W_actuator
+  efficiency         propulsive efficiency P_thrust / P_actuator [1], P_thrust (the mean of U T)
+                     from W_thrust
+  cost_of_transport  P_actuator / (M g mean(U)) [1]: the actuator's energy per distance
+                     travelled, per unit weight of the hull's mass M (NaN for a hull that
+                     names no mass)
   t_steady           when the run became steady [s] (NaN if it did not)
   steady             1 if the run became steady before t_end, else 0
 """
 
 import io
 import math
+import sys
 import xml.etree.ElementTree as ET
 import zipfile
 from dataclasses import dataclass, field
@@ -57,16 +65,19 @@ NS = {
 SSD = "SystemStructure.ssd"
 G = 9.80665  # m/s2, standard gravity (cost of transport)
 
-# The components the figures need, by name in the .ssd, and the model each must be.
-ROLES = {"servo": "Servo", "fin": "LaminatedFin", "hull": "Hull"}
-# Outputs read at every communication point, by component.
+# The components the figures need, by name in the .ssd, and the model each must be (None: any
+# model: the hull may be a designer's own FMU, see build_ssp's hull=).
+ROLES = {"servo": "Servo", "fin": "LaminatedFin", "hull": None}
+# Outputs read at every communication point, by component. The hull's: the output connected to
+# fin.swim_speed (System.speed says which), then those of HULL_RECORD that it has.
 RECORD = {
     "servo": ("theta_ref",),
-    "fin": ("theta", "omega", "tau_applied", "thrust", "P_thrust", "P_actuator"),
-    "hull": ("swim_speed", "distance", "hull_drag"),
+    "fin": ("theta", "omega", "tau_applied", "thrust", "P_thrust", "P_actuator", "W_actuator", "W_thrust"),
 }
-# Parameters read back after initialisation: the cycle (servo frequency) and the hull (its mass
-# for the cost of transport; the rest says which hull the figures are of).
+HULL_RECORD = ("distance", "hull_drag")
+# Parameters read back after initialisation: the cycle (servo frequency) and the hull (those of
+# ours that it has, to say which hull the figures are of; and its mass, which the master
+# annotation's hullMass names, for the cost of transport).
 READ_BACK = {"servo": ("frequency",), "hull": ("M", "C_hull", "A_hull", "rho_w", "U_start")}
 
 FIGURES = {
@@ -86,7 +97,8 @@ PLOTTED = ("steady_speed", "mean_thrust", "mean_power", "efficiency", "cost_of_t
 ALIASES = {
     "EI_gfcm2": [("fin", "EI", GF_CM2)],
     "amplitude_deg": [("servo", "amplitude", math.pi / 180)],
-    # One water: the hull's drag and the fin's film drag see the same density.
+    # One water: the hull's drag and the fin's film drag see the same density (a hull without
+    # rho_w, a designer's, is left out: the alias then sets the fin's only).
     "rho_w": [("hull", "rho_w", 1.0), ("fin", "water_density", 1.0)],
     "water_density": [("hull", "rho_w", 1.0), ("fin", "water_density", 1.0)],
 }
@@ -124,6 +136,7 @@ class Structure:
     stop_time: float = 60.0
     step: float = 1e-3
     steady_tolerance: float = 1e-3
+    hull_mass: str = None  # the hull's parameter holding its mass (master annotation hullMass)
 
 
 def _zip(ssp):
@@ -172,21 +185,48 @@ def read_structure(ssp):
         if master is not None:
             structure.step = float(master.get("stepSize", structure.step))
             structure.steady_tolerance = float(master.get("steadyTolerance", structure.steady_tolerance))
+            structure.hull_mass = master.get("hullMass")
     return structure
 
 
-def build_ssp(source_dir=SOURCE_DIR, fmu_dir=FMU_DIR, out=SSP_PATH):
+def build_ssp(source_dir=None, fmu_dir=None, out=None, hull=None, hull_thrust="thrust", hull_speed="swim_speed",
+              hull_mass="M"):
     """Pack source_dir's SystemStructure.ssd and resources/ with the FMUs its components name
-    (resources/X.fmu taken from fmu_dir/X.fmu) into `out`. Entries are sorted and dated
-    1980-01-01, so the same inputs give the same bytes (and the sweep's cases the same keys)."""
-    source_dir, fmu_dir, out = Path(source_dir), Path(fmu_dir), Path(out)
+    (resources/X.fmu taken from fmu_dir/X.fmu) into `out` (defaults: examples/swim, target/fmu,
+    target/ssp/swim.ssp, or swim-<hull's stem>.ssp beside it with a hull). Entries are sorted
+    and dated 1980-01-01, so the same inputs give the same bytes (and the sweep's cases the same
+    keys).
+
+    hull: a designer's FMI 2.0 Co-Simulation FMU for the component "hull" instead of ours. Its
+    Real input hull_thrust takes the fin's thrust and its Real output hull_speed is the swimming
+    speed; the packed .ssd names it as the hull's source (resources/<its file name>), lists its
+    inputs, outputs and parameters (with units) as the hull's connectors, wires the two
+    connections to those names, and gives the master annotation hullMass=hull_mass if the hull
+    has that parameter (else none: the cost of transport is NaN). The parameter set's hull.*
+    values (our hull's) are dropped: the FMU's own start values hold unless a case sets
+    hull.NAME. Raises FmuError, naming what is missing and how to map it, before anything runs."""
+    source_dir = Path(source_dir or SOURCE_DIR)
+    fmu_dir = Path(fmu_dir or FMU_DIR)
+    out = Path(out or (SSP_PATH if hull is None else SSP_PATH.with_name(f"swim-{Path(hull).stem}.ssp")))
     structure = read_structure_file(source_dir / SSD)
     entries = {SSD: (source_dir / SSD).read_bytes()}
     for path in sorted((source_dir / "resources").rglob("*")):
         if path.is_file():
             entries[path.relative_to(source_dir).as_posix()] = path.read_bytes()
-    for name, source in structure.components.items():
-        fmu = fmu_dir / Path(source).name
+    sources = dict(structure.components)
+    if hull is not None:
+        hull = Path(hull)
+        sources["hull"] = f"resources/{hull.name}"
+        if "hull" not in structure.components:
+            raise FmuError(f"{source_dir / SSD} has no component 'hull' for --hull {hull}")
+        if list(sources.values()).count(sources["hull"]) > 1:
+            raise FmuError(f"--hull {hull}: another component of {source_dir / SSD} is packed as {hull.name}; "
+                           "rename the hull's file")
+        md = _hull_description(hull, hull_thrust, hull_speed)
+        mass = hull_mass if _is_parameter(md, hull_mass) else None
+        entries.update(_with_hull(entries, hull.name, md, hull_thrust, hull_speed, mass))
+    for name, source in sources.items():
+        fmu = hull if name == "hull" and hull is not None else fmu_dir / Path(source).name
         if not fmu.exists():
             raise FileNotFoundError(f"{fmu} (component {name!r} of {source_dir / SSD}): build the FMUs first "
                                     "(cargo run --release -p fmu-build)")
@@ -198,6 +238,141 @@ def build_ssp(source_dir=SOURCE_DIR, fmu_dir=FMU_DIR, out=SSP_PATH):
             z.writestr(zipfile.ZipInfo(name, (1980, 1, 1, 0, 0, 0)), entries[name], zipfile.ZIP_DEFLATED)
     tmp.replace(out)
     return out
+
+
+def _is_parameter(md, name):
+    return any(v.name == name and v.causality == "parameter" for v in md.modelVariables)
+
+
+def _hull_description(path, thrust, speed):
+    """The modelDescription of a designer's hull FMU, refused (FmuError) unless it is FMI 2.0
+    Co-Simulation with a Real input `thrust` and a Real output `speed`."""
+    where = f"hull FMU {path}"
+    if not path.is_file():
+        raise FileNotFoundError(f"{where}: no such file")
+    try:
+        md = read_model_description(str(path))
+    except Exception as e:  # not a zip, no modelDescription.xml, or one that does not validate
+        raise FmuError(f"{where}: not a usable FMU ({e})") from e
+    if md.fmiVersion != "2.0":
+        raise FmuError(f"{where} is FMI {md.fmiVersion}; the swim master runs FMI 2.0 FMUs")
+    if md.coSimulation is None:
+        raise FmuError(f"{where} ({md.modelName}) does not support Co-Simulation; the swim master steps FMI 2.0 "
+                       "Co-Simulation FMUs")
+    problems = []
+    for name, kind, role, option in ((thrust, "input", "takes the fin's thrust [N]", "--hull-thrust"),
+                                     (speed, "output", "is the swimming speed [m/s] the fin swims in",
+                                      "--hull-speed")):
+        if not any(v.name == name and v.causality == kind and v.type == "Real" for v in md.modelVariables):
+            have = [v.name for v in md.modelVariables if v.causality == kind and v.type == "Real"]
+            problems.append(f"it has no Real {kind} {name!r} (the {kind} that {role}); its Real {kind}s: "
+                            f"{', '.join(have) or 'none'}; name the right one with {option} NAME")
+    if problems:
+        raise FmuError(f"{where} ({md.modelName}): " + "; ".join(problems))
+    return md
+
+
+SSC = "{%s}" % NS["ssc"]
+TYPES = ("Real", "Integer", "Boolean", "String")  # the connector types of an FMU's variables (SSC's names too)
+for _prefix in ("ssd", "ssc", "ssv"):
+    ET.register_namespace(_prefix, NS[_prefix])
+ET.register_namespace("lamfin", NS["m"])
+
+
+def _xml(data):
+    return ET.fromstring(data, ET.XMLParser(target=ET.TreeBuilder(insert_comments=True)))
+
+
+def _xml_bytes(root, comment):
+    comment = comment.replace("--", "- -")
+    return (b'<?xml version="1.0" encoding="UTF-8"?>\n<!-- ' + comment.encode() + b' -->\n'
+            + ET.tostring(root, encoding="unicode").encode() + b"\n")
+
+
+def _with_hull(entries, file_name, md, thrust, speed, mass):
+    """The .ssd and parameter sets of `entries` rewritten for the designer's hull (see build_ssp)."""
+    root = _xml(entries[SSD])
+    system = root.find("ssd:System", NS)
+    component = system.find("ssd:Elements/ssd:Component[@name='hull']", NS)
+    component.set("source", f"resources/{file_name}")
+    component.set("implementation", "CoSimulation")
+    connectors = component.find("ssd:Connectors", NS)
+    if connectors is None:
+        connectors = ET.Element(f"{{{NS['ssd']}}}Connectors")
+        component.insert(0, connectors)
+    tail = connectors.tail
+    connectors.clear()
+    connectors.tail = tail
+    used = set()
+    for kind in ("input", "output", "parameter"):
+        for v in md.modelVariables:
+            if v.causality == kind:
+                connector = ET.SubElement(connectors, f"{{{NS['ssd']}}}Connector", name=v.name, kind=kind)
+                if v.type in TYPES:
+                    typed = ET.SubElement(connector, SSC + v.type)
+                    if v.type == "Real" and v.unit:
+                        typed.set("unit", v.unit)
+                        used.add(v.unit)
+    _lines(connectors, " " * 10, " " * 8)
+    for c in system.findall("ssd:Connections/ssd:Connection", NS):
+        if c.get("endElement") == "hull" and c.get("endConnector") == "thrust":
+            c.set("endConnector", thrust)
+        if c.get("startElement") == "hull" and c.get("startConnector") == "swim_speed":
+            c.set("startConnector", speed)
+    units = root.find("ssd:Units", NS)
+    if units is None:
+        units = ET.Element(f"{{{NS['ssd']}}}Units")
+        root.insert(list(root).index(system) + 1, units)
+    defined = {u.get("name") for u in units.findall("ssc:Unit", NS)}
+    for u in md.unitDefinitions:
+        if u.name in used - defined:
+            base = u.baseUnit
+            exponents = {} if base is None else {k: str(getattr(base, k)) for k in ("kg", "m", "s", "A", "K", "mol",
+                                                                                   "cd", "rad") if getattr(base, k)}
+            if base is not None and base.factor != 1:
+                exponents["factor"] = repr(base.factor)
+            if base is not None and base.offset != 0:
+                exponents["offset"] = repr(base.offset)
+            ET.SubElement(ET.SubElement(units, SSC + "Unit", name=u.name), SSC + "BaseUnit", exponents)
+    _lines(units, "    ", "  ")
+    master = root.find("ssd:DefaultExperiment/ssd:Annotations/ssc:Annotation/m:master", NS)
+    if master is None and mass is not None:
+        raise FmuError(f"{SSD} has no master annotation (urn:lamfin:swim-master) to name the hull's mass in")
+    if master is not None:
+        master.attrib.pop("hullMass", None)
+        if mass is not None:
+            master.set("hullMass", mass)
+    rewritten = {}
+    for b in system.findall("ssd:ParameterBindings/ssd:ParameterBinding", NS):
+        prefix = b.get("prefix", "")
+        for inline in b.findall("ssd:ParameterValues/ssv:ParameterSet", NS):
+            _drop_hull_parameters(inline, prefix)
+        if b.get("source") is not None:
+            ssv = _xml(entries[b.get("source")])
+            _drop_hull_parameters(ssv, prefix)
+            rewritten[b.get("source")] = _xml_bytes(ssv, f"{b.get('source')} of examples/swim without the hull.* "
+                                                         f"values (packed for the hull {file_name})")
+    rewritten[SSD] = _xml_bytes(root, f"examples/swim/{SSD} packed by lamfin_sweep.swim.build_ssp with the hull "
+                                      f"{file_name} ({md.modelName}): hull.{thrust} takes the fin's thrust, "
+                                      f"hull.{speed} is the swimming speed")
+    return rewritten
+
+
+def _lines(parent, indent, closing):
+    """One child a line, at `indent`, before the parent's closing tag at `closing`."""
+    parent.text = "\n" + indent
+    for child in parent:
+        child.tail = "\n" + indent
+    if len(parent):
+        parent[-1].tail = "\n" + closing
+
+
+def _drop_hull_parameters(parameter_set, prefix):
+    parameters = parameter_set.find("ssv:Parameters", NS)
+    for p in parameters.findall("ssv:Parameter", NS):
+        if (prefix + p.get("name")).startswith("hull."):
+            parameters.remove(p)
+    _lines(parameters, "    ", "  ")
 
 
 def read_structure_file(ssd_path):
@@ -220,6 +395,7 @@ class Member:
     model_identifier: str
     causality: dict  # variable -> causality
     feedthrough: dict  # output -> the inputs it depends on directly (all inputs if undeclared)
+    undeclared: frozenset = frozenset()  # outputs whose dependencies the ModelStructure does not declare
 
 
 @dataclass(frozen=True)
@@ -227,6 +403,9 @@ class System:
     structure: Structure
     members: dict  # component name -> Member
     plan: list  # the connections in the order they are propagated
+    record: dict = field(default_factory=dict)  # component -> the outputs read at every communication point
+    read_back: dict = field(default_factory=dict)  # component -> the parameters read after initialisation
+    speed: str = "hull.swim_speed"  # the series key of the swimming speed (the output wired to fin.swim_speed)
 
 
 def _member(name, fmu_file):
@@ -237,10 +416,12 @@ def _member(name, fmu_file):
     causality = {v.name: v.causality for v in md.modelVariables}
     inputs = {n for n, c in causality.items() if c == "input"}
     feedthrough = {n: set(inputs) for n, c in causality.items() if c == "output"}
+    undeclared = set(feedthrough)
     for u in md.outputs:
         if u.dependencies is not None:
             feedthrough[u.variable.name] = {v.name for v in u.dependencies if v.causality == "input"}
-    return Member(name, unpacked, md.coSimulation.modelIdentifier, causality, feedthrough)
+            undeclared.discard(u.variable.name)
+    return Member(name, unpacked, md.coSimulation.modelIdentifier, causality, feedthrough, frozenset(undeclared))
 
 
 def plan(connections, members):
@@ -255,19 +436,38 @@ def plan(connections, members):
             if needs <= done:
                 break
         else:
+            undeclared = [f"{c.start}.{c.output}" for c in pending if c.output in members[c.start].undeclared]
+            hint = (f" ({', '.join(undeclared)}: its FMU's ModelStructure declares no dependencies, so the output "
+                    "is taken to depend directly on every input of its FMU)" if undeclared else "")
             raise FmuError("algebraic loop: each of " + "; ".join(map(str, pending))
-                           + " reads an output that depends on an input still to be set; this master does not iterate")
+                           + " reads an output that depends on an input still to be set; this master does not iterate"
+                           + hint)
         pending.remove(c)
         done.add((c.end, c.input))
         ordered.append(c)
     return ordered
 
 
+def _speed_output(structure, members):
+    """The hull's output that is the swimming speed: the one connected to fin.swim_speed (else,
+    with that connection taken out, the hull's swim_speed)."""
+    feeds = [c for c in structure.connections if (c.end, c.input) == ("fin", "swim_speed")]
+    if feeds:
+        if feeds[0].start != "hull":
+            raise FmuError(f"connection {feeds[0]}: the fin's swim_speed must come from the hull")
+        return feeds[0].output
+    if members["hull"].causality.get("swim_speed") == "output":
+        return "swim_speed"
+    raise FmuError("no connection into fin.swim_speed, and the hull has no output 'swim_speed': "
+                   "which of the hull's outputs is the swimming speed?")
+
+
 def _check(structure, members):
+    """Refuse a system the figures cannot come from; return (record, read_back, speed key)."""
     for role, model in ROLES.items():
         if role not in members:
-            raise FmuError(f"{SSD} has no component {role!r} (the {model} FMU)")
-        if members[role].model_identifier != model:
+            raise FmuError(f"{SSD} has no component {role!r}" + (f" (the {model} FMU)" if model else ""))
+        if model is not None and members[role].model_identifier != model:
             raise FmuError(f"component {role!r} is {members[role].model_identifier}, not {model}")
     for c in structure.connections:
         if members[c.start].causality.get(c.output) != "output":
@@ -277,10 +477,22 @@ def _check(structure, members):
     for (component, parameter) in structure.parameters:
         if component not in members or members[component].causality.get(parameter) != "parameter":
             raise FmuError(f"parameter set: {component}.{parameter} is not a parameter of the system")
-    for role, names in RECORD.items():
+    hull = members["hull"]
+    speed = _speed_output(structure, members)
+    record = {**RECORD, "hull": (speed, *(n for n in HULL_RECORD if hull.causality.get(n) == "output" and n != speed))}
+    for role, names in record.items():
         for n in names:
             if members[role].causality.get(n) != "output":
                 raise FmuError(f"component {role!r} ({members[role].model_identifier}) has no output {n!r}")
+    mass = structure.hull_mass
+    if mass is not None and hull.causality.get(mass) != "parameter":
+        raise FmuError(f"the master annotation's hullMass {mass!r} is not a parameter of the hull "
+                       f"({hull.model_identifier})")
+    read_back = {role: tuple(n for n in names if members[role].causality.get(n) == "parameter")
+                 for role, names in READ_BACK.items()}
+    if mass is not None and mass not in read_back["hull"]:
+        read_back["hull"] += (mass,)
+    return record, read_back, f"hull.{speed}"
 
 
 _SYSTEMS = {}  # sha256 -> System, one per process
@@ -297,16 +509,17 @@ def load(ssp_file):
                            for name, source in structure.components.items()}
         except (zipfile.BadZipFile, KeyError, ET.ParseError) as e:
             raise FmuError(f"{ssp_file.name}: not a usable SSP ({e})") from e
-        _check(structure, members)
-        _SYSTEMS[key] = System(structure, members, plan(structure.connections, members))
+        record, read_back, speed = _check(structure, members)
+        _SYSTEMS[key] = System(structure, members, plan(structure.connections, members), record, read_back, speed)
     return _SYSTEMS[key]
 
 
 def _targets(name, members):
     """[(component, parameter, factor)] that a case's name sets. Raises ValueError on a name
     that is no parameter."""
-    if name in ALIASES:
-        targets = ALIASES[name]
+    if name in ALIASES:  # a hull without the parameter (a designer's) is left out of the alias
+        targets = [(c, p, f) for c, p, f in ALIASES[name]
+                   if c != "hull" or "hull" not in members or members["hull"].causality.get(p) == "parameter"]
     elif "." in name:
         component, _, parameter = name.partition(".")
         targets = [(component, parameter, 1.0)]
@@ -334,47 +547,69 @@ def resolve(params, system):
 
 @dataclass
 class SwimRun:
-    """A coupled run: the series sampled at t_k (keys "t" and "component.output"), the
-    cycle means, steadiness, the figures and the hull's parameters as the FMU holds them."""
+    """A coupled run: the series sampled at t_k (keys "t" and "component.output"; the swimming
+    speed under `speed`, "hull.swim_speed" for our hull), the cycle means, steadiness, the
+    figures and the hull's parameters as the FMU holds them (those of ours it has, and its mass)."""
 
     series: dict
-    cycles: dict  # "t_end", "U", "thrust", "drag", "P_actuator", "P_thrust": one mean per whole cycle
+    cycles: dict  # "t_end", "U", "thrust", "drag", "P_actuator", "P_thrust": one mean per whole cycle (_cycle_means)
     steady: bool
     t_steady: float
     figures: dict
     hull: dict = field(default_factory=dict)
     frequency: float = math.nan
     bounds: list = field(default_factory=list)  # sample index where each stroke cycle starts and ends
+    speed: str = "hull.swim_speed"  # the series key of the swimming speed
+    mass: float = math.nan  # the hull's mass [kg] (its hullMass parameter; NaN if it names none)
+    read: str = "before"  # when the samples were read (simulate's read=)
 
 
-def _cycle_means(series, bounds, step):
-    """The mean of each whole stroke cycle j, over samples bounds[j] .. bounds[j + 1] - 1."""
-    columns = {"U": series["hull.swim_speed"], "thrust": series["fin.thrust"], "P_actuator": series["fin.P_actuator"],
-               "P_thrust": series["fin.P_thrust"], "drag": series["hull.hull_drag"]}
-    out = {key: np.array([np.mean(v[a:b]) for a, b in zip(bounds, bounds[1:])]) for key, v in columns.items()}
+def _cycle_means(series, bounds, step, speed="hull.swim_speed"):
+    """The means of each whole stroke cycle j, from sample a = bounds[j] to b = bounds[j + 1]:
+    U, thrust and the hull's drag (NaN for a hull without the output hull_drag) as the mean of
+    samples a .. b - 1; the actuator's and the thrust's power from the fin's works,
+    (W[b] - W[a]) / ((b - a) step), which do not depend on when a master reads its samples."""
+    drag = series.get("hull.hull_drag", np.full(len(series["t"]), math.nan))
+    cycles = list(zip(bounds, bounds[1:]))
+    columns = {"U": series[speed], "thrust": series["fin.thrust"], "drag": drag}
+    out = {key: np.array([np.mean(v[a:b]) for a, b in cycles]) for key, v in columns.items()}
+    for key, work in (("P_actuator", "fin.W_actuator"), ("P_thrust", "fin.W_thrust")):
+        w = series[work]
+        out[key] = np.array([(w[b] - w[a]) / ((b - a) * step) for a, b in cycles])
     out["t_end"] = np.array(bounds[1:]) * step
     return out
 
 
-def swim_figures(last, hull, steady, t_steady):
-    """The figures of the last cycle's means (a row of _cycle_means)."""
+def swim_figures(last, mass, steady, t_steady):
+    """The figures of the last cycle's means (a row of _cycle_means) and the hull's mass [kg]
+    (NaN: no cost of transport)."""
     u, p = last["U"], last["P_actuator"]
     return {
         "steady_speed": float(u),
         "mean_thrust": float(last["thrust"]),
         "mean_power": float(p),
         "efficiency": float(last["P_thrust"] / p) if p > 0 else math.nan,
-        "cost_of_transport": float(p / (hull["M"] * G * u)) if u > 0 and p > 0 else math.nan,
+        "cost_of_transport": float(p / (mass * G * u)) if u > 0 and p > 0 and mass > 0 else math.nan,
         "t_steady": t_steady if steady else math.nan,
         "steady": 1.0 if steady else 0.0,
     }
 
 
-def simulate(system, params=None, t_end=None, step=None, tolerance=None, name="swim", stop_when_steady=True):
+def simulate(system, params=None, t_end=None, step=None, tolerance=None, name="swim", stop_when_steady=True,
+             read="before"):
     """The coupled run of `system` with the case's `params` over the parameter set's, for at
     most t_end (default: the .ssd's stopTime) at `step` (default: the .ssd's). Returns a
     SwimRun. Raises ValueError (a parameter the system cannot take, too short a horizon) or
-    CaseError (an FMU refused a call; the message carries the FMU's words)."""
+    CaseError (an FMU refused a call; the message carries the FMU's words).
+
+    read: when the recorded outputs are read. "before": at t_k after the connections are
+    propagated and before the step, so a sample of t_k matches the inputs of t_k. "after": right
+    after the step from t_k, as fmpy.ssp, the FMU container and cofmupy read them; that sample
+    belongs to t_{k+1}, but an output with direct feedthrough in it is still computed from the
+    inputs of t_k (sample 0 is read as with "before"). The run is the same; only what is
+    sampled differs."""
+    if read not in ("before", "after"):
+        raise ValueError(f"read must be 'before' or 'after', not {read!r}")
     st = system.structure
     t_end = st.stop_time if t_end is None else t_end
     step = st.step if step is None else step
@@ -392,24 +627,26 @@ def simulate(system, params=None, t_end=None, step=None, tolerance=None, name="s
         for slave in slaves.values():
             slave.exitInitializationMode()
         vr = {comp: system.members[comp].unpacked.variables.vr for comp in system.members}
-        read = {comp: dict(zip(names, slaves[comp].getReal([vr[comp](n) for n in names])))
-                for comp, names in READ_BACK.items()}
-        frequency = read["servo"]["frequency"]
+        got = {comp: dict(zip(names, slaves[comp].getReal([vr[comp](n) for n in names])))
+               for comp, names in system.read_back.items()}
+        frequency = got["servo"]["frequency"]
         _, last = window(t_end, frequency, step)  # whole cycles, two at least
         # Cycle j ends at sample round(j / (f h)): whole cycles even when 1/(f h) is not whole.
         ends = [round(j / (frequency * step)) for j in range(1, round(last * frequency * step) + 1)]
         links = [(slaves[c.start].getReal, [vr[c.start](c.output)], slaves[c.end].setReal, [vr[c.end](c.input)])
                  for c in system.plan]
-        recorders = [(slaves[comp].getReal, [vr[comp](n) for n in names]) for comp, names in RECORD.items()]
-        columns = [f"{comp}.{n}" for comp, names in RECORD.items() for n in names]
-        ui = columns.index("hull.swim_speed")
+        recorders = [(slaves[comp].getReal, [vr[comp](n) for n in names]) for comp, names in system.record.items()]
+        columns = [f"{comp}.{n}" for comp, names in system.record.items() for n in names]
+        ui = columns.index(system.speed)
         data = np.empty((last + 1, len(columns)))
+        after = read == "after"
         stop, steady, previous, cycle, start = last, False, math.nan, 0, 0
         for k in range(last + 1):
             t = k * step
             for get, vr_out, set_, vr_in in links:
                 set_(vr_in, get(vr_out))
-            data[k] = [v for get, vrs in recorders for v in get(vrs)]
+            if k == 0 or not after:
+                data[k] = [v for get, vrs in recorders for v in get(vrs)]
             if k == ends[cycle]:
                 cycle += 1
                 mean_u = float(np.mean(data[start:k, ui]))
@@ -423,6 +660,8 @@ def simulate(system, params=None, t_end=None, step=None, tolerance=None, name="s
             if k < last:
                 for slave in slaves.values():
                     slave.doStep(currentCommunicationPoint=t, communicationStepSize=step)
+                if after:
+                    data[k + 1] = [v for get, vrs in recorders for v in get(vrs)]
         for slave in slaves.values():
             slave.terminate()
     except FMICallException as e:
@@ -436,11 +675,12 @@ def simulate(system, params=None, t_end=None, step=None, tolerance=None, name="s
     if not np.all(np.isfinite(data[: stop + 1])):
         raise CaseError("non-finite outputs")
     bounds = [0] + [e for e in ends if e <= stop]
-    cycles = _cycle_means(series, bounds, step)
+    cycles = _cycle_means(series, bounds, step, system.speed)
     last_cycle = {key: v[-1] for key, v in cycles.items()}
     t_steady = stop * step
-    return SwimRun(series, cycles, steady, t_steady, swim_figures(last_cycle, read["hull"], steady, t_steady),
-                   read["hull"], frequency, bounds)
+    mass = got["hull"][st.hull_mass] if st.hull_mass is not None else math.nan
+    return SwimRun(series, cycles, steady, t_steady, swim_figures(last_cycle, mass, steady, t_steady),
+                   got["hull"], frequency, bounds, system.speed, mass, read)
 
 
 # The sweep's engine (runner.run(..., engine=swim)): the same calls as cosim's.
@@ -486,11 +726,33 @@ def run_case(ssp_file, params, t_end, step, name="case"):
 TITLE = "swimming robot (servo + fin + hull), to steady swimming or {t_end:g} s; means over the last stroke cycle"
 
 
+def pack(ssp=None, hull=None, thrust=None, speed=None, mass=None):
+    """The .ssp a run or sweep uses: `ssp` as it is, else target/ssp/swim.ssp packed afresh from
+    examples/swim and target/fmu, with the designer's `hull` FMU and its names (thrust, speed,
+    mass: None for the defaults) if given. Raises ValueError on options that do not go together."""
+    mapping = {"--hull-thrust": thrust, "--hull-speed": speed, "--hull-mass": mass}
+    if hull is None and any(v is not None for v in mapping.values()):
+        raise ValueError(f"{', '.join(k for k, v in mapping.items() if v is not None)} maps the names of a --hull FMU; "
+                         "give --hull FILE.fmu")
+    if ssp and hull is not None:
+        raise ValueError("--ssp runs a packed system as it is; --hull packs one with that hull: give one of them")
+    if ssp:
+        return Path(ssp)
+    if hull is None:
+        return build_ssp()
+    names = {k: v for k, v in (("hull_thrust", thrust), ("hull_speed", speed), ("hull_mass", mass)) if v is not None}
+    return build_ssp(hull=hull, **names)
+
+
 def prepare(args):
     """The sweep's --swim: the .ssp to run (--ssp, else target/ssp/swim.ssp packed afresh from
-    examples/swim and target/fmu), and the horizon and step the .ssd gives when none is asked."""
-    path = Path(args.ssp) if args.ssp else build_ssp()
+    examples/swim and target/fmu, with --hull's FMU if given), and the horizon and step the .ssd
+    gives when none is asked."""
+    path = pack(args.ssp, args.hull, args.hull_thrust, args.hull_speed, args.hull_mass)
     structure = read_structure(path)
+    if args.hull is not None and structure.hull_mass is None:
+        print(f"lamfin_sweep: {Path(args.hull).name} has no parameter {args.hull_mass or 'M'}: "
+              "cost_of_transport is NaN (--hull-mass NAME names the hull's mass)", file=sys.stderr)
     args.t_end = structure.stop_time if args.t_end is None else args.t_end
     args.step = structure.step if args.step is None else args.step
     return path

@@ -1,8 +1,12 @@
 """The swimming robot (lamfin_sweep.swim, examples/swim): the .ssd is valid SSP 1.0 and the
 master propagates exactly its connections, in feedthrough order; the hull alone follows the
 closed form; the coupled run from rest becomes steady with figures that agree with each other
-(thrust against hull drag, momentum, efficiency, power); the example script and a two-case
---swim sweep (serial, command line, on a LocalCluster and through a scheduler) run."""
+(thrust against hull drag, momentum, efficiency, power); the powers come from the fin's works,
+the same whether the master reads before or after the step; the example script and a two-case
+--swim sweep (serial, command line, on a LocalCluster and through a scheduler) run; a
+designer's hull (a pythonfmu FMU named unlike ours, hull_pythonfmu.py) is packed with its names
+mapped, swims to its own thrust-drag balance in the script and in a --swim --hull sweep, and a
+hull that lacks what the master needs is refused by name."""
 
 import importlib.util
 import math
@@ -16,6 +20,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+import hull_pythonfmu
 from conftest import ROOT
 from lamfin_sweep import cosim, swim
 from lamfin_sweep.cli import main
@@ -193,7 +198,13 @@ def test_the_coupled_run_becomes_steady_with_consistent_figures(steady_run):
     assert r.bounds[-1] == len(u) - 1 and r.bounds[-1] - r.bounds[-2] == round(1 / (r.frequency * 1e-3))
     assert f["steady_speed"] == pytest.approx(np.mean(u[window]), rel=1e-12)
     assert f["mean_thrust"] == pytest.approx(np.mean(s["fin.thrust"][window]), rel=1e-12)
-    assert f["mean_power"] == pytest.approx(np.mean(s["fin.P_actuator"][window]), rel=1e-12)
+    # The powers from the fin's works over the cycle, which start at 0.
+    a, b = window.start, window.stop
+    assert s["fin.W_actuator"][0] == 0 == s["fin.W_thrust"][0]
+    p_thrust = (s["fin.W_thrust"][b] - s["fin.W_thrust"][a]) / ((b - a) * 1e-3)
+    assert f["mean_power"] == pytest.approx((s["fin.W_actuator"][b] - s["fin.W_actuator"][a]) / ((b - a) * 1e-3),
+                                            rel=1e-12)
+    assert c["P_actuator"][-1] == f["mean_power"] and c["P_thrust"][-1] == p_thrust
     # The fin's useful power is the hull's speed times the fin's thrust at every sample.
     assert np.allclose(s["fin.P_thrust"], u * s["fin.thrust"], rtol=1e-12, atol=1e-15)
     # Steady: the mean thrust balances the hull's drag within 3 %; the rest is the hull's
@@ -206,10 +217,48 @@ def test_the_coupled_run_becomes_steady_with_consistent_figures(steady_run):
     assert f["mean_thrust"] - np.mean(drag) == pytest.approx(momentum, abs=0.01 * f["mean_thrust"])
     # Power and efficiency.
     assert 0 < f["efficiency"] < 1
-    assert f["efficiency"] == pytest.approx(np.mean(s["fin.P_thrust"][window]) / f["mean_power"], rel=1e-12)
+    assert f["efficiency"] == pytest.approx(p_thrust / f["mean_power"], rel=1e-12)
     assert f["cost_of_transport"] == pytest.approx(f["mean_power"] / (r.hull["M"] * swim.G * f["steady_speed"]),
                                                    rel=1e-12)
     assert s["hull.distance"][-1] == pytest.approx(np.sum(u[:-1]) * 1e-3, rel=2e-3)
+
+
+@pytest.fixture(scope="module")
+def read_before_and_after(system):
+    """The parameter set's robot from rest for 3 s, sampled before each step and after it."""
+    return {read: swim.simulate(system, t_end=3.0, stop_when_steady=False, name=read, read=read)
+            for read in ("before", "after")}
+
+
+def test_the_power_comes_from_the_works_whenever_the_master_reads(read_before_and_after):
+    """Read after the step (as fmpy.ssp does), a sample of an output with direct feedthrough
+    mixes the state of t_k+1 with the inputs of t_k: the sample mean of P_actuator = tau ω moves
+    by some 4.6 %. The works do not move: they are states, and P = ΔW / Δt."""
+    before, after = read_before_and_after["before"], read_before_and_after["after"]
+    s, h = before.series, 1e-3
+    a, b = before.bounds[-2], before.bounds[-1]
+    assert after.bounds == before.bounds and (a, b) == (2500, 3000)
+    # The same run: the states agree at every sample (to rounding: the FMUs are not evaluated
+    # at the same calls).
+    for key in ("fin.theta", "fin.omega", "hull.swim_speed", "fin.W_actuator", "fin.W_thrust"):
+        assert np.max(np.abs(after.series[key] - s[key])) < 1e-12 * np.max(np.abs(s[key])), key
+    sample_means = {r: float(np.mean(run.series["fin.P_actuator"][a:b])) for r, run in read_before_and_after.items()}
+    works = {r: run.figures["mean_power"] for r, run in read_before_and_after.items()}
+    moved = (sample_means["after"] / sample_means["before"] - 1) * 100
+    print(f"last cycle of 3 s: mean actuator power from the samples {sample_means['before'] * 1e3:.4f} mW (read before)"
+          f", {sample_means['after'] * 1e3:.4f} mW (read after, {moved:+.2f} %);"
+          f" from the works {works['before'] * 1e3:.4f} mW (before), {works['after'] * 1e3:.4f} mW (after)")
+    assert sample_means["after"] > 1.02 * sample_means["before"]
+    assert works["after"] == pytest.approx(works["before"], rel=1e-3)
+    assert after.figures["efficiency"] == pytest.approx(before.figures["efficiency"], rel=1e-3)
+    # The actuator's work: the applied torque, held over each step, times the angle it turned.
+    theta, tau = s["fin.theta"], s["fin.tau_applied"]
+    work = float(np.sum(tau[a:b] * np.diff(theta[a : b + 1])))
+    assert works["before"] == pytest.approx(work / ((b - a) * h), rel=1e-6)
+    # Read after the step, sample k + 1 holds the torque of step k.
+    tau_after = after.series["fin.tau_applied"]
+    assert works["after"] == pytest.approx(float(np.sum(tau_after[a + 1 : b + 1] * np.diff(theta[a : b + 1])))
+                                           / ((b - a) * h), rel=1e-6)
 
 
 def load_example():
@@ -362,3 +411,151 @@ def test_a_swim_sweep_through_a_scheduler_equals_the_serial_run(ssp_path, tmp_pa
     assert "2 case(s): 2 run, 0 already done, 0 failed" in cli.stdout
     assert (tmp_path / "cluster" / "sweep.csv").read_bytes() == serial.table.read_bytes()
     assert any("lamfin_sweep.swim" in modules for modules in ran.values())
+
+
+# A designer's hull (--hull): a third-party FMU built here with pythonfmu, named unlike ours.
+SURGE = dict(hull_pythonfmu.DEFAULTS)  # m 0.09 kg + m_added 0.01 kg, c_lin 0.02 N s/m, c_quad 0.6 N s2/m2
+SURGE_NAMES = ["--hull-thrust", "F_prop", "--hull-speed", "u", "--hull-mass", "m"]
+
+
+@pytest.fixture(scope="module")
+def surge_fmu(tmp_path_factory):
+    return hull_pythonfmu.build(tmp_path_factory.mktemp("surge"))
+
+
+@pytest.fixture
+def packed_here(fmu_dir, tmp_path, monkeypatch):
+    """The .ssp that --hull packs goes to tmp_path (swim-<hull>.ssp), with the FMUs of fmu_dir."""
+    monkeypatch.setattr(swim, "SSP_PATH", tmp_path / "swim.ssp")
+    monkeypatch.setattr(swim, "FMU_DIR", fmu_dir)
+    return tmp_path
+
+
+def balance_speed(thrust, c_lin, c_quad):
+    """The U of c_lin U + c_quad U^2 = thrust."""
+    return (-c_lin + math.sqrt(c_lin ** 2 + 4 * c_quad * thrust)) / (2 * c_quad)
+
+
+def test_a_designers_hull_swims_in_the_swim_script_to_its_thrust_drag_balance(surge_fmu, packed_here, capsys):
+    example = load_example()
+    out = packed_here / "out"
+    assert example.main(["--hull", str(surge_fmu), *SURGE_NAMES, "--t-end", "15", "--out", str(out)]) == 0
+    printed = capsys.readouterr().out
+    print(printed)
+    # The packed .ssd: the designer's FMU as the hull, its connectors, the two connections by its
+    # names, none of our hull's parameters, and the mass named in the master annotation.
+    ssp = packed_here / "swim-SurgeBody.ssp"
+    structure = swim.read_structure(ssp)
+    assert structure.components["hull"] == "resources/SurgeBody.fmu"
+    assert not any(c == "hull" for c, _ in structure.parameters) and ("fin", "EI") in structure.parameters
+    assert structure.hull_mass == "m"
+    root = ET.fromstring(__import__("zipfile").ZipFile(ssp).read("SystemStructure.ssd"))
+    ns = {"ssd": swim.NS["ssd"], "ssc": swim.NS["ssc"]}
+    hull = root.find("ssd:System/ssd:Elements/ssd:Component[@name='hull']", ns)
+    connectors = [(c.get("name"), c.get("kind"), c.find("ssc:Real", ns).get("unit"))
+                  for c in hull.find("ssd:Connectors", ns)]
+    assert connectors == [("F_prop", "input", "N"), ("u", "output", "m/s"), ("x", "output", "m"),
+                          ("m", "parameter", "kg"), ("m_added", "parameter", "kg"), ("c_lin", "parameter", "N.s/m"),
+                          ("c_quad", "parameter", "N.s2/m2")]
+    system = swim.load(FmuFile.read(ssp))
+    assert [str(c) for c in system.plan] == [*EXPECTED_PLAN[:3], "hull.u -> fin.swim_speed",
+                                             "fin.thrust -> hull.F_prop"]
+    assert system.speed == "hull.u" and system.record["hull"] == ("u",) and system.read_back["hull"] == ("m",)
+    # rho_w, one water for our hull and the fin, sets the fin's alone here (this hull has no rho_w).
+    assert swim.resolve({"rho_w": 1025.0}, system) == {("fin", "water_density"): 1025.0}
+    from lxml import etree
+    from fmpy.ssp.ssd import read_ssd
+
+    with __import__("zipfile").ZipFile(ssp) as z:
+        for entry, xsd in (("SystemStructure.ssd", "SystemStructureDescription.xsd"),
+                           ("resources/swim.ssv", "SystemStructureParameterValues.xsd")):
+            schema = etree.XMLSchema(file=str(SCHEMA / xsd))
+            assert schema.validate(etree.fromstring(z.read(entry))), f"{entry}: {schema.error_log}"
+    assert len(read_ssd(str(ssp)).system.connections) == 5
+    # The report: the designer's hull by model and mass, no drag or distance it does not have.
+    lines = printed.splitlines()
+    assert lines[0] == "film EI 31.4 gf cm2, fin 80 mm; hull SurgeBody, m 0.09 kg"
+    assert lines[1].startswith("steady after ") and lines[2].startswith("steady swimming speed U ")
+    assert "(hull drag: n/a, the hull has no output hull_drag)" in lines[3]
+    assert not any("distance" in line for line in lines)
+    rows = (out / "cycles.csv").read_text().splitlines()
+    assert rows[0] == "t_end [s],U [m/s],thrust [N],P_actuator [W],U_thrust [W],efficiency [1]"
+    t_end, u, thrust, power, _, _ = map(float, rows[-1].split(","))
+    assert lines[6].split()[3] == example.sig(power / (SURGE["m"] * swim.G * u))  # the dry mass m, as mapped
+    # Steady: the mean thrust balances c_lin U + c_quad U^2 at the steady speed, to 1 %.
+    expected = balance_speed(thrust, SURGE["c_lin"], SURGE["c_quad"])
+    print(f"SurgeBody: steady after {t_end:g} s at U = {u * 1e3:.4f} mm/s, mean thrust {thrust * 1e3:.4f} mN, "
+          f"balance speed {expected * 1e3:.4f} mm/s ({(u / expected - 1) * 100:+.3f} %)")
+    assert t_end < 15 and abs(u - expected) < 0.01 * expected
+    assert (out / "swim.png").stat().st_size > 10_000
+
+
+def test_a_swim_sweep_runs_a_designers_hull_on_dask(surge_fmu, packed_here, capsys):
+    """--swim --hull on a LocalCluster: the workers, fresh processes, load the pythonfmu hull too."""
+    out = packed_here / "sweep"
+    assert main(["--swim", "--hull", str(surge_fmu), *SURGE_NAMES, "--grid", "hull.c_quad=0.6,1.2", "--t-end", "15",
+                 "--workers", "2", "--no-plots", "--no-progress", "--out", str(out)]) == 0
+    print(capsys.readouterr().out)
+    header = (out / "sweep.csv").read_text().splitlines()[0]
+    assert header.startswith("case,key,hull.c_quad [N.s2/m2],status,steady_speed [m/s]")
+    again = run(packed_here / "swim-SurgeBody.ssp", Sweep(grid({"hull.c_quad": [0.6, 1.2]}), t_end=15.0), out,
+                serial=True, progress=False, engine=swim)
+    assert (again.ran, again.skipped) == (0, 2)  # the table, read back: resumed, nothing to run
+    rows = again.rows
+    for r in rows:
+        assert r["status"] == "ok" and r["steady"] == 1.0, r
+        expected = balance_speed(r["mean_thrust"], SURGE["c_lin"], r["hull.c_quad"])
+        print(f"c_quad {r['hull.c_quad']:g}: U = {r['steady_speed'] * 1e3:.4f} mm/s, balance {expected * 1e3:.4f} mm/s")
+        assert abs(r["steady_speed"] - expected) < 0.01 * expected
+        assert r["cost_of_transport"] == pytest.approx(r["mean_power"] / (SURGE["m"] * swim.G * r["steady_speed"]),
+                                                       rel=1e-12)
+    assert rows[1]["steady_speed"] < 0.9 * rows[0]["steady_speed"]  # twice the quadratic drag: slower
+
+
+def test_a_hull_without_the_thrust_input_or_the_speed_output_is_refused_by_name(surge_fmu, packed_here, capsys):
+    # Our names by default: this hull has neither, and the refusal lists its own and the options.
+    with pytest.raises(FmuError) as refused:
+        swim.build_ssp(hull=surge_fmu)
+    message = str(refused.value)
+    assert "(SurgeBody): it has no Real input 'thrust'" in message and "its Real inputs: F_prop" in message
+    assert "--hull-thrust NAME" in message
+    assert "no Real output 'swim_speed'" in message and "its Real outputs: u, x" in message
+    assert "--hull-speed NAME" in message
+    # Refused before any run: the script writes nothing, and the sweep runs no case.
+    example = load_example()
+    assert example.main(["--hull", str(surge_fmu), "--hull-speed", "u", "--out", str(packed_here / "out")]) == 2
+    err = capsys.readouterr().err
+    assert "no Real input 'thrust'" in err and "F_prop" in err and "swim_speed" not in err
+    assert not (packed_here / "out").exists() and not (packed_here / "swim-SurgeBody.ssp").exists()
+    assert main(["--swim", "--hull", str(surge_fmu), "--hull-thrust", "F_prop", "--out", str(packed_here / "s"),
+                 "--serial"]) == 2
+    assert "no Real output 'swim_speed'" in capsys.readouterr().err and not (packed_here / "s").exists()
+    with pytest.raises(ValueError, match="--hull-thrust maps the names of a --hull FMU"):
+        swim.pack(thrust="F_prop")
+    # A hull with no input at all.
+    deaf = hull_pythonfmu.build(packed_here / "deaf", "surge_body_without_input", with_input=False)
+    with pytest.raises(FmuError, match="it has no Real input 'F_prop' .*; its Real inputs: none; name the right one "
+                                       "with --hull-thrust NAME$"):
+        swim.build_ssp(hull=deaf, hull_thrust="F_prop", hull_speed="u")
+    # A hull that does not declare its outputs' dependencies seems to feed its thrust straight
+    # through to its speed: refused as an algebraic loop, saying why.
+    silent = hull_pythonfmu.build(packed_here / "silent", "surge_body_undeclared", declare_dependencies=False)
+    ssp = swim.build_ssp(hull=silent, hull_thrust="F_prop", hull_speed="u")
+    with pytest.raises(FmuError, match=r"algebraic loop: .*hull\.u -> fin\.swim_speed.*\(hull\.u: its FMU's "
+                                       "ModelStructure declares no dependencies"):
+        swim.load(FmuFile.read(ssp))
+
+
+def test_a_hull_that_names_no_mass_has_no_cost_of_transport(surge_fmu, packed_here):
+    """Without --hull-mass, this hull has no M: the .ssd names no hullMass, and the cost of
+    transport is NaN, which the report says."""
+    ssp = swim.build_ssp(hull=surge_fmu, hull_thrust="F_prop", hull_speed="u")
+    system = swim.load(FmuFile.read(ssp))
+    assert system.structure.hull_mass is None and system.read_back["hull"] == ()
+    r = swim.simulate(system, t_end=1.0)
+    assert math.isnan(r.mass) and math.isnan(r.figures["cost_of_transport"]) and r.hull == {}
+    assert r.figures["mean_power"] > 0 and r.figures["steady_speed"] > 0
+    lines = load_example().report(system, r, {}).splitlines()
+    assert lines[0].endswith("; hull SurgeBody, no mass parameter")
+    assert lines[6].split() == ["cost", "of", "transport", "n/a", "the", "hull", "names", "no", "mass", "parameter",
+                                "(--hull-mass", "NAME)"]

@@ -1,0 +1,838 @@
+//! The coupled run, step for step the Python master's (`simulate` in
+//! `lamfin_sweep/swim.py`), so that its numbers equal that master's:
+//!
+//! 1. [`load`] reads the `.ssp`, unpacks its FMUs into a temporary directory, reads their
+//!    model descriptions, refuses what the Python master refuses ([`crate::ssp::check`]),
+//!    orders the connections ([`crate::plan::plan`]) and loads the FMUs' binaries.
+//! 2. [`run`] instantiates the components in element order, sets their parameters (the
+//!    parameter set's, then the command line's) and initialises them; reads back the servo's
+//!    frequency and the hull's parameters; and at every communication point `t_k = k h`
+//!    propagates every connection in plan order, reads the recorded outputs, tests the cycle
+//!    that ends there for steadiness, and steps every FMU from `t_k` to `t_k + h`.
+//! 3. The cycle means and the figures of the last cycle: the mean actuator and thrust powers
+//!    from the fin's works `W_actuator` and `W_thrust`, so they do not depend on when a master
+//!    reads the powers.
+//!
+//! Python rounds half to even: so does every rounding here.
+
+use crate::fmi2::{Instance, Library};
+use crate::plan::plan;
+use crate::ssp::{self, member, put, Connection, Member, Parameter, Structure, VarType};
+use crate::unpack::{binary_entry, file_uri, unpack_fmu, TempDir};
+use std::fs::File;
+use std::path::Path;
+use std::rc::Rc;
+
+/// Standard gravity [m/s²] (the cost of transport).
+pub const G: f64 = 9.80665;
+
+/// The servo outputs read at every communication point.
+const SERVO_RECORD: [&str; 1] = ["theta_ref"];
+/// The fin outputs read at every communication point.
+const FIN_RECORD: [&str; 8] = [
+    "theta",
+    "omega",
+    "tau_applied",
+    "thrust",
+    "P_thrust",
+    "P_actuator",
+    "W_actuator",
+    "W_thrust",
+];
+/// The hull outputs read after its speed, if it has them.
+const HULL_RECORD: [&str; 2] = ["distance", "hull_drag"];
+/// The hull parameters read back after initialisation, if it has them.
+const HULL_READ_BACK: [&str; 5] = ["M", "C_hull", "A_hull", "rho_w", "U_start"];
+
+/// Why the master did not give a result: the exit status tells them apart.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Failure {
+    /// Bad usage, an unreadable or refused `.ssp`, a parameter that cannot be set: exit 2.
+    Refused(String),
+    /// A run that failed: an FMU refused a call, non-finite outputs: exit 1.
+    Run(String),
+}
+
+impl Failure {
+    /// The message.
+    pub fn message(&self) -> &str {
+        match self {
+            Failure::Refused(m) | Failure::Run(m) => m,
+        }
+    }
+}
+
+/// A component ready to be instantiated.
+pub struct Component {
+    /// Its name, model description and FMU file name.
+    pub member: Member,
+    /// Its FMU's binary, loaded.
+    pub lib: Rc<Library>,
+    /// The `file:` URI of its unpacked `resources/`.
+    pub resources: String,
+}
+
+/// An `.ssp`'s system, checked, its FMUs unpacked and loaded.
+pub struct System {
+    /// What the `.ssd` says.
+    pub structure: Structure,
+    /// The components, in element order.
+    pub components: Vec<Component>,
+    /// The connections in propagation order.
+    pub plan: Vec<Connection>,
+    // Last: removed once the libraries above are unloaded.
+    _dir: TempDir,
+}
+
+impl System {
+    /// The members (name, model description), in element order.
+    pub fn members(&self) -> Vec<Member> {
+        self.components.iter().map(|c| c.member.clone()).collect()
+    }
+
+    fn index(&self, name: &str) -> Option<usize> {
+        self.components.iter().position(|c| c.member.name == name)
+    }
+}
+
+/// Reads, checks and unpacks the `.ssp` at `path`, and loads its FMUs' binaries.
+pub fn load(path: &Path) -> Result<System, String> {
+    let unusable = |e: String| format!("{}: not a usable SSP ({e})", path.display());
+    let file = File::open(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut zip = zip::ZipArchive::new(file).map_err(|e| unusable(e.to_string()))?;
+    let ssd = ssp::read_text(&mut zip, ssp::SSD).map_err(unusable)?;
+    let mut missing = None;
+    let structure = ssp::parse_structure(&ssd, |source| {
+        ssp::read_text(&mut zip, source).inspect_err(|e| {
+            missing = Some(e.clone());
+        })
+    });
+    let structure = match (structure, missing) {
+        (Err(_), Some(e)) => return Err(unusable(e)),
+        (s, _) => s?,
+    };
+    let dir = TempDir::new()?;
+    let mut unpacked = Vec::new();
+    for (k, (name, source)) in structure.components.iter().enumerate() {
+        let file_name = source.rsplit('/').next().unwrap_or(source).to_string();
+        let what = format!("{file_name} (component '{name}')");
+        let bytes = ssp::read_bytes(&mut zip, source)
+            .map_err(|e| unusable(format!("component '{name}': {e}")))?;
+        let folder = dir.path().join(format!("{k}"));
+        unpack_fmu(bytes, &folder, &what)?;
+        let xml = std::fs::read_to_string(folder.join("modelDescription.xml"))
+            .map_err(|e| format!("{what}: modelDescription.xml: {e}"))?;
+        let md = ssp::parse_model_description(&xml, &what)?;
+        let member = Member {
+            name: name.clone(),
+            file: file_name,
+            md,
+        };
+        unpacked.push((member, folder));
+    }
+    let members: Vec<Member> = unpacked.iter().map(|(m, _)| m.clone()).collect();
+    ssp::check(&structure, &members)?;
+    let plan = plan(&structure.connections, &members)?;
+    let mut components = Vec::new();
+    for (member, folder) in unpacked {
+        let entry = binary_entry(&member.md.model_identifier);
+        let binary = folder.join(&entry);
+        if !binary.is_file() {
+            return Err(format!(
+                "{} (component '{}') has no binary {entry} for this platform",
+                member.file, member.name
+            ));
+        }
+        let lib = Library::load(&binary).map_err(|e| {
+            format!(
+                "{} (component '{}'): binary {entry}: {e}",
+                member.file, member.name
+            )
+        })?;
+        let lib = Rc::new(lib);
+        let resources = file_uri(&folder.join("resources"));
+        components.push(Component {
+            member,
+            lib,
+            resources,
+        });
+    }
+    Ok(System {
+        structure,
+        components,
+        plan,
+        _dir: dir,
+    })
+}
+
+/// What a run is asked: the overrides of the `.ssd`'s settings and parameters.
+#[derive(Debug, Clone, Default)]
+pub struct Options {
+    /// The horizon [s] (default: the `.ssd`'s stopTime).
+    pub t_end: Option<f64>,
+    /// The communication step [s] (default: the `.ssd`'s).
+    pub step: Option<f64>,
+    /// The steadiness tolerance (default: the `.ssd`'s).
+    pub tolerance: Option<f64>,
+    /// `component.parameter = value`, over the parameter set's.
+    pub set: Vec<Parameter>,
+    /// Go on to the horizon once steady.
+    pub run_to_end: bool,
+}
+
+/// The means of every whole stroke cycle.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Cycles {
+    /// When each cycle ends [s].
+    pub t_end: Vec<f64>,
+    /// Mean swimming speed [m/s].
+    pub u: Vec<f64>,
+    /// Mean thrust [N].
+    pub thrust: Vec<f64>,
+    /// Mean actuator power [W], from the actuator work.
+    pub p_actuator: Vec<f64>,
+    /// Mean useful power [W], from the useful work.
+    pub p_thrust: Vec<f64>,
+    /// Mean hull drag [N], if the hull has `hull_drag`.
+    pub drag: Option<Vec<f64>>,
+}
+
+/// The figures of the last cycle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Figures {
+    /// Mean swimming speed U [m/s].
+    pub steady_speed: f64,
+    /// Mean thrust [N].
+    pub mean_thrust: f64,
+    /// Mean actuator power [W].
+    pub mean_power: f64,
+    /// Mean useful power over mean actuator power (NaN if that is not positive).
+    pub efficiency: f64,
+    /// Mean actuator power over M g U (NaN if the mass, U or the power is not positive, or
+    /// the hull has no mass).
+    pub cost_of_transport: f64,
+    /// When the run became steady [s] (NaN if it did not).
+    pub t_steady: f64,
+    /// 1 if steady, else 0.
+    pub steady: f64,
+}
+
+/// A coupled run.
+#[derive(Debug, Clone)]
+pub struct Run {
+    /// The figures of the last cycle.
+    pub figures: Figures,
+    /// Whether a cycle met the steadiness test.
+    pub steady: bool,
+    /// The time of the last sample [s] (where the run stopped).
+    pub t_steady: f64,
+    /// The servo's frequency [Hz].
+    pub frequency: f64,
+    /// The communication step [s].
+    pub step: f64,
+    /// The sample where each cycle starts and ends, from 0.
+    pub bounds: Vec<usize>,
+    /// The cycle means.
+    pub cycles: Cycles,
+    /// The hull's parameters as the FMU holds them after initialisation.
+    pub hull: Vec<(String, f64)>,
+    /// The connections in propagation order.
+    pub plan: Vec<String>,
+    /// The recorded outputs, `component.output`.
+    pub columns: Vec<String>,
+    /// The records, one row of `columns.len()` values per sample.
+    pub data: Vec<f64>,
+    /// How many samples.
+    pub samples: usize,
+}
+
+impl Run {
+    /// The value of column `c` at sample `k`.
+    pub fn at(&self, k: usize, c: usize) -> f64 {
+        self.data[k * self.columns.len() + c]
+    }
+}
+
+/// The most communication steps a run may take (a bound on the records' memory).
+pub const MAX_STEPS: usize = 100_000_000;
+
+/// Python's `round` of a float to an integer index, refused when it is none.
+fn index(x: f64, what: &str) -> Result<usize, Failure> {
+    let r = x.round_ties_even();
+    if r.is_finite() && r >= 0.0 && r <= MAX_STEPS as f64 {
+        Ok(r as usize)
+    } else {
+        Err(Failure::Refused(format!(
+            "{what} = {x:?} is not a number of steps this master can take (0 to {MAX_STEPS})"
+        )))
+    }
+}
+
+/// `window()` of cosim.py: the last sample of the whole cycles in `t_end`, refused below 2
+/// cycles.
+pub fn window(t_end: f64, frequency: f64, step: f64) -> Result<usize, Failure> {
+    let cycles = (t_end * frequency + 1e-9).floor();
+    if cycles.is_nan() || cycles < 2.0 {
+        return Err(Failure::Refused(format!(
+            "t_end = {t_end:?} s holds {cycles} cycle(s) at {frequency:?} Hz; the figures need 2 or more"
+        )));
+    }
+    index(cycles / (frequency * step), "t_end / step")
+}
+
+/// numpy's sum of doubles (pairwise, in blocks of 8 up to 128), so that a mean here is the
+/// Python master's to the last bit.
+fn pairwise_sum(x: &dyn Fn(usize) -> f64, start: usize, n: usize) -> f64 {
+    if n < 8 {
+        let mut res = 0.0;
+        for i in 0..n {
+            res += x(start + i);
+        }
+        res
+    } else if n <= 128 {
+        let mut r = [0.0; 8];
+        for (j, rj) in r.iter_mut().enumerate() {
+            *rj = x(start + j);
+        }
+        let mut i = 8;
+        while i < n - n % 8 {
+            for (j, rj) in r.iter_mut().enumerate() {
+                *rj += x(start + i + j);
+            }
+            i += 8;
+        }
+        let mut res = ((r[0] + r[1]) + (r[2] + r[3])) + ((r[4] + r[5]) + (r[6] + r[7]));
+        while i < n {
+            res += x(start + i);
+            i += 1;
+        }
+        res
+    } else {
+        let mut n2 = n / 2;
+        n2 -= n2 % 8;
+        pairwise_sum(x, start, n2) + pairwise_sum(x, start + n2, n - n2)
+    }
+}
+
+/// `np.mean(column[a:b])` of column `c` of rows of `width` values (NaN when empty).
+pub fn column_mean(data: &[f64], width: usize, c: usize, a: usize, b: usize) -> f64 {
+    let n = b.saturating_sub(a);
+    let at = |k: usize| data[k * width + c];
+    (0.0 + pairwise_sum(&at, a, n)) / n as f64
+}
+
+/// The components' parameters to set: the parameter set's, then `set`'s (which must name
+/// parameters of the system), each checked against its type.
+fn parameters(system: &System, set: &[Parameter]) -> Result<Vec<(Parameter, VarType)>, Failure> {
+    let members = system.members();
+    let mut values = system.structure.parameters.clone();
+    for p in set {
+        let known =
+            member(&members, &p.component).is_some_and(|m| m.md.is(&p.parameter, "parameter"));
+        if !known {
+            let mut names: Vec<String> = members
+                .iter()
+                .flat_map(|m| {
+                    m.md.variables
+                        .iter()
+                        .filter(|(_, v)| v.causality == "parameter")
+                        .map(|(n, _)| format!("{}.{n}", m.name))
+                        .collect::<Vec<_>>()
+                })
+                .collect();
+            names.sort();
+            return Err(Failure::Refused(format!(
+                "unknown parameter {}.{}; known: {}",
+                p.component,
+                p.parameter,
+                names.join(", ")
+            )));
+        }
+        put(&mut values, &p.component, &p.parameter, p.value);
+    }
+    let mut typed = Vec::new();
+    for p in values {
+        let ty = member(&members, &p.component)
+            .and_then(|m| m.md.variables.get(&p.parameter))
+            .map(|v| v.ty)
+            .ok_or_else(|| {
+                Failure::Refused(format!(
+                    "parameter set: {}.{} is not a parameter of the system",
+                    p.component, p.parameter
+                ))
+            })?;
+        let whole = p.value.fract() == 0.0 && p.value.abs() <= i32::MAX as f64;
+        let ok = match ty {
+            VarType::Real => true,
+            VarType::Integer | VarType::Enumeration => whole,
+            VarType::Boolean | VarType::String => false,
+        };
+        if !ok {
+            return Err(Failure::Refused(format!(
+                "{}.{} ({ty}) cannot take {:?}",
+                p.component, p.parameter, p.value
+            )));
+        }
+        typed.push((p, ty));
+    }
+    Ok(typed)
+}
+
+/// The value references of the named variables of component `k`.
+fn vrs(system: &System, k: usize, names: &[&str]) -> Vec<u32> {
+    let md = &system.components[k].member.md;
+    names.iter().map(|n| md.variables[*n].vr).collect()
+}
+
+/// The recorded outputs: (component index, output names), servo, fin, hull. The hull's
+/// speed is the output that a connection feeds to `fin.swim_speed` (its `swim_speed` if none
+/// does); its `distance` and `hull_drag` are recorded if it has them.
+fn records(
+    members: &[Member],
+    connections: &[Connection],
+) -> Result<Vec<(usize, Vec<String>)>, Failure> {
+    let refused = Failure::Refused;
+    let role = |name: &str| {
+        members
+            .iter()
+            .position(|m| m.name == name)
+            .ok_or_else(|| refused(format!("{} has no component '{name}'", ssp::SSD)))
+    };
+    let (servo, fin, hull) = (role("servo")?, role("fin")?, role("hull")?);
+    let real_output = |k: usize, n: &str| {
+        members[k]
+            .md
+            .variables
+            .get(n)
+            .is_some_and(|v| v.causality == "output" && v.ty == VarType::Real)
+    };
+    let require = |k: usize, names: &[&str]| -> Result<Vec<String>, Failure> {
+        let m = &members[k];
+        match names.iter().find(|n| !real_output(k, n)) {
+            Some(n) => Err(refused(format!(
+                "component '{}' ({}) has no output '{n}'",
+                m.name, m.md.model_identifier
+            ))),
+            None => Ok(names.iter().map(|n| n.to_string()).collect()),
+        }
+    };
+    let servo_names = require(servo, &SERVO_RECORD)?;
+    let fin_names = require(fin, &FIN_RECORD)?;
+    let feeding = connections
+        .iter()
+        .find(|c| c.end == "fin" && c.input == "swim_speed");
+    let speed = match feeding {
+        Some(c) if c.start == "hull" => c.output.clone(),
+        Some(c) => {
+            return Err(refused(format!(
+                "connection {c}: the fin's swim_speed must come from the hull"
+            )))
+        }
+        None if real_output(hull, "swim_speed") => "swim_speed".to_string(),
+        None => {
+            return Err(refused(
+                "no connection into fin.swim_speed, and the hull has no output 'swim_speed': \
+                 which of the hull's outputs is the swimming speed?"
+                    .into(),
+            ))
+        }
+    };
+    let mut hull_names = require(hull, &[speed.as_str()])?;
+    hull_names.extend(
+        HULL_RECORD
+            .iter()
+            .filter(|n| **n != speed && real_output(hull, n))
+            .map(|n| n.to_string()),
+    );
+    Ok(vec![
+        (servo, servo_names),
+        (fin, fin_names),
+        (hull, hull_names),
+    ])
+}
+
+/// Whether component `k` has a Real parameter `name`.
+fn real_parameter(system: &System, k: usize, name: &str) -> bool {
+    system.components[k]
+        .member
+        .md
+        .variables
+        .get(name)
+        .is_some_and(|v| v.causality == "parameter" && v.ty == VarType::Real)
+}
+
+/// The coupled run of `system` as `options` ask.
+pub fn run(system: &System, options: &Options) -> Result<Run, Failure> {
+    let st = &system.structure;
+    let t_end = options.t_end.unwrap_or(st.stop_time);
+    let h = options.step.unwrap_or(st.step);
+    let tolerance = options.tolerance.unwrap_or(st.steady_tolerance);
+    if !(t_end.is_finite() && t_end > 0.0) {
+        return Err(Failure::Refused(format!(
+            "t_end = {t_end:?} s: give a positive horizon"
+        )));
+    }
+    if !(h.is_finite() && h > 0.0) {
+        return Err(Failure::Refused(format!(
+            "step = {h:?} s: give a positive step"
+        )));
+    }
+    if !(tolerance.is_finite() && tolerance >= 0.0) {
+        return Err(Failure::Refused(format!(
+            "steady tolerance = {tolerance:?}: give a number of 0 or more"
+        )));
+    }
+    let values = parameters(system, &options.set)?;
+    let records = records(&system.members(), &st.connections)?;
+    let (servo, hull) = (records[0].0, records[2].0);
+    if !real_parameter(system, servo, "frequency") {
+        let m = &system.components[servo].member.md.model_identifier;
+        return Err(Failure::Refused(format!(
+            "component 'servo' ({m}) has no parameter 'frequency'"
+        )));
+    }
+    let mut read_back: Vec<&str> = HULL_READ_BACK
+        .iter()
+        .copied()
+        .filter(|n| real_parameter(system, hull, n))
+        .collect();
+    // The hull's mass: the parameter the annotation names (refused if the hull has no such
+    // parameter), else its M if it has one.
+    let mass = st.hull_mass.as_deref().unwrap_or("M");
+    let has_mass = real_parameter(system, hull, mass);
+    if st.hull_mass.is_some() && !has_mass {
+        let m = &system.components[hull].member.md.model_identifier;
+        return Err(Failure::Refused(format!(
+            "the master annotation's hullMass '{mass}' is not a parameter of the hull ({m})"
+        )));
+    }
+    if has_mass && !read_back.contains(&mass) {
+        read_back.push(mass);
+    }
+    let links: Vec<(usize, u32, usize, u32)> = system
+        .plan
+        .iter()
+        .map(|c| {
+            let (a, b) = (system.index(&c.start), system.index(&c.end));
+            match (a, b) {
+                (Some(a), Some(b)) => Ok((
+                    a,
+                    system.components[a].member.md.variables[&c.output].vr,
+                    b,
+                    system.components[b].member.md.variables[&c.input].vr,
+                )),
+                _ => Err(Failure::Refused(format!(
+                    "connection {c}: no such component"
+                ))),
+            }
+        })
+        .collect::<Result<_, _>>()?;
+    let recorders: Vec<(usize, Vec<u32>)> = records
+        .iter()
+        .map(|(k, names)| {
+            let names: Vec<&str> = names.iter().map(String::as_str).collect();
+            (*k, vrs(system, *k, &names))
+        })
+        .collect();
+    let columns: Vec<String> = records
+        .iter()
+        .flat_map(|(k, names)| {
+            let c = &system.components[*k].member.name;
+            names.iter().map(move |n| format!("{c}.{n}"))
+        })
+        .collect();
+    let width = columns.len();
+    let col = |name: &str| columns.iter().position(|c| c == name);
+    let ui = recorders[0].1.len() + recorders[1].1.len();
+    let fin_col = |n: &str| col(&format!("fin.{n}")).unwrap_or(0);
+    let (thrust_c, wa_c, wt_c) = (
+        fin_col("thrust"),
+        fin_col("W_actuator"),
+        fin_col("W_thrust"),
+    );
+    let drag_c = col("hull.hull_drag");
+
+    // Instantiate, set the parameters, initialise.
+    let run_err = Failure::Run;
+    let mut instances: Vec<Instance> = Vec::with_capacity(system.components.len());
+    for c in &system.components {
+        let m = &c.member;
+        let mut inst = Instance::new(
+            Rc::clone(&c.lib),
+            &m.name,
+            &format!("swim.{}", m.name),
+            &m.md.guid,
+            &c.resources,
+        )
+        .map_err(run_err)?;
+        inst.setup_experiment(0.0).map_err(run_err)?;
+        for (p, ty) in values.iter().filter(|(p, _)| p.component == m.name) {
+            let vr = [m.md.variables[&p.parameter].vr];
+            match ty {
+                VarType::Real => inst.set_real(&vr, &[p.value]),
+                _ => inst.set_integer(&vr, &[p.value as i32]),
+            }
+            .map_err(run_err)?;
+        }
+        inst.enter_initialization_mode().map_err(run_err)?;
+        instances.push(inst);
+    }
+    for inst in &mut instances {
+        inst.exit_initialization_mode().map_err(run_err)?;
+    }
+    let mut frequency = [0.0];
+    instances[servo]
+        .get_real(&vrs(system, servo, &["frequency"]), &mut frequency)
+        .map_err(run_err)?;
+    let frequency = frequency[0];
+    let mut hull_values = vec![0.0; read_back.len()];
+    instances[hull]
+        .get_real(&vrs(system, hull, &read_back), &mut hull_values)
+        .map_err(run_err)?;
+    let hull_read: Vec<(String, f64)> = read_back
+        .iter()
+        .map(|n| n.to_string())
+        .zip(hull_values)
+        .collect();
+    let mass_value = if has_mass {
+        hull_read
+            .iter()
+            .find(|(n, _)| n == mass)
+            .map_or(f64::NAN, |(_, v)| *v)
+    } else {
+        f64::NAN
+    };
+
+    // The horizon: whole cycles; cycle j ends at sample round(j / (f h)).
+    let last = window(t_end, frequency, h)?;
+    let n_ends = index(last as f64 * frequency * h, "cycles")?;
+    let mut ends = Vec::with_capacity(n_ends);
+    for j in 1..=n_ends {
+        ends.push(index(j as f64 / (frequency * h), "cycle end")?);
+    }
+
+    let mut data: Vec<f64> = Vec::with_capacity((last + 1).min(1 << 20) * width);
+    let mut row = vec![0.0; width];
+    let mut value = [0.0];
+    let (mut stop, mut steady, mut previous, mut cycle, mut start) = (last, false, f64::NAN, 0, 0);
+    for k in 0..=last {
+        for &(a, out, b, inp) in &links {
+            instances[a].get_real(&[out], &mut value).map_err(run_err)?;
+            instances[b].set_real(&[inp], &value).map_err(run_err)?;
+        }
+        let mut at = 0;
+        for (c, vr) in &recorders {
+            instances[*c]
+                .get_real(vr, &mut row[at..at + vr.len()])
+                .map_err(run_err)?;
+            at += vr.len();
+        }
+        data.extend_from_slice(&row);
+        if ends.get(cycle) == Some(&k) {
+            cycle += 1;
+            let mean_u = column_mean(&data, width, ui, start, k);
+            start = k;
+            if cycle >= 3 && (mean_u - previous).abs() < tolerance * mean_u.abs() {
+                steady = true;
+                if !options.run_to_end {
+                    stop = k;
+                    break;
+                }
+            }
+            previous = mean_u;
+        }
+        if k < last {
+            let t = k as f64 * h;
+            for inst in &mut instances {
+                inst.do_step(t, h).map_err(run_err)?;
+            }
+        }
+    }
+    for inst in &mut instances {
+        inst.terminate().map_err(run_err)?;
+    }
+    drop(instances);
+    let samples = stop + 1;
+    data.truncate(samples * width);
+    if !data.iter().all(|x| x.is_finite()) {
+        return Err(Failure::Run("non-finite outputs".into()));
+    }
+
+    // The cycle means, and the figures of the last.
+    let mut bounds = vec![0];
+    bounds.extend(ends.iter().copied().filter(|&e| e <= stop));
+    let at = |k: usize, c: usize| data[k * width + c];
+    let mut cycles = Cycles {
+        drag: drag_c.map(|_| Vec::new()),
+        ..Cycles::default()
+    };
+    for w in bounds.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        let span = (b - a) as f64 * h;
+        cycles.t_end.push(b as f64 * h);
+        cycles.u.push(column_mean(&data, width, ui, a, b));
+        cycles
+            .thrust
+            .push(column_mean(&data, width, thrust_c, a, b));
+        cycles.p_actuator.push((at(b, wa_c) - at(a, wa_c)) / span);
+        cycles.p_thrust.push((at(b, wt_c) - at(a, wt_c)) / span);
+        if let (Some(d), Some(c)) = (cycles.drag.as_mut(), drag_c) {
+            d.push(column_mean(&data, width, c, a, b));
+        }
+    }
+    let last_of = |v: &Vec<f64>| v.last().copied().unwrap_or(f64::NAN);
+    let (u, p) = (last_of(&cycles.u), last_of(&cycles.p_actuator));
+    let t_steady = stop as f64 * h;
+    let figures = Figures {
+        steady_speed: u,
+        mean_thrust: last_of(&cycles.thrust),
+        mean_power: p,
+        efficiency: if p > 0.0 {
+            last_of(&cycles.p_thrust) / p
+        } else {
+            f64::NAN
+        },
+        cost_of_transport: if u > 0.0 && p > 0.0 && mass_value > 0.0 {
+            p / (mass_value * G * u)
+        } else {
+            f64::NAN
+        },
+        t_steady: if steady { t_steady } else { f64::NAN },
+        steady: if steady { 1.0 } else { 0.0 },
+    };
+    Ok(Run {
+        figures,
+        steady,
+        t_steady,
+        frequency,
+        step: h,
+        bounds,
+        cycles,
+        hull: hull_read,
+        plan: system.plan.iter().map(|c| c.to_string()).collect(),
+        columns,
+        data,
+        samples,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pairwise_means_as_numpy() {
+        // Exactly representable sums: any order gives them; the shape of the recursion is what
+        // numpy's is, and an empty mean is NaN.
+        let data: Vec<f64> = (0..1000).map(|i| (i % 17) as f64 * 0.25).collect();
+        for (a, b) in [(0, 5), (3, 11), (0, 128), (7, 300), (0, 1000)] {
+            let naive: f64 = data[a..b].iter().sum::<f64>() / (b - a) as f64;
+            assert_eq!(column_mean(&data, 1, 0, a, b), naive);
+        }
+        assert!(column_mean(&data, 1, 0, 4, 4).is_nan());
+        // A strided column: rows of 2, column 1.
+        let rows: Vec<f64> = (0..20).flat_map(|i| [1e9, i as f64]).collect();
+        assert_eq!(column_mean(&rows, 2, 1, 0, 10), 4.5);
+        // The summation order of numpy's blocks: 1e16 + 1 + ... loses what a naive sum loses
+        // differently. Eight accumulators: r0 = 1e16 + 1 (rounds away), the others keep theirs.
+        let mut x = vec![1.0; 16];
+        x[0] = 1e16;
+        let pairwise = column_mean(&x, 1, 0, 0, 16) * 16.0;
+        let naive: f64 = x.iter().sum();
+        assert_eq!(pairwise, 1e16 + 14.0);
+        assert_eq!(naive, 1e16);
+    }
+
+    fn fake(name: &str, model: &str, outputs: &[&str]) -> Member {
+        let variables = outputs
+            .iter()
+            .enumerate()
+            .map(|(i, n)| {
+                let v = ssp::Variable {
+                    vr: i as u32,
+                    causality: "output".into(),
+                    ty: VarType::Real,
+                };
+                (n.to_string(), v)
+            })
+            .collect();
+        Member {
+            name: name.into(),
+            file: format!("{model}.fmu"),
+            md: ssp::ModelDescription {
+                guid: String::new(),
+                model_identifier: model.into(),
+                variables,
+                feedthrough: Default::default(),
+            },
+        }
+    }
+
+    #[test]
+    fn what_is_recorded() {
+        let speed = Connection {
+            start: "hull".into(),
+            output: "hull_speed".into(),
+            end: "fin".into(),
+            input: "swim_speed".into(),
+        };
+        let members = vec![
+            fake("hull", "Boat", &["hull_speed", "hull_drag", "heave"]),
+            fake("servo", "Servo", &["theta_ref", "tau_A"]),
+            fake("fin", "LaminatedFin", &FIN_RECORD),
+        ];
+        let r = records(&members, std::slice::from_ref(&speed)).unwrap();
+        let names = |k: usize| r[k].1.iter().map(String::as_str).collect::<Vec<_>>();
+        assert_eq!((r[0].0, r[1].0, r[2].0), (1, 2, 0));
+        assert_eq!(names(0), ["theta_ref"]);
+        assert_eq!(names(1), FIN_RECORD);
+        // A designer's hull: its speed, then what it has of distance and hull_drag.
+        assert_eq!(names(2), ["hull_speed", "hull_drag"]);
+        // No connection to the fin's speed: the hull's swim_speed, which this one lacks.
+        let e = records(&members, &[]).unwrap_err();
+        assert!(
+            e.message().starts_with(
+                "no connection into fin.swim_speed, and the hull has no output 'swim_speed'"
+            ),
+            "{e:?}"
+        );
+        let ours = vec![
+            fake("hull", "Hull", &["swim_speed", "distance"]),
+            members[1].clone(),
+            members[2].clone(),
+        ];
+        assert_eq!(
+            records(&ours, &[]).unwrap()[2].1,
+            ["swim_speed", "distance"]
+        );
+        // A fin without its works is refused by name.
+        let old = fake("fin", "LaminatedFin", &FIN_RECORD[..6]);
+        let members = vec![members[0].clone(), members[1].clone(), old];
+        assert_eq!(
+            records(&members, std::slice::from_ref(&speed)).unwrap_err(),
+            Failure::Refused("component 'fin' (LaminatedFin) has no output 'W_actuator'".into())
+        );
+    }
+
+    #[test]
+    fn the_window_of_cosim() {
+        assert_eq!(window(2.0, 2.0, 1e-3), Ok(2000));
+        assert_eq!(window(3.0, 2.0, 1e-3), Ok(3000));
+        // 1.2 s at 2 Hz: 2 whole cycles, 1 s.
+        assert_eq!(window(1.2, 2.0, 1e-3), Ok(1000));
+        assert_eq!(
+            window(0.9, 2.0, 1e-3),
+            Err(Failure::Refused(
+                "t_end = 0.9 s holds 1 cycle(s) at 2.0 Hz; the figures need 2 or more".into()
+            ))
+        );
+        assert!(matches!(
+            window(2.0, f64::NAN, 1e-3),
+            Err(Failure::Refused(_))
+        ));
+        // Round half to even, as Python: 2.5 -> 2.
+        assert_eq!(index(2.5, "x"), Ok(2));
+        assert_eq!(index(3.5, "x"), Ok(4));
+        assert!(index(-1.0, "x").is_err());
+    }
+}
