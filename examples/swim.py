@@ -4,8 +4,9 @@ a rigid hull, and the hull's speed is the flow the fin swims in. Three FMUs (Ser
 Hull) wired by examples/swim/SystemStructure.ssd with its parameter set resources/swim.ssv,
 packed with the FMUs of target/fmu into target/ssp/swim.ssp, and run from rest until the
 swimming is steady (the cycle-mean speed changes by less than 0.1 % from one stroke cycle to the
-next) by lamfin_sweep.swim, the master the sweep's --swim mode uses (docs/swim.md says why it
-is not fmpy.ssp's). --hull FILE.fmu swims your own hull instead of Hull.fmu (any FMI 2.0
+next) by the compiled master target/release/lamfin-swim, which the sweep's --swim mode uses too
+(--master python runs lamfin_sweep.swim's Python master instead, its cross-check; docs/swim.md
+says why neither is fmpy.ssp's). --hull FILE.fmu swims your own hull instead of Hull.fmu (any FMI 2.0
 Co-Simulation FMU with a thrust input and a speed output; --hull-thrust, --hull-speed and
 --hull-mass map its names, --set hull.NAME=VALUE sets its parameters).
 
@@ -63,6 +64,9 @@ def parser():
     p.add_argument("--set", type=setting, action="append", default=[], metavar="NAME=VALUE",
                    help="a parameter over the parameter set's: EI_gfcm2, fin_length, M, C_hull, A_hull, rho_w, "
                         "U_start, amplitude_deg, K_P, ..., or component.parameter (repeat for more)")
+    p.add_argument("--master", choices=("compiled", "python"), default="compiled",
+                   help="who steps the FMUs: the compiled master (target/release/lamfin-swim) or the Python one over "
+                        "fmpy, its cross-check (default: %(default)s)")
     p.add_argument("--out", default="out/swim", help="output folder (default: %(default)s)")
     p.add_argument("--no-plot", action="store_true", help="print the figures only")
     return p
@@ -176,7 +180,10 @@ def main(argv=None):
     try:
         path = swim.pack(args.ssp, args.hull, args.hull_thrust, args.hull_speed, args.hull_mass)
         system = swim.load(FmuFile.read(path))
-        run = swim.simulate(system, params, args.t_end, name="swim")
+        if args.master == "compiled":
+            run = swim.run(system, path, params, args.t_end)
+        else:
+            run = swim.simulate(system, params, args.t_end, name="swim")
     except (FmuError, ValueError, FileNotFoundError, CaseError) as e:
         print(f"swim.py: error: {e}", file=sys.stderr)
         return 2

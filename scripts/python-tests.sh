@@ -13,6 +13,9 @@ if ! have_python_venv; then
     exit 0
 fi
 export LAMFIN_FMU="$PWD/target/fmu/LaminatedFin.fmu"
+# The swimming system's compiled master (python/tests/test_swim.py); built already after the
+# Rust tests.
+cargo build --release -q -p swim-master
 PY="${PYTHON:-python3}"
 if [ ! -x venv/bin/python ]; then
     "$PY" -m venv venv

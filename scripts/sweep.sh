@@ -8,6 +8,8 @@ cd "$(dirname "$0")/.."
 # Its stdout (the listing of the .fmu files) is dropped. CARGO_TERM_QUIET, which the cargo builds
 # that fmu-build runs inherit, drops their "Finished" lines; errors and warnings still show.
 CARGO_TERM_QUIET=true cargo run --release -q -p fmu-build >/dev/null
+# The compiled master that steps the swimming system (target/release/lamfin-swim).
+cargo build --release -q -p swim-master
 PY="${PYTHON:-python3}"
 if [ ! -x venv/bin/python ]; then
     "$PY" -m venv venv

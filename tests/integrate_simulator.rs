@@ -83,6 +83,10 @@ fn snapshot_restores_the_trajectory_bit_for_bit() {
             s.advance(1e-3).unwrap();
         }
         let snap = s.snapshot();
+        // Into a snapshot of another time, other inputs and an empty history: the same.
+        let mut reused = sim(integrator).snapshot();
+        s.snapshot_into(&mut reused);
+        assert_eq!(reused, snap, "{integrator:?}: snapshot_into");
         let mut first = Vec::new();
         for k in 0..40 {
             s.set_input(if k % 2 == 0 { -0.04 } else { 0.02 });

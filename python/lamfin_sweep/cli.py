@@ -193,7 +193,8 @@ def main(argv=None):
     engine, path, default_axes = cosim, args.fmu, DEFAULT_AXES
     try:
         if args.swim:
-            engine, path, default_axes = swim, swim.prepare(args), swim.DEFAULT_AXES
+            engine = swim.Engine(str(swim.master_path()))
+            path, default_axes = swim.prepare(args), swim.DEFAULT_AXES
         args.t_end = 3.0 if args.t_end is None else args.t_end
         args.step = 1e-3 if args.step is None else args.step
         sweep = build_sweep(args, default_axes)

@@ -2,6 +2,12 @@
 by an SSP's SystemStructure.ssd and stepped together at a fixed communication step, and the
 figures of its steady swimming. One engine for examples/swim.py and the sweep's --swim mode.
 
+Two masters run it, with the same algorithm and the same records: the compiled one
+(target/release/lamfin-swim, the crate swim-master: it loads the FMUs' binaries through their C
+API, as any tool does; `run` and the sweep's cases use it) and this module's `simulate` over
+fmpy, kept as the cross-check (examples/swim.py --master python). On the same .ssp their
+figures agree to the last bit (a test checks them to 1e-12).
+
 The SSP (target/ssp/swim.ssp, packed by build_ssp from examples/swim and the FMUs of
 target/fmu) holds the .ssd, the parameter set it binds (resources/swim.ssv) and the three FMUs.
 Everything the master uses comes from it: the components, the connections, the parameter values
@@ -41,8 +47,13 @@ cumulative works W_actuator and W_thrust (states of the fin FMU), P = (W[b] - W[
 """
 
 import io
+import json
 import math
+import os
+import subprocess
 import sys
+import sysconfig
+import tempfile
 import xml.etree.ElementTree as ET
 import zipfile
 from dataclasses import dataclass, field
@@ -113,6 +124,8 @@ REPO = Path(__file__).resolve().parents[2]
 SOURCE_DIR = REPO / "examples" / "swim"
 FMU_DIR = REPO / "target" / "fmu"
 SSP_PATH = REPO / "target" / "ssp" / "swim.ssp"
+# The compiled master (cargo build --release -p swim-master); LAMFIN_SWIM_MASTER names another.
+MASTER = REPO / "target" / "release" / ("lamfin-swim.exe" if os.name == "nt" else "lamfin-swim")
 
 
 @dataclass(frozen=True)
@@ -683,6 +696,88 @@ def simulate(system, params=None, t_end=None, step=None, tolerance=None, name="s
                    got["hull"], frequency, bounds, system.speed, mass, read)
 
 
+def master_path(master=None):
+    """The compiled master's executable: `master` if given, else $LAMFIN_SWIM_MASTER, else
+    target/release/lamfin-swim. Raises FileNotFoundError, saying how to build it, if it is not
+    there."""
+    path = Path(master or os.environ.get("LAMFIN_SWIM_MASTER", MASTER))
+    if not path.is_file():
+        raise FileNotFoundError(f"{path}: the compiled swim master is not built (cargo build --release -p swim-master; "
+                                "scripts/swim.sh and scripts/sweep.sh build it), or run the Python master")
+    return path
+
+
+def _master_env(system):
+    """The compiled master's environment. A hull FMU that embeds Python (pythonfmu's) leaves the
+    interpreter's symbols to the process that loads it, as a Python importer provides them: for
+    a hull that is not ours, the Python library this process runs on is preloaded into the
+    master (Linux, a Python built with its shared library), so that such an FMU loads there too."""
+    env = dict(os.environ)
+    if system.members["hull"].model_identifier == "Hull" or not sys.platform.startswith("linux"):
+        return env
+    if sysconfig.get_config_var("Py_ENABLE_SHARED"):
+        lib = Path(sysconfig.get_config_var("LIBDIR") or "") / (sysconfig.get_config_var("INSTSONAME") or "")
+        if lib.is_file():
+            env["LD_PRELOAD"] = " ".join(filter(None, [env.get("LD_PRELOAD"), str(lib)]))
+    return env
+
+
+def _nan(x):
+    return math.nan if x is None else x
+
+
+def run(system, ssp_path, params=None, t_end=None, step=None, tolerance=None, stop_when_steady=True, series=True,
+        master=None):
+    """The coupled run of `system` (loaded from the .ssp at `ssp_path`) by the compiled master
+    (`master`, else master_path()'s), with simulate's arguments and result (a SwimRun; without
+    the series when series=False).
+    Raises ValueError (a case or a system the master refuses before it runs) or CaseError (an
+    FMU refused a call during the run), with the master's message."""
+    values = resolve(params or {}, system)
+    args = [str(master_path(master)), str(ssp_path)]
+    args += [f"--set={c}.{p}={v!r}" for (c, p), v in values.items()]
+    for flag, value in (("--t-end", t_end), ("--step", step), ("--tolerance", tolerance)):
+        if value is not None:
+            args.append(f"{flag}={float(value)!r}")
+    if not stop_when_steady:
+        args.append("--run-to-end")
+    with tempfile.TemporaryDirectory(prefix="lamfin-swim-") as tmp:
+        csv_path = Path(tmp) / "series.csv"
+        if series:
+            args.append(f"--series={csv_path}")
+        done = subprocess.run(args, capture_output=True, text=True, env=_master_env(system))
+        message = done.stderr.strip().removeprefix("lamfin-swim: error: ")
+        if done.returncode == 1:
+            raise CaseError(message)
+        if done.returncode != 0:
+            raise ValueError(message or f"lamfin-swim exited with status {done.returncode}")
+        out = json.loads(done.stdout)
+        data = {}
+        if series:
+            with open(csv_path) as f:
+                header = f.readline().strip().split(",")
+                table = np.loadtxt(f, delimiter=",", ndmin=2)
+            data = {name: table[:, i] for i, name in enumerate(header)}
+    cycles = {key: np.array([_nan(x) for x in v], dtype=float) for key, v in out["cycles"].items()}
+    cycles.setdefault("drag", np.full(len(cycles["U"]), math.nan))
+    figures = {key: _nan(v) for key, v in out["figures"].items()}
+    hull = {key: _nan(v) for key, v in out["hull"].items()}
+    mass = hull.get(system.structure.hull_mass, math.nan) if system.structure.hull_mass else math.nan
+    return SwimRun(data, cycles, out["steady"], out["t_steady"], figures, hull, out["frequency"], out["bounds"],
+                   system.speed, mass, "before")
+
+
+def _on_disk(ssp_file):
+    """A path holding the .ssp of `ssp_file` (an FmuFile): the file it was read from, else a copy
+    in the temporary directory named by its hash (a sweep's worker gets the bytes)."""
+    path = Path(tempfile.gettempdir()) / f"lamfin-swim-{ssp_file.sha256[:16]}.ssp"
+    if not path.is_file():
+        tmp = path.with_suffix(f".{os.getpid()}.tmp")
+        tmp.write_bytes(ssp_file.data)
+        tmp.replace(path)
+    return path
+
+
 # The sweep's engine (runner.run(..., engine=swim)): the same calls as cosim's.
 
 def inspect(ssp_file):
@@ -714,11 +809,12 @@ def failed_result(message):
     return cosim.failed_result(message, FIGURES)
 
 
-def run_case(ssp_file, params, t_end, step, name="case"):
-    """A case on the .ssp given as bytes (an FmuFile): status, message and the figures."""
+def run_case(ssp_file, params, t_end, step, name="case", master=None):
+    """A case on the .ssp given as bytes (an FmuFile), run by the compiled master (`master`,
+    else master_path()'s): status, message and the figures."""
     try:
-        result = simulate(load(ssp_file), params, t_end, step, name=name)
-    except (ValueError, CaseError) as e:
+        result = run(load(ssp_file), _on_disk(ssp_file), params, t_end, step, series=False, master=master)
+    except (ValueError, CaseError, FileNotFoundError) as e:
         return failed_result(str(e))
     return {"status": "ok", "message": "", **result.figures}
 
@@ -742,6 +838,40 @@ def pack(ssp=None, hull=None, thrust=None, speed=None, mass=None):
         return build_ssp()
     names = {k: v for k, v in (("hull_thrust", thrust), ("hull_speed", speed), ("hull_mass", mass)) if v is not None}
     return build_ssp(hull=hull, **names)
+
+
+@dataclass(frozen=True)
+class Engine:
+    """The sweep's engine for --swim (runner.run(..., engine=Engine(...))): this module's calls,
+    the cases run by the compiled master at `master`, a path found where the sweep starts and
+    carried to the workers with every case (a worker's copy of this package is not in the
+    repository)."""
+
+    master: str
+    FIGURES = FIGURES
+
+    @staticmethod
+    def inspect(ssp_file):
+        return inspect(ssp_file)
+
+    @staticmethod
+    def check_names(names, system):
+        check_names(names, system)
+
+    @staticmethod
+    def unit(name, system):
+        return unit(name, system)
+
+    @staticmethod
+    def check_case(params, t_end, step, system):
+        check_case(params, t_end, step, system)
+
+    @staticmethod
+    def failed_result(message):
+        return failed_result(message)
+
+    def run_case(self, ssp_file, params, t_end, step, name="case"):
+        return run_case(ssp_file, params, t_end, step, name, self.master)
 
 
 def prepare(args):

@@ -61,9 +61,31 @@ def system(ssp_path):
 
 
 @pytest.fixture(scope="session")
-def steady_run(system):
-    """The parameter set's robot from rest, until steady (or the .ssd's stopTime)."""
-    return swim.simulate(system, name="steady")
+def steady_run(system, ssp_path):
+    """The parameter set's robot from rest, until steady (or the .ssd's stopTime), stepped by the
+    compiled master (target/release/lamfin-swim)."""
+    return swim.run(system, ssp_path)
+
+
+def test_the_compiled_master_equals_the_python_master(system, ssp_path):
+    """The same system, case and horizon through both masters, to steady swimming (a light hull
+    gets there in seconds): the same samples, cycle means and figures."""
+    params = {"M": 0.1}
+    compiled = swim.run(system, ssp_path, params)
+    python = swim.simulate(system, params, name="cross")
+    assert compiled.steady and python.steady and compiled.t_steady == python.t_steady
+    assert compiled.bounds == python.bounds and compiled.hull == python.hull
+    assert sorted(compiled.series) == sorted(python.series)
+    for key, v in python.series.items():
+        assert np.array_equal(compiled.series[key], v), key
+    for key, v in python.cycles.items():
+        np.testing.assert_allclose(compiled.cycles[key], v, rtol=1e-12, atol=0, equal_nan=True, err_msg=key)
+    for key, v in python.figures.items():
+        got = compiled.figures[key]
+        assert (math.isnan(got) and math.isnan(v)) or abs(got - v) <= 1e-9 * abs(v), (key, got, v)
+    u = compiled.figures["steady_speed"]
+    print(f"M = 0.1 kg: steady after {compiled.t_steady:g} s at U = {u * 1e3:.6f} mm/s by both masters "
+            f"(relative difference {abs(u - python.figures['steady_speed']) / u:.1e})")
 
 
 def variant(tmp_path, fmu_dir, old, new):

@@ -747,6 +747,22 @@ impl Simulator {
         }
     }
 
+    /// [`Simulator::snapshot`] into `s`, reusing its vectors (no allocation once they are of
+    /// this simulator's sizes).
+    pub fn snapshot_into(&self, s: &mut Snapshot) {
+        s.params.clone_from(&self.model.params);
+        (s.t, s.input, s.swim_speed, s.h_next) = (self.t, self.input, self.swim_speed, self.h_next);
+        s.y.clone_from(&self.y);
+        s.warm.clear();
+        s.warm.extend_from_slice(self.ws.film_rates());
+        s.history.times = self.history.times;
+        for (to, from) in s.history.rates.iter_mut().zip(&self.history.rates) {
+            to.clone_from(from);
+        }
+        s.stats = self.stats;
+        s.closure_max = self.closure_max;
+    }
+
     /// Restores a snapshot taken from a simulator of the same refinement.
     pub fn restore(&mut self, s: &Snapshot) -> Result<(), ParamError> {
         let nj = self.ws.film_rates().len();

@@ -5,9 +5,11 @@
 //! - [`refinement`]: the film refinement of an instance, read from its resources at
 //!   fmi2Instantiate and checked against the GUID (one build serves every refinement).
 //!
-//! Evaluations for outputs, derivatives and event indicators run on the model's own
-//! [`Workspace`] (never the simulator's), so reading outputs never perturbs a Co-Simulation
-//! trajectory, and a restored FMU state reproduces the same numbers bit for bit.
+//! Model Exchange evaluates outputs, derivatives and event indicators on the model's own
+//! [`Workspace`]; Co-Simulation through the simulator's own first stage, whose workspace the
+//! outputs are then read from (copied to the model's only for a directional derivative or an
+//! FMU state). Reading outputs never perturbs a Co-Simulation trajectory, and a restored FMU
+//! state reproduces the same numbers bit for bit.
 
 pub mod refinement;
 pub mod table;
@@ -63,7 +65,13 @@ pub struct FinModel {
     ws: Workspace,
     dy: Vec<f64>,
     evaluated: bool,
+    /// Co-Simulation: the simulator's workspace holds an evaluation the model's does not have
+    /// yet (see [`FinModel::synced_ws`]).
+    ws_stale: bool,
     pre_warm: Vec<f64>,
+    /// The simulator before the step in progress, restored if it fails (reused: no allocation
+    /// per step).
+    before: Option<Snapshot>,
     /// Scratch of the directional derivatives (sized on first use).
     tangent: Option<Tangent>,
 }
@@ -94,7 +102,9 @@ impl FinModel {
             sim,
             ws,
             evaluated: false,
+            ws_stale: false,
             pre_warm: Vec::new(),
+            before: None,
             tangent: None,
         })
     }
@@ -121,6 +131,7 @@ impl FinModel {
         self.sim.set_input(inputs.tau);
         self.sim.set_swim_speed(inputs.swim_speed);
         self.ws = self.sim.workspace().clone();
+        self.ws_stale = false;
         self.rebuild = false;
         self.evaluated = false;
         Ok(())
@@ -166,7 +177,7 @@ impl FinModel {
                 self.pre_warm
                     .extend_from_slice(self.sim.workspace().film_rates());
                 self.sim.evaluate_into(&mut self.dy).map_err(|e| fail(&e))?;
-                self.ws.clone_from(self.sim.workspace());
+                self.ws_stale = true;
             }
             Kind::ModelExchange => {
                 self.pre_warm.clear();
@@ -201,6 +212,25 @@ impl FinModel {
         }
         self.evaluated = true;
         Ok(())
+    }
+
+    /// The workspace of the current evaluation, which the outputs are read from: the
+    /// simulator's in Co-Simulation (its first stage's), the model's in Model Exchange.
+    fn outputs_ws(&self) -> &Workspace {
+        match self.kind {
+            Kind::CoSimulation => self.sim.workspace(),
+            Kind::ModelExchange => &self.ws,
+        }
+    }
+
+    /// The model's workspace, brought up to the simulator's evaluation in Co-Simulation (a
+    /// directional derivative linearises there; an FMU state saves its warm start).
+    fn synced_ws(&mut self) -> &mut Workspace {
+        if self.ws_stale {
+            self.ws.clone_from(self.sim.workspace());
+            self.ws_stale = false;
+        }
+        &mut self.ws
     }
 
     /// Applies changed parameters: at setup they are validated when the simulator is rebuilt;
@@ -296,7 +326,11 @@ impl FmuModel for FinModel {
             }
             Role::Output(k) => {
                 self.ensure_evaluated()?;
-                output_value(&self.ws, &self.sim.model().film, self.table.outputs[k])
+                output_value(
+                    self.outputs_ws(),
+                    &self.sim.model().film,
+                    self.table.outputs[k],
+                )
             }
         })
     }
@@ -376,7 +410,7 @@ impl FmuModel for FinModel {
     /// The contact penetrations of the film joints [m].
     fn event_indicators(&mut self, out: &mut [f64]) -> FmiResult {
         self.ensure_evaluated()?;
-        for (o, c) in out.iter_mut().zip(&self.ws.contacts) {
+        for (o, c) in out.iter_mut().zip(&self.outputs_ws().contacts) {
             *o = c.depth;
         }
         Ok(())
@@ -438,10 +472,11 @@ impl FmuModel for FinModel {
         self.ensure_sim()?;
         // The simulator stops at the failing internal step, whose state may be non-finite: keep
         // the last communication point instead, so that diagnostics never read NaN.
-        let before = self.sim.snapshot();
+        let mut before = self.before.take().unwrap_or_else(|| self.sim.snapshot());
+        self.sim.snapshot_into(&mut before);
         self.sim.set_time(t);
         self.evaluated = false;
-        match self.sim.advance(h) {
+        let result = match self.sim.advance(h) {
             Ok(()) => {
                 log.event(|| format!("step {t} -> {} done", self.sim.time()));
                 Ok(())
@@ -466,7 +501,9 @@ impl FmuModel for FinModel {
                     }
                 )))
             }
-        }
+        };
+        self.before = Some(before);
+        result
     }
 
     /// If the current point was evaluated, the warm starts saved are those from before the
@@ -474,7 +511,7 @@ impl FmuModel for FinModel {
     /// for bit, whatever the importer calls next.
     fn save(&mut self) -> FmiResult<Vec<u8>> {
         let mut snapshot = self.sim.snapshot();
-        let mut eval_warm = self.ws.film_rates().to_vec();
+        let mut eval_warm = self.synced_ws().film_rates().to_vec();
         if self.evaluated {
             match self.kind {
                 Kind::CoSimulation => snapshot.warm.clone_from(&self.pre_warm),
@@ -507,6 +544,7 @@ impl FmuModel for FinModel {
         self.params = s.params;
         self.rebuild = s.rebuild;
         self.evaluated = false;
+        self.ws_stale = false;
         if s.evaluated {
             self.ensure_evaluated()?;
         }
@@ -526,6 +564,7 @@ impl FmuModel for FinModel {
         out: &mut [f64],
     ) -> FmiResult {
         self.ensure_evaluated()?;
+        self.synced_ws();
         let model = self.sim.model();
         // The works are no input of anything: only the plant's entries of the seed count.
         let ns = model.state_len();

@@ -1,0 +1,71 @@
+#!/usr/bin/env python3
+"""What a model second of swimming costs through the compiled master, against the fin library
+alone: wall times of `lamfin-swim target/ssp/swim.ssp --t-end T --run-to-end` (servo, fin and
+hull FMUs stepped at 1 ms) and `lamfin run --ei-gfcm2 31.4 --t-end T` (the same film, fin and
+servo in the library, still water), for a short and a long horizon, interleaved, the median of
+--repeat runs each. The cost per model second is the difference of the two horizons' medians
+over the difference of the horizons, so that start-up (unpacking and loading the FMUs, ~40 ms)
+drops out; the ratio of the two is the figure docs/performance.md quotes (issue goal: at most
+1.3). Expects target/release/lamfin, target/release/lamfin-swim and target/ssp/swim.ssp
+(scripts/bench.sh builds them; or scripts/swim.sh once). Standard library only.
+
+    python3 scripts/bench_swim.py [--repeat 7] [--short 2] [--long 20]
+"""
+
+import argparse
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+RELEASE = ROOT / "target" / "release"
+
+
+def commands(t_end):
+    return {
+        "swim (lamfin-swim)": [str(RELEASE / "lamfin-swim"), str(ROOT / "target" / "ssp" / "swim.ssp"),
+                               f"--t-end={t_end}", "--run-to-end"],
+        "fin alone (lamfin run)": [str(RELEASE / "lamfin"), "run", "--ei-gfcm2", "31.4", f"--t-end={t_end}"],
+    }
+
+
+def wall(cmd):
+    start = time.perf_counter()
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    return time.perf_counter() - start
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--repeat", type=int, default=7, help="runs of each command (default: %(default)s)")
+    p.add_argument("--short", type=float, default=2.0, help="short horizon [s] (default: %(default)s)")
+    p.add_argument("--long", type=float, default=20.0, help="long horizon [s] (default: %(default)s)")
+    args = p.parse_args(argv)
+    if not args.long > args.short >= 1.0:
+        p.error("--long must exceed --short, and --short hold two stroke cycles (1 s)")
+    for path in (RELEASE / "lamfin-swim", RELEASE / "lamfin", ROOT / "target" / "ssp" / "swim.ssp"):
+        if not path.exists():
+            print(f"bench_swim.py: {path} is missing: run scripts/swim.sh --t-end 2 once (it builds all three)",
+                  file=sys.stderr)
+            return 2
+    times = {}
+    for _ in range(args.repeat):
+        for t_end in (args.short, args.long):
+            for name, cmd in commands(t_end).items():
+                times.setdefault((name, t_end), []).append(wall(cmd))
+    span = args.long - args.short
+    print(f"wall time, median of {args.repeat} [s]   {args.short:g} s   {args.long:g} s   per model second")
+    per = {}
+    for name in commands(0):
+        short, long = (statistics.median(times[(name, t)]) for t in (args.short, args.long))
+        per[name] = (long - short) / span
+        print(f"{name:<28}{short:>8.3f}{long:>8.3f}{per[name] * 1e3:>12.1f} ms")
+    swim_cost, fin_cost = per.values()
+    print(f"ratio swim / fin alone, per model second: {swim_cost / fin_cost:.2f}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
