@@ -9,13 +9,19 @@ drops out; the ratio of the two is the figure docs/performance.md quotes (issue 
 1.3). Expects target/release/lamfin, target/release/lamfin-swim and target/ssp/swim.ssp
 (scripts/bench.sh builds them; or scripts/swim.sh once). Standard library only.
 
-    python3 scripts/bench_swim.py [--repeat 7] [--short 2] [--long 20]
+--instructions counts instructions instead (valgrind's callgrind, one run of each: the measure
+that a shared machine's noise does not move; some 50 times slower than the run).
+
+    python3 scripts/bench_swim.py [--repeat 7] [--short 2] [--long 20] [--instructions]
 """
 
 import argparse
+import re
+import shutil
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -37,12 +43,24 @@ def wall(cmd):
     return time.perf_counter() - start
 
 
+def instructions(cmd):
+    """Instructions the command executes (callgrind's total)."""
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp) / "callgrind.out"
+        subprocess.run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={out}", *cmd], check=True,
+                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        return int(re.search(r"^summary: (\d+)", out.read_text(), re.M).group(1))
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--repeat", type=int, default=7, help="runs of each command (default: %(default)s)")
     p.add_argument("--short", type=float, default=2.0, help="short horizon [s] (default: %(default)s)")
     p.add_argument("--long", type=float, default=20.0, help="long horizon [s] (default: %(default)s)")
+    p.add_argument("--instructions", action="store_true", help="count instructions (valgrind) instead of timing")
     args = p.parse_args(argv)
+    if args.instructions and shutil.which("valgrind") is None:
+        p.error("--instructions needs valgrind (Debian: apt-get install valgrind)")
     if not args.long > args.short >= 1.0:
         p.error("--long must exceed --short, and --short hold two stroke cycles (1 s)")
     for path in (RELEASE / "lamfin-swim", RELEASE / "lamfin", ROOT / "target" / "ssp" / "swim.ssp"):
@@ -51,17 +69,22 @@ def main(argv=None):
                   file=sys.stderr)
             return 2
     times = {}
-    for _ in range(args.repeat):
+    for _ in range(1 if args.instructions else args.repeat):
         for t_end in (args.short, args.long):
             for name, cmd in commands(t_end).items():
-                times.setdefault((name, t_end), []).append(wall(cmd))
+                measure = instructions(cmd) if args.instructions else wall(cmd)
+                times.setdefault((name, t_end), []).append(measure)
     span = args.long - args.short
-    print(f"wall time, median of {args.repeat} [s]   {args.short:g} s   {args.long:g} s   per model second")
+    what = "instructions [1e6]" if args.instructions else f"wall time, median of {args.repeat} [s]"
+    print(f"{what:<28}{args.short:>6g} s{args.long:>6g} s   per model second")
     per = {}
     for name in commands(0):
         short, long = (statistics.median(times[(name, t)]) for t in (args.short, args.long))
         per[name] = (long - short) / span
-        print(f"{name:<28}{short:>8.3f}{long:>8.3f}{per[name] * 1e3:>12.1f} ms")
+        if args.instructions:
+            print(f"{name:<28}{short / 1e6:>8.0f}{long / 1e6:>8.0f}{per[name] / 1e6:>12.1f} M")
+        else:
+            print(f"{name:<28}{short:>8.3f}{long:>8.3f}{per[name] * 1e3:>12.1f} ms")
     swim_cost, fin_cost = per.values()
     print(f"ratio swim / fin alone, per model second: {swim_cost / fin_cost:.2f}")
     return 0

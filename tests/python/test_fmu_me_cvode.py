@@ -32,6 +32,12 @@ CS_CLOSURE_LIMIT = 1e-5  # Co-Simulation's failure threshold [m]
 ME_EVENT_CLOSURE = 1e-6  # past it the FMU asks for a projection event [m]
 RTOLS = [None, 1e-6, 1e-8]  # None: fmpy's default (1e-5)
 OUT = ["theta", "omega", "tau_applied", "tau_p", "I_F", "closure_residual", "F_hydro_y"]
+# The works (continuous states in Model Exchange, whose derivatives are the powers), in the
+# account's order: in = out, actuator + inertia change + closure = stored + the dissipations +
+# thrust.
+WORKS_IN = ["W_actuator", "W_inertia_change", "W_closure"]
+WORKS_OUT = ["W_stored", "W_joint_damping", "W_contact_damping", "W_drag", "W_thrust"]
+OUT += WORKS_IN + WORKS_OUT
 DTYPE = [("time", np.float64), ("tau_A", np.float64)]
 
 
@@ -137,6 +143,9 @@ def co_simulation(fmu_path, kind):
 # half-sample shift of the torque alone moves theta by ~omega * 0.5 ms ~ 2e-3 rad. Seen: 2.0e-3
 # to 4.5e-3 at rtol 1e-6 and 1e-8, 1.3e-2 to 1.8e-2 at fmpy's default 1e-5.
 OPEN_LOOP_THETA_TOL = {None: 0.05, 1e-6: 0.01, 1e-8: 0.01}
+# The actuator's work at 3 s against Co-Simulation's, relative, for the same reasons. Seen: 5e-3
+# to 2.1e-2 at fmpy's default, 6e-4 to 7.7e-3 at 1e-6, 5e-5 to 4e-4 at 1e-8.
+OPEN_LOOP_WORK_TOL = {None: 0.05, 1e-6: 0.01, 1e-8: 1e-3}
 
 
 @pytest.mark.parametrize("rtol", RTOLS, ids=rtol_id)
@@ -164,6 +173,18 @@ def test_open_loop_cvode_runs_to_3s(fmu_path, fmu_dir, kind, rtol, monkeypatch, 
           f"{counts}; max closure residual {np.max(r['closure_residual']):.3e} m; "
           f"theta {np.degrees(r['theta'].min() - np.pi / 2):+.2f}..{np.degrees(r['theta'].max() - np.pi / 2):+.2f} deg "
           f"from rest; max |theta_ME - theta_CS| = {d_theta:.3e} rad")
+    # The works: integrated by CVode from the powers, they balance as the powers do, to the rate
+    # solve's tolerance (1e-12 to 8e-10 of the actuator's work seen), and the actuator's comes
+    # out as Co-Simulation's (RK-Gill's account) to the inputs' and the tolerance's difference.
+    end = r[-1]
+    w_act = end["W_actuator"]
+    residual = sum(end[w] for w in WORKS_IN) - sum(end[w] for w in WORKS_OUT)
+    d_work = abs(w_act - cs["W_actuator"][-1]) / abs(cs["W_actuator"][-1])
+    figures(f"ME CVode rtol {rtol_label(rtol)}, {kind}: W_actuator {w_act:.6e} J (CS {cs['W_actuator'][-1]:.6e} J, "
+            f"relative {d_work:.1e}); account residual {residual / w_act:.1e} of it")
+    assert w_act > 1e-4
+    assert abs(residual) < 1e-8 * w_act
+    assert d_work < OPEN_LOOP_WORK_TOL[rtol]
     assert r["time"][-1] == pytest.approx(STOP, abs=1e-9)
     for name in OUT:
         assert np.all(np.isfinite(r[name])), name
