@@ -823,6 +823,85 @@ mod tests {
         assert_eq!(m.sim.state(), other.sim.state());
     }
 
+    /// The works through the model: in Co-Simulation the simulator's account, read from the
+    /// simulator's first stage without copying it, and each work's derivative its power; in
+    /// Model Exchange states set and read back, their derivatives the powers of the point.
+    #[test]
+    fn the_works_are_states_whose_derivatives_are_the_powers() {
+        use table::{POWERS, WORKS};
+        let table = refinement::table(1).unwrap();
+        let v = |n: &str| table.by_name(n).unwrap();
+        let log = Log::quiet();
+        let mut cs = FinModel::new(table, Kind::CoSimulation).unwrap();
+        cs.initialize().unwrap();
+        cs.set_reals(&[(v("tau_A"), 0.02), (v("swim_speed"), 0.05)], false)
+            .unwrap();
+        let mut sim = Simulator::new(Params::default(), 1).unwrap();
+        sim.set_input(0.02);
+        sim.set_swim_speed(0.05);
+        for k in 0..200 {
+            cs.do_step(k as f64 * 1e-3, 1e-3, &log).unwrap();
+            sim.advance(1e-3).unwrap();
+        }
+        let ns = sim.state().len();
+        let works: Vec<f64> = WORKS.iter().map(|(n, _)| cs.get_real(v(n)).unwrap()).collect();
+        assert_eq!(works, sim.energy().terms());
+        assert!(works[0] > 0.0 && works[7] > 0.0, "{works:?}");
+        // Outputs of the point after the steps: the library's evaluation there.
+        let ws = sim.evaluate().unwrap().clone();
+        for (k, (work, power)) in WORKS.iter().zip(POWERS).enumerate() {
+            let p = cs.get_real(v(power.0)).unwrap();
+            assert_eq!(p, ws.powers.terms()[k], "{}", power.0);
+            assert_eq!(cs.get_real(v(&format!("der({})", work.0))).unwrap(), p);
+        }
+        assert_eq!(cs.get_real(v("thrust")).unwrap(), ws.loads.thrust());
+        let mut contacts = vec![0.0; table.joints];
+        cs.event_indicators(&mut contacts).unwrap();
+        let depths: Vec<f64> = ws.contacts.iter().map(|c| c.depth).collect();
+        assert_eq!(contacts, depths);
+        // The directional derivative of a work's derivative is its power's, and of a work along
+        // its own seed the seed; the works move nothing else.
+        let n = table.n_states();
+        let mut dx = vec![0.0; n];
+        dx[1] = 1.0;
+        dx[ns] = 7.0;
+        let unknowns = [
+            v("der(W_actuator)"),
+            v("P_actuator"),
+            v("W_actuator"),
+            v("der(omega)"),
+        ];
+        let mut out = [0.0; 4];
+        cs.directional_derivative(&unknowns, &dx, &[0.0, 0.0], &mut out)
+            .unwrap();
+        assert_eq!(out[0], out[1]);
+        assert_eq!(out[0], ws.fin.tau_applied, "d(tau omega)/d omega = tau");
+        assert_eq!(out[2], 7.0);
+        let mut alone = [0.0; 4];
+        dx[1] = 0.0;
+        cs.directional_derivative(&unknowns, &dx, &[0.0, 0.0], &mut alone)
+            .unwrap();
+        assert_eq!([alone[0], alone[1], alone[3]], [0.0; 3]);
+        // Model Exchange: the whole state vector, the works after the plant's.
+        let mut me = FinModel::new(table, Kind::ModelExchange).unwrap();
+        me.initialize().unwrap();
+        me.set_reals(&[(v("tau_A"), 0.02)], false).unwrap();
+        let mut x = vec![0.0; n];
+        me.states(&mut x).unwrap();
+        assert_eq!(x[ns..], [0.0; 8]);
+        x[ns..].copy_from_slice(&works);
+        me.set_states(&x).unwrap();
+        assert_eq!(me.get_real(v("W_thrust")).unwrap(), works[7]);
+        let mut back = vec![0.0; n];
+        me.states(&mut back).unwrap();
+        assert_eq!(back, x);
+        let mut dy = vec![0.0; n];
+        me.derivatives(&mut dy).unwrap();
+        let powers: Vec<f64> = POWERS.iter().map(|p| me.get_real(v(p.0)).unwrap()).collect();
+        assert_eq!(dy[ns..], powers[..]);
+        assert_eq!(dy[ns], 0.02 * x[1], "P_actuator = tau omega");
+    }
+
     /// A co-simulation fin after ten steps (a full warm-start history) and its saved state.
     fn stepped() -> (FinModel, serial::FinState) {
         let table = refinement::table(1).unwrap();
