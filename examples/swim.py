@@ -52,14 +52,7 @@ def parser():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--ssp", help="the system (default: target/ssp/swim.ssp, packed afresh from examples/swim "
                                  "and target/fmu)")
-    p.add_argument("--hull", metavar="FILE.fmu",
-                   help="your own hull: an FMI 2.0 Co-Simulation FMU with a thrust input and a speed output, packed "
-                        "in place of Hull.fmu (its parameters: --set hull.NAME=VALUE)")
-    p.add_argument("--hull-thrust", metavar="NAME", help="--hull's input that takes the fin's thrust (default: thrust)")
-    p.add_argument("--hull-speed", metavar="NAME", help="--hull's output that is the swimming speed "
-                                                        "(default: swim_speed)")
-    p.add_argument("--hull-mass", metavar="NAME", help="--hull's parameter holding its mass, for the cost of transport "
-                                                       "(default: M; none: no cost of transport)")
+    swim.add_hull_options(p, "--set hull.NAME=VALUE")
     p.add_argument("--t-end", type=float, help="longest run [s] (default: the .ssd's stopTime)")
     p.add_argument("--set", type=setting, action="append", default=[], metavar="NAME=VALUE",
                    help="a parameter over the parameter set's: EI_gfcm2, fin_length, M, C_hull, A_hull, rho_w, "

@@ -103,16 +103,7 @@ def parser():
                           help="run the coupled servo + fin + hull system per case, to steady swimming")
     swimming.add_argument("--ssp", metavar="FILE",
                           help="the system (default: target/ssp/swim.ssp, packed from examples/swim and target/fmu)")
-    swimming.add_argument("--hull", metavar="FILE.fmu",
-                          help="your own hull: an FMI 2.0 Co-Simulation FMU with a thrust input and a speed output, "
-                               "packed in place of Hull.fmu (its parameters: hull.NAME)")
-    swimming.add_argument("--hull-thrust", metavar="NAME",
-                          help="--hull's input that takes the fin's thrust (default: thrust)")
-    swimming.add_argument("--hull-speed", metavar="NAME",
-                          help="--hull's output that is the swimming speed (default: swim_speed)")
-    swimming.add_argument("--hull-mass", metavar="NAME",
-                          help="--hull's parameter holding its mass, for the cost of transport (default: M; "
-                               "none: cost_of_transport NaN)")
+    swim.add_hull_options(swimming, "hull.NAME")
     where = p.add_argument_group("where the cases run (default: a local Dask cluster, one worker per core)")
     where.add_argument("--workers", type=int, help="local workers (default: the number of cores)")
     where.add_argument("--serial", action="store_true", help="run in this process, one case after another")

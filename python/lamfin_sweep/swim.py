@@ -822,6 +822,20 @@ def run_case(ssp_file, params, t_end, step, name="case", master=None):
 TITLE = "swimming robot (servo + fin + hull), to steady swimming or {t_end:g} s; means over the last stroke cycle"
 
 
+def add_hull_options(group, set_option):
+    """--hull and the options that map its names, on an argparse parser or group (examples/swim.py
+    and the sweep's --swim); `set_option` is how that tool sets a hull parameter."""
+    group.add_argument("--hull", metavar="FILE.fmu",
+                       help="your own hull: an FMI 2.0 Co-Simulation FMU with a thrust input and a speed output, "
+                            f"packed in place of Hull.fmu (its parameters: {set_option})")
+    group.add_argument("--hull-thrust", metavar="NAME", help="--hull's input that takes the fin's thrust (default: thrust)")
+    group.add_argument("--hull-speed", metavar="NAME",
+                       help="--hull's output that is the swimming speed (default: swim_speed)")
+    group.add_argument("--hull-mass", metavar="NAME",
+                       help="--hull's parameter holding its mass, for the cost of transport (default: M; none: no cost "
+                            "of transport)")
+
+
 def pack(ssp=None, hull=None, thrust=None, speed=None, mass=None):
     """The .ssp a run or sweep uses: `ssp` as it is, else target/ssp/swim.ssp packed afresh from
     examples/swim and target/fmu, with the designer's `hull` FMU and its names (thrust, speed,
