@@ -386,6 +386,20 @@ def test_a_refused_case_is_a_failed_row_with_the_fmu_message(ssp_path, tmp_path)
         run(ssp_path, Sweep(grid({"C_hul": [0.3]}), t_end=1.0), tmp_path / "x", serial=True, engine=swim)
 
 
+def test_a_swim_sweep_sweeps_the_gaits_shape(ssp_path, tmp_path):
+    """Servo.fmu's squareness is a sweep name like any (a plain name, or servo.squareness): a
+    squarer stroke of the same amplitude and frequency asks more of the motor and pushes harder."""
+    sweep = Sweep(grid({"squareness": [0.0, 4.0]}), t_end=2.0, step=1e-3)
+    rows = run(ssp_path, sweep, tmp_path, serial=True, progress=False, engine=swim).rows
+    sine, square = sorted(rows, key=lambda r: r["squareness"])
+    assert sine["status"] == square["status"] == "ok", (sine["message"], square["message"])
+    assert square["mean_power"] > 1.05 * sine["mean_power"], (sine["mean_power"], square["mean_power"])
+    assert square["mean_thrust"] > sine["mean_thrust"], (sine["mean_thrust"], square["mean_thrust"])
+    # The sine is the parameter set's run (squareness 0 is the chapter's reference, to the bit).
+    system = swim.load(FmuFile.read(ssp_path))
+    assert sine["mean_power"] == swim.run(system, ssp_path, {}, 2.0, series=False).figures["mean_power"]
+
+
 def test_swim_plots_label_every_figure_and_leave_a_figure_no_case_has_blank(tmp_path):
     """A 2 x 2 --swim grid whose cases did not become steady: t_steady is NaN in every case, and
     its heat map stays blank instead of failing."""
