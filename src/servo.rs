@@ -100,6 +100,19 @@ mod tests {
     }
 
     #[test]
+    fn the_command_is_the_pd_law_clamped_both_ways() {
+        let s = Servo::default();
+        // Inside the limits: K_P (ref - theta) - K_D omega = 30 * 0.001 - 0.1 * 0.01.
+        let pd = s.command(1.0, 0.999, 0.01);
+        assert!((pd - 0.029).abs() < 1e-15, "{pd}");
+        assert_eq!(s.unsaturated_command(1.0, 0.999, 0.01), pd);
+        // Past them, on either side.
+        assert_eq!(s.command(0.0, 1.0, 0.0), -s.tau_max);
+        assert_eq!(s.command(1.0, 0.0, 0.0), s.tau_max);
+        assert_eq!(s.command(1.0, 1.0, 1.0), -s.tau_max.min(s.kd));
+    }
+
+    #[test]
     fn a_square_reference_keeps_the_amplitude_and_flattens_the_turns() {
         let sine = Servo::default();
         let square = Servo {

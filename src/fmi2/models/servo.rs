@@ -341,6 +341,25 @@ mod tests {
         m.directional_derivative(&unknowns, &[], &[0.0, 0.0, 1.0], &mut d)
             .unwrap();
         assert_eq!(d, [0.0, 0.0]);
+        // At the limit exactly (K_P 1, no K_D: the command toward 0.0588 rad from 0 is tau_max),
+        // the command counts as saturated, as the library's servo says: it does not move with
+        // the reference, which still follows its input.
+        let mut edge = ServoModel::new();
+        edge.set_reals(
+            &[
+                (v("K_P"), 1.0),
+                (v("K_D"), 0.0),
+                (v("theta"), 0.0),
+                (v("theta_ref_in"), 0.0588),
+            ],
+            true,
+        )
+        .unwrap();
+        edge.set_integers(&[(v("reference"), 2)], true).unwrap();
+        assert_eq!(edge.get_real(v("tau_A")).unwrap(), 0.0588);
+        edge.directional_derivative(&unknowns, &[], &[0.0, 0.0, 1.0], &mut d)
+            .unwrap();
+        assert_eq!(d, [0.0, 1.0]);
         // Refused: an item that is not one, a squareness out of its range.
         assert!(ServoModel::new()
             .core

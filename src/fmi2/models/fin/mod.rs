@@ -844,7 +844,10 @@ mod tests {
             sim.advance(1e-3).unwrap();
         }
         let ns = sim.state().len();
-        let works: Vec<f64> = WORKS.iter().map(|(n, _)| cs.get_real(v(n)).unwrap()).collect();
+        let works: Vec<f64> = WORKS
+            .iter()
+            .map(|(n, _)| cs.get_real(v(n)).unwrap())
+            .collect();
         assert_eq!(works, sim.energy().terms());
         assert!(works[0] > 0.0 && works[7] > 0.0, "{works:?}");
         // Outputs of the point after the steps: the library's evaluation there.
@@ -897,7 +900,10 @@ mod tests {
         assert_eq!(back, x);
         let mut dy = vec![0.0; n];
         me.derivatives(&mut dy).unwrap();
-        let powers: Vec<f64> = POWERS.iter().map(|p| me.get_real(v(p.0)).unwrap()).collect();
+        let powers: Vec<f64> = POWERS
+            .iter()
+            .map(|p| me.get_real(v(p.0)).unwrap())
+            .collect();
         assert_eq!(dy[ns..], powers[..]);
         assert_eq!(dy[ns], 0.02 * x[1], "P_actuator = tau omega");
     }
