@@ -30,6 +30,8 @@ with zipfile.ZipFile(sys.argv[1]) as z:
 PY
 GUID=$(grep -o 'guid="[^"]*"' "$OUT/modelDescription.xml" | head -1 | cut -d'"' -f2)
 NZ=$(grep -o 'numberOfEventIndicators="[0-9]*"' "$OUT/modelDescription.xml" | head -1 | cut -d'"' -f2)
+# The continuous states: one <Unknown> each in ModelStructure's <Derivatives>.
+NX=$(sed -n '/<Derivatives>/,/<\/Derivatives>/p' "$OUT/modelDescription.xml" | grep -c '<Unknown')
 # The driver names its variables by value reference: check them against the XML.
 for v in 'tau_A" valueReference="26"' 'theta" valueReference="28"'; do
     if ! grep -q "name=\"$v" "$OUT/modelDescription.xml"; then
@@ -40,7 +42,7 @@ done
 cc -std=c99 -Wall -Wextra -O1 -g -o "$OUT/driver" tests/memcheck/driver.c -ldl
 valgrind --tool=memcheck --leak-check=full --show-leak-kinds=definite \
     --errors-for-leak-kinds=definite --error-exitcode=1 \
-    "$OUT/driver" "$PWD/$OUT/LaminatedFin.so" "$GUID" "$NZ" "${LAMFIN_MEMCHECK_CYCLES:-20}" \
+    "$OUT/driver" "$PWD/$OUT/LaminatedFin.so" "$GUID" "$NZ" "$NX" "${LAMFIN_MEMCHECK_CYCLES:-20}" \
     2>&1 | tee "$OUT/valgrind.log" | grep -v '^lamfin FMU: ' || true
 # tee hides valgrind's exit status: read the verdict from its summary.
 grep -q "ERROR SUMMARY: 0 errors" "$OUT/valgrind.log"

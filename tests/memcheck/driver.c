@@ -94,15 +94,17 @@ static void cleanup(void) {
     } while (0)
 
 int main(int argc, char **argv) {
-    if (argc < 4) {
-        fprintf(stderr, "usage: %s LaminatedFin.so GUID NUMBER_OF_EVENT_INDICATORS [cycles]\n",
+    if (argc < 5) {
+        fprintf(stderr,
+                "usage: %s LaminatedFin.so GUID NUMBER_OF_EVENT_INDICATORS NUMBER_OF_STATES [cycles]\n",
                 argv[0]);
         return 2;
     }
-    /* One event indicator per film joint; the states are theta, omega and the joint angles. */
-    size_t nz = (size_t)atoi(argv[3]), nx = nz + 2;
-    int cycles = argc > 4 ? atoi(argv[4]) : 10;
-    if (nx > 1024 || nz < 41 || (nz - 1) % 40) return 2;
+    /* One event indicator per film joint; the states are theta, omega, the joint angles and the
+       works (the modelDescription's count, read by scripts/memcheck.sh). */
+    size_t nz = (size_t)atoi(argv[3]), nx = (size_t)atoi(argv[4]);
+    int cycles = argc > 5 ? atoi(argv[5]) : 10;
+    if (nx > 1024 || nx < nz + 2 || nz < 41 || (nz - 1) % 40) return 2;
     int m = (int)(nz - 1) / 40;
     char uri[300], other_uri[300];
     atexit(cleanup);
