@@ -141,8 +141,9 @@ impl fmt::Display for SimError {
 impl std::error::Error for SimError {}
 
 /// Everything needed to restore a simulator exactly (bit for bit): see
-/// [`Simulator::snapshot`] and [`Simulator::restore`].
-#[derive(Debug, Clone, PartialEq)]
+/// [`Simulator::snapshot`] and [`Simulator::restore`]. (The default is no simulator's: a
+/// buffer for [`Simulator::snapshot_into`].)
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct Snapshot {
     /// Parameters in force.
     pub params: Params,
@@ -733,34 +734,38 @@ impl Simulator {
 
     /// Everything needed to restore this simulator exactly.
     pub fn snapshot(&self) -> Snapshot {
-        Snapshot {
-            params: self.model.params.clone(),
-            t: self.t,
-            input: self.input,
-            swim_speed: self.swim_speed,
-            h_next: self.h_next,
-            y: self.y.clone(),
-            warm: self.ws.film_rates().to_vec(),
-            history: self.history.clone(),
-            stats: self.stats,
-            closure_max: self.closure_max,
-        }
+        let mut s = Snapshot::default();
+        self.snapshot_into(&mut s);
+        s
     }
 
     /// [`Simulator::snapshot`] into `s`, reusing its vectors (no allocation once they are of
     /// this simulator's sizes).
     pub fn snapshot_into(&self, s: &mut Snapshot) {
-        s.params.clone_from(&self.model.params);
-        (s.t, s.input, s.swim_speed, s.h_next) = (self.t, self.input, self.swim_speed, self.h_next);
-        s.y.clone_from(&self.y);
-        s.warm.clear();
-        s.warm.extend_from_slice(self.ws.film_rates());
-        s.history.times = self.history.times;
-        for (to, from) in s.history.rates.iter_mut().zip(&self.history.rates) {
+        // Every field by name, so that a field added to the snapshot must be taken here.
+        let Snapshot {
+            params,
+            t,
+            input,
+            swim_speed,
+            h_next,
+            y,
+            warm,
+            history,
+            stats,
+            closure_max,
+        } = s;
+        params.clone_from(&self.model.params);
+        (*t, *input, *swim_speed, *h_next) = (self.t, self.input, self.swim_speed, self.h_next);
+        y.clone_from(&self.y);
+        warm.clear();
+        warm.extend_from_slice(self.ws.film_rates());
+        history.times = self.history.times;
+        for (to, from) in history.rates.iter_mut().zip(&self.history.rates) {
             to.clone_from(from);
         }
-        s.stats = self.stats;
-        s.closure_max = self.closure_max;
+        *stats = self.stats;
+        *closure_max = self.closure_max;
     }
 
     /// Restores a snapshot taken from a simulator of the same refinement.

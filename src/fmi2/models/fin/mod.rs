@@ -252,7 +252,10 @@ impl FinModel {
     /// Parses the bytes of a saved state of this refinement.
     fn read_saved(&self, bytes: &[u8]) -> FmiResult<serial::FinState> {
         let s = serial::from_bytes(bytes)?;
-        let (y, warm) = (self.sim.snapshot().y.len(), self.ws.film_rates().len());
+        let (y, warm) = (
+            self.sim.state_and_energy().len(),
+            self.ws.film_rates().len(),
+        );
         let history_fits = |u: &Vec<f64>| u.is_empty() || u.len() == warm;
         if (s.snapshot.y.len(), s.snapshot.warm.len(), s.eval_warm.len()) != (y, warm, warm)
             || !s.snapshot.history.rates.iter().all(history_fits)
@@ -472,7 +475,7 @@ impl FmuModel for FinModel {
         self.ensure_sim()?;
         // The simulator stops at the failing internal step, whose state may be non-finite: keep
         // the last communication point instead, so that diagnostics never read NaN.
-        let mut before = self.before.take().unwrap_or_else(|| self.sim.snapshot());
+        let mut before = self.before.take().unwrap_or_default();
         self.sim.snapshot_into(&mut before);
         self.sim.set_time(t);
         self.evaluated = false;
