@@ -58,11 +58,6 @@ impl Servo {
         }
     }
 
-    /// The PD torque before saturation [N m].
-    pub fn unsaturated(&self, t: f64, theta: f64, omega: f64) -> f64 {
-        self.unsaturated_command(self.reference(t), theta, omega)
-    }
-
     /// The PD torque before saturation toward a given reference angle [N m].
     pub fn unsaturated_command(&self, reference: f64, theta: f64, omega: f64) -> f64 {
         self.kp * (reference - theta) - self.kd * omega
@@ -81,7 +76,12 @@ impl Servo {
 
     /// True when the PD torque is at or beyond the limit.
     pub fn saturates(&self, t: f64, theta: f64, omega: f64) -> bool {
-        self.unsaturated(t, theta, omega).abs() >= self.tau_max
+        self.saturates_toward(self.reference(t), theta, omega)
+    }
+
+    /// True when the PD torque toward a given reference angle is at or beyond the limit.
+    pub fn saturates_toward(&self, reference: f64, theta: f64, omega: f64) -> bool {
+        self.unsaturated_command(reference, theta, omega).abs() >= self.tau_max
     }
 }
 

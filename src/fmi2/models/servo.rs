@@ -253,10 +253,7 @@ impl Equations for ServoEquations {
     /// saturates; theta_ref moves with theta_ref_in when it follows it, else with no input.
     fn directional(c: &Core, unknowns: &[&Variable], _dx: &[f64], du: &[f64], out: &mut [f64]) {
         let s = servo(c);
-        let free = s
-            .unsaturated_command(reference(c), c.inputs[0], c.inputs[1])
-            .abs()
-            < s.tau_max;
+        let free = !s.saturates_toward(reference(c), c.inputs[0], c.inputs[1]);
         let d_ref = if follows_input(c) { du[2] } else { 0.0 };
         for (o, v) in out.iter_mut().zip(unknowns) {
             *o = match v.role {
@@ -323,7 +320,7 @@ mod tests {
         m.set_integers(&[(v("reference"), 2)], false).unwrap();
         assert_eq!(m.get_real(v("theta_ref")).unwrap(), 1.2);
         assert_eq!(m.get_real(v("tau_A")).unwrap(), s.command(1.2, 1.201, 0.0));
-        assert!(s.unsaturated_command(1.2, 1.201, 0.0).abs() < s.tau_max);
+        assert!(!s.saturates_toward(1.2, 1.201, 0.0));
         let unknowns = [v("tau_A"), v("theta_ref")];
         let mut d = [9.0; 2];
         m.directional_derivative(&unknowns, &[], &[0.0, 0.0, 1.0], &mut d)
