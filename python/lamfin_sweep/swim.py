@@ -593,6 +593,12 @@ def _cycle_means(series, bounds, step, speed="hull.swim_speed"):
     return out
 
 
+def _hull_mass(hull, structure):
+    """The hull's mass [kg] among its read-back parameters: the one the .ssd's hullMass names,
+    NaN if it names none."""
+    return hull[structure.hull_mass] if structure.hull_mass is not None else math.nan
+
+
 def swim_figures(last, mass, steady, t_steady):
     """The figures of the last cycle's means (a row of _cycle_means) and the hull's mass [kg]
     (NaN: no cost of transport)."""
@@ -691,7 +697,7 @@ def simulate(system, params=None, t_end=None, step=None, tolerance=None, name="s
     cycles = _cycle_means(series, bounds, step, system.speed)
     last_cycle = {key: v[-1] for key, v in cycles.items()}
     t_steady = stop * step
-    mass = got["hull"][st.hull_mass] if st.hull_mass is not None else math.nan
+    mass = _hull_mass(got["hull"], st)
     return SwimRun(series, cycles, steady, t_steady, swim_figures(last_cycle, mass, steady, t_steady),
                    got["hull"], frequency, bounds, system.speed, mass, read)
 
@@ -762,7 +768,7 @@ def run(system, ssp_path, params=None, t_end=None, step=None, tolerance=None, st
     cycles.setdefault("drag", np.full(len(cycles["U"]), math.nan))
     figures = {key: _nan(v) for key, v in out["figures"].items()}
     hull = {key: _nan(v) for key, v in out["hull"].items()}
-    mass = hull.get(system.structure.hull_mass, math.nan) if system.structure.hull_mass else math.nan
+    mass = _hull_mass(hull, system.structure)
     return SwimRun(data, cycles, out["steady"], out["t_steady"], figures, hull, out["frequency"], out["bounds"],
                    system.speed, mass, "before")
 
@@ -863,26 +869,11 @@ class Engine:
 
     master: str
     FIGURES = FIGURES
-
-    @staticmethod
-    def inspect(ssp_file):
-        return inspect(ssp_file)
-
-    @staticmethod
-    def check_names(names, system):
-        check_names(names, system)
-
-    @staticmethod
-    def unit(name, system):
-        return unit(name, system)
-
-    @staticmethod
-    def check_case(params, t_end, step, system):
-        check_case(params, t_end, step, system)
-
-    @staticmethod
-    def failed_result(message):
-        return failed_result(message)
+    inspect = staticmethod(inspect)
+    check_names = staticmethod(check_names)
+    unit = staticmethod(unit)
+    check_case = staticmethod(check_case)
+    failed_result = staticmethod(failed_result)
 
     def run_case(self, ssp_file, params, t_end, step, name="case"):
         return run_case(ssp_file, params, t_end, step, name, self.master)
