@@ -5,7 +5,7 @@
 //! too stiff for the step says what to change.
 
 use lamfin::experiment::Experiment;
-use lamfin::model::Params;
+use lamfin::model::{Params, Powers};
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
@@ -207,8 +207,9 @@ fn csv_numbers_are_the_shortest_exact_ones() {
             n += 1;
         }
     }
-    assert_eq!(n, run.samples.len() * 16);
-    // 3001 rows of 16 numbers: 915,911 bytes with `{}` (up to 68 characters a number), 850,012
+    // t, 6 quantities, the power terms and the thrust.
+    assert_eq!(n, run.samples.len() * (8 + Powers::NAMES.len()));
+    // 3001 rows of 16 numbers (before P_wake): 915,911 bytes with `{}` (up to 68 characters a number), 850,012
     // as written (of 14 numbers, before the thrust and its power: 838,561 and 780,440); most
     // numbers are 17 significant digits either way, the tiny powers are not.
     eprintln!(

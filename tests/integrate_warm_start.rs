@@ -7,7 +7,7 @@
 //!   ([`RateHistory`]): independent of how a master sums its times, carried by snapshots, and
 //!   cheaper for the rate solver than the last solution as the warm start.
 
-use lamfin::integrate::simulator::{RateHistory, Snapshot};
+use lamfin::integrate::simulator::{RateHistory, Snapshot, N_ENERGY};
 use lamfin::integrate::{Energy, Simulator};
 use lamfin::model::{Integrator, Params};
 use lamfin::servo::Servo;
@@ -76,12 +76,12 @@ fn assert_close(a: &Simulator, b: &Simulator, what: &str) {
     }
 }
 
-fn energies(s: &Simulator) -> [f64; 8] {
+fn energies(s: &Simulator) -> [f64; N_ENERGY] {
     s.energy().terms()
 }
 
 /// The integrated powers, in the energy account's order.
-fn powers(s: &mut Simulator) -> [f64; 8] {
+fn powers(s: &mut Simulator) -> [f64; N_ENERGY] {
     Energy::rates(&s.evaluate().unwrap().powers)
 }
 

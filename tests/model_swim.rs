@@ -409,7 +409,7 @@ fn groups(
     speeds: &[f64],
     drag: &[f64],
     hydro: [f64; 2],
-    powers: [f64; 8],
+    powers: [f64; 9],
 ) -> Vec<Vec<f64>> {
     vec![
         dy[..2].to_vec(),

@@ -41,6 +41,8 @@ pub struct Energy {
     pub stored: f64,
     /// Useful work delivered to the swimming body, the integral of U * thrust.
     pub thrust: f64,
+    /// Energy carried off by the wake, the integral of P_wake (0 at k_A = 0).
+    pub wake: f64,
 }
 
 impl Energy {
@@ -56,6 +58,7 @@ impl Energy {
             self.closure,
             self.stored,
             self.thrust,
+            self.wake,
         ]
     }
 
@@ -70,6 +73,7 @@ impl Energy {
             closure: e[5],
             stored: e[6],
             thrust: e[7],
+            wake: e[8],
         }
     }
 

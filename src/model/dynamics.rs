@@ -3,7 +3,8 @@
 //! 1. film kinematics and closure (film.rs)   2. contact geometry (contact.rs)
 //! 3. drag links (drag.rs)                    4. the consistent rate solve (rates.rs)
 //! 5. joint velocities and per-stage results  6. fluid inertia (fluid.rs)
-//! 7. the fin equation (fin.rs)               8. power flows
+//! 7. the fin equation (fin.rs), with the outer water's reactive force (reactive.rs, k_A > 0)
+//! 8. power flows
 //!
 //! Each stage's results stay in the [`Workspace`] so that they can be read as outputs.
 
@@ -12,10 +13,11 @@ use super::drag::{drag_force, drag_links, stream_offset, DragLink};
 use super::film::{
     closure_jacobian, closure_norm, closure_residual, film_kinematics, FilmLayout, Kinematics,
 };
-use super::fin::{applied_torque, fin_acceleration};
+use super::fin::{applied_torque, fin_acceleration, OuterTerms};
 use super::fluid::fluid_inertia;
 use super::params::Params;
 use super::rates::{all_finite, RateError, RateSolver, Row, RowKind};
+use super::reactive::{Motion, OuterWater, Plate};
 use super::state::State;
 use super::vec2::{add, cross, norm, rot90, scale, sub, V2};
 use std::fmt;
@@ -27,6 +29,8 @@ pub struct Model {
     pub params: Params,
     /// The film's discretisation and per-joint constants.
     pub film: FilmLayout,
+    /// The plate the outer water's reactive force acts on; None at `k_A = 0`.
+    pub plate: Option<Plate>,
 }
 
 impl Model {
@@ -34,13 +38,19 @@ impl Model {
     pub fn new(params: Params, refine: usize) -> Result<Self, super::params::ParamError> {
         params.validate()?;
         let film = FilmLayout::new(&params, refine);
-        Ok(Model { params, film })
+        let plate = Plate::new(&params);
+        Ok(Model {
+            params,
+            film,
+            plate,
+        })
     }
 
     /// Replaces the parameters, keeping the refinement (call after changing a tunable one).
     pub fn set_params(&mut self, params: Params) -> Result<(), super::params::ParamError> {
         params.validate()?;
         self.film = FilmLayout::new(&params, self.film.refine);
+        self.plate = Plate::new(&params);
         self.params = params;
         Ok(())
     }
@@ -82,9 +92,9 @@ impl From<f64> for Inputs {
 }
 
 /// Power flows at one instant [W]. With `stored_rate` the rate of change of fin kinetic +
-/// film elastic + contact elastic energy, they balance exactly (up to the rate solve's
-/// tolerance): `actuator + inertia_change + closure = stored_rate + joint_damping +
-/// contact_damping + drag + thrust`.
+/// film elastic + contact elastic energy (+ the outer water's kinetic energy E_A), they
+/// balance exactly (up to the rate solve's tolerance): `actuator + inertia_change + closure =
+/// stored_rate + joint_damping + contact_damping + drag + thrust + wake`.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Powers {
     /// Actuator power tau_applied * omega.
@@ -103,16 +113,22 @@ pub struct Powers {
     pub inertia_change: f64,
     /// Work rate of the Baumgarte closure correction, lambda . (-beta g) (vanishes with g).
     pub closure: f64,
-    /// d/dt of stored energy (fin kinetic + film elastic + contact elastic).
+    /// d/dt of stored energy (fin kinetic + film elastic + contact elastic, + the outer
+    /// water's kinetic energy E_A with the reactive force, its rate at the stream of the
+    /// instant).
     pub stored_rate: f64,
     /// Useful power delivered to the swimming body, U * thrust (zero at U = 0): the rest of
-    /// the film's power into the water once the drag's dissipation is taken out.
+    /// the film's power into the water once the drag's dissipation is taken out, and the
+    /// reactive thrust's share of the fin's power into the outer water.
     pub thrust: f64,
+    /// Energy flux into the wake, P_wake = 1/2 m U sin(theta) w_r^2 (0 without the reactive
+    /// force, k_A = 0).
+    pub wake: f64,
 }
 
 impl Powers {
     /// Names of the terms, in the order of [`Powers::terms`].
-    pub const NAMES: [&'static str; 8] = [
+    pub const NAMES: [&'static str; 9] = [
         "actuator",
         "joint_damping",
         "contact_damping",
@@ -121,10 +137,11 @@ impl Powers {
         "closure",
         "stored_rate",
         "thrust",
+        "wake",
     ];
 
     /// The terms in a fixed order (see [`Powers::NAMES`]) [W].
-    pub fn terms(&self) -> [f64; 8] {
+    pub fn terms(&self) -> [f64; 9] {
         [
             self.actuator,
             self.joint_damping,
@@ -134,6 +151,7 @@ impl Powers {
             self.closure,
             self.stored_rate,
             self.thrust,
+            self.wake,
         ]
     }
 }
@@ -151,6 +169,10 @@ pub struct FinResult {
     pub inertia_fluid: f64,
     /// dI_F/dt [kg m^2/s].
     pub inertia_fluid_rate: f64,
+    /// The outer water's added inertia I_A (0 at k_A = 0) [kg m^2].
+    pub inertia_outer: f64,
+    /// The stream's reactive torque tau_R (0 at k_A = 0) [N m].
+    pub tau_reactive: f64,
     /// Angular acceleration [rad/s^2].
     pub alpha: f64,
 }
@@ -160,7 +182,9 @@ pub struct FinResult {
 /// The film is massless, so each chain's base carries everything applied to the chain: its
 /// contact and drag forces and the closure reaction at the cut. The fin has no translational
 /// inertia in the model, so its pivot carries the contact force on the fin. Together they sum
-/// to `hydro`, the water's force on the film: everything else is internal.
+/// to `hydro`, the water's force on the film: everything else is internal. The outer water's
+/// reactive force `reactive` (k_A > 0) acts on the plate of fin and bag together; where on the
+/// body it is carried is not modelled, so it is a load of its own.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Loads {
     /// Hydrodynamic force of the water on the film, summed over the links.
@@ -171,12 +195,26 @@ pub struct Loads {
     pub base_right: V2,
     /// Force of the film on the body at the left base joint L1.
     pub base_left: V2,
+    /// Reactive force of the outer water on the plate (zero at k_A = 0).
+    pub reactive: V2,
 }
 
 impl Loads {
-    /// Thrust on the body along its swimming direction -y, `-hydro_y` [N].
+    /// Thrust on the body along its swimming direction -y, `-hydro_y - reactive_y` [N].
     pub fn thrust(&self) -> f64 {
+        // `- reactive_y` rather than `-(hydro_y + reactive_y)`: a zero reactive part keeps
+        // every bit of the drag's thrust, -0.0 included.
+        self.thrust_drag() - self.reactive[1]
+    }
+
+    /// The drag's part of the thrust, `-hydro_y` [N].
+    pub fn thrust_drag(&self) -> f64 {
         -self.hydro[1]
+    }
+
+    /// The reactive part of the thrust, `-reactive_y` [N].
+    pub fn thrust_reactive(&self) -> f64 {
+        -self.reactive[1]
     }
 }
 
@@ -217,6 +255,8 @@ pub struct Workspace {
     pub drag_force: Vec<f64>,
     /// Stage 6-7: fin results.
     pub fin: FinResult,
+    /// Stage 7: the outer water (zero at k_A = 0).
+    pub outer: OuterWater,
     /// Stage 7: forces on the body.
     pub loads: Loads,
     /// Stage 8: power flows.
@@ -244,6 +284,7 @@ impl Workspace {
             link_speed: vec![0.0; f.links()],
             drag_force: vec![0.0; f.links()],
             fin: FinResult::default(),
+            outer: OuterWater::default(),
             loads: Loads::default(),
             powers: Powers::default(),
         }
@@ -526,17 +567,32 @@ fn evaluate(
     // 6. Fluid inertia.
     let (i_f, i_f_rate) = fluid_inertia(f, &ws.kin, &ws.vel, p.fluid_density, p.depth);
 
-    // 7. The fin.
+    // 7. The fin, and the outer water's reactive force once its acceleration is known.
     let tau_applied = applied_torque(tau_in, p.tau_max);
-    let alpha = fin_acceleration(p.inertia_fin, i_f, tau_applied, tau_p);
+    let outer = model.plate.map(|plate| OuterTerms {
+        inertia: plate.inertia(),
+        torque: plate.torque(theta, omega, swim_speed),
+    });
+    let alpha = fin_acceleration(p.inertia_fin, i_f, tau_applied, tau_p, outer);
+    let terms = outer.unwrap_or_default();
     ws.fin = FinResult {
         tau_applied,
         tau_p,
         contact_force: f_fin,
         inertia_fluid: i_f,
         inertia_fluid_rate: i_f_rate,
+        inertia_outer: terms.inertia,
+        tau_reactive: terms.torque,
         alpha,
     };
+    ws.outer = model.plate.map_or_else(OuterWater::default, |plate| {
+        plate.outer_water(&Motion {
+            theta,
+            omega,
+            alpha,
+            swim_speed,
+        })
+    });
 
     // Forces on the body: each chain's base carries the chain's external forces and the
     // closure reaction at the cut (lambda = -mu: on the right chain's end, its opposite on Ln).
@@ -570,6 +626,7 @@ fn evaluate(
         pivot: f_fin,
         base_right: [on_chain[0][0] + lambda[0], on_chain[0][1] + lambda[1]],
         base_left: [on_chain[1][0] - lambda[0], on_chain[1][1] - lambda[1]],
+        reactive: ws.outer.force,
     };
     let thrust = ws.loads.thrust();
 
@@ -582,6 +639,14 @@ fn evaluate(
         u_sq += v * v;
     }
     let mu = solver.mu;
+    let mut stored_rate = (p.inertia_fin + i_f) * omega * alpha
+        + 0.5 * i_f_rate * omega * omega
+        + elastic_rate
+        + contact_stored_rate;
+    if model.plate.is_some() {
+        // The fin's kinetic energy above is without I_A: the outer water's is E_A.
+        stored_rate += ws.outer.energy_rate;
+    }
     ws.powers = Powers {
         actuator: tau_applied * omega,
         joint_damping: f.b * u_sq,
@@ -590,13 +655,12 @@ fn evaluate(
         inertia_change: 0.5 * i_f_rate * omega * omega,
         // Physical reaction lambda = -mu; its power is lambda . G u = -mu . rhs.
         closure: -(mu[0] * solver.rhs[0] + mu[1] * solver.rhs[1] + mu[2] * solver.rhs[2]),
-        stored_rate: (p.inertia_fin + i_f) * omega * alpha
-            + 0.5 * i_f_rate * omega * omega
-            + elastic_rate
-            + contact_stored_rate,
+        stored_rate,
         // The film's power into the water, -sum f_D . v_mid, less the drag's dissipation
-        // sum f_D v_perp: the stream's share, U sum c v_perp^2 n_out,y = U thrust.
+        // sum f_D v_perp: the stream's share, U sum c v_perp^2 n_out,y = U thrust_drag; and
+        // of the fin's power into the outer water, U thrust_reactive.
         thrust: swim_speed * thrust,
+        wake: ws.outer.wake,
     };
 
     dy[0] = omega;
@@ -606,7 +670,8 @@ fn evaluate(
 }
 
 /// Stored energy at the state of the last evaluation [J]: fin kinetic (with I_F),
-/// film elastic `sum -2 k ln cos(Dtheta/2)` and contact elastic `sum 1/2 K_p D^2`.
+/// film elastic `sum -2 k ln cos(Dtheta/2)`, contact elastic `sum 1/2 K_p D^2`, and with the
+/// reactive force the outer water's kinetic energy E_A (at the evaluation's stream).
 pub fn stored_energy(model: &Model, y: &[f64], ws: &Workspace) -> f64 {
     let f = &model.film;
     let st = State::view(y);
@@ -625,7 +690,11 @@ pub fn stored_energy(model: &Model, y: &[f64], ws: &Workspace) -> f64 {
         .filter(|c| c.depth > 0.0)
         .map(|c| 0.5 * f.kp * c.depth * c.depth)
         .sum();
-    kinetic + elastic + contact
+    let stored = kinetic + elastic + contact;
+    match model.plate {
+        Some(_) => stored + ws.outer.energy,
+        None => stored,
+    }
 }
 
 #[cfg(test)]

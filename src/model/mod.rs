@@ -10,6 +10,7 @@ pub mod fin;
 pub mod fluid;
 pub mod params;
 pub mod rates;
+pub mod reactive;
 pub mod state;
 pub mod tangent;
 pub mod vec2;

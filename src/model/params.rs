@@ -437,6 +437,10 @@ params! {
     ), Tunable;
     /// Absolute tolerance of the adaptive integrator (on angles and rates) [1].
     atol ["1"] = 1e-9, |_| POSITIVE, Tunable;
+    /// Added-mass factor of the outer water's reactive force, k_A: Lighthill's elongated-body theory on the plate from the pivot to the bag's apex (0: off, the chapter's model; 1: strip theory; below 1: a 3-D correction) [1].
+    added_mass_factor as "k_A" ["1"] = 0.0, |_| Range::non_negative(
+        "the outer water's added mass cannot be negative"
+    ), Tunable;
 }
 
 /// A unit after a number (` m`), nothing for a dimensionless one (`1`, or none).

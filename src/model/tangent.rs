@@ -27,6 +27,7 @@ use super::film::{FilmLayout, Kinematics};
 use super::fin::applied_torque;
 use super::fluid::fluid_inertia_tangent;
 use super::rates::RowKind;
+use super::reactive::{Motion, OuterWater};
 use super::state::State;
 use super::vec2::{add, cross, dot, norm, rot90, scale, sub, V2};
 
@@ -61,6 +62,8 @@ pub struct Tangent {
     pub drag_force: Vec<f64>,
     /// The fin's results.
     pub fin: FinResult,
+    /// The outer water (zero at k_A = 0).
+    pub outer: OuterWater,
     /// Forces on the body.
     pub loads: Loads,
     /// Power flows.
@@ -104,6 +107,7 @@ impl Tangent {
             link_speed: vec![0.0; nl],
             drag_force: vec![0.0; nl],
             fin: FinResult::default(),
+            outer: OuterWater::default(),
             loads: Loads::default(),
             powers: Powers::default(),
             dy: vec![0.0; model.state_len()],
@@ -474,7 +478,8 @@ fn tangent_at(
         p.depth,
     );
 
-    // 7. The fin: alpha = (tau_applied + tau_p) / (I_R + I_F).
+    // 7. The fin: alpha = (tau_applied + tau_p) / (I_R + I_F), or with the outer water
+    // (tau_applied + tau_p + tau_R) / (I_R + I_F + I_A), I_A a constant.
     let fin = &ws.fin;
     let tau_applied = applied_torque(tau_in, p.tau_max);
     let dtau_applied = if tau_in > -p.tau_max && tau_in < p.tau_max {
@@ -484,13 +489,40 @@ fn tangent_at(
     };
     let inertia = p.inertia_fin + fin.inertia_fluid;
     let alpha = fin.alpha;
-    let dalpha = (dtau_applied + tau_p - alpha * di_f) / inertia;
+    let theta = st.theta();
+    let x = Motion {
+        theta,
+        omega,
+        alpha,
+        swim_speed,
+    };
+    let mut dx = Motion {
+        theta: theta_dir,
+        omega: omega_dir,
+        alpha: 0.0,
+        swim_speed: dswim,
+    };
+    let dtau_reactive = model
+        .plate
+        .map_or(0.0, |plate| plate.torque_tangent(&x, &dx));
+    let dalpha = match model.plate {
+        None => (dtau_applied + tau_p - alpha * di_f) / inertia,
+        Some(plate) => {
+            (dtau_applied + tau_p + dtau_reactive - alpha * di_f) / (inertia + plate.inertia())
+        }
+    };
+    dx.alpha = dalpha;
+    t.outer = model.plate.map_or_else(OuterWater::default, |plate| {
+        plate.outer_water_tangent(&x, &dx)
+    });
     t.fin = FinResult {
         tau_applied: dtau_applied,
         tau_p,
         contact_force: f_fin,
         inertia_fluid: di_f,
         inertia_fluid_rate: di_f_rate,
+        inertia_outer: 0.0,
+        tau_reactive: dtau_reactive,
         alpha: dalpha,
     };
 
@@ -523,6 +555,7 @@ fn tangent_at(
         pivot: f_fin,
         base_right: add(on_chain[0], lambda),
         base_left: sub(on_chain[1], lambda),
+        reactive: t.outer.force,
     };
     let (thrust, dthrust) = (ws.loads.thrust(), t.loads.thrust());
 
@@ -536,6 +569,15 @@ fn tangent_at(
     let rhs = solver.rhs;
     let drhs = [-beta * dg[0], -beta * dg[1], -beta * dg[2]];
     let i_f_rate = fin.inertia_fluid_rate;
+    let mut stored_rate = di_f * omega * alpha
+        + inertia * (omega_dir * alpha + omega * dalpha)
+        + 0.5 * di_f_rate * omega * omega
+        + i_f_rate * omega * omega_dir
+        + elastic_rate
+        + contact_stored_rate;
+    if model.plate.is_some() {
+        stored_rate += t.outer.energy_rate;
+    }
     t.powers = Powers {
         actuator: dtau_applied * omega + tau_applied * omega_dir,
         joint_damping: 2.0 * f.b * u.iter().zip(&t.u).map(|(a, b)| a * b).sum::<f64>(),
@@ -547,13 +589,9 @@ fn tangent_at(
         closure: -(0..3)
             .map(|i| dmu[i] * rhs[i] + mu[i] * drhs[i])
             .sum::<f64>(),
-        stored_rate: di_f * omega * alpha
-            + inertia * (omega_dir * alpha + omega * dalpha)
-            + 0.5 * di_f_rate * omega * omega
-            + i_f_rate * omega * omega_dir
-            + elastic_rate
-            + contact_stored_rate,
+        stored_rate,
         thrust: dswim * thrust + swim_speed * dthrust,
+        wake: t.outer.wake,
     };
 
     t.dy[0] = omega_dir;

@@ -630,12 +630,18 @@ fn output_tangent(t: &Tangent, f: &FilmLayout, o: Output) -> f64 {
         Output::JointX(j) => t.kin.joint(f, j)[0],
         Output::JointY(j) => t.kin.joint(f, j)[1],
         Output::Power(k) => t.powers.terms()[k],
-        Output::Thrust => -t.loads.hydro[1],
+        Output::Thrust => t.loads.thrust(),
         Output::ClosureResidual => t.closure_norm,
         Output::Load(k) => {
             let l = &t.loads;
             [l.hydro, l.pivot, l.base_right, l.base_left][k / 2][k % 2]
         }
+        Output::ThrustDrag => t.loads.thrust_drag(),
+        Output::ThrustReactive => t.loads.thrust_reactive(),
+        Output::ReactiveForce(i) => t.loads.reactive[i],
+        Output::InertiaOuter => t.fin.inertia_outer,
+        Output::TauReactive => t.fin.tau_reactive,
+        Output::EnergyOuter => t.outer.energy,
     }
 }
 
@@ -657,6 +663,12 @@ fn output_value(ws: &Workspace, f: &FilmLayout, o: Output) -> f64 {
             let l = &ws.loads;
             [l.hydro, l.pivot, l.base_right, l.base_left][k / 2][k % 2]
         }
+        Output::ThrustDrag => ws.loads.thrust_drag(),
+        Output::ThrustReactive => ws.loads.thrust_reactive(),
+        Output::ReactiveForce(i) => ws.loads.reactive[i],
+        Output::InertiaOuter => ws.fin.inertia_outer,
+        Output::TauReactive => ws.fin.tau_reactive,
+        Output::EnergyOuter => ws.outer.energy,
     }
 }
 
@@ -894,7 +906,7 @@ mod tests {
         me.set_reals(&[(v("tau_A"), 0.02)], false).unwrap();
         let mut x = vec![0.0; n];
         me.states(&mut x).unwrap();
-        assert_eq!(x[ns..], [0.0; 8]);
+        assert_eq!(x[ns..], [0.0; WORKS.len()]);
         x[ns..].copy_from_slice(&works);
         me.set_states(&x).unwrap();
         assert_eq!(me.get_real(v("W_thrust")).unwrap(), works[7]);

@@ -45,10 +45,22 @@ pub enum Output {
     ClosureResidual,
     /// Load term k of [`LOADS`]: a force on the body [N].
     Load(usize),
+    /// The drag's part of the thrust, `-F_hydro_y` [N].
+    ThrustDrag,
+    /// The reactive part of the thrust, `-F_reactive_y` [N].
+    ThrustReactive,
+    /// The outer water's reactive force on the plate, component 0 (x) or 1 (y) [N].
+    ReactiveForce(usize),
+    /// The outer water's added inertia I_A [kg m^2].
+    InertiaOuter,
+    /// The stream's reactive torque on the fin tau_R [N m].
+    TauReactive,
+    /// The outer water's kinetic energy E_A [J].
+    EnergyOuter,
 }
 
 /// The power terms of the physics library, in the order of [`Output::Power`]: (name, meaning).
-pub const POWERS: [(&str, &str); 8] = [
+pub const POWERS: [(&str, &str); 9] = [
     ("P_actuator", "Actuator power tau_applied * omega"),
     ("P_joint_damping", "Power dissipated by film joint damping"),
     ("P_contact_damping", "Power dissipated by contact damping"),
@@ -66,13 +78,25 @@ pub const POWERS: [(&str, &str); 8] = [
     ),
     (
         "P_stored_rate",
-        "Rate of change of stored energy (kinetic + elastic)",
+        "Rate of change of stored energy (kinetic + elastic, + the outer water's kinetic energy E_A)",
     ),
     (
         "P_thrust",
         "Useful power delivered to the swimming body, swim_speed * thrust",
     ),
+    (
+        "P_wake",
+        "Energy flux into the wake at the tail, 1/2 m swim_speed sin(theta) w_r^2 (0 at k_A = 0)",
+    ),
 ];
+
+/// The power terms (and works) of the first release, pushed before the later ones and before
+/// the works: a term added since is pushed after everything else, so that the value references
+/// of the variables that were there do not move.
+const FIRST_POWERS: usize = 8;
+
+/// The physics parameters added after the first release: pushed last, for the same reason.
+const LATER_PARAMS: [&str; 1] = ["added_mass_factor"];
 
 // One name for each term of the physics library's power account, in its order.
 const _: () = assert!(POWERS.len() == crate::model::Powers::NAMES.len());
@@ -82,7 +106,7 @@ const _: () = assert!(POWERS.len() == crate::model::Powers::NAMES.len());
 /// with each internal step's own stages; the importer's integrator in Model Exchange), so a
 /// mean power over any window is the difference of two readings divided by its length,
 /// whenever a master reads them.
-pub const WORKS: [(&str, &str); 8] = [
+pub const WORKS: [(&str, &str); 9] = [
     (
         "W_actuator",
         "Actuator work since the start, the integral of P_actuator; a state",
@@ -109,11 +133,15 @@ pub const WORKS: [(&str, &str); 8] = [
     ),
     (
         "W_stored",
-        "Stored energy gained since the start (fin kinetic + film and contact elastic), the integral of P_stored_rate; a state",
+        "Stored energy gained since the start (fin kinetic + film and contact elastic + the outer water's kinetic), the integral of P_stored_rate; a state",
     ),
     (
         "W_thrust",
         "Useful work delivered to the swimming body since the start, the integral of P_thrust = swim_speed * thrust; a state",
+    ),
+    (
+        "W_wake",
+        "Energy carried off by the wake since the start, the integral of P_wake; a state",
     ),
 ];
 
@@ -121,12 +149,14 @@ const _: () = assert!(WORKS.len() == POWERS.len());
 
 /// What power term k of [`POWERS`] (and so the derivative of work k) depends on, among the
 /// `ns` plant states and the inputs (0 the torque, 1 the swimming speed): the actuator's power
-/// on the rate and the torque; the stored energy's rate on everything; the rest, which move
-/// with the film's rates, on every state and the stream.
+/// on the rate and the torque; the stored energy's rate and the useful power (whose reactive
+/// thrust has the fin's acceleration) on everything; the wake's flux on the fin's angle, rate
+/// and the stream; the rest, which move with the film's rates, on every state and the stream.
 fn power_deps(k: usize, ns: usize) -> (std::ops::Range<usize>, &'static [usize]) {
     match k {
         0 => (1..2, &[0]),
-        6 => (0..ns, &[0, 1]),
+        6 | 7 => (0..ns, &[0, 1]),
+        8 => (0..2, &[1]),
         _ => (0..ns, &[1]),
     }
 }
@@ -183,13 +213,10 @@ pub const INTEGRATOR_ITEMS: [(&str, &str); 3] = [
     ),
 ];
 
-/// The FMI name of a physics field: `ei` is `EI`, `dt` is `dt_internal`, the rest as is.
+/// The FMI name of a physics field: its key in the parameter table (`ei` is `EI`, `dt` is
+/// `dt_internal`, `added_mass_factor` is `k_A`, the rest as is).
 pub fn param_fmi_name(field: &str) -> &str {
-    match field {
-        "ei" => "EI",
-        "dt" => "dt_internal",
-        other => other,
-    }
+    crate::model::params::param_info(field).map_or(field, |info| info.key)
 }
 
 /// The display unit of a physics field, if it has one.
@@ -243,7 +270,7 @@ impl FinTable {
         let mut t = Table::new(ModelInfo {
             identifier: MODEL_IDENTIFIER,
             description: format!(
-                "Laminated fin robot: a rigid fin on a motor joint inside a closed loop of {} massless film links (refinement m = {refine}), penalty contact, one-sided drag, enclosed-fluid inertia",
+                "Laminated fin robot: a rigid fin on a motor joint inside a closed loop of {} massless film links (refinement m = {refine}), penalty contact, one-sided drag, enclosed-fluid inertia and (k_A > 0) the outer water's reactive force",
                 2 * n
             ),
             variant: refine,
@@ -255,8 +282,11 @@ impl FinTable {
         });
         t.event_indicators = joints;
         let defaults = Params::default();
+        let later = |info: &ParamInfo| LATER_PARAMS.contains(&info.name);
         for (i, info) in REAL_PARAMS.iter().enumerate() {
-            push_param(&mut t, i, info, (info.get)(&defaults));
+            if !later(info) {
+                push_param(&mut t, i, info, (info.get)(&defaults));
+            }
         }
         t.push(
             "integrator",
@@ -317,6 +347,12 @@ impl FinTable {
                     (2 + first..2 + j, &[])
                 }
                 Output::Power(k) => power_deps(k, ns),
+                Output::InertiaOuter => (0..0, &[]),
+                Output::TauReactive | Output::EnergyOuter => (0..2, &[1]),
+                // With the fin's acceleration.
+                Output::Thrust | Output::ThrustReactive | Output::ReactiveForce(_) => {
+                    (all.clone(), &[0, 1])
+                }
                 _ => (all.clone(), &[1]),
             };
             t.depends(vr, Deps::on(states, inputs));
@@ -384,7 +420,7 @@ impl FinTable {
                 "m",
             );
         }
-        for (k, (name, desc)) in POWERS.iter().enumerate() {
+        for (k, (name, desc)) in POWERS[..FIRST_POWERS].iter().enumerate() {
             o(&mut t, name, desc, Output::Power(k), "W");
         }
         o(
@@ -400,7 +436,7 @@ impl FinTable {
         o(
             &mut t,
             "thrust",
-            "Thrust on the body along its swimming direction (-y): -F_hydro_y",
+            "Thrust on the body along its swimming direction (-y): thrust_drag + thrust_reactive",
             Output::Thrust,
             "N",
         );
@@ -438,7 +474,7 @@ impl FinTable {
         }
         // The works: one state per power term, its derivative that power. They come last, so
         // that the value references of everything before them are those of the tables without.
-        for (k, (name, desc)) in WORKS.iter().enumerate() {
+        for (k, (name, desc)) in WORKS[..FIRST_POWERS].iter().enumerate() {
             t.push(
                 name,
                 desc.to_string(),
@@ -449,8 +485,8 @@ impl FinTable {
                 None,
             );
         }
-        for (k, (power, _)) in POWERS.iter().enumerate() {
-            let work = WORKS[k].0;
+        let der_work = |t: &mut Table, k: usize| {
+            let (work, power) = (WORKS[k].0, POWERS[k].0);
             let vr = t.push_real(
                 &format!("der({work})"),
                 &format!("Time derivative of {work}: {power}"),
@@ -461,6 +497,84 @@ impl FinTable {
             );
             let (states, inputs) = power_deps(k, ns);
             t.depends(vr, Deps::on(states, inputs));
+        };
+        for k in 0..FIRST_POWERS {
+            der_work(&mut t, k);
+        }
+        // Added since the first release: the outer water's reactive force (k_A), its parts
+        // of the thrust and of the energy account, and the tail's position.
+        for (i, info) in REAL_PARAMS.iter().enumerate() {
+            if later(info) {
+                push_param(&mut t, i, info, (info.get)(&defaults));
+            }
+        }
+        o(
+            &mut t,
+            "thrust_drag",
+            "The drag's part of the thrust: -F_hydro_y",
+            Output::ThrustDrag,
+            "N",
+        );
+        o(
+            &mut t,
+            "thrust_reactive",
+            "The outer water's reactive part of the thrust: -F_reactive_y (0 at k_A = 0)",
+            Output::ThrustReactive,
+            "N",
+        );
+        for (i, axis) in ["x", "y"].into_iter().enumerate() {
+            o(
+                &mut t,
+                &format!("F_reactive_{axis}"),
+                &format!("Reactive force of the outer water on the fin and bag (the plate from the pivot to the apex), {axis} component (0 at k_A = 0)"),
+                Output::ReactiveForce(i),
+                "N",
+            );
+        }
+        o(
+            &mut t,
+            "I_A",
+            "Added inertia of the outer water about the pivot, k_A pi rho_w d^2 r^3 / 12, carried by the fin (0 at k_A = 0)",
+            Output::InertiaOuter,
+            "kg.m2",
+        );
+        o(
+            &mut t,
+            "tau_R",
+            "The stream's reactive torque on the fin, -m swim_speed r^2 sin(theta) omega (0 at k_A = 0)",
+            Output::TauReactive,
+            "N.m",
+        );
+        o(
+            &mut t,
+            "E_A",
+            "Kinetic energy of the outer water moved by the plate (0 at k_A = 0)",
+            Output::EnergyOuter,
+            "J",
+        );
+        for (k, (name, desc)) in POWERS.iter().enumerate().skip(FIRST_POWERS) {
+            o(&mut t, name, desc, Output::Power(k), "W");
+        }
+        o(
+            &mut t,
+            "x_tail",
+            &format!("x of the bag's tail, the apex joint {} (its excursion peak to peak sets the Strouhal number)", joint_label(n, n)),
+            Output::JointX(n),
+            "m",
+        );
+        for (k, (name, desc)) in WORKS.iter().enumerate().skip(FIRST_POWERS) {
+            t.push(
+                name,
+                desc.to_string(),
+                Role::State(ns + k),
+                Type::Real,
+                OUTPUT,
+                ("J", None),
+                None,
+            );
+        }
+        for k in FIRST_POWERS..POWERS.len() {
+            der_work(&mut t, k);
         }
         FinTable {
             table: t,
