@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="LaminatedFin" guid="{0618c737-82d6-0001-4992-07474a593d06}" description="Laminated fin robot: a rigid fin on a motor joint inside a closed loop of 40 massless film links (refinement m = 1), penalty contact, one-sided drag, enclosed-fluid inertia" author="lamfin" version="0.1.0" generationTool="lamfin fmu-build" variableNamingConvention="structured" numberOfEventIndicators="41">
+<fmiModelDescription fmiVersion="2.0" modelName="LaminatedFin" guid="{f5703406-5e83-0001-b6a0-57cbd2abf51d}" description="Laminated fin robot: a rigid fin on a motor joint inside a closed loop of 40 massless film links (refinement m = 1), penalty contact, one-sided drag, enclosed-fluid inertia and (k_A &gt; 0) the outer water's reactive force" author="lamfin" version="0.1.0" generationTool="lamfin fmu-build" variableNamingConvention="structured" numberOfEventIndicators="41">
   <ModelExchange modelIdentifier="LaminatedFin" needsExecutionTool="false" completedIntegratorStepNotNeeded="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="LaminatedFin" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
@@ -702,7 +702,7 @@
       <Real unit="W"/>
     </ScalarVariable>
     <!-- index 165 -->
-    <ScalarVariable name="P_stored_rate" valueReference="164" description="Rate of change of stored energy (kinetic + elastic)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="P_stored_rate" valueReference="164" description="Rate of change of stored energy (kinetic + elastic, + the outer water's kinetic energy E_A)" causality="output" variability="continuous" initial="calculated">
       <Real unit="W"/>
     </ScalarVariable>
     <!-- index 166 -->
@@ -746,7 +746,7 @@
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 176 -->
-    <ScalarVariable name="thrust" valueReference="175" description="Thrust on the body along its swimming direction (-y): -F_hydro_y" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="thrust" valueReference="175" description="Thrust on the body along its swimming direction (-y): thrust_drag + thrust_reactive" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 177 -->
@@ -1110,7 +1110,7 @@
       <Real unit="J"/>
     </ScalarVariable>
     <!-- index 267 -->
-    <ScalarVariable name="W_stored" valueReference="266" description="Stored energy gained since the start (fin kinetic + film and contact elastic), the integral of P_stored_rate; a state" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="W_stored" valueReference="266" description="Stored energy gained since the start (fin kinetic + film and contact elastic + the outer water's kinetic), the integral of P_stored_rate; a state" causality="output" variability="continuous" initial="calculated">
       <Real unit="J"/>
     </ScalarVariable>
     <!-- index 268 -->
@@ -1148,6 +1148,54 @@
     <!-- index 276 -->
     <ScalarVariable name="der(W_thrust)" valueReference="275" description="Time derivative of W_thrust: P_thrust" causality="local" variability="continuous" initial="calculated">
       <Real unit="W" derivative="268"/>
+    </ScalarVariable>
+    <!-- index 277 -->
+    <ScalarVariable name="k_A" valueReference="276" description="Added-mass factor of the outer water's reactive force, k_A: Lighthill's elongated-body theory on the plate from the pivot to the bag's apex (0: off, the chapter's model; 1: strip theory; below 1: a 3-D correction)" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="1" min="0" start="0"/>
+    </ScalarVariable>
+    <!-- index 278 -->
+    <ScalarVariable name="thrust_drag" valueReference="277" description="The drag's part of the thrust: -F_hydro_y" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 279 -->
+    <ScalarVariable name="thrust_reactive" valueReference="278" description="The outer water's reactive part of the thrust: -F_reactive_y (0 at k_A = 0)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 280 -->
+    <ScalarVariable name="F_reactive_x" valueReference="279" description="Reactive force of the outer water on the fin and bag (the plate from the pivot to the apex), x component (0 at k_A = 0)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 281 -->
+    <ScalarVariable name="F_reactive_y" valueReference="280" description="Reactive force of the outer water on the fin and bag (the plate from the pivot to the apex), y component (0 at k_A = 0)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 282 -->
+    <ScalarVariable name="I_A" valueReference="281" description="Added inertia of the outer water about the pivot, k_A pi rho_w d^2 r^3 / 12, carried by the fin (0 at k_A = 0)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="kg.m2"/>
+    </ScalarVariable>
+    <!-- index 283 -->
+    <ScalarVariable name="tau_R" valueReference="282" description="The stream's reactive torque on the fin, -m swim_speed r^2 sin(theta) omega (0 at k_A = 0)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 284 -->
+    <ScalarVariable name="E_A" valueReference="283" description="Kinetic energy of the outer water moved by the plate (0 at k_A = 0)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="J"/>
+    </ScalarVariable>
+    <!-- index 285 -->
+    <ScalarVariable name="P_wake" valueReference="284" description="Energy flux into the wake at the tail, 1/2 m swim_speed sin(theta) w_r^2 (0 at k_A = 0)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="W"/>
+    </ScalarVariable>
+    <!-- index 286 -->
+    <ScalarVariable name="x_tail" valueReference="285" description="x of the bag's tail, the apex joint R21 (its excursion peak to peak sets the Strouhal number)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 287 -->
+    <ScalarVariable name="W_wake" valueReference="286" description="Energy carried off by the wake since the start, the integral of P_wake; a state" causality="output" variability="continuous" initial="calculated">
+      <Real unit="J"/>
+    </ScalarVariable>
+    <!-- index 288 -->
+    <ScalarVariable name="der(W_wake)" valueReference="287" description="Time derivative of W_wake: P_wake" causality="local" variability="continuous" initial="calculated">
+      <Real unit="W" derivative="287"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
@@ -1289,7 +1337,7 @@
       <Unknown index="163" dependencies="28 29 30 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214 215 216 217"/>
       <Unknown index="164" dependencies="28 29 30 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214 215 216 217"/>
       <Unknown index="165" dependencies="27 28 29 30 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214 215 216 217"/>
-      <Unknown index="166" dependencies="28 29 30 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214 215 216 217"/>
+      <Unknown index="166" dependencies="27 28 29 30 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214 215 216 217"/>
       <Unknown index="167" dependencies="177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214 215 216 217"/>
       <Unknown index="168" dependencies="28 29 30 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214 215 216 217"/>
       <Unknown index="169" dependencies="28 29 30 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214 215 216 217"/>
@@ -1299,7 +1347,7 @@
       <Unknown index="173" dependencies="28 29 30 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214 215 216 217"/>
       <Unknown index="174" dependencies="28 29 30 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214 215 216 217"/>
       <Unknown index="175" dependencies="28 29 30 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214 215 216 217"/>
-      <Unknown index="176" dependencies="28 29 30 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214 215 216 217"/>
+      <Unknown index="176" dependencies="27 28 29 30 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214 215 216 217"/>
       <Unknown index="261" dependencies="261"/>
       <Unknown index="262" dependencies="262"/>
       <Unknown index="263" dependencies="263"/>
@@ -1308,6 +1356,16 @@
       <Unknown index="266" dependencies="266"/>
       <Unknown index="267" dependencies="267"/>
       <Unknown index="268" dependencies="268"/>
+      <Unknown index="278" dependencies="28 29 30 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214 215 216 217"/>
+      <Unknown index="279" dependencies="27 28 29 30 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214 215 216 217"/>
+      <Unknown index="280" dependencies="27 28 29 30 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214 215 216 217"/>
+      <Unknown index="281" dependencies="27 28 29 30 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214 215 216 217"/>
+      <Unknown index="282" dependencies=""/>
+      <Unknown index="283" dependencies="28 29 30"/>
+      <Unknown index="284" dependencies="28 29 30"/>
+      <Unknown index="285" dependencies="28 29 30"/>
+      <Unknown index="286" dependencies="177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196"/>
+      <Unknown index="287" dependencies="287"/>
     </Outputs>
     <Derivatives>
       <Unknown index="218" dependencies="30"/>
@@ -1360,7 +1418,8 @@
       <Unknown index="273" dependencies="28 29 30 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214 215 216 217"/>
       <Unknown index="274" dependencies="28 29 30 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214 215 216 217"/>
       <Unknown index="275" dependencies="27 28 29 30 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214 215 216 217"/>
-      <Unknown index="276" dependencies="28 29 30 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214 215 216 217"/>
+      <Unknown index="276" dependencies="27 28 29 30 177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196 197 198 199 200 201 202 203 204 205 206 207 208 209 210 211 212 213 214 215 216 217"/>
+      <Unknown index="288" dependencies="28 29 30"/>
     </Derivatives>
     <InitialUnknowns>
       <Unknown index="29"/>
@@ -1611,6 +1670,17 @@
       <Unknown index="274"/>
       <Unknown index="275"/>
       <Unknown index="276"/>
+      <Unknown index="278"/>
+      <Unknown index="279"/>
+      <Unknown index="280"/>
+      <Unknown index="281"/>
+      <Unknown index="282"/>
+      <Unknown index="283"/>
+      <Unknown index="284"/>
+      <Unknown index="285"/>
+      <Unknown index="286"/>
+      <Unknown index="287"/>
+      <Unknown index="288"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -576,12 +576,29 @@ fn swimming_thrust_matches_the_library_and_falls_with_speed() {
 /// power; and a work read before or after the inputs change is the same (a state).
 #[test]
 fn the_works_integrate_the_powers_over_each_step() {
+    works_over_each_step(0.0, 0.05);
+}
+
+/// The same with the outer water's reactive force (k_A = 1), whose wake takes its share of the
+/// account, in still water and swimming at 0.2 m/s.
+#[test]
+fn the_works_integrate_the_powers_over_each_step_with_the_reactive_force() {
+    works_over_each_step(1.0, 0.0);
+    works_over_each_step(1.0, 0.2);
+}
+
+fn works_over_each_step(k_a: f64, u: f64) {
     use lamfin::fmi2::models::fin::table::{POWERS, WORKS};
     let servo = lamfin::servo::Servo::default();
-    let (h, u) = (1e-3, 0.05);
+    let h = 1e-3;
+    let params = Params {
+        added_mass_factor: k_a,
+        ..Params::default()
+    };
     let fmu = Inst::new(CS, false);
+    assert_eq!(fmu.set1("k_A", k_a), OK);
     fmu.init();
-    let mut sim = Simulator::new(Params::default(), 1).unwrap();
+    let mut sim = Simulator::new(params.clone(), 1).unwrap();
     sim.set_swim_speed(u);
     let (tau, speed) = (fmu.vr("tau_A"), fmu.vr("swim_speed"));
     let (theta, omega, applied) = (fmu.vr("theta"), fmu.vr("omega"), fmu.vr("tau_applied"));
@@ -621,26 +638,43 @@ fn the_works_integrate_the_powers_over_each_step() {
         "FMU works vs the library's account"
     );
     let actuator = w[0] - at_half[0];
-    assert!(actuator > 1e-4, "the actuator worked: {actuator:e} J");
+    // Either way: with the reactive force in still water, the fin's start-up transient beats
+    // against the servo for seconds (nothing but the film damps it), and over this half second
+    // the fin gives the motor more than it takes.
+    assert!(actuator.abs() > 1e-4, "the actuator worked: {actuator:e} J");
     let rel = (actuator - turned).abs() / actuator;
     println!("W_actuator over [0.5, 1] s: {actuator:e} J; sum tau_k dtheta_k: {turned:e} J (relative difference {rel:e})");
     assert!(
         rel < 1e-12,
         "W_actuator {actuator:e} vs sum tau dtheta {turned:e}"
     );
-    // In = out: actuator + inertia change + closure = stored + the dissipations + thrust.
-    let [act, joint, contact, drag, inertia, closure, stored, thrust] = w[..] else {
+    // In = out: actuator + inertia change + closure = stored + the dissipations + thrust +
+    // wake.
+    let [act, joint, contact, drag, inertia, closure, stored, thrust, wake] = w[..] else {
         panic!("{} works", w.len())
     };
-    let residual = act + inertia + closure - (stored + joint + contact + drag + thrust);
-    assert!(thrust > 0.0 && drag > 0.0 && joint > 0.0, "{w:?}");
+    let residual = act + inertia + closure - (stored + joint + contact + drag + thrust + wake);
+    println!("k_A = {k_a}, U = {u}: works {w:?}, residual {residual:e} J");
+    assert!(drag > 0.0 && joint > 0.0, "{w:?}");
+    // Useful work while swimming, none in still water; a wake with the reactive force only,
+    // and none in still water (P_wake has the factor U).
+    assert!(if u > 0.0 { thrust > 0.0 } else { thrust == 0.0 }, "{w:?}");
+    assert!(
+        if k_a > 0.0 && u > 0.0 {
+            wake > 0.0
+        } else {
+            wake == 0.0
+        },
+        "{w:?}"
+    );
     assert!(
         residual.abs() < 1e-6 * act,
         "account residual {residual:e} J of {act:e} J"
     );
     // The stored energy gained is the change of the stored energy, to the integrator's accuracy
     // through the contacts' kinks (tests/model_energy.rs's bound at 1 ms: 1e-3 of the work).
-    let mut start = Simulator::new(Params::default(), 1).unwrap();
+    let mut start = Simulator::new(params, 1).unwrap();
+    start.set_swim_speed(u);
     let ws0 = start.evaluate().unwrap().clone();
     let e0 = lamfin::model::stored_energy(start.model(), start.state(), &ws0);
     let ws = sim.evaluate().unwrap().clone();

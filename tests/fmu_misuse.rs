@@ -438,6 +438,12 @@ fn non_finite_and_out_of_range_values_are_refused_with_the_reason() {
         ("theta_start", -0.1, "must be in [0, 3.14159"),
         ("fin_length", 0.2, "must be in (0, 0.0979"),
         ("fin_length", 1.0, "inside the bag"),
+        (
+            "k_A",
+            -0.5,
+            "must not be negative: the outer water's added mass",
+        ),
+        ("k_A", f64::INFINITY, "must be finite"),
     ] {
         refused(&i, i.set1(name, v), &["fmi2SetReal", name, why]);
         assert_eq!(i.reset(), OK);

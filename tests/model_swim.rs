@@ -410,8 +410,10 @@ fn groups(
     drag: &[f64],
     hydro: [f64; 2],
     powers: [f64; 9],
+    outer: Vec<f64>,
 ) -> Vec<Vec<f64>> {
     vec![
+        outer,
         dy[..2].to_vec(),
         dy[2..].to_vec(),
         speeds.to_vec(),
@@ -452,7 +454,21 @@ fn piece(m: &Model, y: &[f64], tau: f64, ws: &Workspace) -> Vec<u8> {
 /// the mixed direction's tangent is the sum of its parts.
 #[test]
 fn the_tangent_along_the_swim_speed_matches_differences() {
-    let (m, mut states) = servo_states(Params::default(), 1, 1.0, 100);
+    tangent_along_the_swim_speed(Params::default());
+}
+
+/// The same with the outer water's reactive force (k_A = 1), whose torque, force and energy
+/// move with U and with the fin's acceleration.
+#[test]
+fn the_tangent_along_the_swim_speed_matches_differences_with_the_reactive_force() {
+    tangent_along_the_swim_speed(Params {
+        added_mass_factor: 1.0,
+        ..Params::default()
+    });
+}
+
+fn tangent_along_the_swim_speed(params: Params) {
+    let (m, mut states) = servo_states(params, 1, 1.0, 100);
     states.remove(0);
     let eval = |y: &[f64], inputs: Inputs| {
         let mut ws = Workspace::new(&m);
@@ -467,6 +483,12 @@ fn the_tangent_along_the_swim_speed_matches_differences() {
             &ws.drag_force,
             ws.loads.hydro,
             ws.powers.terms(),
+            vec![
+                ws.loads.reactive[0],
+                ws.loads.reactive[1],
+                ws.fin.tau_reactive,
+                ws.outer.energy,
+            ],
         )
     };
     let of_t = |t: &Tangent| {
@@ -476,11 +498,17 @@ fn the_tangent_along_the_swim_speed_matches_differences() {
             &t.drag_force,
             t.loads.hydro,
             t.powers.terms(),
+            vec![
+                t.loads.reactive[0],
+                t.loads.reactive[1],
+                t.fin.tau_reactive,
+                t.outer.energy,
+            ],
         )
     };
     let mut t = Tangent::new(&m);
     let (mut worst, mut checked) = (0.0f64, [0, 0]);
-    for u0 in [0.0, 0.05] {
+    for u0 in [0.0, 0.05, 0.2] {
         for (y, tau) in &states {
             let (mut ws, _) = eval(y, Inputs::new(*tau, u0));
             let base = piece(&m, y, *tau, &ws);
@@ -488,9 +516,16 @@ fn the_tangent_along_the_swim_speed_matches_differences() {
                 .map(|i| ((i * 3 % 5) as f64 - 2.0) * 0.1)
                 .collect();
             let zero = vec![0.0; y.len()];
+            // The torque moves too where it is not at its limit (at k_A = 1 the servo's torque is
+            // mostly there: a difference across the clamp is no derivative).
+            let dtau = if tau.abs() < m.params.tau_max {
+                0.2
+            } else {
+                0.0
+            };
             let directions = [
                 (&zero, Inputs::new(0.0, 1.0)),
-                (&mixed, Inputs::new(0.2, 0.5)),
+                (&mixed, Inputs::new(dtau, 0.5)),
             ];
             let mut exact_of = Vec::new();
             for (d, (dir, din)) in directions.iter().enumerate() {
@@ -549,7 +584,7 @@ fn the_tangent_along_the_swim_speed_matches_differences() {
                 Inputs::new(*tau, u0),
                 &mut ws,
                 &mixed,
-                Inputs::new(0.2, 0.0),
+                Inputs::new(dtau, 0.0),
                 &mut t,
             )
             .unwrap();
@@ -569,7 +604,7 @@ fn the_tangent_along_the_swim_speed_matches_differences() {
         checked[0], checked[1]
     );
     assert!(
-        checked[0] >= 12 && checked[1] >= 12,
+        checked[0] >= 18 && checked[1] >= 18,
         "{checked:?} states checked"
     );
 }

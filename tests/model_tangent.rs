@@ -82,6 +82,10 @@ macro_rules! groups {
             ("P_inertia_change", vec![p[4]]),
             ("P_closure", vec![p[5]]),
             ("P_stored_rate", vec![p[6]]),
+            ("P_wake", vec![p[8]]),
+            ("F_reactive", l.reactive.to_vec()),
+            ("tau_R", vec![w.fin.tau_reactive]),
+            ("E_A", vec![w.outer.energy]),
         ]
     }};
 }
@@ -218,6 +222,25 @@ fn tangent_matches_richardson_differences_along_the_chapter_experiment() {
         );
         assert!(worst < 1e-6, "EI {ei}: {worst:e} at {at}");
     }
+}
+
+/// With the outer water's reactive force (k_A = 1, the theory's value): the fin's
+/// acceleration carries I_A, and the reactive force and the outer water's energy move with it.
+#[test]
+fn tangent_matches_richardson_differences_with_the_reactive_force() {
+    let params = Params {
+        added_mass_factor: 1.0,
+        ..Params::default()
+    };
+    let (worst, at, checked, skipped) = check(params, 1.0, 0.1, 1e-5);
+    println!(
+        "k_A = 1: worst normwise relative error {worst:e} ({at}); {checked} pairs checked, {skipped} skipped"
+    );
+    assert!(
+        checked > 5 * skipped && checked > 200,
+        "{checked} / {skipped}"
+    );
+    assert!(worst < 1e-6, "k_A = 1: {worst:e} at {at}");
 }
 
 #[test]
