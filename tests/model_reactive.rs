@@ -17,8 +17,8 @@ fn with_k_a(k_a: f64) -> Params {
     }
 }
 
-/// `actuator + inertia_change + closure = stored_rate + joint_damping + contact_damping + drag
-/// + thrust + wake` at every control instant of 0.7 s of the servo loop (start-up, saturation,
+/// `actuator + inertia_change + closure = stored_rate + joint_damping + contact_damping +
+/// drag + thrust + wake` at every control instant of 0.7 s of the servo loop (start-up, saturation,
 /// the first strokes' contacts), and the stored energy's rate (E_A's included) is the
 /// derivative of the stored energy along the motion, at the instant's stream.
 #[test]
