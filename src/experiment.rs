@@ -70,8 +70,10 @@ pub struct Sample {
     pub inertia_fluid: f64,
     /// Largest joint contact force now [N].
     pub contact_force_max: f64,
-    /// Thrust on the body, `-F_hydro_y` [N].
+    /// Thrust on the body, `-F_hydro_y - F_reactive_y` [N].
     pub thrust: f64,
+    /// The reactive part of the thrust, `-F_reactive_y` (0 at k_A = 0) [N].
+    pub thrust_reactive: f64,
     /// Closure residual [m].
     pub closure: f64,
     /// Power flows [W].
@@ -94,6 +96,8 @@ pub struct Summary {
     /// Time mean of the thrust over the window (trapezoidal rule on the control instants;
     /// over whole cycles, the cycle mean) [N].
     pub mean_thrust: f64,
+    /// The same mean of the reactive part of the thrust (0 at k_A = 0) [N].
+    pub mean_thrust_reactive: f64,
     /// Largest joint contact force over the run [N].
     pub peak_contact_force: f64,
     /// Smallest I_F over the run [kg m^2].
@@ -235,6 +239,7 @@ impl Experiment {
                 inertia_fluid: ws.fin.inertia_fluid,
                 contact_force_max: ws.contact_force.iter().cloned().fold(0.0, f64::max),
                 thrust: ws.loads.thrust(),
+                thrust_reactive: ws.loads.thrust_reactive(),
                 closure: ws.closure_norm,
                 powers: ws.powers,
             };
@@ -293,14 +298,16 @@ pub fn summarise(
     };
     let nw = win.len().max(1) as f64;
     // Trapezoidal time mean (the samples are the control instants, equally spaced).
-    let mean_thrust = match win.as_slice() {
+    let trapezoidal = |of: fn(&Sample) -> f64| match win.as_slice() {
         [] => 0.0,
-        [only] => only.thrust,
+        [only] => of(only),
         [first, inner @ .., last] => {
-            (0.5 * (first.thrust + last.thrust) + inner.iter().map(|s| s.thrust).sum::<f64>())
+            (0.5 * (of(first) + of(last)) + inner.iter().map(|s| of(s)).sum::<f64>())
                 / (inner.len() + 1) as f64
         }
     };
+    let mean_thrust = trapezoidal(|s| s.thrust);
+    let mean_thrust_reactive = trapezoidal(|s| s.thrust_reactive);
     let mean_sq_err = win
         .iter()
         .map(|s| (s.theta_d - s.theta).powi(2))
@@ -313,6 +320,7 @@ pub fn summarise(
         rms_tracking_error_deg: mean_sq_err.sqrt().to_degrees(),
         saturation_fraction: win.iter().filter(|s| s.saturated).count() as f64 / nw,
         mean_thrust,
+        mean_thrust_reactive,
         peak_contact_force: max(&mut samples.iter().map(|s| s.contact_force_max)).max(0.0),
         inertia_fluid_min: min(&mut samples.iter().map(|s| s.inertia_fluid)),
         inertia_fluid_max: max(&mut samples.iter().map(|s| s.inertia_fluid)),

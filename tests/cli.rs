@@ -187,7 +187,7 @@ fn csv_numbers_are_the_shortest_exact_ones() {
         ]
         .into_iter()
         .chain(s.powers.terms())
-        .chain([s.thrust])
+        .chain([s.thrust, s.thrust_reactive])
         .collect();
         let cells: Vec<&str> = line.split(',').collect();
         assert_eq!(cells.len(), want.len(), "{line}");
@@ -207,9 +207,9 @@ fn csv_numbers_are_the_shortest_exact_ones() {
             n += 1;
         }
     }
-    // t, 6 quantities, the power terms and the thrust.
-    assert_eq!(n, run.samples.len() * (8 + Powers::NAMES.len()));
-    // 3001 rows of 16 numbers (before P_wake): 915,911 bytes with `{}` (up to 68 characters a number), 850,012
+    // t, 6 quantities, the power terms, the thrust and its reactive part.
+    assert_eq!(n, run.samples.len() * (9 + Powers::NAMES.len()));
+    // 3001 rows of 16 numbers (before P_wake and thrust_reactive): 915,911 bytes with `{}` (up to 68 characters a number), 850,012
     // as written (of 14 numbers, before the thrust and its power: 838,561 and 780,440); most
     // numbers are 17 significant digits either way, the tiny powers are not.
     eprintln!(
@@ -422,6 +422,63 @@ fn swim_speed_reaches_the_run_and_the_thrust_table_prints_the_librarys_figure() 
             "{row:?} vs {want}"
         );
         assert!((row[2] - u * want).abs() <= 5e-5 * want.abs(), "{row:?}");
+    }
+}
+
+/// `--k-a`: refused unless finite and not negative (by flag and value); it reaches the run,
+/// whose header names it, and the thrust table adds the reactive part of the library's mean.
+#[test]
+fn k_a_reaches_the_run_and_the_thrust_table_prints_its_reactive_part() {
+    for (bad, why) in [("-0.5", "must not be negative"), ("nan", "must be finite")] {
+        let err = failure(&["run", "--t-end", "0.05", "--k-a", bad]);
+        assert!(
+            err.contains("--k-a") && err.contains(bad) && err.contains(why),
+            "{err}"
+        );
+    }
+    let text = stdout(&lamfin(&[
+        "run",
+        "--t-end",
+        "0.75",
+        "--k-a",
+        "1",
+        "--swim-speed",
+        "0.2",
+    ]));
+    assert!(text.contains("k_A = 1"), "{text}");
+    assert!(text.contains("reactive: -F_reactive_y"), "{text}");
+    let row: Vec<f64> = text
+        .lines()
+        .skip_while(|l| !l.starts_with("thrust on the body"))
+        .filter_map(|l| {
+            l.split_whitespace()
+                .map(|w| w.parse::<f64>().ok())
+                .collect::<Option<Vec<_>>>()
+        })
+        .find(|r| r.len() == 4)
+        .unwrap_or_else(|| panic!("no thrust row in\n{text}"));
+    let want = Experiment {
+        params: Params {
+            added_mass_factor: 1.0,
+            ..Params::default()
+        },
+        t_end: 0.75,
+        swim_speed: 0.2,
+        ..Experiment::default()
+    }
+    .run()
+    .unwrap()
+    .summary;
+    assert!(
+        want.mean_thrust_reactive > 0.9 * want.mean_thrust,
+        "{want:?}"
+    );
+    for (got, want) in row[1..].iter().zip([
+        want.mean_thrust,
+        want.mean_thrust_reactive,
+        0.2 * want.mean_thrust,
+    ]) {
+        assert!((got - want).abs() <= 5e-5 * want.abs(), "{row:?} vs {want}");
     }
 }
 

@@ -77,6 +77,11 @@ struct RunArgs {
     /// relative to the water. 0 holds the body in still water; negative backs it up.
     #[arg(long, default_value = "0", allow_hyphen_values = true, value_parser = finite)]
     swim_speed: f64,
+    /// Added-mass factor k_A of the outer water's reactive force (overrides the parameter
+    /// file's `k_A`): 0 leaves it out (the chapter's model), 1 is Lighthill's elongated-body
+    /// theory on the plate from the pivot to the bag's apex.
+    #[arg(long, allow_hyphen_values = true, value_parser = number)]
+    k_a: Option<Number>,
 }
 
 /// A number given on the command line, with the text typed (for the error messages).
@@ -182,6 +187,9 @@ fn check_flags(args: &RunArgs) -> Result<(), String> {
         // EI's check is its sign and finiteness: the same in gf cm^2 as in N m^2.
         check_flag("--ei-gfcm2", ei, "ei")?;
     }
+    if let Some(k_a) = &args.k_a {
+        check_flag("--k-a", k_a, "added_mass_factor")?;
+    }
     if args.refine == 0 {
         return Err("--refine 0: must be at least 1".into());
     }
@@ -201,6 +209,9 @@ fn base_params(args: &RunArgs) -> Result<Params, String> {
     };
     if let Some(dt) = &args.dt {
         p.dt = dt.value;
+    }
+    if let Some(k_a) = &args.k_a {
+        p.added_mass_factor = k_a.value;
     }
     if let Some(name) = &args.integrator {
         p.integrator = Integrator::from_name(name).ok_or_else(|| {
@@ -278,7 +289,7 @@ fn run(args: RunArgs) -> Result<(), String> {
     }
     println!("{}", settings_text(&base, args.all_films));
     print_table(&rows);
-    print_thrust(&rows, setup.swim_speed);
+    print_thrust(&rows, setup.swim_speed, base.added_mass_factor);
     Ok(())
 }
 
@@ -384,33 +395,46 @@ fn print_table(rows: &[(Summary, f64)]) {
     }
 }
 
-/// The thrust on the body over the figures' window, and the useful power when swimming.
-fn print_thrust(rows: &[(Summary, f64)], swim_speed: f64) {
-    if swim_speed == 0.0 {
-        println!(
-            "thrust on the body (-F_hydro_y), time mean over the window, in still water \
-             (--swim-speed sets U):"
-        );
-        println!("{:>9} {:>11}", "EI", "thrust");
-        println!("{:>9} {:>11}", "gf.cm2", "N");
-        for (s, _) in rows {
-            println!("{:>9} {:>11.4e}", shortest(s.ei_gfcm2), s.mean_thrust);
-        }
-        return;
+/// The thrust on the body over the figures' window, and the useful power when swimming; with
+/// the reactive force (k_A > 0), its reactive part too.
+fn print_thrust(rows: &[(Summary, f64)], swim_speed: f64, k_a: f64) {
+    let (what, reactive) = if k_a == 0.0 {
+        ("-F_hydro_y", false)
+    } else {
+        ("-F_hydro_y - F_reactive_y; reactive: -F_reactive_y", true)
+    };
+    let swimming = swim_speed != 0.0;
+    let at = if swimming {
+        format!("swimming at U = {} m/s", shortest(swim_speed))
+    } else {
+        "in still water (--swim-speed sets U)".to_string()
+    };
+    println!("thrust on the body ({what}), time mean over the window, {at}:");
+    let mut head = vec![("EI", "gf.cm2"), ("thrust", "N")];
+    if reactive {
+        head.push(("reactive", "N"));
     }
-    println!(
-        "thrust on the body (-F_hydro_y), time mean over the window, swimming at U = {} m/s:",
-        shortest(swim_speed)
-    );
-    println!("{:>9} {:>11} {:>11}", "EI", "thrust", "U thrust");
-    println!("{:>9} {:>11} {:>11}", "gf.cm2", "N", "W");
+    if swimming {
+        head.push(("U thrust", "W"));
+    }
+    let line = |cells: Vec<String>| {
+        let mut out = format!("{:>9}", cells[0]);
+        for c in &cells[1..] {
+            out += &format!(" {c:>11}");
+        }
+        println!("{out}");
+    };
+    line(head.iter().map(|h| h.0.to_string()).collect());
+    line(head.iter().map(|h| h.1.to_string()).collect());
     for (s, _) in rows {
-        println!(
-            "{:>9} {:>11.4e} {:>11.4e}",
-            shortest(s.ei_gfcm2),
-            s.mean_thrust,
-            swim_speed * s.mean_thrust
-        );
+        let mut cells = vec![shortest(s.ei_gfcm2), format!("{:.4e}", s.mean_thrust)];
+        if reactive {
+            cells.push(format!("{:.4e}", s.mean_thrust_reactive));
+        }
+        if swimming {
+            cells.push(format!("{:.4e}", swim_speed * s.mean_thrust));
+        }
+        line(cells);
     }
 }
 
@@ -419,7 +443,7 @@ fn write_csv(path: &Path, run: &Run) -> std::io::Result<()> {
     let powers: Vec<String> = Powers::NAMES.iter().map(|n| format!("P_{n}")).collect();
     writeln!(
         w,
-        "t,theta,omega,theta_d,tau_A,tau_p,I_F,{},thrust",
+        "t,theta,omega,theta_d,tau_A,tau_p,I_F,{},thrust,thrust_reactive",
         powers.join(",")
     )?;
     for s in &run.samples {
@@ -434,7 +458,7 @@ fn write_csv(path: &Path, run: &Run) -> std::io::Result<()> {
         ]
         .iter()
         .chain(s.powers.terms().iter())
-        .chain([s.thrust].iter())
+        .chain([s.thrust, s.thrust_reactive].iter())
         .map(|&v| shortest(v))
         .collect::<Vec<_>>()
         .join(",");
