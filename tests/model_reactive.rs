@@ -128,7 +128,7 @@ fn residual(integrator: Integrator, dt: f64, u: f64) -> (f64, f64) {
 ///
 /// In still water the fixed 1 ms step does not reach those bounds: 2.3e-3 at 1 ms, 9.4e-4 at
 /// 0.5 ms, 1.2e-4 at 0.25 ms. Nearly all of it (54 of 58 uJ at 1 ms) is made in five steps at
-/// 0.472-0.477 s, where the fin, three times heavier with I_A and driven at the torque limit,
+/// 0.472-0.477 s, where the fin, with 3.5 times the inertia (I_A) and driven at the torque limit,
 /// strikes the film in its first stroke: a contact event that the steps cross. Quartering the
 /// step still shrinks it 16-fold or more (20-fold), and the adaptive integrator, which locates
 /// the contact onsets, closes it to 1.5e-6; both are asserted.

@@ -624,6 +624,9 @@ fn the_summarys_thrust_is_the_trapezoidal_mean_over_the_window() {
         inertia_fluid: 1e-4,
         contact_force_max: 0.0,
         thrust,
+        // A reactive part of its own shape (a quarter of the thrust, less a constant), to tell
+        // its mean from the thrust's.
+        thrust_reactive: 0.25 * thrust - 0.1,
         closure: 0.0,
         powers: Powers::default(),
     };
@@ -636,7 +639,6 @@ fn the_summarys_thrust_is_the_trapezoidal_mean_over_the_window() {
             Energy::default(),
             Stats::default(),
         )
-        .mean_thrust
     };
     for (count, window) in [(11, 0.5), (1001, 0.5), (8, 0.0)] {
         let dt = 1.0 / (count - 1) as f64;
@@ -649,9 +651,15 @@ fn the_summarys_thrust_is_the_trapezoidal_mean_over_the_window() {
         let want = 2.0 + 3.0 * 0.5 * (window + 1.0);
         let got = summary(&samples, window);
         assert!(
-            (got - want).abs() < 1e-13,
-            "{count} samples from {window}: {got} vs {want}"
+            (got.mean_thrust - want).abs() < 1e-13,
+            "{count} samples from {window}: {} vs {want}",
+            got.mean_thrust
+        );
+        assert!(
+            (got.mean_thrust_reactive - (0.25 * want - 0.1)).abs() < 1e-13,
+            "{count} samples from {window}: {got:?}"
         );
     }
-    assert_eq!(summary(&[sample(0.0, 0.7)], 0.0), 0.7);
+    let one = summary(&[sample(0.0, 0.7)], 0.0);
+    assert_eq!((one.mean_thrust, one.mean_thrust_reactive), (0.7, 0.25 * 0.7 - 0.1));
 }

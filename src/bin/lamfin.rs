@@ -34,7 +34,7 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Run the chapter's experiment (PD servo on a 10 deg, 2 Hz sine) and print its figures.
-    Run(RunArgs),
+    Run(Box<RunArgs>),
     /// Print the default parameters as JSON: the FMU's variable names and SI units, the
     /// integrator as the FMU's enumeration value (1 rk_gill, 2 rk4, 3 dopri5).
     Params {
@@ -130,7 +130,7 @@ fn try_main() -> Result<(), String> {
             print!("{}", describe_params());
             Ok(())
         }
-        Command::Run(args) => run(args),
+        Command::Run(args) => run(*args),
     }
 }
 

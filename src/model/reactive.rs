@@ -290,14 +290,15 @@ mod tests {
                     let lighthill = 0.25 * m * phi0 * phi0 * (r * r * om * om - u * u);
                     let got = mean_thrust(&pl, phi0, om, u);
                     let rel = (got - lighthill).abs() / lighthill.abs();
-                    // The error is of order phi0^2 and falls with it.
+                    // The error is of order phi0^2: a quarter at each halving (measured 6e-4,
+                    // 1.5e-4 and 3.8e-5 at 2 Hz).
                     assert!(
-                        rel < 2e-3 && rel < last,
+                        rel < 1e-3 && rel * 3.5 < last,
                         "U {u} Om {om} phi0 {phi0}: {rel:e}"
                     );
                     last = rel;
                 }
-                assert!(last < 2.5e-4, "U {u} Om {om}: {last:e}");
+                assert!(last < 5e-5, "U {u} Om {om}: {last:e}");
             }
         }
     }

@@ -94,10 +94,11 @@ def test_number_of_event_indicators(fmu_path, fmu_dir):
     joints = [v for v in md.modelVariables if v.name.startswith("f_contact[")]
     assert md.numberOfEventIndicators == len(joints) == 41
     states = [v for v in md.modelVariables if v.name.startswith("der(")]
-    # theta, omega, the 41 film angles, and the eight works W_* (whose derivatives are the powers).
-    assert len(md.derivatives) == len(states) == 43 + 8
+    # theta, omega, the 41 film angles, and the nine works W_* (whose derivatives are the powers).
+    assert len(md.derivatives) == len(states) == 43 + 9
     assert [d.variable.name for d in md.derivatives][43:] == [f"der(W_{n})" for n in (
-        "actuator", "joint_damping", "contact_damping", "drag", "inertia_change", "closure", "stored", "thrust")]
+        "actuator", "joint_damping", "contact_damping", "drag", "inertia_change", "closure", "stored", "thrust",
+        "wake")]
     fmu = FMU2Model(guid=md.guid, unzipDirectory=str(fmu_dir), modelIdentifier="LaminatedFin", instanceName="ei")
     fmu.instantiate()
     fmu.setupExperiment(startTime=0.0)

@@ -36,7 +36,7 @@ OUT = ["theta", "omega", "tau_applied", "tau_p", "I_F", "closure_residual", "F_h
 # account's order: in = out, actuator + inertia change + closure = stored + the dissipations +
 # thrust.
 WORKS_IN = ["W_actuator", "W_inertia_change", "W_closure"]
-WORKS_OUT = ["W_stored", "W_joint_damping", "W_contact_damping", "W_drag", "W_thrust"]
+WORKS_OUT = ["W_stored", "W_joint_damping", "W_contact_damping", "W_drag", "W_thrust", "W_wake"]
 OUT += WORKS_IN + WORKS_OUT
 DTYPE = [("time", np.float64), ("tau_A", np.float64)]
 
@@ -190,6 +190,82 @@ def test_open_loop_cvode_runs_to_3s(fmu_path, fmu_dir, kind, rtol, monkeypatch, 
         assert np.all(np.isfinite(r[name])), name
     # Recorded samples include those just before a projection event, hence the CS bound.
     assert np.max(r["closure_residual"]) < CS_CLOSURE_LIMIT
+    assert d_theta < OPEN_LOOP_THETA_TOL[rtol]
+
+
+# ------------------------------------------------------------------------------------------
+# The outer water's reactive force (k_A = 1): a long input, swimming
+
+LONG_STOP = 10.0
+LONG_STEPS = [(2.5, 0.01), (5.0, -0.02), (7.5, 0.01)]  # torque jumps [N m]
+SWIM_STEPS = [(0.0, 0.2), (5.0, 0.1)]  # the swimming speed from each time on [m/s]
+
+
+def long_input():
+    """A sine torque plus steps and a swimming speed that steps down, over 10 s (the steps are
+    repeated time points: fmpy's input events)."""
+    def at(tk, after):
+        tau = sine(tk) + sum(j for (ts, j) in LONG_STEPS if ts < tk - 1e-12 or (after and abs(ts - tk) < 1e-12))
+        u = [v for (ts, v) in SWIM_STEPS if ts < tk - 1e-12 or (after and abs(ts - tk) < 1e-12)]
+        return (tk, tau, u[-1] if u else SWIM_STEPS[0][1])
+
+    rows = []
+    for tk in np.linspace(0.0, LONG_STOP, 10001):
+        if any(abs(tk - ts) < 1e-12 for ts, _ in LONG_STEPS + SWIM_STEPS[1:]):
+            rows.append(at(tk, False))
+        rows.append(at(tk, True))
+    return np.array(rows, dtype=DTYPE + [("swim_speed", np.float64)])
+
+
+LONG_OUT = OUT + ["thrust", "thrust_reactive", "P_wake"]
+
+
+@pytest.mark.parametrize("rtol", [None, 1e-6], ids=rtol_id)
+def test_the_reactive_force_runs_under_cvode_to_the_end_of_a_long_input(fmu_path, fmu_dir, rtol,
+                                                                          monkeypatch, figures):
+    """k_A = 1 swimming at 0.2 then 0.1 m/s under 10 s of a sine torque with steps: Model
+    Exchange reaches the end, its works balance with the wake's (which takes a real share), and
+    its angle follows Co-Simulation's."""
+    md, fmu = model(fmu_path, fmu_dir, "me-reactive")
+    monkeypatch.setattr(fmpy.sundials, "CVodeSolver", RetryingCVode)
+    signal = long_input()
+    t0 = time.perf_counter()
+    try:
+        r = simulate_fmu(fmu_path, fmi_type="ModelExchange", solver="CVode", relative_tolerance=rtol,
+                         stop_time=LONG_STOP, input=signal, output=LONG_OUT, start_values={"k_A": 1.0},
+                         model_description=md, fmu_instance=fmu)
+    finally:
+        wall = time.perf_counter() - t0
+        counts = fmu.counts()
+        fmu.freeInstance()
+    cs = simulate_fmu(fmu_path, fmi_type="CoSimulation", stop_time=LONG_STOP, output_interval=1e-3,
+                      input=signal, output=LONG_OUT, start_values={"k_A": 1.0})
+    m = on_grid(r, [t for t in r["time"] if abs(round(t * 1000) - t * 1000) < 1e-6])
+    ref = cs[np.rint(m["time"] * 1000).astype(int)]
+    d_theta = np.max(np.abs(m["theta"] - ref["theta"]))
+    end = r[-1]
+    w_act = end["W_actuator"]
+    residual = sum(end[w] for w in WORKS_IN) - sum(end[w] for w in WORKS_OUT)
+    figures(f"ME CVode rtol {rtol_label(rtol)}, k_A = 1, 10 s swimming: reached t = {r['time'][-1]:.6f} s "
+            f"in {wall:.2f} s wall, {counts}; theta {np.degrees(r['theta'].min() - np.pi / 2):+.2f}.."
+            f"{np.degrees(r['theta'].max() - np.pi / 2):+.2f} deg; max |theta_ME - theta_CS| = {d_theta:.3e} rad; "
+            f"W_actuator {w_act:.4e} J, W_wake {end['W_wake']:.4e} J, W_thrust {end['W_thrust']:.4e} J, "
+            f"account residual {residual / w_act:.1e} of W_actuator")
+    assert r["time"][-1] == pytest.approx(LONG_STOP, abs=1e-9)
+    for name in LONG_OUT:
+        assert np.all(np.isfinite(r[name])), name
+    assert np.max(r["closure_residual"]) < CS_CLOSURE_LIMIT
+    assert abs(residual) < 1e-8 * w_act
+    # The reactive force is on: the wake takes a real share of the work, and the thrust is
+    # mostly reactive (the held torque steps swing the fin some 55 deg from rest, where the
+    # stream brakes the plate: the useful work comes out negative over this input).
+    reactive = np.mean(np.abs(cs["thrust_reactive"]))
+    drag = np.mean(np.abs(cs["thrust"] - cs["thrust_reactive"]))
+    figures(f"k_A = 1, 10 s swimming (CS): mean |thrust_reactive| {reactive:.3e} N, mean |thrust_drag| {drag:.3e} N")
+    assert end["W_wake"] > 0.05 * w_act
+    assert reactive > 5 * drag
+    # The open-loop bounds, for the same reasons (seen over these 10 s: 3.6e-2 at fmpy's
+    # default, 8.7e-3 at 1e-6).
     assert d_theta < OPEN_LOOP_THETA_TOL[rtol]
 
 

@@ -26,7 +26,7 @@ def test_refined_fmu_validates_and_runs(refined, fmu_path):
     assert validate_fmu(refined) == []
     md = read_model_description(refined)
     assert md.numberOfEventIndicators == 81
-    assert len(md.derivatives) == 83 + 8  # the plant's states and the eight works
+    assert len(md.derivatives) == 83 + 9  # the plant's states and the nine works
     assert md.guid != read_model_description(fmu_path).guid
     vrs = [int(v.get("valueReference")) for v in
            ET.fromstring(zipfile.ZipFile(refined).read("modelDescription.xml")).iter("ScalarVariable")]
