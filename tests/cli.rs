@@ -377,6 +377,19 @@ fn refine_reaches_the_run_and_all_films_writes_one_csv_per_film() {
     assert!(!csv.exists(), "the un-suffixed name is not written");
 }
 
+/// The first row of `cells` numbers after the thrust table's heading in a run's output.
+fn thrust_row(text: &str, cells: usize) -> Vec<f64> {
+    text.lines()
+        .skip_while(|l| !l.starts_with("thrust on the body"))
+        .filter_map(|l| {
+            l.split_whitespace()
+                .map(|w| w.parse::<f64>().ok())
+                .collect::<Option<Vec<_>>>()
+        })
+        .find(|r| r.len() == cells)
+        .unwrap_or_else(|| panic!("no thrust row of {cells} numbers in\n{text}"))
+}
+
 /// `--swim-speed`: refused unless finite (by flag and value), negative values reach the model,
 /// and the thrust table prints the library's window mean and U times it.
 #[test]
@@ -397,16 +410,7 @@ fn swim_speed_reaches_the_run_and_the_thrust_table_prints_the_librarys_figure() 
             &u.to_string(),
         ]));
         assert!(text.contains(&format!("swimming at U = {u} m/s")), "{text}");
-        let row: Vec<f64> = text
-            .lines()
-            .skip_while(|l| !l.starts_with("thrust on the body"))
-            .filter_map(|l| {
-                l.split_whitespace()
-                    .map(|w| w.parse::<f64>().ok())
-                    .collect::<Option<Vec<_>>>()
-            })
-            .find(|r| r.len() == 3)
-            .unwrap_or_else(|| panic!("no thrust row in\n{text}"));
+        let row = thrust_row(&text, 3);
         let want = Experiment {
             t_end: 0.75,
             swim_speed: u,
@@ -447,16 +451,7 @@ fn k_a_reaches_the_run_and_the_thrust_table_prints_its_reactive_part() {
     ]));
     assert!(text.contains("k_A = 1"), "{text}");
     assert!(text.contains("reactive: -F_reactive_y"), "{text}");
-    let row: Vec<f64> = text
-        .lines()
-        .skip_while(|l| !l.starts_with("thrust on the body"))
-        .filter_map(|l| {
-            l.split_whitespace()
-                .map(|w| w.parse::<f64>().ok())
-                .collect::<Option<Vec<_>>>()
-        })
-        .find(|r| r.len() == 4)
-        .unwrap_or_else(|| panic!("no thrust row in\n{text}"));
+    let row = thrust_row(&text, 4);
     let want = Experiment {
         params: Params {
             added_mass_factor: 1.0,

@@ -474,7 +474,8 @@ impl FinTable {
         }
         // The works: one state per power term, its derivative that power. They come last, so
         // that the value references of everything before them are those of the tables without.
-        for (k, (name, desc)) in WORKS[..FIRST_POWERS].iter().enumerate() {
+        let work = |t: &mut Table, k: usize| {
+            let (name, desc) = WORKS[k];
             t.push(
                 name,
                 desc.to_string(),
@@ -484,6 +485,9 @@ impl FinTable {
                 ("J", None),
                 None,
             );
+        };
+        for k in 0..FIRST_POWERS {
+            work(&mut t, k);
         }
         let der_work = |t: &mut Table, k: usize| {
             let (work, power) = (WORKS[k].0, POWERS[k].0);
@@ -562,16 +566,8 @@ impl FinTable {
             Output::JointX(n),
             "m",
         );
-        for (k, (name, desc)) in WORKS.iter().enumerate().skip(FIRST_POWERS) {
-            t.push(
-                name,
-                desc.to_string(),
-                Role::State(ns + k),
-                Type::Real,
-                OUTPUT,
-                ("J", None),
-                None,
-            );
+        for k in FIRST_POWERS..WORKS.len() {
+            work(&mut t, k);
         }
         for k in FIRST_POWERS..POWERS.len() {
             der_work(&mut t, k);
