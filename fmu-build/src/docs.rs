@@ -305,8 +305,14 @@ event indicators (D is continuous; the force jumps by B_p dD/dt at onset).</li>
 <li>Drag on each link moving outward: f = 1/2 C_d rho_w S v|v|, zero when moving toward the fin.</li>
 <li>Fluid inertia I_F = sum rho d A_k |c_k|&sup2; over the film's slices (dI_F/dt neglected in the fin
 equation, as in the chapter; its power is the output P_inertia_change).</li>
+<li>The outer water's reactive force (k_A &gt; 0; k_A = 0 by default, the chapter's model):
+Lighthill's elongated-body theory on a rigid plate from the pivot to the bag's apex, of length r
+and added mass m = k_A pi rho_w d&sup2;/4 per unit length. The fin equation gains the inertia
+I_A = m r&sup3;/3 and the torque tau_R = -m U r&sup2; sin(theta) omega; the plate's force
+F_reactive adds thrust_reactive = -F_reactive_y to the drag's thrust_drag. Its energy terms:
+the outer water's kinetic energy E_A (in P_stored_rate) and the wake's flux P_wake.</li>
 </ul>
-<p>Model Exchange states: theta, omega and the {joints} film joint angles q[i]. The importer must
+<p>Model Exchange states: theta, omega, the {joints} film joint angles q[i] and the works W_*. The importer must
 call fmi2CompletedIntegratorStep (completedIntegratorStepNotNeeded = false): when the film's loop
 closure residual of the accepted state exceeds 1e-6 m (a tenth of Co-Simulation's failure
 threshold, 1e-5 m) it asks for an event, and fmi2NewDiscreteStates projects the film angles onto
