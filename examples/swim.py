@@ -2,7 +2,8 @@
 """The swimming robot: the chapter's PD servo drives the laminated fin, the fin's thrust pushes
 a rigid hull, and the hull's speed is the flow the fin swims in. Three FMUs (Servo, LaminatedFin,
 Hull) wired by examples/swim/SystemStructure.ssd with its parameter set resources/swim.ssv,
-packed with the FMUs of target/fmu into target/ssp/swim.ssp, and run from rest until the
+packed with the FMUs of target/fmu into target/ssp/swim.ssp (the fin with the outer water's
+reactive force, k_A = 1; --set k_A=0 is the drag-only fin), and run from rest until the
 swimming is steady (the cycle-mean speed changes by less than 0.1 % from one stroke cycle to the
 next) by the compiled master target/release/lamfin-swim, which the sweep's --swim mode uses too
 (--master python runs lamfin_sweep.swim's Python master instead, its cross-check; docs/swim.md
@@ -10,13 +11,14 @@ says why neither is fmpy.ssp's). --hull FILE.fmu swims your own hull instead of 
 Co-Simulation FMU with a thrust input and a speed output; --hull-thrust, --hull-speed and
 --hull-mass map its names, --set hull.NAME=VALUE sets its parameters).
 
-Prints the steady speed, mean thrust, mean actuator power, propulsive efficiency and cost of
-transport (the last stroke cycle's means, to 4 significant figures; a run not steady by --t-end
-calls its speed the last-cycle mean speed), and writes into --out (out/swim):
+Prints the steady speed, mean thrust, mean actuator power, propulsive efficiency, cost of
+transport and Strouhal number (the last stroke cycle's, to 4 significant figures; a run not
+steady by --t-end calls its speed the last-cycle mean speed), and writes into --out (out/swim):
 
   swim.png     swimming speed, thrust (with the hull's drag) and efficiency against time
   cycles.csv   the means of every stroke cycle: end time, U, thrust, hull drag (if the hull
-               has an output hull_drag), P_actuator, U*thrust, efficiency
+               has an output hull_drag), P_actuator, U*thrust, efficiency, the tail's
+               excursion peak to peak and the Strouhal number
 """
 
 import argparse
@@ -55,8 +57,8 @@ def parser():
     swim.add_hull_options(p, "--set hull.NAME=VALUE")
     p.add_argument("--t-end", type=float, help="longest run [s] (default: the .ssd's stopTime)")
     p.add_argument("--set", type=setting, action="append", default=[], metavar="NAME=VALUE",
-                   help="a parameter over the parameter set's: EI_gfcm2, fin_length, M, C_hull, A_hull, rho_w, "
-                        "U_start, amplitude_deg, K_P, ..., or component.parameter (repeat for more)")
+                   help="a parameter over the parameter set's: EI_gfcm2, fin_length, k_A (0: drag only), M, C_hull, "
+                        "A_hull, rho_w, U_start, amplitude_deg, K_P, ..., or component.parameter (repeat for more)")
     p.add_argument("--master", choices=("compiled", "python"), default="compiled",
                    help="who steps the FMUs: the compiled master (target/release/lamfin-swim) or the Python one over "
                         "fmpy, its cross-check (default: %(default)s)")
@@ -71,9 +73,11 @@ def sig(x):
 
 
 def film_and_fin(system, params):
-    """(EI [gf cm2], fin length [mm]) of the run: the case's values over the parameter set's."""
+    """(EI [gf cm2], fin length [mm], k_A) of the run: the case's values over the parameter set's
+    (k_A: the fin FMU's start value if neither sets it)."""
     values = {**system.structure.parameters, **swim.resolve(params, system)}
-    return values[("fin", "EI")] / GF_CM2, values[("fin", "fin_length")] * 1e3
+    k_a = values.get(("fin", "k_A"), system.members["fin"].unpacked.variables.start("k_A"))
+    return values[("fin", "EI")] / GF_CM2, values[("fin", "fin_length")] * 1e3, k_a
 
 
 def hull_line(system, run):
@@ -87,7 +91,7 @@ def hull_line(system, run):
 
 
 def report(system, run, params):
-    ei, fin_mm = film_and_fin(system, params)
+    ei, fin_mm, k_a = film_and_fin(system, params)
     f = run.figures
     last = {k: v[-1] for k, v in run.cycles.items()}
     state = (f"steady after {run.t_steady:g} s ({len(run.cycles['U'])} cycles)" if run.steady
@@ -98,8 +102,11 @@ def report(system, run, params):
             else "(hull drag: n/a, the hull has no output hull_drag)")
     cost = (f"{sig(f['cost_of_transport']):>10}        mean(P) / (M g U), M = {run.mass:g} kg" if mass
             else f"{'n/a':>10}        the hull names no mass parameter (--hull-mass NAME)")
+    excursion = f"A = {sig(last['tail_excursion'] * 1e3)} mm, the tail's excursion peak to peak"
+    strouhal = (f"{sig(f['strouhal']):>10}        A f / U, {excursion}" if not math.isnan(f["strouhal"])
+                else f"{'n/a':>10}        U is not positive ({excursion})")
     lines = [
-        f"film EI {ei:g} gf cm2, fin {fin_mm:g} mm; {hull_line(system, run)}",
+        f"film EI {ei:g} gf cm2, fin {fin_mm:g} mm, k_A {k_a:g}; {hull_line(system, run)}",
         state,
         f"{speed:<27}{sig(f['steady_speed'] * 1e3):>10} mm/s   ({sig(f['steady_speed'] * 1e3 / fin_mm)} fin lengths/s)",
         f"mean thrust T              {sig(f['mean_thrust'] * 1e3):>10} mN     {drag}",
@@ -107,6 +114,7 @@ def report(system, run, params):
         f"propulsive efficiency      {sig(f['efficiency'] * 100):>10} %      mean(U T) / mean(P) = "
         f"{sig(last['P_thrust'] * 1e3)} mW / {sig(last['P_actuator'] * 1e3)} mW",
         f"cost of transport          {cost}",
+        f"Strouhal number St         {strouhal}",
     ]
     if "hull.distance" in run.series:
         lines.append(f"distance swum              {sig(run.series['hull.distance'][-1]):>10} m")
@@ -115,12 +123,13 @@ def report(system, run, params):
 
 def title(system, run, params):
     """The plot's title: the film and the fin, then the figures (the last cycle's means)."""
-    ei, fin_mm = film_and_fin(system, params)
+    ei, fin_mm, k_a = film_and_fin(system, params)
     f = run.figures
     state = "steady" if run.steady else f"not steady by {run.t_steady:g} s, last cycle"
-    return (f"swimming robot from rest, film EI {ei:g} gf cm², fin {fin_mm:g} mm\n"
+    return (f"swimming robot from rest, film EI {ei:g} gf cm², fin {fin_mm:g} mm, k_A = {k_a:g}\n"
             f"{state}: U = {sig(f['steady_speed'] * 1e3)} mm/s, T = {sig(f['mean_thrust'] * 1e3)} mN, "
-            f"P = {sig(f['mean_power'] * 1e3)} mW, efficiency {sig(f['efficiency'] * 100)} %")
+            f"P = {sig(f['mean_power'] * 1e3)} mW, efficiency {sig(f['efficiency'] * 100)} %, "
+            f"St = {sig(f['strouhal'])}")
 
 
 def write_cycles(run, path):
@@ -130,12 +139,13 @@ def write_cycles(run, path):
     with open(path, "w", newline="") as f:
         w = csv.writer(f, lineterminator="\n")
         w.writerow(["t_end [s]", "U [m/s]", "thrust [N]", *(["hull_drag [N]"] if drag else []), "P_actuator [W]",
-                    "U_thrust [W]", "efficiency [1]"])
+                    "U_thrust [W]", "efficiency [1]", "tail_excursion [m]", "strouhal [1]"])
         for i in range(len(c["U"])):
             eta = c["P_thrust"][i] / c["P_actuator"][i] if c["P_actuator"][i] > 0 else math.nan
+            st = c["tail_excursion"][i] * run.frequency / c["U"][i] if c["U"][i] > 0 else math.nan
             w.writerow([repr(float(x)) for x in (c["t_end"][i], c["U"][i], c["thrust"][i],
                                                  *([c["drag"][i]] if drag else []), c["P_actuator"][i],
-                                                 c["P_thrust"][i], eta)])
+                                                 c["P_thrust"][i], eta, c["tail_excursion"][i], st)])
 
 
 def plot(run, title, path):

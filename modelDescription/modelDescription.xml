@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="LaminatedFin" guid="{f5703406-5e83-0001-b6a0-57cbd2abf51d}" description="Laminated fin robot: a rigid fin on a motor joint inside a closed loop of 40 massless film links (refinement m = 1), penalty contact, one-sided drag, enclosed-fluid inertia and (k_A &gt; 0) the outer water's reactive force" author="lamfin" version="0.1.0" generationTool="lamfin fmu-build" variableNamingConvention="structured" numberOfEventIndicators="41">
+<fmiModelDescription fmiVersion="2.0" modelName="LaminatedFin" guid="{00a62492-29ec-0001-f418-c9cec5e85e25}" description="Laminated fin robot: a rigid fin on a motor joint inside a closed loop of 40 massless film links (refinement m = 1), penalty contact, one-sided drag, enclosed-fluid inertia and (k_A &gt; 0) the outer water's reactive force" author="lamfin" version="0.1.0" generationTool="lamfin fmu-build" variableNamingConvention="structured" numberOfEventIndicators="41">
   <ModelExchange modelIdentifier="LaminatedFin" needsExecutionTool="false" completedIntegratorStepNotNeeded="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="LaminatedFin" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
@@ -1186,7 +1186,7 @@
       <Real unit="W"/>
     </ScalarVariable>
     <!-- index 286 -->
-    <ScalarVariable name="x_tail" valueReference="285" description="x of the bag's tail, the apex joint R21 (its excursion peak to peak sets the Strouhal number)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="x_tail" valueReference="285" description="x of the tail of the plate the outer water sees, r cos(theta): the fin's line extended to the bag's rest apex (its excursion peak to peak sets the Strouhal number; the bag's own apex R21 is x_joint[21])" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- index 287 -->
@@ -1364,7 +1364,7 @@
       <Unknown index="283" dependencies="28 29 30"/>
       <Unknown index="284" dependencies="28 29 30"/>
       <Unknown index="285" dependencies="28 29 30"/>
-      <Unknown index="286" dependencies="177 178 179 180 181 182 183 184 185 186 187 188 189 190 191 192 193 194 195 196"/>
+      <Unknown index="286" dependencies="29"/>
       <Unknown index="287" dependencies="287"/>
     </Outputs>
     <Derivatives>

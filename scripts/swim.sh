@@ -3,7 +3,8 @@
 # Hull.fmu), packs them with examples/swim/SystemStructure.ssd and its parameter set into
 # target/ssp/swim.ssp, and runs it from rest until it swims steadily (examples/swim.py): prints
 # the figures and writes out/swim/swim.png and out/swim/cycles.csv.
-# Arguments go to examples/swim.py: e.g. --set EI_gfcm2=314, --t-end 5, or --hull FILE.fmu with
+# Arguments go to examples/swim.py: e.g. --set EI_gfcm2=314, --set k_A=0 (the drag-only fin; the
+# parameter set has the outer water's reactive force, k_A = 1), --t-end 5, or --hull FILE.fmu with
 # --hull-thrust/--hull-speed/--hull-mass NAME for your own hull FMU (see --help, docs/swim.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -661,5 +661,8 @@ fn the_summarys_thrust_is_the_trapezoidal_mean_over_the_window() {
         );
     }
     let one = summary(&[sample(0.0, 0.7)], 0.0);
-    assert_eq!((one.mean_thrust, one.mean_thrust_reactive), (0.7, 0.25 * 0.7 - 0.1));
+    assert_eq!(
+        (one.mean_thrust, one.mean_thrust_reactive),
+        (0.7, 0.25 * 0.7 - 0.1)
+    );
 }

@@ -86,6 +86,7 @@ macro_rules! groups {
             ("F_reactive", l.reactive.to_vec()),
             ("tau_R", vec![w.fin.tau_reactive]),
             ("E_A", vec![w.outer.energy]),
+            ("tail_x", vec![w.fin.tail_x]),
         ]
     }};
 }

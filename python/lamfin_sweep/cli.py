@@ -32,9 +32,12 @@ Without --grid or --lhs: the default sweep (EI_gfcm2 3.14..314 in 9 steps x fin_
 0.08, 0.09). A table that already holds some of the cases is resumed: its cases are not run
 again, the failed ones included (see --retry-failed and --fresh).
 --swim: each case is the swimming robot of examples/swim (servo, fin and hull FMUs, coupled
-through the swimming speed) run until it swims steadily; names also take the hull's M, C_hull,
-A_hull, rho_w (the water, also the fin's), U_start, any component.parameter, and amplitude_deg;
-the default is EI_gfcm2 3.14, 31.4, 314 x fin_length 0.07, 0.08, 0.09 (docs/swim.md).
+through the swimming speed) run until it swims steadily; names also take the fin's k_A (the
+outer water's added-mass factor: 1 in the parameter set, 0 for the drag-only fin), the hull's
+M, C_hull, A_hull, rho_w (the water, also the fin's), U_start, any component.parameter, and
+amplitude_deg; the default is EI_gfcm2 3.14, 31.4, 314 x fin_length 0.07, 0.08, 0.09; the
+figures include the Strouhal number, the tail's excursion times the frequency over U
+(docs/swim.md).
 --swim --hull FILE.fmu: your own hull FMU in place of Hull.fmu; --hull-thrust, --hull-speed and
 --hull-mass map its names, hull.NAME its parameters (rho_w then sets the fin's water only,
 unless the hull has a parameter rho_w).

@@ -37,6 +37,7 @@ QUANTITIES = {
     "efficiency": ("propulsive efficiency mean(U T) / mean(P)", "%", 100.0),
     "cost_of_transport": ("cost of transport P / (M g U)", "–", 1.0),
     "t_steady": ("time to steady swimming (blank: not steady)", "s", 1.0),
+    "strouhal": ("Strouhal number A f / U", "–", 1.0),
     # The hull's parameters (swim).
     "M": ("hull mass with its added mass", "kg", 1.0),
     "C_hull": ("hull drag coefficient", "–", 1.0),
@@ -63,6 +64,7 @@ QUANTITIES = {
     "fluid_density": ("enclosed fluid density", "kg/m³", 1.0),
     "water_density": ("water density", "kg/m³", 1.0),
     "drag_coefficient": ("drag coefficient of a film link", "–", 1.0),
+    "k_A": ("added-mass factor of the outer water", "–", 1.0),
     "tau_max": ("actuator torque limit", "mN m", 1e3),
     "rest_r1": ("rest angle of joint R1", "deg", DEG),
     "rest_r17": ("rest angle of joint R17", "deg", DEG),

@@ -31,17 +31,20 @@ servo's). The run stops at the end of the first cycle after the second whose mea
 the previous cycle's by less than the tolerance (0.1 %) of itself, or at the last whole cycle
 before t_end (then it is not steady). The figures are the means over that last cycle, from
 sample a to sample b: U and T the means of samples a .. b - 1, the powers from the fin's
-cumulative works W_actuator and W_thrust (states of the fin FMU), P = (W[b] - W[a]) / ((b - a) h):
+cumulative works W_actuator and W_thrust (states of the fin FMU), P = (W[b] - W[a]) / ((b - a) h),
+the tail's excursion A = max - min of the fin's x_tail over samples a .. b - 1:
 
   steady_speed       mean U [m/s]
   mean_thrust        mean fin thrust T [N] (the water's push on the film along the swimming
-                     direction, as in the fin sweep)
+                     direction, as in the fin sweep: the drag's and, with k_A > 0, the outer
+                     water's reactive part)
   mean_power         mean actuator power P_actuator [W], from W_actuator
   efficiency         propulsive efficiency P_thrust / P_actuator [1], P_thrust (the mean of U T)
                      from W_thrust
   cost_of_transport  P_actuator / (M g mean(U)) [1]: the actuator's energy per distance
                      travelled, per unit weight of the hull's mass M (NaN for a hull that
                      names no mass)
+  strouhal           A f / mean(U) [1], f the stroke frequency (NaN if U is not positive)
   t_steady           when the run became steady [s] (NaN if it did not)
   steady             1 if the run became steady before t_end, else 0
 """
@@ -83,7 +86,10 @@ ROLES = {"servo": "Servo", "fin": "LaminatedFin", "hull": None}
 # fin.swim_speed (System.speed says which), then those of HULL_RECORD that it has.
 RECORD = {
     "servo": ("theta_ref",),
-    "fin": ("theta", "omega", "tau_applied", "thrust", "P_thrust", "P_actuator", "W_actuator", "W_thrust"),
+    # x_tail: the plate's tail (the Strouhal number's); x_joint[21]: the bag's own apex (R21 of
+    # the refinement-1 fin), which the film lets lag behind it.
+    "fin": ("theta", "omega", "tau_applied", "thrust", "P_thrust", "P_actuator", "W_actuator", "W_thrust",
+            "x_tail", "x_joint[21]"),
 }
 HULL_RECORD = ("distance", "hull_drag")
 # Parameters read back after initialisation: the cycle (servo frequency) and the hull (those of
@@ -97,6 +103,7 @@ FIGURES = {
     "mean_power": "W",
     "efficiency": "1",
     "cost_of_transport": "1",
+    "strouhal": "1",
     "t_steady": "s",
     "steady": "",  # a flag, no unit
 }
@@ -565,7 +572,7 @@ class SwimRun:
     figures and the hull's parameters as the FMU holds them (those of ours it has, and its mass)."""
 
     series: dict
-    cycles: dict  # "t_end", "U", "thrust", "drag", "P_actuator", "P_thrust": one mean per whole cycle (_cycle_means)
+    cycles: dict  # "t_end", "U", "thrust", "drag", "P_actuator", "P_thrust", "tail_excursion" (_cycle_means)
     steady: bool
     t_steady: float
     figures: dict
@@ -581,7 +588,8 @@ def _cycle_means(series, bounds, step, speed="hull.swim_speed"):
     """The means of each whole stroke cycle j, from sample a = bounds[j] to b = bounds[j + 1]:
     U, thrust and the hull's drag (NaN for a hull without the output hull_drag) as the mean of
     samples a .. b - 1; the actuator's and the thrust's power from the fin's works,
-    (W[b] - W[a]) / ((b - a) step), which do not depend on when a master reads its samples."""
+    (W[b] - W[a]) / ((b - a) step), which do not depend on when a master reads its samples; the
+    tail's excursion peak to peak, max - min of x_tail over samples a .. b - 1."""
     drag = series.get("hull.hull_drag", np.full(len(series["t"]), math.nan))
     cycles = list(zip(bounds, bounds[1:]))
     columns = {"U": series[speed], "thrust": series["fin.thrust"], "drag": drag}
@@ -589,6 +597,8 @@ def _cycle_means(series, bounds, step, speed="hull.swim_speed"):
     for key, work in (("P_actuator", "fin.W_actuator"), ("P_thrust", "fin.W_thrust")):
         w = series[work]
         out[key] = np.array([(w[b] - w[a]) / ((b - a) * step) for a, b in cycles])
+    x = series["fin.x_tail"]
+    out["tail_excursion"] = np.array([np.max(x[a:b]) - np.min(x[a:b]) for a, b in cycles])
     out["t_end"] = np.array(bounds[1:]) * step
     return out
 
@@ -599,9 +609,9 @@ def _hull_mass(hull, structure):
     return hull[structure.hull_mass] if structure.hull_mass is not None else math.nan
 
 
-def swim_figures(last, mass, steady, t_steady):
-    """The figures of the last cycle's means (a row of _cycle_means) and the hull's mass [kg]
-    (NaN: no cost of transport)."""
+def swim_figures(last, mass, steady, t_steady, frequency):
+    """The figures of the last cycle's means (a row of _cycle_means), the hull's mass [kg] (NaN:
+    no cost of transport) and the stroke frequency [Hz]."""
     u, p = last["U"], last["P_actuator"]
     return {
         "steady_speed": float(u),
@@ -609,6 +619,7 @@ def swim_figures(last, mass, steady, t_steady):
         "mean_power": float(p),
         "efficiency": float(last["P_thrust"] / p) if p > 0 else math.nan,
         "cost_of_transport": float(p / (mass * G * u)) if u > 0 and p > 0 and mass > 0 else math.nan,
+        "strouhal": float(last["tail_excursion"] * frequency / u) if u > 0 else math.nan,
         "t_steady": t_steady if steady else math.nan,
         "steady": 1.0 if steady else 0.0,
     }
@@ -698,7 +709,7 @@ def simulate(system, params=None, t_end=None, step=None, tolerance=None, name="s
     last_cycle = {key: v[-1] for key, v in cycles.items()}
     t_steady = stop * step
     mass = _hull_mass(got["hull"], st)
-    return SwimRun(series, cycles, steady, t_steady, swim_figures(last_cycle, mass, steady, t_steady),
+    return SwimRun(series, cycles, steady, t_steady, swim_figures(last_cycle, mass, steady, t_steady, frequency),
                    got["hull"], frequency, bounds, system.speed, mass, read)
 
 

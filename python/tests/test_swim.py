@@ -1,9 +1,11 @@
 """The swimming robot (lamfin_sweep.swim, examples/swim): the .ssd is valid SSP 1.0 and the
 master propagates exactly its connections, in feedthrough order; the hull alone follows the
 closed form; the coupled run from rest becomes steady with figures that agree with each other
-(thrust against hull drag, momentum, efficiency, power); the powers come from the fin's works,
-the same whether the master reads before or after the step; the example script and a two-case
---swim sweep (serial, command line, on a LocalCluster and through a scheduler) run; a
+(thrust against hull drag, momentum, efficiency, power, Strouhal number); the powers come from
+the fin's works, the same whether the master reads before or after the step; the parameter set's
+fin has the outer water's reactive force (k_A = 1), and a --swim sweep of k_A swims the drag-only
+fin (k_A = 0) several times slower; the example script and a two-case --swim sweep (serial,
+command line, on a LocalCluster and through a scheduler) run; a
 designer's hull (a pythonfmu FMU named unlike ours, hull_pythonfmu.py) is packed with its names
 mapped, swims to its own thrust-drag balance in the script and in a --swim --hull sweep, and a
 hull that lacks what the master needs is refused by name."""
@@ -67,10 +69,12 @@ def steady_run(system, ssp_path):
     return swim.run(system, ssp_path)
 
 
-def test_the_compiled_master_equals_the_python_master(system, ssp_path):
+@pytest.mark.parametrize("k_a", [1.0, 0.0])
+def test_the_compiled_master_equals_the_python_master(system, ssp_path, k_a):
     """The same system, case and horizon through both masters, to steady swimming (a light hull
-    gets there in seconds): the same samples, cycle means and figures."""
-    params = {"M": 0.1}
+    gets there in seconds), with the reactive force and without: the same samples, cycle means
+    and figures; the Strouhal number and the tail's excursion to the bit."""
+    params = {"M": 0.1, "k_A": k_a}
     compiled = swim.run(system, ssp_path, params)
     python = swim.simulate(system, params, name="cross")
     assert compiled.steady and python.steady and compiled.t_steady == python.t_steady
@@ -83,9 +87,12 @@ def test_the_compiled_master_equals_the_python_master(system, ssp_path):
     for key, v in python.figures.items():
         got = compiled.figures[key]
         assert (math.isnan(got) and math.isnan(v)) or abs(got - v) <= 1e-9 * abs(v), (key, got, v)
+    assert compiled.figures["strouhal"] == python.figures["strouhal"] > 0
+    assert np.array_equal(compiled.cycles["tail_excursion"], python.cycles["tail_excursion"])
     u = compiled.figures["steady_speed"]
-    print(f"M = 0.1 kg: steady after {compiled.t_steady:g} s at U = {u * 1e3:.6f} mm/s by both masters "
-            f"(relative difference {abs(u - python.figures['steady_speed']) / u:.1e})")
+    print(f"M = 0.1 kg, k_A = {k_a:g}: steady after {compiled.t_steady:g} s at U = {u * 1e3:.6f} mm/s, "
+          f"St = {compiled.figures['strouhal']:.6f} by both masters "
+          f"(relative difference of U {abs(u - python.figures['steady_speed']) / u:.1e})")
 
 
 def variant(tmp_path, fmu_dir, old, new):
@@ -115,6 +122,7 @@ def test_the_ssd_and_its_parameter_set_are_valid_ssp_1_0(ssp_path, fmu_dir):
     ours = swim.read_structure(ssp_path).parameters
     assert {p.name: float(p.value) for p in parameter_set.parameters} == {f"{c}.{n}": v for (c, n), v in ours.items()}
     assert ours[("fin", "EI")] == pytest.approx(31.4 * cosim.GF_CM2, rel=1e-12)
+    assert ours[("fin", "k_A")] == 1.0  # the outer water's reactive force at the theory's own added mass
     # Packed again from the same FMUs, the same bytes: the sweep's case keys (which hash them) hold.
     assert swim.build_ssp(SOURCE, fmu_dir, ssp_path.with_name("again.ssp")).read_bytes() == ssp_path.read_bytes()
 
@@ -130,14 +138,15 @@ def test_the_master_propagates_the_ssd_connections_in_feedthrough_order(system, 
 
 def test_the_order_comes_from_the_feedthrough_not_from_the_file(tmp_path, fmu_dir):
     """The connections written in reverse: the servo's torque is still read after its inputs
-    are set, and the fin's thrust after its swimming speed."""
+    are set, and the fin's thrust after its swimming speed and its torque (the reactive part of
+    the thrust depends on the fin's angular acceleration)."""
     ssd = (SOURCE / "SystemStructure.ssd").read_text()
     lines = [line for line in ssd.splitlines() if "<ssd:Connection " in line]
     block = "\n".join(lines)
     reversed_ssp = variant(tmp_path, fmu_dir, block, "\n".join(reversed(lines)))
     plan = [str(c) for c in swim.load(FmuFile.read(reversed_ssp)).plan]
-    assert plan == ["hull.swim_speed -> fin.swim_speed", "fin.thrust -> hull.thrust", "fin.omega -> servo.omega",
-                    "fin.theta -> servo.theta", "servo.tau_A -> fin.tau_A"]
+    assert plan == ["hull.swim_speed -> fin.swim_speed", "fin.omega -> servo.omega", "fin.theta -> servo.theta",
+                    "servo.tau_A -> fin.tau_A", "fin.thrust -> hull.thrust"]
 
 
 def test_a_connection_taken_out_of_the_ssd_is_not_made(tmp_path, fmu_dir, system):
@@ -153,12 +162,16 @@ def test_a_connection_taken_out_of_the_ssd_is_not_made(tmp_path, fmu_dir, system
 
 
 def test_without_the_flow_the_fin_moves_as_under_the_sweeps_servo(tmp_path, fmu_dir, fmu_path):
-    """The Servo FMU, read after its inputs are set, is the chapter's ZOH servo of cosim."""
+    """The Servo FMU, read after its inputs are set, is the chapter's ZOH servo of cosim (with the
+    parameter set's k_A = 1, whose added inertia drives the servo into its torque limit)."""
     cut = variant(tmp_path, fmu_dir, '<ssd:Connection startElement="hull" startConnector="swim_speed" '
                   'endElement="fin" endConnector="swim_speed"/>', "")
-    r = swim.simulate(swim.load(FmuFile.read(cut)), t_end=1.0, stop_when_steady=False)
-    s = cosim.servo_run(unpack(FmuFile.read(fmu_path)), {"EI_gfcm2": 31.4, "fin_length": 0.08}, 1.0, 1e-3,
-                        ["P_actuator"])
+    system = swim.load(FmuFile.read(cut))
+    k_a = system.structure.parameters[("fin", "k_A")]
+    r = swim.simulate(system, t_end=1.0, stop_when_steady=False)
+    s = cosim.servo_run(unpack(FmuFile.read(fmu_path)), {"EI_gfcm2": 31.4, "fin_length": 0.08, "k_A": k_a}, 1.0,
+                        1e-3, ["P_actuator"])
+    assert k_a == 1.0 and np.mean(s["saturated"]) > 0.5
     assert np.max(np.abs(r.series["fin.theta"] - s["theta"])) < 1e-12
     assert np.max(np.abs(r.series["servo.theta_ref"] - s["theta_d"])) < 1e-12
     assert np.max(np.abs(r.series["fin.P_actuator"] - s["P_actuator"])) < 1e-12
@@ -213,6 +226,8 @@ def test_the_coupled_run_becomes_steady_with_consistent_figures(steady_run):
     assert u[0] == 0 == r.hull["U_start"]
     assert np.all(np.diff(c["U"]) > 0)
     assert r.steady and f["steady"] == 1.0 and f["t_steady"] == r.t_steady == c["t_end"][-1]
+    # The parameter set's fin has the reactive force (k_A = 1): some 0.27 m/s, against 0.059 m/s drag-only.
+    assert 0.25 < f["steady_speed"] < 0.30 and 0.3 < f["efficiency"]
     assert abs(c["U"][-1] - c["U"][-2]) < 1e-3 * c["U"][-1]  # steady at the last cycle,
     assert abs(c["U"][-2] - c["U"][-3]) >= 1e-3 * c["U"][-2]  # and not at the one before
     # The figures are the last cycle's means.
@@ -243,6 +258,18 @@ def test_the_coupled_run_becomes_steady_with_consistent_figures(steady_run):
     assert f["cost_of_transport"] == pytest.approx(f["mean_power"] / (r.hull["M"] * swim.G * f["steady_speed"]),
                                                    rel=1e-12)
     assert s["hull.distance"][-1] == pytest.approx(np.sum(u[:-1]) * 1e-3, rel=2e-3)
+    # The Strouhal number: the tail's excursion peak to peak over the cycle's samples, times the
+    # frequency, over the mean speed.
+    tail = s["fin.x_tail"][window]
+    assert c["tail_excursion"][-1] == np.max(tail) - np.min(tail) > 0
+    assert f["strouhal"] == (np.max(tail) - np.min(tail)) * r.frequency / f["steady_speed"]
+    # The tail is the end of the plate the outer water sees: r cos(theta), r the pivot's distance
+    # to the bag's rest apex (98.98 mm), swinging about the centre line (x = 0).
+    theta = s["fin.theta"][window]
+    turned = np.abs(np.cos(theta)) > 0.02
+    r = tail[turned] / np.cos(theta[turned])
+    assert np.max(np.abs(r - 0.09898)) < 5e-6 and np.ptp(r) < 1e-15
+    assert abs(np.max(tail) + np.min(tail)) < 0.05 * c["tail_excursion"][-1]
 
 
 @pytest.fixture(scope="module")
@@ -255,7 +282,8 @@ def read_before_and_after(system):
 def test_the_power_comes_from_the_works_whenever_the_master_reads(read_before_and_after):
     """Read after the step (as fmpy.ssp does), a sample of an output with direct feedthrough
     mixes the state of t_k+1 with the inputs of t_k: the sample mean of P_actuator = tau ω moves
-    by some 4.6 %. The works do not move: they are states, and P = ΔW / Δt."""
+    by some 3 % (4.6 % for the drag-only fin). The works do not move: they are states, and
+    P = ΔW / Δt."""
     before, after = read_before_and_after["before"], read_before_and_after["after"]
     s, h = before.series, 1e-3
     a, b = before.bounds[-2], before.bounds[-1]
@@ -277,6 +305,8 @@ def test_the_power_comes_from_the_works_whenever_the_master_reads(read_before_an
     theta, tau = s["fin.theta"], s["fin.tau_applied"]
     work = float(np.sum(tau[a:b] * np.diff(theta[a : b + 1])))
     assert works["before"] == pytest.approx(work / ((b - a) * h), rel=1e-6)
+    print(f"the works' relative difference between the reads {abs(works['after'] / works['before'] - 1):.1e}; "
+          f"sum of tau dtheta against the work {abs(work / ((b - a) * h) / works['before'] - 1):.1e}")
     # Read after the step, sample k + 1 holds the torque of step k.
     tau_after = after.series["fin.tau_applied"]
     assert works["after"] == pytest.approx(float(np.sum(tau_after[a + 1 : b + 1] * np.diff(theta[a : b + 1])))
@@ -305,12 +335,13 @@ def test_the_example_reports_a_steady_run_to_four_figures_and_titles_the_film_an
     assert lines[1].startswith("steady after ") and lines[2].startswith("steady swimming speed U ")
     assert_four_significant_figures(lines[2:])
     head, figures = example.title(system, steady_run, {}).split("\n")
-    assert head == "swimming robot from rest, film EI 31.4 gf cm², fin 80 mm"
-    assert figures.startswith("steady: U = ")
+    assert head == "swimming robot from rest, film EI 31.4 gf cm², fin 80 mm, k_A = 1"
+    assert figures.startswith("steady: U = ") and ", St = " in figures
+    assert lines[7].startswith("Strouhal number St ") and " A f / U, A = " in lines[7]
     assert_four_significant_figures([figures.split(": ", 1)[1]])
     short = swim.simulate(system, {"EI_gfcm2": 314.0, "fin_length": 0.09}, t_end=1.5)
     head, figures = example.title(system, short, {"EI_gfcm2": 314.0, "fin_length": 0.09}).split("\n")
-    assert head == "swimming robot from rest, film EI 314 gf cm², fin 90 mm"
+    assert head == "swimming robot from rest, film EI 314 gf cm², fin 90 mm, k_A = 1"
     assert figures.startswith("not steady by 1.5 s, last cycle: U = ")
     assert_four_significant_figures([figures.split(": ", 1)[1]])
 
@@ -325,10 +356,13 @@ def test_a_short_run_is_not_steady_and_the_example_says_so(ssp_path, tmp_path):
     assert "NOT steady by 2 s" in done.stdout
     lines = done.stdout.splitlines()
     assert lines[2].startswith("last-cycle mean speed U ") and "steady swimming" not in done.stdout
-    assert_four_significant_figures(lines[2:8])
+    assert_four_significant_figures(lines[2:9])
     assert (tmp_path / "swim.png").stat().st_size > 10_000
     rows = (tmp_path / "cycles.csv").read_text().splitlines()
     assert len(rows) == 1 + 4  # header and the four cycles of 2 s at 2 Hz
+    assert rows[0].endswith(",efficiency [1],tail_excursion [m],strouhal [1]")
+    t_end, u, *_, excursion, strouhal = map(float, rows[-1].split(","))
+    assert strouhal == excursion * 2.0 / u and lines[7].split()[3] == load_example().sig(strouhal)
     bad = subprocess.run([sys.executable, str(ROOT / "examples" / "swim.py"), "--ssp", str(ssp_path), "--t-end", "2",
                           "--set", "C_hul=0.3", "--no-plot", "--out", str(tmp_path)], capture_output=True, text=True,
                          timeout=120)
@@ -341,15 +375,17 @@ def test_names_resolve_to_the_components_parameters(system):
     assert resolved == {("fin", "EI"): pytest.approx(3.14 * cosim.GF_CM2), ("fin", "tau_max"): 0.05,
                         ("servo", "tau_max"): 0.05, ("hull", "rho_w"): 1025.0, ("fin", "water_density"): 1025.0,
                         ("hull", "M"): 0.5, ("servo", "amplitude"): pytest.approx(math.radians(5))}
+    # k_A, a plain name, is the fin's alone: --set k_A=0 is the drag-only fin.
+    assert swim.resolve({"k_A": 0.0}, system) == {("fin", "k_A"): 0.0}
     with pytest.raises(ValueError, match="EI_gfcm2 and fin.EI name the same parameter"):
         swim.resolve({"EI_gfcm2": 3.14, "fin.EI": 1e-6}, system)
     with pytest.raises(ValueError, match="unknown parameter hull.EI"):
         swim.resolve({"hull.EI": 1.0}, system)
     # The units of the sweep table's columns: an alias's own, else the FMU's (none for C_hull).
     units = {n: swim.unit(n, system) for n in ("EI_gfcm2", "amplitude_deg", "tau_max", "rho_w", "hull.M", "K_P",
-                                               "fin.EI", "C_hull")}
+                                               "fin.EI", "C_hull", "k_A")}
     assert units == {"EI_gfcm2": "gf.cm2", "amplitude_deg": "deg", "tau_max": "N.m", "rho_w": "kg/m3",
-                     "hull.M": "kg", "K_P": "N.m/rad", "fin.EI": "N.m2", "C_hull": "1"}
+                     "hull.M": "kg", "K_P": "N.m/rad", "fin.EI": "N.m2", "C_hull": "1", "k_A": "1"}
 
 
 def test_a_two_case_swim_sweep_runs_serially_and_on_dask(ssp_path, tmp_path, capsys):
@@ -360,11 +396,11 @@ def test_a_two_case_swim_sweep_runs_serially_and_on_dask(ssp_path, tmp_path, cap
     lines = printed.splitlines()
     start = next(i for i, line in enumerate(lines) if line.split()[:2] == ["EI_gfcm2", "status"])
     assert lines[start].split() == ["EI_gfcm2", "status", *swim.FIGURES]  # no case failed: no reason column
-    assert lines[start + 1].split() == ["gf.cm2", "m/s", "N", "W", "1", "1", "s"]  # steady, a flag, has none
+    assert lines[start + 1].split() == ["gf.cm2", "m/s", "N", "W", "1", "1", "1", "s"]  # steady, a flag, has none
     assert (tmp_path / "serial" / "figures_vs_EI_gfcm2.png").exists()
     assert (tmp_path / "serial" / "sweep.csv").read_text().splitlines()[0] == (
         "case,key,EI_gfcm2 [gf.cm2],status,steady_speed [m/s],mean_thrust [N],mean_power [W],efficiency [1],"
-        "cost_of_transport [1],t_steady [s],steady,message")
+        "cost_of_transport [1],strouhal [1],t_steady [s],steady,message")
     sweep = Sweep(grid({"EI_gfcm2": [3.14, 314.0]}), t_end=1.5, step=1e-3)
     local = run(ssp_path, sweep, tmp_path / "dask", workers=2, progress=False, engine=swim)
     serial_table = (tmp_path / "serial" / "sweep.csv").read_bytes()
@@ -375,6 +411,44 @@ def test_a_two_case_swim_sweep_runs_serially_and_on_dask(ssp_path, tmp_path, cap
         assert r["steady_speed"] > 0 and r["mean_thrust"] > 0 and 0 < r["efficiency"] < 1
     again = run(ssp_path, sweep, tmp_path / "dask", serial=True, progress=False, engine=swim)
     assert (again.skipped, again.ran) == (2, 0)  # resumed: nothing to do
+
+
+def test_a_swim_sweep_sweeps_k_A_and_the_reactive_fin_swims_several_times_faster(ssp_path, tmp_path, capsys):
+    """--grid k_A=0,1 to steady swimming (the compiled master, about a second in all): the
+    drag-only fin (k_A = 0, the chapter's model) and the outer water's reactive force at the
+    theory's own added mass. The reactive robot swims several times faster and more efficiently,
+    becomes steady sooner, and its Strouhal number is the lower; the table and the terminal give
+    the Strouhal number beside the other figures. The example's --set k_A=0 is the drag-only run."""
+    out = tmp_path / "sweep"
+    assert main(["--swim", "--ssp", str(ssp_path), "--grid", "k_A=0,1", "--serial", "--no-progress", "--no-plots",
+                 "--out", str(out)]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    start = next(i for i, line in enumerate(lines) if line.split()[:2] == ["k_A", "status"])
+    assert lines[start].split() == ["k_A", "status", *swim.FIGURES] and "strouhal" in swim.FIGURES
+    assert (out / "sweep.csv").read_text().splitlines()[0] == (
+        "case,key,k_A [1],status,steady_speed [m/s],mean_thrust [N],mean_power [W],efficiency [1],"
+        "cost_of_transport [1],strouhal [1],t_steady [s],steady,message")
+    again = run(ssp_path, Sweep(grid({"k_A": [0.0, 1.0]}), t_end=60.0, step=1e-3), out, serial=True, progress=False,
+                engine=swim)
+    assert (again.ran, again.skipped) == (0, 2)  # the table, read back
+    capsys.readouterr()
+    drag, reactive = sorted(again.rows, key=lambda r: r["k_A"])
+    for r in (drag, reactive):
+        assert r["status"] == "ok" and r["steady"] == 1.0 and 0 < r["efficiency"] < 1 and r["strouhal"] > 0, r
+    assert reactive["steady_speed"] > 3 * drag["steady_speed"]
+    assert reactive["mean_thrust"] > 10 * drag["mean_thrust"] and reactive["efficiency"] > 10 * drag["efficiency"]
+    assert reactive["t_steady"] < drag["t_steady"] and reactive["strouhal"] < 0.5 * drag["strouhal"]
+    # The example's --set k_A=0 reaches fin.k_A: its report is the drag-only run's.
+    example = load_example()
+    assert example.main(["--ssp", str(ssp_path), "--set", "k_A=0", "--t-end", "2", "--no-plot", "--out",
+                         str(tmp_path / "example")]) == 0
+    report = capsys.readouterr().out.splitlines()
+    assert report[0].startswith("film EI 31.4 gf cm2, fin 80 mm, k_A 0; hull M 0.4 kg")
+    system = swim.load(FmuFile.read(ssp_path))
+    short = swim.run(system, ssp_path, {"fin.k_A": 0.0}, 2.0, series=False).figures
+    assert report[2].split()[4] == example.sig(short["steady_speed"] * 1e3)
+    assert report[7].split()[3] == example.sig(short["strouhal"])
+    print("\n".join(lines + report))
 
 
 def test_a_refused_case_is_a_failed_row_with_the_fmu_message(ssp_path, tmp_path):
@@ -510,13 +584,14 @@ def test_a_designers_hull_swims_in_the_swim_script_to_its_thrust_drag_balance(su
     assert len(read_ssd(str(ssp)).system.connections) == 5
     # The report: the designer's hull by model and mass, no drag or distance it does not have.
     lines = printed.splitlines()
-    assert lines[0] == "film EI 31.4 gf cm2, fin 80 mm; hull SurgeBody, m 0.09 kg"
+    assert lines[0] == "film EI 31.4 gf cm2, fin 80 mm, k_A 1; hull SurgeBody, m 0.09 kg"
     assert lines[1].startswith("steady after ") and lines[2].startswith("steady swimming speed U ")
     assert "(hull drag: n/a, the hull has no output hull_drag)" in lines[3]
     assert not any("distance" in line for line in lines)
     rows = (out / "cycles.csv").read_text().splitlines()
-    assert rows[0] == "t_end [s],U [m/s],thrust [N],P_actuator [W],U_thrust [W],efficiency [1]"
-    t_end, u, thrust, power, _, _ = map(float, rows[-1].split(","))
+    assert rows[0] == ("t_end [s],U [m/s],thrust [N],P_actuator [W],U_thrust [W],efficiency [1],tail_excursion [m],"
+                       "strouhal [1]")
+    t_end, u, thrust, power, *_ = map(float, rows[-1].split(","))
     assert lines[6].split()[3] == example.sig(power / (SURGE["m"] * swim.G * u))  # the dry mass m, as mapped
     # Steady: the mean thrust balances c_lin U + c_quad U^2 at the steady speed, to 1 %.
     expected = balance_speed(thrust, SURGE["c_lin"], SURGE["c_quad"])

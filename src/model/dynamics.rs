@@ -17,7 +17,7 @@ use super::fin::{applied_torque, fin_acceleration, OuterTerms};
 use super::fluid::fluid_inertia;
 use super::params::Params;
 use super::rates::{all_finite, RateError, RateSolver, Row, RowKind};
-use super::reactive::{Motion, OuterWater, Plate};
+use super::reactive::{plate_length, Motion, OuterWater, Plate};
 use super::state::State;
 use super::vec2::{add, cross, norm, rot90, scale, sub, V2};
 use std::fmt;
@@ -31,6 +31,9 @@ pub struct Model {
     pub film: FilmLayout,
     /// The plate the outer water's reactive force acts on; None at `k_A = 0`.
     pub plate: Option<Plate>,
+    /// The plate's length r, whether or not the reactive force is on: its end is the tail
+    /// whose excursion sets a swimming run's Strouhal number [m].
+    pub plate_length: f64,
 }
 
 impl Model {
@@ -39,10 +42,12 @@ impl Model {
         params.validate()?;
         let film = FilmLayout::new(&params, refine);
         let plate = Plate::new(&params);
+        let plate_length = plate_length(&params);
         Ok(Model {
             params,
             film,
             plate,
+            plate_length,
         })
     }
 
@@ -51,6 +56,7 @@ impl Model {
         params.validate()?;
         self.film = FilmLayout::new(&params, self.film.refine);
         self.plate = Plate::new(&params);
+        self.plate_length = plate_length(&params);
         self.params = params;
         Ok(())
     }
@@ -173,6 +179,8 @@ pub struct FinResult {
     pub inertia_outer: f64,
     /// The stream's reactive torque tau_R (0 at k_A = 0) [N m].
     pub tau_reactive: f64,
+    /// x of the plate's tail, `r cos(theta)` (at any k_A) [m].
+    pub tail_x: f64,
     /// Angular acceleration [rad/s^2].
     pub alpha: f64,
 }
@@ -583,6 +591,7 @@ fn evaluate(
         inertia_fluid_rate: i_f_rate,
         inertia_outer: terms.inertia,
         tau_reactive: terms.torque,
+        tail_x: model.plate_length * theta.cos(),
         alpha,
     };
     ws.outer = model.plate.map_or_else(OuterWater::default, |plate| {

@@ -67,6 +67,13 @@ pub struct Motion {
     pub swim_speed: f64,
 }
 
+/// The plate's length r: from the pivot to the apex of the bag's rest shape at refinement 1
+/// (the same polygon at every refinement) [m]; 0 if the rest angles close no loop (the
+/// simulator then refuses them).
+pub fn plate_length(p: &Params) -> f64 {
+    rest_polygon(p).map_or(0.0, |shape| norm(shape[CHAPTER_N]))
+}
+
 impl Plate {
     /// The plate of the parameters, or None with `k_A = 0` (the chapter's model, no reactive
     /// force). The length is that of the rest shape at refinement 1, the same polygon at every
@@ -77,8 +84,10 @@ impl Plate {
         }
         let mass =
             p.added_mass_factor * std::f64::consts::PI * p.water_density * p.depth.powi(2) / 4.0;
-        let length = rest_polygon(p).map_or(0.0, |shape| norm(shape[CHAPTER_N]));
-        Some(Plate { mass, length })
+        Some(Plate {
+            mass,
+            length: plate_length(p),
+        })
     }
 
     /// The added moment of inertia about the pivot, `I_A = m r^3 / 3` [kg m^2].
@@ -194,6 +203,7 @@ mod tests {
         })
         .unwrap();
         assert_eq!(half.length, one.length);
+        assert_eq!(plate_length(&Params::default()), one.length);
         assert!((half.mass - 0.5 * one.mass).abs() < 1e-15);
         assert!((one.inertia() - one.mass * one.length.powi(3) / 3.0).abs() < 1e-18);
     }

@@ -523,6 +523,7 @@ fn tangent_at(
         inertia_fluid_rate: di_f_rate,
         inertia_outer: 0.0,
         tau_reactive: dtau_reactive,
+        tail_x: -model.plate_length * theta.sin() * theta_dir,
         alpha: dalpha,
     };
 

@@ -97,6 +97,7 @@ struct FiguresOut {
     mean_power: f64,
     efficiency: f64,
     cost_of_transport: f64,
+    strouhal: f64,
     t_steady: f64,
     steady: f64,
 }
@@ -111,6 +112,7 @@ struct CyclesOut<'a> {
     p_actuator: &'a [f64],
     #[serde(rename = "P_thrust")]
     p_thrust: &'a [f64],
+    tail_excursion: &'a [f64],
     #[serde(skip_serializing_if = "Option::is_none")]
     drag: Option<&'a [f64]>,
 }
@@ -141,6 +143,7 @@ fn output(run: &Run) -> Output<'_> {
             mean_power: f.mean_power,
             efficiency: f.efficiency,
             cost_of_transport: f.cost_of_transport,
+            strouhal: f.strouhal,
             t_steady: f.t_steady,
             steady: f.steady,
         },
@@ -155,6 +158,7 @@ fn output(run: &Run) -> Output<'_> {
             thrust: &c.thrust,
             p_actuator: &c.p_actuator,
             p_thrust: &c.p_thrust,
+            tail_excursion: &c.tail_excursion,
             drag: c.drag.as_deref(),
         },
         hull: Ordered(&run.hull),

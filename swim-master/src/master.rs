@@ -11,7 +11,8 @@
 //!    that ends there for steadiness, and steps every FMU from `t_k` to `t_k + h`.
 //! 3. The cycle means and the figures of the last cycle: the mean actuator and thrust powers
 //!    from the fin's works `W_actuator` and `W_thrust`, so they do not depend on when a master
-//!    reads the powers.
+//!    reads the powers; the Strouhal number from the peak-to-peak excursion of the fin's
+//!    `x_tail` over the cycle's samples.
 //!
 //! Python rounds half to even: so does every rounding here.
 
@@ -29,7 +30,7 @@ pub const G: f64 = 9.80665;
 /// The servo outputs read at every communication point.
 const SERVO_RECORD: [&str; 1] = ["theta_ref"];
 /// The fin outputs read at every communication point.
-const FIN_RECORD: [&str; 8] = [
+const FIN_RECORD: [&str; 10] = [
     "theta",
     "omega",
     "tau_applied",
@@ -38,6 +39,10 @@ const FIN_RECORD: [&str; 8] = [
     "P_actuator",
     "W_actuator",
     "W_thrust",
+    "x_tail",
+    // The bag's own apex (joint R21 of the parameter set's fin, refinement 1), which the film
+    // lets lag behind the plate's tail x_tail.
+    "x_joint[21]",
 ];
 /// The hull outputs read after its speed, if it has them.
 const HULL_RECORD: [&str; 2] = ["distance", "hull_drag"];
@@ -193,6 +198,8 @@ pub struct Cycles {
     pub p_actuator: Vec<f64>,
     /// Mean useful power [W], from the useful work.
     pub p_thrust: Vec<f64>,
+    /// Peak-to-peak excursion of the tail, max - min of `x_tail` over the cycle's samples [m].
+    pub tail_excursion: Vec<f64>,
     /// Mean hull drag [N], if the hull has `hull_drag`.
     pub drag: Option<Vec<f64>>,
 }
@@ -211,6 +218,8 @@ pub struct Figures {
     /// Mean actuator power over M g U (NaN if the mass, U or the power is not positive, or
     /// the hull has no mass).
     pub cost_of_transport: f64,
+    /// Strouhal number, tail excursion times frequency over U (NaN if U is not positive).
+    pub strouhal: f64,
     /// When the run became steady [s] (NaN if it did not).
     pub t_steady: f64,
     /// 1 if steady, else 0.
@@ -312,6 +321,18 @@ fn pairwise_sum(x: &dyn Fn(usize) -> f64, start: usize, n: usize) -> f64 {
         n2 -= n2 % 8;
         pairwise_sum(x, start, n2) + pairwise_sum(x, start + n2, n - n2)
     }
+}
+
+/// `np.max(column[a:b]) - np.min(column[a:b])` of column `c` of rows of `width` values, for
+/// `a < b` and finite values (max and min are exact, in any order).
+pub fn column_range(data: &[f64], width: usize, c: usize, a: usize, b: usize) -> f64 {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for k in a..b {
+        let x = data[k * width + c];
+        lo = lo.min(x);
+        hi = hi.max(x);
+    }
+    hi - lo
 }
 
 /// `np.mean(column[a:b])` of column `c` of rows of `width` values (NaN when empty).
@@ -545,10 +566,11 @@ pub fn run(system: &System, options: &Options) -> Result<Run, Failure> {
     let col = |name: &str| columns.iter().position(|c| c == name);
     let ui = recorders[0].1.len() + recorders[1].1.len();
     let fin_col = |n: &str| col(&format!("fin.{n}")).unwrap_or(0);
-    let (thrust_c, wa_c, wt_c) = (
+    let (thrust_c, wa_c, wt_c, tail_c) = (
         fin_col("thrust"),
         fin_col("W_actuator"),
         fin_col("W_thrust"),
+        fin_col("x_tail"),
     );
     let drag_c = col("hull.hull_drag");
 
@@ -676,6 +698,9 @@ pub fn run(system: &System, options: &Options) -> Result<Run, Failure> {
             .push(column_mean(&data, width, thrust_c, a, b));
         cycles.p_actuator.push((at(b, wa_c) - at(a, wa_c)) / span);
         cycles.p_thrust.push((at(b, wt_c) - at(a, wt_c)) / span);
+        cycles
+            .tail_excursion
+            .push(column_range(&data, width, tail_c, a, b));
         if let (Some(d), Some(c)) = (cycles.drag.as_mut(), drag_c) {
             d.push(column_mean(&data, width, c, a, b));
         }
@@ -694,6 +719,11 @@ pub fn run(system: &System, options: &Options) -> Result<Run, Failure> {
         },
         cost_of_transport: if u > 0.0 && p > 0.0 && mass_value > 0.0 {
             p / (mass_value * G * u)
+        } else {
+            f64::NAN
+        },
+        strouhal: if u > 0.0 {
+            last_of(&cycles.tail_excursion) * frequency / u
         } else {
             f64::NAN
         },
@@ -741,6 +771,19 @@ mod tests {
         let naive: f64 = x.iter().sum();
         assert_eq!(pairwise, 1e16 + 14.0);
         assert_eq!(naive, 1e16);
+    }
+
+    #[test]
+    fn the_range_of_a_column() {
+        // Rows of 2: column 1 holds -2, 5, 3, -7, 1; samples a .. b - 1 only.
+        let rows: Vec<f64> = [-2.0, 5.0, 3.0, -7.0, 1.0]
+            .iter()
+            .flat_map(|&x| [1e9, x])
+            .collect();
+        assert_eq!(column_range(&rows, 2, 1, 0, 5), 12.0);
+        assert_eq!(column_range(&rows, 2, 1, 0, 3), 7.0);
+        assert_eq!(column_range(&rows, 2, 1, 2, 3), 0.0);
+        assert_eq!(column_range(&rows, 2, 0, 0, 5), 0.0);
     }
 
     fn fake(name: &str, model: &str, outputs: &[&str]) -> Member {
@@ -805,13 +848,18 @@ mod tests {
             records(&ours, &[]).unwrap()[2].1,
             ["swim_speed", "distance"]
         );
-        // A fin without its works is refused by name.
-        let old = fake("fin", "LaminatedFin", &FIN_RECORD[..6]);
-        let members = vec![members[0].clone(), members[1].clone(), old];
-        assert_eq!(
-            records(&members, std::slice::from_ref(&speed)).unwrap_err(),
-            Failure::Refused("component 'fin' (LaminatedFin) has no output 'W_actuator'".into())
-        );
+        // A fin without its works, or without its tail (the fin before the reactive force), is
+        // refused by name.
+        for (kept, missing) in [(6, "W_actuator"), (8, "x_tail")] {
+            let old = fake("fin", "LaminatedFin", &FIN_RECORD[..kept]);
+            let members = vec![members[0].clone(), members[1].clone(), old];
+            assert_eq!(
+                records(&members, std::slice::from_ref(&speed)).unwrap_err(),
+                Failure::Refused(format!(
+                    "component 'fin' (LaminatedFin) has no output '{missing}'"
+                ))
+            );
+        }
     }
 
     #[test]

@@ -125,6 +125,8 @@ mod tests {
         assert!(at("fin.theta -> servo.theta") < at("servo.tau_A -> fin.tau_A"));
         assert!(at("fin.omega -> servo.omega") < at("servo.tau_A -> fin.tau_A"));
         assert!(at("hull.swim_speed -> fin.swim_speed") < at("fin.thrust -> hull.thrust"));
+        // The reactive part of the thrust depends on the fin's acceleration, so on its torque.
+        assert!(at("servo.tau_A -> fin.tau_A") < at("fin.thrust -> hull.thrust"));
     }
 
     /// A member whose outputs depend directly on the inputs listed.

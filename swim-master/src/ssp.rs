@@ -559,7 +559,7 @@ mod tests {
         assert_eq!(s.step, 0.001);
         assert_eq!(s.steady_tolerance, 0.001);
         assert_eq!(s.hull_mass.as_deref(), Some("M"));
-        assert_eq!(s.parameters.len(), 12);
+        assert_eq!(s.parameters.len(), 13);
         assert_eq!(
             s.parameters[0],
             Parameter {
@@ -575,6 +575,9 @@ mod tests {
             .unwrap();
         assert_eq!(amplitude.component, "servo");
         assert_eq!(amplitude.value, std::f64::consts::PI / 18.0);
+        // The outer water's reactive force at the elongated-body theory's own added mass.
+        let k_a = s.parameters.iter().find(|p| p.parameter == "k_A").unwrap();
+        assert_eq!((k_a.component.as_str(), k_a.value), ("fin", 1.0));
     }
 
     fn ssd(body: &str, experiment: &str) -> String {

@@ -1,7 +1,8 @@
 //! The `lamfin-swim` binary on an `.ssp` packed here, in a temporary directory, from
 //! `examples/swim` (SystemStructure.ssd, resources/swim.ssv) and the three FMUs that
 //! `cargo run --release -p fmu-build` puts in `target/fmu`: a short run (2 s, not steady)
-//! and its figures, cycle means and series, and the refusals (exit status and message).
+//! and its figures, cycle means and series, the same run with the drag-only fin (`k_A = 0`),
+//! and the refusals (exit status and message).
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -146,6 +147,8 @@ fn a_two_second_swim() {
             "fin.P_actuator",
             "fin.W_actuator",
             "fin.W_thrust",
+            "fin.x_tail",
+            "fin.x_joint[21]",
             "hull.swim_speed",
             "hull.distance",
             "hull.hull_drag"
@@ -167,14 +170,16 @@ fn a_two_second_swim() {
         "mean_power",
         "efficiency",
         "cost_of_transport",
+        "strouhal",
     ] {
         let x = f[name]
             .as_f64()
             .unwrap_or_else(|| panic!("{name}: {}", f[name]));
         assert!(x.is_finite() && x > 0.0, "{name} = {x}");
     }
+    // The parameter set's fin has the outer water's reactive force (k_A = 1).
     let u = f["steady_speed"].as_f64().unwrap();
-    assert!((0.010..0.100).contains(&u), "U = {u} m/s after 2 s");
+    assert!((0.150..0.300).contains(&u), "U = {u} m/s after 2 s");
     assert!(f["efficiency"].as_f64().unwrap() < 1.0);
     let hull = &r["hull"];
     assert_eq!(hull["M"], 0.4);
@@ -199,6 +204,8 @@ fn a_two_second_swim() {
     let (pa, pt) = (floats(&cycles["P_actuator"]), floats(&cycles["P_thrust"]));
     assert!(pa.iter().chain(&pt).all(|&x| x > 0.0), "{pa:?} {pt:?}");
     assert_eq!(floats(&cycles["drag"]).len(), 4);
+    let excursion = floats(&cycles["tail_excursion"]);
+    assert_eq!(excursion.len(), 4);
     assert_eq!(*speeds.last().unwrap(), u);
     assert_eq!(*pa.last().unwrap(), p);
 
@@ -227,6 +234,20 @@ fn a_two_second_swim() {
         *pt.last().unwrap(),
         1e-12
     ));
+    // The Strouhal number: the tail's excursion peak to peak over the cycle's samples a .. b - 1,
+    // times the frequency, over the mean speed; both read back exactly.
+    let tail: Vec<f64> = rows[a..b].iter().map(|r| r[col("fin.x_tail")]).collect();
+    let (lo, hi) = tail
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &x| {
+            (lo.min(x), hi.max(x))
+        });
+    assert_eq!(*excursion.last().unwrap(), hi - lo);
+    let strouhal = f["strouhal"].as_f64().unwrap();
+    assert_eq!(strouhal, (hi - lo) * 2.0 / u);
+    // The plate's tail sweeps some 24 mm at 2 Hz; at 2 s the robot is still speeding up
+    // (0.2176 seen, 0.1747 once steady).
+    assert!((0.15..0.3).contains(&strouhal), "St = {strouhal}");
     // The actuator's work over the last cycle is the applied torque (held over each step)
     // times the angle swept.
     let (tau, theta) = (col("fin.tau_applied"), col("fin.theta"));
@@ -245,6 +266,32 @@ fn a_two_second_swim() {
         .sum::<f64>()
         / 500.0;
     assert!(close(sampled, p, 0.05), "{sampled} vs {p}");
+}
+
+#[test]
+fn the_drag_only_fin_swims_slower() {
+    // The same 2 s with k_A = 0 (the chapter's drag-only fin) and with the parameter set's k_A.
+    let scratch = Scratch::new("drag-only");
+    let ssp = pack(&scratch.0, &example("SystemStructure.ssd"));
+    let figures = |args: &[&str]| {
+        let out = swim(&ssp, args);
+        assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+        let r: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one JSON object");
+        let f = |name: &str| r["figures"][name].as_f64().unwrap();
+        (f("steady_speed"), f("mean_thrust"), f("strouhal"))
+    };
+    let (u0, t0, st0) = figures(&["--t-end", "2", "--set", "fin.k_A=0"]);
+    let (u1, t1, st1) = figures(&["--t-end", "2"]);
+    assert!(
+        (0.010..0.100).contains(&u0),
+        "U = {u0} m/s after 2 s, k_A = 0"
+    );
+    assert!(
+        u1 > 5.0 * u0 && t1 > 5.0 * t0,
+        "U {u0} -> {u1} m/s, T {t0} -> {t1} N"
+    );
+    // Slow, the drag-only robot's tail sweeps more than its own swimming speed per cycle.
+    assert!(st0 > 1.0 && st1 < 0.2 * st0, "St {st0} -> {st1}");
 }
 
 #[test]
@@ -322,7 +369,8 @@ fn refusals_name_what_is_refused() {
     );
 
     // An algebraic loop: the servo's torque depends on its angle input, fed by the fin's
-    // applied torque, which depends on the fin's torque input, fed by the servo.
+    // applied torque, which depends on the fin's torque input, fed by the servo. The fin's
+    // thrust, which depends on that torque too (its reactive part), waits with them.
     let looped = ssd.replace(
         r#"startElement="fin" startConnector="theta""#,
         r#"startElement="fin" startConnector="tau_applied""#,
@@ -333,7 +381,10 @@ fn refusals_name_what_is_refused() {
     let (code, text) = refused(&swim(&pack(&dir, &looped), &["--t-end", "2"]));
     assert_eq!(code, 2, "{text}");
     assert!(
-        text.contains("algebraic loop: each of fin.tau_applied -> servo.theta; servo.tau_A -> fin.tau_A reads"),
+        text.contains(
+            "algebraic loop: each of fin.tau_applied -> servo.theta; servo.tau_A -> fin.tau_A; \
+             fin.thrust -> hull.thrust reads"
+        ),
         "{text}"
     );
 }

@@ -642,6 +642,7 @@ fn output_tangent(t: &Tangent, f: &FilmLayout, o: Output) -> f64 {
         Output::InertiaOuter => t.fin.inertia_outer,
         Output::TauReactive => t.fin.tau_reactive,
         Output::EnergyOuter => t.outer.energy,
+        Output::TailX => t.fin.tail_x,
     }
 }
 
@@ -669,6 +670,7 @@ fn output_value(ws: &Workspace, f: &FilmLayout, o: Output) -> f64 {
         Output::InertiaOuter => ws.fin.inertia_outer,
         Output::TauReactive => ws.fin.tau_reactive,
         Output::EnergyOuter => ws.outer.energy,
+        Output::TailX => ws.fin.tail_x,
     }
 }
 

@@ -57,6 +57,8 @@ pub enum Output {
     TauReactive,
     /// The outer water's kinetic energy E_A [J].
     EnergyOuter,
+    /// x of the plate's tail, `r cos(theta)` [m].
+    TailX,
 }
 
 /// The power terms of the physics library, in the order of [`Output::Power`]: (name, meaning).
@@ -349,6 +351,7 @@ impl FinTable {
                 Output::Power(k) => power_deps(k, ns),
                 Output::InertiaOuter => (0..0, &[]),
                 Output::TauReactive | Output::EnergyOuter => (0..2, &[1]),
+                Output::TailX => (0..1, &[]),
                 // With the fin's acceleration.
                 Output::Thrust | Output::ThrustReactive | Output::ReactiveForce(_) => {
                     (all.clone(), &[0, 1])
@@ -562,8 +565,8 @@ impl FinTable {
         o(
             &mut t,
             "x_tail",
-            &format!("x of the bag's tail, the apex joint {} (its excursion peak to peak sets the Strouhal number)", joint_label(n, n)),
-            Output::JointX(n),
+            &format!("x of the tail of the plate the outer water sees, r cos(theta): the fin's line extended to the bag's rest apex (its excursion peak to peak sets the Strouhal number; the bag's own apex {} is x_joint[{}])", joint_label(n, n), n + 1),
+            Output::TailX,
             "m",
         );
         for k in FIRST_POWERS..WORKS.len() {
