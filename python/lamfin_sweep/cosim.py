@@ -7,8 +7,9 @@ theta_d = pi/2 - A sin(2 pi f t), sets it, and the FMU holds it over the step. T
 t_k are read after the torque is set (P_actuator depends on it).
 
 Thrust convention: the body axis is +y, the fin's rest direction (pivot to tail tip), so the
-body swims toward -y and the thrust on it is the water's force on the film along -y:
-thrust = -F_hydro_y.
+body swims toward -y and the thrust on it is the water's force along -y: the fin's output
+thrust, -F_hydro_y (the drag on the film) and, with the outer water's reactive force (k_A > 0),
+-F_reactive_y.
 """
 
 import math
@@ -176,7 +177,7 @@ def simulate(unpacked, params, t_end, step, name="case"):
     failed)."""
     servo, _ = split_parameters(params)
     first, last = window(t_end, servo["frequency"], step)
-    record = ("tau_applied", "P_actuator", "F_hydro_y")
+    record = ("tau_applied", "P_actuator", "thrust")
     try:
         s = servo_run(unpacked, params, last * step, step, record, name)
     except (ValueError, CaseError) as e:
@@ -184,7 +185,7 @@ def simulate(unpacked, params, t_end, step, name="case"):
     if not all(np.all(np.isfinite(s[k])) for k in ("theta",) + record):
         return failed_result("non-finite outputs")
     row = {"status": "ok", "message": ""}
-    row.update(figures(s["theta"], s["theta_d"], s["tau_applied"], s["P_actuator"], -s["F_hydro_y"], first, last))
+    row.update(figures(s["theta"], s["theta_d"], s["tau_applied"], s["P_actuator"], s["thrust"], first, last))
     return row
 
 

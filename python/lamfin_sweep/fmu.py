@@ -29,7 +29,7 @@ REQUIRED_OUTPUTS = {
     "omega": "the fin rate (servo feedback)",
     "tau_applied": "the applied torque (peak torque)",
     "P_actuator": "the actuator power (mean power)",
-    "F_hydro_y": "the water's force on the film along the body axis (thrust = -F_hydro_y)",
+    "thrust": "the thrust on the body (-F_hydro_y, and with k_A > 0 the reactive part -F_reactive_y)",
 }
 
 

@@ -77,6 +77,18 @@ def test_a_design_outside_the_model_fails_its_row_with_the_range_and_the_others_
     assert any("failed" in l and "fin_length: must be in (0, 0.0979" in l for l in lines), lines
 
 
+def test_the_fin_sweep_sweeps_the_outer_waters_added_mass(fmu_path, tmp_path):
+    # k_A, the fin FMU's parameter, by name: the reactive force's thrust is many times the
+    # drag's alone (docs/model.md: 20 to 60 times), and a negative k_A is refused by name.
+    sweep = Sweep(grid({"k_A": [0.0, 1.0, -1.0]}), t_end=1.0)
+    outcome = run(fmu_path, sweep, tmp_path, serial=True, progress=False)
+    drag_only, reactive, negative = outcome.rows
+    assert drag_only["status"] == reactive["status"] == "ok"
+    assert reactive["mean_thrust"] > 10 * drag_only["mean_thrust"] > 0
+    assert negative["status"] == "failed"
+    assert "fmi2SetReal: k_A: must not be negative" in negative["message"]
+
+
 def test_blow_up_is_a_failed_row_and_the_sweep_goes_on(fmu_path, tmp_path):
     sweep = Sweep(grid({"contact_stiffness": [1e7, 300.0], "integrator": [1.0, 2.5]}), t_end=1.0)
     outcome = run(fmu_path, sweep, tmp_path, serial=True, progress=False)
@@ -135,12 +147,12 @@ def test_fmu_without_a_needed_output_is_refused_by_name(fmu_path, tmp_path, caps
         for item in src.infolist():
             data = src.read(item)
             if item.filename == "modelDescription.xml":
-                data = data.replace(b'name="F_hydro_y"', b'name="F_hydro_y_renamed"')
+                data = data.replace(b'name="thrust"', b'name="thrust_renamed"')
             dst.writestr(item, data)
-    with pytest.raises(FmuError, match="no output variable 'F_hydro_y'"):
+    with pytest.raises(FmuError, match="no output variable 'thrust'"):
         run(crippled, Sweep(grid({"EI_gfcm2": [3.14]}), t_end=1.0), tmp_path / "out", serial=True)
     assert main(["--fmu", str(crippled), "--serial", "--t-end", "1", "--out", str(tmp_path / "cli")]) == 2
-    assert "no output variable 'F_hydro_y'" in capsys.readouterr().err
+    assert "no output variable 'thrust'" in capsys.readouterr().err
 
 
 def test_unknown_parameter_is_refused_before_any_case_runs(fmu_path, tmp_path):
