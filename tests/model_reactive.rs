@@ -10,6 +10,9 @@ use lamfin::integrate::Simulator;
 use lamfin::model::{derivatives, stored_energy, Inputs, Integrator, Params, Workspace};
 use lamfin::servo::Servo;
 
+mod model_common;
+use model_common::assert_powers_balance;
+
 fn with_k_a(k_a: f64) -> Params {
     Params {
         added_mass_factor: k_a,
@@ -36,20 +39,7 @@ fn the_account_balances_pointwise_with_the_reactive_force() {
             sim.set_input(tau);
             let ws = sim.evaluate().unwrap();
             let p = ws.powers;
-            let supplied = p.actuator + p.inertia_change + p.closure;
-            let used =
-                p.stored_rate + p.joint_damping + p.contact_damping + p.drag + p.thrust + p.wake;
-            let scale = p.actuator.abs()
-                + p.joint_damping
-                + p.drag
-                + p.thrust.abs()
-                + p.wake.abs()
-                + p.stored_rate.abs()
-                + 1e-9;
-            assert!(
-                (supplied - used).abs() < 1e-9 * scale,
-                "U = {u}, t = {t}: {supplied:e} vs {used:e}"
-            );
+            assert_powers_balance(&p, &format!("U = {u}, t = {t}"));
             // The wake's flux has the sign of U (and vanishes in still water).
             assert!(p.wake * u.signum() >= 0.0 && (u != 0.0 || p.wake == 0.0));
             assert_eq!(p.thrust, u * ws.loads.thrust());

@@ -18,7 +18,7 @@ use lamfin::model::{
     derivatives, tangent, Inputs, Integrator, Model, ModelError, Params, Powers, Tangent, Workspace,
 };
 use lamfin::servo::Servo;
-use model_common::servo_states;
+use model_common::{assert_powers_balance, servo_states};
 
 fn fnv(h: &mut u64, x: f64) {
     for b in x.to_bits().to_le_bytes() {
@@ -276,18 +276,7 @@ fn power_flows_balance_pointwise_while_swimming() {
             sim.set_input(tau);
             let ws = sim.evaluate().unwrap();
             let p = ws.powers;
-            let supplied = p.actuator + p.inertia_change + p.closure;
-            let used = p.stored_rate + p.joint_damping + p.contact_damping + p.drag + p.thrust;
-            let scale = p.actuator.abs()
-                + p.joint_damping
-                + p.drag
-                + p.thrust.abs()
-                + p.stored_rate.abs()
-                + 1e-9;
-            assert!(
-                (supplied - used).abs() < 1e-9 * scale,
-                "U = {u}, t = {t}: {supplied:e} vs {used:e}"
-            );
+            assert_powers_balance(&p, &format!("U = {u}, t = {t}"));
             assert!(p.drag >= 0.0);
             assert_eq!(p.thrust, u * ws.loads.thrust());
             // The film's power into the water from the joints' velocities: a link's midpoint

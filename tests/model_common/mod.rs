@@ -1,7 +1,9 @@
-//! Shared by the model tests: states along the chapter's experiment.
+//! Shared by the model tests: states along the chapter's experiment, and the power balance.
+// Each test crate that includes this module uses a part of it.
+#![allow(dead_code)]
 
 use lamfin::integrate::Simulator;
-use lamfin::model::{Model, Params};
+use lamfin::model::{Model, Params, Powers};
 use lamfin::servo::Servo;
 
 /// States of the chapter's experiment (servo at 1 ms) every `every` ms over `t_end`, from
@@ -26,4 +28,23 @@ pub fn servo_states(
         sim.advance(1e-3).unwrap();
     }
     (sim.model().clone(), out)
+}
+
+/// Asserts that the power flows balance at one instant, `actuator + inertia_change + closure =
+/// stored_rate + joint_damping + contact_damping + drag + thrust + wake`, to 1e-9 of the
+/// flows' size; `at` names the instant in the message.
+pub fn assert_powers_balance(p: &Powers, at: &str) {
+    let supplied = p.actuator + p.inertia_change + p.closure;
+    let used = p.stored_rate + p.joint_damping + p.contact_damping + p.drag + p.thrust + p.wake;
+    let scale = p.actuator.abs()
+        + p.joint_damping
+        + p.drag
+        + p.thrust.abs()
+        + p.wake.abs()
+        + p.stored_rate.abs()
+        + 1e-9;
+    assert!(
+        (supplied - used).abs() < 1e-9 * scale,
+        "{at}: {supplied:e} vs {used:e}"
+    );
 }
