@@ -174,13 +174,13 @@ fn the_same_library_instantiates_a_refined_fmu_from_its_resources() {
     let logs = i.logs.lock().unwrap().clone();
     assert!(logs
         .iter()
-        .any(|l| l.message.contains("of LaminatedFin, 91 states")));
+        .any(|l| l.message.contains("of LaminatedFin, 92 states")));
     assert!(logs
         .iter()
         .any(|l| l.message.contains("refinement m = 2 (from")));
     i.init();
-    // The plant's 83 states and the eight works.
-    assert_eq!(i.get(&t2.state_vr).unwrap().len(), 83 + 8);
+    // The plant's 83 states and the nine works.
+    assert_eq!(i.get(&t2.state_vr).unwrap().len(), 83 + 9);
     // f_contact[81] exists for m = 2 only; the steps are the library's m = 2 run.
     assert_eq!(i.set1("tau_A", 0.02), OK);
     let mut sim = Simulator::new(Params::default(), 2).unwrap();
@@ -194,7 +194,7 @@ fn the_same_library_instantiates_a_refined_fmu_from_its_resources() {
     // An instance of m = 1 from the same library, at the same time, keeps its own table.
     let j = Inst::new(ME, false);
     j.init();
-    assert_eq!(j.states().unwrap().len(), 43 + 8);
+    assert_eq!(j.states().unwrap().len(), 43 + 9);
     // With a NULL resource location the GUID names the refinement (and a warning says so).
     let k = Inst::with(ME, true, &guid_c(2), None, t2).expect("m = 2 from its GUID");
     assert!(k
@@ -204,14 +204,14 @@ fn the_same_library_instantiates_a_refined_fmu_from_its_resources() {
         .iter()
         .any(|l| l.status == WARNING && l.message.contains("identified from fmuGUID")));
     k.init();
-    assert_eq!(k.states().unwrap().len(), 91);
-    // The instance's own table: m = 1's 51 states are the wrong length for it.
-    let mut x = vec![0.0; 51];
-    // SAFETY: room for 51 values.
+    assert_eq!(k.states().unwrap().len(), 92);
+    // The instance's own table: m = 1's 52 states are the wrong length for it.
+    let mut x = vec![0.0; 52];
+    // SAFETY: room for 52 values.
     let st = unsafe { (k.api.get_states)(k.c, x.as_mut_ptr(), x.len()) };
     assert_eq!(st, ERROR);
     assert!(
-        k.last_error().is_some_and(|e| e.contains("91")),
+        k.last_error().is_some_and(|e| e.contains("92")),
         "{:?}",
         k.last_error()
     );
