@@ -7,7 +7,7 @@
 
 use lamfin::experiment::{Experiment, Run};
 use lamfin::integrate::Simulator;
-use lamfin::model::{derivatives, stored_energy, Inputs, Integrator, Params, Workspace};
+use lamfin::model::{derivatives, stored_energy, Inputs, Integrator, Model, Params, Workspace};
 use lamfin::servo::Servo;
 
 mod model_common;
@@ -184,4 +184,23 @@ fn a_negative_or_non_finite_k_a_is_refused_by_name() {
         assert!(Simulator::new(with_k_a(bad), 1).is_err());
     }
     assert!(with_k_a(0.0).validate().is_ok() && with_k_a(2.5).validate().is_ok());
+}
+
+/// A tunable k_A changed on a model (as the FMU does at fmi2SetReal) makes or drops the plate;
+/// a refused value leaves the model as it was.
+#[test]
+fn set_params_turns_the_reactive_force_on_and_off() {
+    let mut m = Model::new(Params::default(), 1).unwrap();
+    assert!(m.plate.is_none() && (m.plate_length - 0.09898).abs() < 5e-6);
+    m.set_params(with_k_a(1.0)).unwrap();
+    let plate = m.plate.expect("k_A = 1 makes a plate");
+    assert_eq!(plate.length, m.plate_length);
+    assert!(m.set_params(with_k_a(-1.0)).is_err());
+    assert_eq!(
+        m.params.added_mass_factor, 1.0,
+        "a refused value leaves the model"
+    );
+    assert!(m.plate.is_some());
+    m.set_params(with_k_a(0.0)).unwrap();
+    assert!(m.plate.is_none());
 }
