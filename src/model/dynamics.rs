@@ -41,8 +41,8 @@ impl Model {
     pub fn new(params: Params, refine: usize) -> Result<Self, super::params::ParamError> {
         params.validate()?;
         let film = FilmLayout::new(&params, refine);
-        let plate = Plate::new(&params);
         let plate_length = plate_length(&params);
+        let plate = Plate::new(&params, plate_length);
         Ok(Model {
             params,
             film,
@@ -55,8 +55,8 @@ impl Model {
     pub fn set_params(&mut self, params: Params) -> Result<(), super::params::ParamError> {
         params.validate()?;
         self.film = FilmLayout::new(&params, self.film.refine);
-        self.plate = Plate::new(&params);
         self.plate_length = plate_length(&params);
+        self.plate = Plate::new(&params, self.plate_length);
         self.params = params;
         Ok(())
     }

@@ -75,19 +75,16 @@ pub fn plate_length(p: &Params) -> f64 {
 }
 
 impl Plate {
-    /// The plate of the parameters, or None with `k_A = 0` (the chapter's model, no reactive
-    /// force). The length is that of the rest shape at refinement 1, the same polygon at every
-    /// refinement; 0 if the rest angles close no loop (the simulator then refuses them).
-    pub fn new(p: &Params) -> Option<Plate> {
+    /// The plate of the parameters, of the `length` that [`plate_length`] gives them (taken,
+    /// not computed again: it projects the rest shape), or None with `k_A = 0` (the chapter's
+    /// model, no reactive force).
+    pub fn new(p: &Params, length: f64) -> Option<Plate> {
         if p.added_mass_factor == 0.0 {
             return None;
         }
         let mass =
             p.added_mass_factor * std::f64::consts::PI * p.water_density * p.depth.powi(2) / 4.0;
-        Some(Plate {
-            mass,
-            length: plate_length(p),
-        })
+        Some(Plate { mass, length })
     }
 
     /// The added moment of inertia about the pivot, `I_A = m r^3 / 3` [kg m^2].
@@ -184,12 +181,12 @@ mod tests {
             added_mass_factor: 1.0,
             ..Params::default()
         };
-        Plate::new(&p).unwrap()
+        Plate::new(&p, plate_length(&p)).unwrap()
     }
 
     #[test]
     fn the_plate_is_off_at_zero_and_scales_with_k_a() {
-        assert_eq!(Plate::new(&Params::default()), None);
+        assert_eq!(Plate::new(&Params::default(), 0.1), None);
         let one = plate();
         // m = pi rho_w d^2 / 4 at d = 0.1 m; r the apex of the chapter's bag, 98.98 mm up.
         assert!(
@@ -197,10 +194,13 @@ mod tests {
             "{one:?}"
         );
         assert!((one.length - 0.09898).abs() < 5e-6, "{one:?}");
-        let half = Plate::new(&Params {
-            added_mass_factor: 0.5,
-            ..Params::default()
-        })
+        let half = Plate::new(
+            &Params {
+                added_mass_factor: 0.5,
+                ..Params::default()
+            },
+            one.length,
+        )
         .unwrap();
         assert_eq!(half.length, one.length);
         assert_eq!(plate_length(&Params::default()), one.length);
