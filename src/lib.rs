@@ -7,12 +7,16 @@
 //! - [`servo`]: the chapter's PD servo, outside the plant.
 //! - [`experiment`]: the chapter's experiment (servo + plant) and its summary figures.
 //! - [`text`]: numbers as text.
-//! - [`fmi2`]: the FMI 2.0 FMU (Model Exchange and Co-Simulation), the crate's only unsafe code.
+//! - [`fmi`]: the FMI layer's core (variable tables, models, state machines), for both versions.
+//! - [`fmi2`]: the FMI 2.0 FMUs (Model Exchange and Co-Simulation): its C functions are unsafe.
+//! - [`fmi3`]: the FMI 3.0 FMUs (Model Exchange and Co-Simulation): its C functions are unsafe.
 #![deny(unsafe_code)]
 #![warn(missing_docs)]
 
 pub mod experiment;
+pub mod fmi;
 pub mod fmi2;
+pub mod fmi3;
 pub mod integrate;
 pub mod model;
 pub mod servo;

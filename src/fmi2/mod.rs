@@ -1,18 +1,10 @@
-//! The FMI 2.0 FMUs: one library serves three models, each an FMU of its own (Model Exchange
-//! and Co-Simulation), through one FMI layer written once:
-//!
-//! - [`variables`]: the variable table of an FMU, from which everything else is read.
-//! - [`model_description`]: renders modelDescription.xml from a table.
-//! - [`model`]: what a model provides to the layer ([`model::FmuModel`]).
-//! - [`instance`]: the safe instance: the FMI state machine, the argument checks, the FMU
-//!   states and the logging.
-//! - [`ffi`]: every `fmi2*` C function; the only unsafe code of the crate.
-//! - [`models`]: the models (`LaminatedFin`, `Servo`, `Hull`) and which GUID is which.
+//! The FMI 2.0 boundary: the `fmi2*` C functions ([`ffi`], the only unsafe code of the
+//! version) and the FMI 2.0 `modelDescription.xml` ([`model_description`]), over the
+//! version-independent core [`crate::fmi`]. The core's modules are re-exported here under
+//! their FMI 2.0 paths, which the FMI 2.0 tests and tools use.
 
 #[allow(unsafe_code)]
 pub mod ffi;
-pub mod instance;
-pub mod model;
 pub mod model_description;
-pub mod models;
-pub mod variables;
+
+pub use crate::fmi::{instance, model, models, variables};

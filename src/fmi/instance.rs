@@ -5,7 +5,7 @@
 //! references, types, causality and variability against the state, lengths, finite values,
 //! communication points) before the model ([`FmuModel`]) sees a call, and keeps the FMU states.
 
-use super::model_description::LOG_CATEGORIES;
+use crate::fmi2::model_description::LOG_CATEGORIES;
 use super::variables::{Causality, Role, Table, Type, Variability, Variable};
 use std::fmt;
 use std::path::PathBuf;
@@ -107,31 +107,54 @@ pub enum Interface {
     CoSimulation,
 }
 
+/// What the state machine needs of a function: its C name, the states it may be called in
+/// and its interface ([`Func`] for FMI 2.0, [`Func3`] for FMI 3.0).
+pub trait Function: Copy {
+    /// The C name.
+    fn name(self) -> &'static str;
+    /// The states the function may be called in.
+    fn mask(self) -> u32;
+    /// The interface the function belongs to.
+    fn interface(self) -> Interface;
+}
+
 macro_rules! funcs {
-    ($( $f:ident: $iface:ident, $mask:expr; )*) => {
-        /// Every fmi2 function that takes an instance.
+    ($enum:ident, $prefix:literal, $doc:literal, { $( $f:ident: $iface:ident, $mask:expr; )* }) => {
+        #[doc = $doc]
         #[derive(Debug, Clone, Copy, PartialEq, Eq)]
         #[allow(missing_docs)]
-        pub enum Func { $( $f, )* }
+        pub enum $enum { $( $f, )* }
 
-        impl Func {
+        impl $enum {
             /// The C name.
             pub fn name(self) -> &'static str {
-                match self { $( Func::$f => concat!("fmi2", stringify!($f)), )* }
+                match self { $( $enum::$f => concat!($prefix, stringify!($f)), )* }
             }
             /// The states the function may be called in.
             pub fn mask(self) -> u32 {
-                match self { $( Func::$f => $mask, )* }
+                match self { $( $enum::$f => $mask, )* }
             }
             /// The interface the function belongs to.
             pub fn interface(self) -> Interface {
-                match self { $( Func::$f => Interface::$iface, )* }
+                match self { $( $enum::$f => Interface::$iface, )* }
+            }
+        }
+
+        impl Function for $enum {
+            fn name(self) -> &'static str {
+                $enum::name(self)
+            }
+            fn mask(self) -> u32 {
+                $enum::mask(self)
+            }
+            fn interface(self) -> Interface {
+                $enum::interface(self)
             }
         }
     };
 }
 
-funcs! {
+funcs! { Func, "fmi2", "Every fmi2 function that takes an instance.", {
     SetDebugLogging: Common, ANY;
     FreeInstance: Common, ANY;
     SetupExperiment: Common, INST;
@@ -173,6 +196,94 @@ funcs! {
     GetIntegerStatus: CoSimulation, STEP | FAILED | TERM;
     GetBooleanStatus: CoSimulation, STEP | FAILED | TERM;
     GetStringStatus: CoSimulation, STEP | FAILED | TERM;
+}}
+
+// FMI 3.0's states map onto the same bits: its Step Mode is `StepComplete`; it has no
+// StepFailed or StepCanceled, and the Error state is this library's, as in FMI 2.0 (after an
+// fmi3Error only getters, FMU states, fmi3Reset and fmi3FreeInstance). Configuration,
+// clock-activation and intermediate-update modes never occur: the FMUs have no structural
+// parameters, no clocks and no intermediate updates, so the functions of those modes are
+// allowed in no state.
+const GETTABLE: u32 = INIT | EVENT | CONT | STEP | TERM | ERR;
+funcs! { Func3, "fmi3", "Every fmi3 function that takes an instance.", {
+    SetDebugLogging: Common, ANY;
+    FreeInstance: Common, ANY;
+    EnterInitializationMode: Common, INST;
+    ExitInitializationMode: Common, INIT;
+    Terminate: Common, EVENT | CONT | STEP;
+    Reset: Common, ANY;
+    GetFloat64: Common, GETTABLE;
+    GetInt32: Common, GETTABLE;
+    GetOtherType: Common, GETTABLE;
+    SetFloat64: Common, INST | INIT | EVENT | CONT | STEP;
+    SetInt32: Common, INST | INIT | EVENT | STEP;
+    SetOtherType: Common, INST | INIT | EVENT | STEP;
+    GetNumberOfVariableDependencies: Common, ANY;
+    GetVariableDependencies: Common, ANY;
+    GetFMUState: Common, ANY;
+    SetFMUState: Common, ANY;
+    FreeFMUState: Common, ANY;
+    SerializedFMUStateSize: Common, ANY;
+    SerializeFMUState: Common, ANY;
+    DeserializeFMUState: Common, ANY;
+    GetDirectionalDerivative: Common, GETTABLE;
+    GetAdjointDerivative: Common, GETTABLE;
+    EnterConfigurationMode: Common, 0;
+    ExitConfigurationMode: Common, 0;
+    GetClock: Common, 0;
+    SetClock: Common, 0;
+    GetIntervalDecimal: Common, 0;
+    GetIntervalFraction: Common, 0;
+    GetShiftDecimal: Common, 0;
+    GetShiftFraction: Common, 0;
+    SetIntervalDecimal: Common, 0;
+    SetIntervalFraction: Common, 0;
+    SetShiftDecimal: Common, 0;
+    SetShiftFraction: Common, 0;
+    EvaluateDiscreteStates: Common, 0;
+    GetNumberOfContinuousStates: Common, ANY;
+    GetNumberOfEventIndicators: Common, ANY;
+    EnterEventMode: ModelExchange, CONT;
+    UpdateDiscreteStates: ModelExchange, EVENT;
+    EnterContinuousTimeMode: ModelExchange, EVENT;
+    CompletedIntegratorStep: ModelExchange, CONT;
+    SetTime: ModelExchange, EVENT | CONT;
+    SetContinuousStates: ModelExchange, CONT;
+    GetContinuousStateDerivatives: ModelExchange, EVENT | CONT | TERM | ERR;
+    GetEventIndicators: ModelExchange, INIT | EVENT | CONT | TERM | ERR;
+    GetContinuousStates: ModelExchange, INIT | EVENT | CONT | TERM | ERR;
+    GetNominalsOfContinuousStates: ModelExchange, INST | EVENT | CONT | TERM | ERR;
+    EnterStepMode: CoSimulation, 0;
+    GetOutputDerivatives: CoSimulation, 0;
+    DoStep: CoSimulation, STEP;
+    ActivateModelPartition: CoSimulation, 0;
+}}
+
+/// The FMI version an instance serves.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Version {
+    /// FMI 2.0.
+    Fmi2,
+    /// FMI 3.0.
+    Fmi3,
+}
+
+impl Version {
+    /// The standard's name of a state of the state machine.
+    pub fn mode_name(self, mode: Mode) -> &'static str {
+        match (self, mode) {
+            (Version::Fmi3, Mode::StepComplete) => "StepMode",
+            (_, Mode::Instantiated) => "Instantiated",
+            (_, Mode::InitializationMode) => "InitializationMode",
+            (_, Mode::EventMode) => "EventMode",
+            (_, Mode::ContinuousTimeMode) => "ContinuousTimeMode",
+            (_, Mode::StepComplete) => "StepComplete",
+            (_, Mode::StepFailed) => "StepFailed",
+            (_, Mode::StepCanceled) => "StepCanceled",
+            (_, Mode::Terminated) => "Terminated",
+            (_, Mode::Error) => "Error",
+        }
+    }
 }
 
 /// The declared log categories.
@@ -301,6 +412,7 @@ use super::model::FmuModel;
 
 /// One FMU instance.
 pub struct Instance {
+    version: Version,
     kind: Kind,
     name: String,
     log: Log,
@@ -336,6 +448,18 @@ impl Instance {
         logging_on: bool,
         logger: Logger,
     ) -> FmiResult<Instance> {
+        Instance::with_version(Version::Fmi2, kind, name, resolved, logging_on, logger)
+    }
+
+    /// An instance of either version ([`Instance::new`] is FMI 2.0's).
+    pub fn with_version(
+        version: Version,
+        kind: Kind,
+        name: &str,
+        resolved: Resolved,
+        logging_on: bool,
+        logger: Logger,
+    ) -> FmiResult<Instance> {
         let Resolved {
             table,
             guid,
@@ -347,6 +471,7 @@ impl Instance {
         // logStatusError is on unless switched off; the others follow loggingOn.
         let categories = [logging_on, logging_on, true, logging_on];
         let inst = Instance {
+            version,
             kind,
             name: name.to_string(),
             log: Log {
@@ -363,18 +488,33 @@ impl Instance {
             model,
             last_error: None,
         };
+        let instantiate = inst.instantiate_name();
         for (category, status, message) in &notes {
-            inst.log(*category, *status, &format!("fmi2Instantiate: {message}"));
+            inst.log(*category, *status, &format!("{instantiate}: {message}"));
         }
         inst.log.event(|| {
             format!(
-                "fmi2Instantiate: {:?} instance {name:?} of {}, {} states",
+                "{instantiate}: {:?} instance {name:?} of {}, {} states",
                 kind,
                 table.info.identifier,
                 table.n_states(),
             )
         });
         Ok(inst)
+    }
+
+    /// The C name of the function that made this instance.
+    pub fn instantiate_name(&self) -> &'static str {
+        match (self.version, self.kind) {
+            (Version::Fmi2, _) => "fmi2Instantiate",
+            (Version::Fmi3, Kind::ModelExchange) => "fmi3InstantiateModelExchange",
+            (Version::Fmi3, Kind::CoSimulation) => "fmi3InstantiateCoSimulation",
+        }
+    }
+
+    /// The FMI version this instance serves.
+    pub fn version(&self) -> Version {
+        self.version
     }
 
     /// The interface of this instance.
@@ -385,6 +525,11 @@ impl Instance {
     /// The current state of the state machine.
     pub fn mode(&self) -> Mode {
         self.mode
+    }
+
+    /// The standard's name of the current state (FMI 3.0's Step Mode is `StepComplete`).
+    pub fn mode_name(&self) -> &'static str {
+        self.version.mode_name(self.mode)
     }
 
     /// The variable table.
@@ -413,7 +558,7 @@ impl Instance {
     }
 
     /// Logs a failure of `func` (category by status) and moves to Error on `fmi2Error`.
-    pub fn fail(&mut self, func: Func, e: &FmiError) {
+    pub fn fail(&mut self, func: impl Function, e: &FmiError) {
         let category = match e.status {
             Status::Warning => Category::StatusWarning,
             _ => Category::StatusError,
@@ -432,7 +577,7 @@ impl Instance {
     }
 
     /// Checks that `func` may be called now (interface and state machine).
-    pub fn check(&self, func: Func) -> FmiResult {
+    pub fn check(&self, func: impl Function) -> FmiResult {
         let wrong_kind = match func.interface() {
             Interface::Common => false,
             Interface::ModelExchange => self.kind != Kind::ModelExchange,
@@ -440,20 +585,25 @@ impl Instance {
         };
         if wrong_kind {
             return Err(FmiError::error(format!(
-                "not available in a {:?} instance (state {:?})",
-                self.kind, self.mode
+                "not available in a {:?} instance (state {})",
+                self.kind,
+                self.mode_name()
             )));
         }
         if func.mask() & self.mode as u32 == 0 {
             let why = match (&self.last_error, self.mode) {
-                (Some(m), Mode::Error) => format!(
-                    " (the instance is in Error since \"{m}\"; fmi2Reset, fmi2SetFMUstate or fmi2FreeInstance)"
-                ),
+                (Some(m), Mode::Error) => {
+                    let ways = match self.version {
+                        Version::Fmi2 => "fmi2Reset, fmi2SetFMUstate or fmi2FreeInstance",
+                        Version::Fmi3 => "fmi3Reset, fmi3SetFMUState or fmi3FreeInstance",
+                    };
+                    format!(" (the instance is in Error since \"{m}\"; {ways})")
+                }
                 _ => String::new(),
             };
             return Err(FmiError::error(format!(
-                "not allowed in state {:?}{why}",
-                self.mode
+                "not allowed in state {}{why}",
+                self.mode_name()
             )));
         }
         Ok(())
@@ -461,9 +611,9 @@ impl Instance {
 
     /// Runs `body` as the function `func`: checks the state machine, logs the call under
     /// logAll, and on failure logs the message with the function's name.
-    pub fn call<T>(
+    pub fn call<T, F: Function>(
         &mut self,
-        func: Func,
+        func: F,
         body: impl FnOnce(&mut Self) -> FmiResult<T>,
     ) -> Result<T, Status> {
         if self.logs(Category::All) {
@@ -536,9 +686,9 @@ impl Instance {
         };
         self.log.event(|| {
             format!(
-                "initialized at t = {}: {what}, {:?}",
+                "initialized at t = {}: {what}, {}",
                 self.model.time(),
-                self.mode
+                self.mode_name()
             )
         });
         Ok(())
@@ -622,8 +772,10 @@ impl Instance {
                 };
                 if !ok {
                     return Err(FmiError::error(format!(
-                        "parameter {} ({:?}) cannot be set in state {:?}",
-                        v.name, v.variability, self.mode
+                        "parameter {} ({:?}) cannot be set in state {}",
+                        v.name,
+                        v.variability,
+                        self.mode_name()
                     )));
                 }
                 Ok(())
@@ -720,8 +872,9 @@ impl Instance {
         };
         if foreign {
             return Err(FmiError::error(format!(
-                "FMU state saved in state {:?}, not one of a {:?} instance",
-                s.mode, self.kind
+                "FMU state saved in state {}, not one of a {:?} instance",
+                self.version.mode_name(s.mode),
+                self.kind
             )));
         }
         self.model.restore(&s.data)?;
@@ -978,7 +1131,7 @@ pub mod serial {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fmi2::models::{fin, hull, servo};
+    use crate::fmi::models::{fin, hull, servo};
     use std::sync::{Arc, Mutex};
 
     /// An instance of `resolved` whose error messages are collected.

@@ -5,8 +5,8 @@
 
 use super::small::{self, Core, Equations, Small, Spec};
 use super::{push_params, Built, Param};
-use crate::fmi2::instance::Resolved;
-use crate::fmi2::variables::{Deps, ModelInfo, Role, Table, Variable, INPUT, LOCAL, OUTPUT};
+use crate::fmi::instance::Resolved;
+use crate::fmi::variables::{Deps, ModelInfo, Role, Table, Variable, INPUT, LOCAL, OUTPUT};
 use crate::model::params::Range;
 use std::sync::OnceLock;
 
@@ -194,8 +194,8 @@ pub fn resolved() -> Resolved {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fmi2::instance::Log;
-    use crate::fmi2::model::FmuModel;
+    use crate::fmi::instance::Log;
+    use crate::fmi::model::FmuModel;
 
     fn v(name: &str) -> &'static Variable {
         table().table.by_name(name).unwrap()

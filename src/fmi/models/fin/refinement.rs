@@ -12,8 +12,8 @@
 //! `&'static FinTable` and an instance never consults a global one.
 
 use super::{FinModel, FinTable};
-use crate::fmi2::instance::{Category, Resolved, Status};
-use crate::fmi2::model::FmuModel;
+use crate::fmi::instance::{Category, Resolved, Status};
+use crate::fmi::model::FmuModel;
 use crate::fmi2::model_description::{guid, guid_refinement};
 use std::path::{Path, PathBuf};
 use std::sync::{Mutex, MutexGuard};

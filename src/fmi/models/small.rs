@@ -5,10 +5,10 @@
 //! most [`MAX_STEP`], the inputs held.
 
 use super::{Built, Param};
-use crate::fmi2::instance::{FmiError, FmiResult, Kind, Log, Resolved};
-use crate::fmi2::model::{FmuModel, Reader, Writer};
+use crate::fmi::instance::{FmiError, FmiResult, Kind, Log, Resolved};
+use crate::fmi::model::{FmuModel, Reader, Writer};
 use crate::fmi2::model_description::guid;
-use crate::fmi2::variables::{Role, Table, Variable};
+use crate::fmi::variables::{Role, Table, Variable};
 use std::marker::PhantomData;
 use std::sync::OnceLock;
 

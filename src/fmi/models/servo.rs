@@ -9,8 +9,8 @@
 
 use super::small::{self, Core, Equations, Small, Spec};
 use super::{push_params, Built, Param};
-use crate::fmi2::instance::Resolved;
-use crate::fmi2::variables::{
+use crate::fmi::instance::Resolved;
+use crate::fmi::variables::{
     Deps, Enumeration, ModelInfo, Role, Table, Type, Variable, INPUT, OUTPUT,
 };
 use crate::model::params::Range;
@@ -283,7 +283,7 @@ pub fn resolved() -> Resolved {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fmi2::model::FmuModel;
+    use crate::fmi::model::FmuModel;
 
     #[test]
     fn the_table_is_consistent_and_names_the_interface() {

@@ -2,7 +2,7 @@
 //! the parameters come from [`REAL_PARAMS`] (plus the `integrator` enumeration), so a field
 //! added to the physics appears in the FMU without touching this file.
 
-use crate::fmi2::variables::{
+use crate::fmi::variables::{
     Declared, Deps, Enumeration, ModelInfo, Role, Table, Type, Variability, FIXED, INPUT, LOCAL,
     OUTPUT, TUNABLE,
 };

@@ -16,9 +16,9 @@ pub mod table;
 
 pub use table::{FinTable, Output, MODEL_IDENTIFIER};
 
-use crate::fmi2::instance::{EventInfo, FmiError, FmiResult, Kind, Log};
-use crate::fmi2::model::{FmuModel, Reader, Writer};
-use crate::fmi2::variables::{Role, Variable};
+use crate::fmi::instance::{EventInfo, FmiError, FmiResult, Kind, Log};
+use crate::fmi::model::{FmuModel, Reader, Writer};
+use crate::fmi::variables::{Role, Variable};
 use crate::integrate::simulator::{RateHistory, Snapshot, CLOSURE_LIMIT};
 use crate::integrate::stiffness::TooStiff;
 use crate::integrate::{Energy, SimError, Simulator, Stats};
@@ -154,9 +154,9 @@ impl FinModel {
             // by fmi2CompletedIntegratorStep.
             Err(mut e)
                 if self.kind == Kind::ModelExchange
-                    && e.status == crate::fmi2::instance::Status::Error =>
+                    && e.status == crate::fmi::instance::Status::Error =>
             {
-                e.status = crate::fmi2::instance::Status::Discard;
+                e.status = crate::fmi::instance::Status::Discard;
                 e.message
                     .push_str(" (fmi2Discard: evaluate again after a smaller step)");
                 Err(e)
