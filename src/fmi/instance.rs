@@ -5,8 +5,8 @@
 //! references, types, causality and variability against the state, lengths, finite values,
 //! communication points) before the model ([`FmuModel`]) sees a call, and keeps the FMU states.
 
-use crate::fmi2::model_description::LOG_CATEGORIES;
 use super::variables::{Causality, Role, Table, Type, Variability, Variable};
+use crate::fmi2::model_description::LOG_CATEGORIES;
 use std::fmt;
 use std::path::PathBuf;
 

@@ -125,6 +125,17 @@ pub struct Variable {
     pub deps: Option<Deps>,
 }
 
+/// The event indicators as one variable (FMI 3.0 declares them so; FMI 2.0 only counts them).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Indicators {
+    /// The variable's name.
+    pub name: &'static str,
+    /// Its unit (FMI notation; `""`: none).
+    pub unit: &'static str,
+    /// Its meaning.
+    pub description: &'static str,
+}
+
 /// What modelDescription.xml says of the model besides its variables.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ModelInfo {
@@ -154,6 +165,8 @@ pub struct Table {
     pub input_vr: Vec<u32>,
     /// Number of event indicators.
     pub event_indicators: usize,
+    /// What they are, for FMI 3.0, which declares them as a variable.
+    pub indicators: Indicators,
     /// Enumeration types ([`Type::Enumeration`]).
     pub enumerations: Vec<Enumeration>,
 }
@@ -198,6 +211,11 @@ impl Table {
             derivative_vr: Vec::new(),
             input_vr: Vec::new(),
             event_indicators: 0,
+            indicators: Indicators {
+                name: "event_indicator",
+                unit: "",
+                description: "Event indicators",
+            },
             enumerations: Vec::new(),
         }
     }

@@ -7,8 +7,8 @@
 use super::{Built, Param};
 use crate::fmi::instance::{FmiError, FmiResult, Kind, Log, Resolved};
 use crate::fmi::model::{FmuModel, Reader, Writer};
-use crate::fmi2::model_description::guid;
 use crate::fmi::variables::{Role, Table, Variable};
+use crate::fmi2::model_description::guid;
 use std::marker::PhantomData;
 use std::sync::OnceLock;
 

@@ -3,8 +3,8 @@
 //! added to the physics appears in the FMU without touching this file.
 
 use crate::fmi::variables::{
-    Declared, Deps, Enumeration, ModelInfo, Role, Table, Type, Variability, FIXED, INPUT, LOCAL,
-    OUTPUT, TUNABLE,
+    Declared, Deps, Enumeration, Indicators, ModelInfo, Role, Table, Type, Variability, FIXED,
+    INPUT, LOCAL, OUTPUT, TUNABLE,
 };
 use crate::model::params::{ParamInfo, Tuning};
 use crate::model::{Integrator, Params, REAL_PARAMS};
@@ -283,6 +283,11 @@ impl FinTable {
             items: &INTEGRATOR_ITEMS,
         });
         t.event_indicators = joints;
+        t.indicators = Indicators {
+            name: "contact_depth",
+            unit: "m",
+            description: "Contact penetration of each film joint (in the order of f_contact), positive in contact: the event indicators",
+        };
         let defaults = Params::default();
         let later = |info: &ParamInfo| LATER_PARAMS.contains(&info.name);
         for (i, info) in REAL_PARAMS.iter().enumerate() {
