@@ -67,6 +67,9 @@ pub struct Library {
     pub loads_on: String,
     /// How the project's tests check it.
     pub tested: &'static str,
+    /// The FMI 3.0 platform folders (`x86_64-linux`, ...) and the file each gets: the same
+    /// library, a thin slice of it for each macOS architecture.
+    pub fmi3: Vec<(String, PathBuf)>,
 }
 
 impl Library {
@@ -84,6 +87,26 @@ impl Library {
         let bytes =
             std::fs::read(&self.path).map_err(|e| format!("{}: {e}", self.path.display()))?;
         Ok((self.fmu_name(id), bytes))
+    }
+
+    /// The names of the library in the FMI 3.0 FMU of `id`: `binaries/<arch>-<os>/<id>.<ext>`.
+    pub fn fmi3_names(&self, id: &str) -> Vec<String> {
+        self.fmi3
+            .iter()
+            .map(|(folder, _)| format!("binaries/{folder}/{id}.{}", extension(self.platform)))
+            .collect()
+    }
+
+    /// The FMI 3.0 FMU's entries of this library.
+    pub fn fmi3_entries(&self, id: &str) -> Result<Vec<(String, Vec<u8>)>, String> {
+        self.fmi3_names(id)
+            .into_iter()
+            .zip(&self.fmi3)
+            .map(|(name, (_, path))| {
+                let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
+                Ok((name, bytes))
+            })
+            .collect()
     }
 }
 
@@ -111,11 +134,20 @@ impl Builds {
     /// The FMU's `documentation/build-info.txt` for model `id`: each binary, how it was built
     /// and where it loads; then the platforms it lacks.
     pub fn info(&self, id: &str) -> String {
+        self.describe(|l| l.fmu_name(id))
+    }
+
+    /// [`Self::info`] for the FMI 3.0 FMU of `id` (its platform folders).
+    pub fn info_fmi3(&self, id: &str) -> String {
+        self.describe(|l| l.fmi3_names(id).join(", "))
+    }
+
+    fn describe(&self, names: impl Fn(&Library) -> String) -> String {
         let mut s = String::new();
         for l in &self.libs {
             s.push_str(&format!(
                 "{}\nbuilt by: {}\nloads on: {}\ntested: {}\n",
-                l.fmu_name(id),
+                names(l),
                 l.built_by,
                 l.loads_on,
                 l.tested
@@ -339,11 +371,13 @@ fn build_portable(root: &Path, target: &Path, z: &ZigTools) -> Result<Library, S
             "{e}\n  (the portable build failed; {HOST_BUILD_VAR}=1 builds for this machine only)"
         )
     })?;
+    let path = target
+        .join(PORTABLE_TRIPLE)
+        .join(PROFILE)
+        .join("liblamfin.so");
     Ok(Library {
-        path: target
-            .join(PORTABLE_TRIPLE)
-            .join(PROFILE)
-            .join("liblamfin.so"),
+        fmi3: vec![("x86_64-linux".into(), path.clone())],
+        path,
         platform: "linux64",
         built_by: how,
         loads_on: "Linux x86_64 with glibc 2.17 or newer (manylinux2014: RHEL/CentOS 7, \
@@ -361,8 +395,10 @@ fn build_windows(root: &Path, target: &Path, gcc: &str) -> Result<Library, Strin
     let mut c = cargo_command();
     c.arg("build").args(["--target", WINDOWS_TRIPLE]);
     run_build(c, root, target).map_err(|e| format!("{e} (the win64 build)"))?;
+    let path = target.join(WINDOWS_TRIPLE).join(PROFILE).join("lamfin.dll");
     Ok(Library {
-        path: target.join(WINDOWS_TRIPLE).join(PROFILE).join("lamfin.dll"),
+        fmi3: vec![("x86_64-windows".into(), path.clone())],
+        path,
         platform: "win64",
         built_by: how,
         loads_on: "Windows 10 or later, x86-64 (system DLLs only: KERNEL32, ntdll, msvcrt, \
@@ -381,6 +417,7 @@ fn build_darwin(root: &Path, target: &Path, tbd: &Path) -> Result<Library, Strin
     let sdk = target.join("tools").join("macos-sdk");
     write_sdk(tbd, &sdk)?;
     let mut slices = Vec::new();
+    let mut fmi3 = Vec::new();
     for (triple, floor) in DARWIN_SLICES {
         println!(
             "fmu-build: macOS build of the library: --target {triple}, rust-lld (ld64.lld), \
@@ -400,6 +437,8 @@ fn build_darwin(root: &Path, target: &Path, tbd: &Path) -> Result<Library, Strin
         run_build(c, root, target).map_err(|e| format!("{e} (the {triple} slice)"))?;
         let path = target.join(triple).join(PROFILE).join("liblamfin.dylib");
         slices.push(std::fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))?);
+        let arch = triple.split('-').next().unwrap_or(triple);
+        fmi3.push((format!("{arch}-darwin"), path));
     }
     let [(x86, x86_floor), (arm, arm_floor)] = DARWIN_SLICES;
     let fat = universal(&slices)?;
@@ -409,6 +448,7 @@ fn build_darwin(root: &Path, target: &Path, tbd: &Path) -> Result<Library, Strin
     std::fs::write(&path, fat).map_err(|e| format!("{}: {e}", path.display()))?;
     Ok(Library {
         path,
+        fmi3,
         platform: "darwin64",
         built_by: format!(
             "cargo build with rust-lld (ld64.lld) for {x86} (MACOSX_DEPLOYMENT_TARGET={x86_floor}) \
@@ -561,8 +601,14 @@ fn build_host(root: &Path, target: &Path, why: &str) -> Result<Library, String> 
     let libc = command_version(Command::new("getconf").arg("GNU_LIBC_VERSION"))
         .map(|v| format!(" ({v})"))
         .unwrap_or_default();
+    let path = target.join(PROFILE).join(name);
+    let os = match std::env::consts::OS {
+        "macos" => "darwin",
+        os => os,
+    };
     Ok(Library {
-        path: target.join(PROFILE).join(name),
+        fmi3: vec![(format!("{}-{os}", std::env::consts::ARCH), path.clone())],
+        path,
         platform,
         built_by: format!("cargo build for the host ({platform}; the host fallback: {why})"),
         loads_on: format!(
@@ -783,6 +829,7 @@ mod tests {
                 built_by: "zig".into(),
                 loads_on: "Windows 10".into(),
                 tested: "under wine",
+                fmi3: vec![("x86_64-windows".into(), PathBuf::from("x.dll"))],
             }],
             missing: vec![Missing {
                 platform: "darwin64",
@@ -796,6 +843,13 @@ mod tests {
                 "binaries/win64/Hull.dll\nbuilt by: zig\nloads on: Windows 10\ntested: under \
                  wine\nnot in this FMU: darwin64 (no rustup target; install with: bash x.sh)\n"
             )
+        );
+        assert!(
+            builds
+                .info_fmi3("Hull")
+                .starts_with("binaries/x86_64-windows/Hull.dll\nbuilt by: zig\n"),
+            "{}",
+            builds.info_fmi3("Hull")
         );
         assert_eq!(extension("darwin64"), "dylib");
         assert_eq!(extension("win64"), "dll");

@@ -34,6 +34,7 @@ use lamfin::fmi2::model_description::render;
 use lamfin::fmi2::models::fin::refinement::{resource_json, MAX_REFINE, RESOURCE_FILE};
 use lamfin::fmi2::models::fin::{FinTable as Table, MODEL_IDENTIFIER};
 use lamfin::fmi2::models::{hull, servo};
+use lamfin::fmi3::model_description::render as render_fmi3;
 use lamfin::model::Params;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -113,21 +114,29 @@ fn try_main() -> Result<(), String> {
     }
     let page = docs::index_html(&table, &platforms(&builds, MODEL_IDENTIFIER))?;
     let mut entries = model_entries(&builds, MODEL_IDENTIFIER, xml, page)?;
+    // The files besides the binaries, the description and the page, the same in both versions.
+    let mut shared: Entries = Vec::new();
     // The icon importers show, at the root, and the same picture for the documentation page.
     let png = icon::model_png(m)?;
-    entries.push(("documentation/model.png".into(), png.clone()));
-    entries.push(("model.png".into(), png));
-    entries.push((
+    shared.push(("documentation/model.png".into(), png.clone()));
+    shared.push(("model.png".into(), png));
+    shared.push((
         format!("resources/{RESOURCE_FILE}"),
         resource_json(m).into_bytes(),
     ));
     for ei in CHAPTER_FILMS_GFCM2 {
-        entries.push((
+        shared.push((
             format!("resources/film_EI_{ei}_gfcm2.json"),
             (Params::with_ei_gfcm2(ei).to_json() + "\n").into_bytes(),
         ));
     }
+    entries.extend(shared.iter().cloned());
     write_zip(&out, &entries)?;
+    let out3 = fmi3_path(&out);
+    let page3 = docs::index_html_fmi3(&table, &platforms_fmi3(&builds, MODEL_IDENTIFIER))?;
+    let mut entries3 = model_entries_fmi3(&builds, MODEL_IDENTIFIER, render_fmi3(&table), page3)?;
+    entries3.extend(shared);
+    write_zip(&out3, &entries3)?;
     println!(
         "fmu-build: wrote {} (modelIdentifier {MODEL_IDENTIFIER}, refinement m = {m}, {} film joints, {} variables, {} states, {} event indicators)",
         out.display(),
@@ -139,6 +148,7 @@ fn try_main() -> Result<(), String> {
     for (name, data) in &entries {
         println!("  {:>9} bytes  {name}", data.len());
     }
+    println!("fmu-build: wrote {} (FMI 3.0)", out3.display());
     write_cross_check(&out, m)?;
     // The servo and the hull, from the same library, next to it.
     for b in [servo::table(), hull::table()] {
@@ -148,9 +158,16 @@ fn try_main() -> Result<(), String> {
         let page = docs::small_index_html(t, &platforms(&builds, id));
         let entries = model_entries(&builds, id, render(t), page)?;
         write_zip(&path, &entries)?;
+        let path3 = fmi3_path(&path);
+        let page3 = docs::small_index_html_fmi3(t, &platforms_fmi3(&builds, id));
+        write_zip(
+            &path3,
+            &model_entries_fmi3(&builds, id, render_fmi3(t), page3)?,
+        )?;
         println!(
-            "fmu-build: wrote {} (modelIdentifier {id}, {} variables, {} states)",
+            "fmu-build: wrote {} and {} (modelIdentifier {id}, {} variables, {} states)",
             path.display(),
+            path3.display(),
             t.vars.len(),
             t.n_states()
         );
@@ -180,6 +197,49 @@ fn model_entries(
         builds.info(id).into_bytes(),
     ));
     Ok(entries)
+}
+
+/// Where the FMI 3.0 FMU of the FMI 2.0 FMU at `fmi2` goes: the same name, in `fmi3/` beside it.
+fn fmi3_path(fmi2: &Path) -> PathBuf {
+    let name = fmi2.file_name().unwrap_or_default();
+    fmi2.with_file_name("fmi3").join(name)
+}
+
+/// [`model_entries`] of the FMI 3.0 FMU: its platform folders and build-info.
+fn model_entries_fmi3(
+    builds: &build::Builds,
+    id: &str,
+    xml: String,
+    page: String,
+) -> Result<Entries, String> {
+    let mut entries: Entries = vec![("modelDescription.xml".into(), xml.into_bytes())];
+    for lib in &builds.libs {
+        entries.extend(lib.fmi3_entries(id)?);
+    }
+    entries.push(("documentation/index.html".into(), page.into_bytes()));
+    entries.push((
+        "documentation/build-info.txt".into(),
+        builds.info_fmi3(id).into_bytes(),
+    ));
+    Ok(entries)
+}
+
+/// [`platforms`] of the FMI 3.0 FMU of `id`.
+fn platforms_fmi3(builds: &build::Builds, id: &str) -> docs::Platforms {
+    docs::Platforms {
+        binaries: builds
+            .libs
+            .iter()
+            .map(|l| {
+                (
+                    l.fmi3_names(id).join(", "),
+                    l.loads_on.clone(),
+                    l.tested.to_string(),
+                )
+            })
+            .collect(),
+        ..platforms(builds, id)
+    }
 }
 
 /// The FMU's binaries for its documentation page: each one's path in the FMU of `id`, where

@@ -238,6 +238,43 @@ impl View {
         Ok(out)
     }
 
+    /// The dependencies of each element of the variable `vr` (fmi3GetVariableDependencies):
+    /// (element index of the dependent, value reference of the independent, its element index),
+    /// element indices 1-based in arrays and 0 for scalars, per row of the table (exact, not the
+    /// union over the array of [`View::dependencies`]).
+    pub fn element_dependencies(
+        &self,
+        table: &Table,
+        vr: u32,
+    ) -> FmiResult<Vec<(usize, u32, usize)>> {
+        let v = self.get(vr)?;
+        let Holds::Rows(rows) = &v.holds else {
+            return Err(FmiError::error(format!(
+                "{} (value reference {vr}) is neither an output nor a state derivative: it has no dependencies",
+                v.name
+            )));
+        };
+        let mut out = Vec::new();
+        for (k, &r) in rows.iter().enumerate() {
+            let Some(deps) = table.dependencies(&table.vars[r as usize]) else {
+                return Err(FmiError::error(format!(
+                    "{} (value reference {vr}) is neither an output nor a state derivative: it has no dependencies",
+                    v.name
+                )));
+            };
+            let dependent = if v.array { k + 1 } else { 0 };
+            for d in deps {
+                let o = self.owner(d);
+                let element = match &o.holds {
+                    Holds::Rows(r) if o.array => 1 + r.iter().position(|&x| x == d).unwrap_or(0),
+                    _ => 0,
+                };
+                out.push((dependent, o.vr, element));
+            }
+        }
+        Ok(out)
+    }
+
     /// Whether a variable is an output of the model.
     pub fn is_output(&self, table: &Table, v: &Var3) -> bool {
         v.first(table)
@@ -331,6 +368,38 @@ mod tests {
         );
         let e = view.rows(&[x + 1], "x").unwrap_err();
         assert_eq!(e.message, format!("unknown value reference {}", x + 1));
+    }
+
+    #[test]
+    fn element_dependencies_are_the_rows_own() {
+        let table = &fin::refinement::table(1).unwrap().table;
+        let view = View::new(table);
+        let theta = table.by_name("theta").unwrap().vr;
+        assert_eq!(
+            view.element_dependencies(table, theta).unwrap(),
+            vec![(0, theta, 0)]
+        );
+        let dq = view.by_name("der(q)").unwrap();
+        let q = view.by_name("q").unwrap().vr;
+        let d = view.element_dependencies(table, dq.vr).unwrap();
+        // Element 3 of der(q) depends on what der(q[3]) does, with q's elements by index.
+        let row = table.by_name("der(q[3])").unwrap();
+        let want: Vec<(usize, u32, usize)> = table
+            .dependencies(row)
+            .unwrap()
+            .into_iter()
+            .map(|r| {
+                let o = view.owner(r);
+                let e = if o.vr == q { (r - q) as usize + 1 } else { 0 };
+                (3, o.vr, e)
+            })
+            .collect();
+        let got: Vec<_> = d.iter().copied().filter(|x| x.0 == 3).collect();
+        assert_eq!(got, want);
+        assert!(got.iter().any(|&(_, v, e)| v == q && e == 41));
+        let e = view.element_dependencies(table, q).unwrap_err();
+        assert!(e.message.contains("no dependencies"), "{}", e.message);
+        assert!(view.element_dependencies(table, TIME_VR).is_err());
     }
 
     #[test]

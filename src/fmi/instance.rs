@@ -202,8 +202,8 @@ funcs! { Func, "fmi2", "Every fmi2 function that takes an instance.", {
 // StepFailed or StepCanceled, and the Error state is this library's, as in FMI 2.0 (after an
 // fmi3Error only getters, FMU states, fmi3Reset and fmi3FreeInstance). Configuration,
 // clock-activation and intermediate-update modes never occur: the FMUs have no structural
-// parameters, no clocks and no intermediate updates, so the functions of those modes are
-// allowed in no state.
+// parameters, no clocks and no intermediate updates. The functions of those modes pass the
+// state machine (ANY) and are refused by their bodies, which say why.
 const GETTABLE: u32 = INIT | EVENT | CONT | STEP | TERM | ERR;
 funcs! { Func3, "fmi3", "Every fmi3 function that takes an instance.", {
     SetDebugLogging: Common, ANY;
@@ -213,11 +213,31 @@ funcs! { Func3, "fmi3", "Every fmi3 function that takes an instance.", {
     Terminate: Common, EVENT | CONT | STEP;
     Reset: Common, ANY;
     GetFloat64: Common, GETTABLE;
+    GetInt64: Common, GETTABLE;
+    GetFloat32: Common, GETTABLE;
+    GetInt8: Common, GETTABLE;
+    GetUInt8: Common, GETTABLE;
+    GetInt16: Common, GETTABLE;
+    GetUInt16: Common, GETTABLE;
     GetInt32: Common, GETTABLE;
-    GetOtherType: Common, GETTABLE;
+    GetUInt32: Common, GETTABLE;
+    GetUInt64: Common, GETTABLE;
+    GetBoolean: Common, GETTABLE;
+    GetString: Common, GETTABLE;
+    GetBinary: Common, GETTABLE;
     SetFloat64: Common, INST | INIT | EVENT | CONT | STEP;
+    SetInt64: Common, INST | INIT | EVENT | STEP;
+    SetFloat32: Common, INST | INIT | EVENT | STEP;
+    SetInt8: Common, INST | INIT | EVENT | STEP;
+    SetUInt8: Common, INST | INIT | EVENT | STEP;
+    SetInt16: Common, INST | INIT | EVENT | STEP;
+    SetUInt16: Common, INST | INIT | EVENT | STEP;
     SetInt32: Common, INST | INIT | EVENT | STEP;
-    SetOtherType: Common, INST | INIT | EVENT | STEP;
+    SetUInt32: Common, INST | INIT | EVENT | STEP;
+    SetUInt64: Common, INST | INIT | EVENT | STEP;
+    SetBoolean: Common, INST | INIT | EVENT | STEP;
+    SetString: Common, INST | INIT | EVENT | STEP;
+    SetBinary: Common, INST | INIT | EVENT | STEP;
     GetNumberOfVariableDependencies: Common, ANY;
     GetVariableDependencies: Common, ANY;
     GetFMUState: Common, ANY;
@@ -228,19 +248,19 @@ funcs! { Func3, "fmi3", "Every fmi3 function that takes an instance.", {
     DeserializeFMUState: Common, ANY;
     GetDirectionalDerivative: Common, GETTABLE;
     GetAdjointDerivative: Common, GETTABLE;
-    EnterConfigurationMode: Common, 0;
-    ExitConfigurationMode: Common, 0;
-    GetClock: Common, 0;
-    SetClock: Common, 0;
-    GetIntervalDecimal: Common, 0;
-    GetIntervalFraction: Common, 0;
-    GetShiftDecimal: Common, 0;
-    GetShiftFraction: Common, 0;
-    SetIntervalDecimal: Common, 0;
-    SetIntervalFraction: Common, 0;
-    SetShiftDecimal: Common, 0;
-    SetShiftFraction: Common, 0;
-    EvaluateDiscreteStates: Common, 0;
+    EnterConfigurationMode: Common, ANY;
+    ExitConfigurationMode: Common, ANY;
+    GetClock: Common, ANY;
+    SetClock: Common, ANY;
+    GetIntervalDecimal: Common, ANY;
+    GetIntervalFraction: Common, ANY;
+    GetShiftDecimal: Common, ANY;
+    GetShiftFraction: Common, ANY;
+    SetIntervalDecimal: Common, ANY;
+    SetIntervalFraction: Common, ANY;
+    SetShiftDecimal: Common, ANY;
+    SetShiftFraction: Common, ANY;
+    EvaluateDiscreteStates: Common, ANY;
     GetNumberOfContinuousStates: Common, ANY;
     GetNumberOfEventIndicators: Common, ANY;
     EnterEventMode: ModelExchange, CONT;
@@ -253,10 +273,10 @@ funcs! { Func3, "fmi3", "Every fmi3 function that takes an instance.", {
     GetEventIndicators: ModelExchange, INIT | EVENT | CONT | TERM | ERR;
     GetContinuousStates: ModelExchange, INIT | EVENT | CONT | TERM | ERR;
     GetNominalsOfContinuousStates: ModelExchange, INST | EVENT | CONT | TERM | ERR;
-    EnterStepMode: CoSimulation, 0;
-    GetOutputDerivatives: CoSimulation, 0;
+    EnterStepMode: CoSimulation, ANY;
+    GetOutputDerivatives: CoSimulation, ANY;
     DoStep: CoSimulation, STEP;
-    ActivateModelPartition: CoSimulation, 0;
+    ActivateModelPartition: CoSimulation, ANY;
 }}
 
 /// The FMI version an instance serves.
@@ -725,7 +745,7 @@ impl Instance {
             Some(v) => Err(FmiError::error(format!(
                 "value reference {vr} ({}) is not of type {}",
                 v.name,
-                type_name(ty)
+                type_name(ty, self.version)
             ))),
             None => Err(FmiError::error(format!("unknown value reference {vr}"))),
         }
@@ -1005,6 +1025,34 @@ impl Instance {
         self.model.time()
     }
 
+    /// The model's time [s] (FMI 3.0's independent variable).
+    pub fn time(&self) -> f64 {
+        self.model.time()
+    }
+
+    /// fmi3GetAdjointDerivative: `out = J^T seed`, J the Jacobian of the unknowns (outputs and
+    /// state derivatives) by the knowns (states and inputs): `out[j]` is the directional
+    /// derivative along known j dotted with the seed, so it is exact where the directional
+    /// derivatives are and equals their transpose to round-off. `seed` has an entry per
+    /// unknown, `out` one per known (lengths checked by the caller).
+    pub fn adjoint_derivative(
+        &mut self,
+        unknown_vrs: &[u32],
+        known_vrs: &[u32],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> FmiResult {
+        if let Some(d) = seed.iter().find(|d| !d.is_finite()) {
+            return Err(FmiError::error(format!("seed {d} is not finite")));
+        }
+        let mut column = vec![0.0; unknown_vrs.len()];
+        for (o, &known) in out.iter_mut().zip(known_vrs) {
+            self.directional_derivative(unknown_vrs, &[known], &[1.0], &mut column)?;
+            *o = column.iter().zip(seed).map(|(j, s)| j * s).sum();
+        }
+        Ok(())
+    }
+
     /// fmi2GetDirectionalDerivative: d unknowns / d knowns . dv, for unknowns among the
     /// outputs and state derivatives and knowns among the states and the inputs.
     pub fn directional_derivative(
@@ -1052,11 +1100,12 @@ impl Instance {
     }
 }
 
-/// The FMI name of a base type.
-fn type_name(ty: Type) -> &'static str {
-    match ty {
-        Type::Real => "Real",
-        Type::Enumeration(_) => "Enumeration",
+/// The FMI name of a base type in a version.
+fn type_name(ty: Type, version: Version) -> &'static str {
+    match (ty, version) {
+        (Type::Real, Version::Fmi2) => "Real",
+        (Type::Real, Version::Fmi3) => "Float64",
+        (Type::Enumeration(_), _) => "Enumeration",
     }
 }
 

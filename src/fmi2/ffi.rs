@@ -113,12 +113,12 @@ struct Component {
 }
 
 /// What an `fmi2FMUstate` points to.
-struct StateBox {
+pub(crate) struct StateBox {
     tag: u64,
-    state: FmuState,
+    pub(crate) state: FmuState,
 }
 
-fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
+pub(crate) fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
     if let Some(s) = p.downcast_ref::<&str>() {
         s.to_string()
     } else if let Some(s) = p.downcast_ref::<String>() {
@@ -131,15 +131,15 @@ fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
 /// The addresses of the live components and FMU states this library handed out: a pointer
 /// is dereferenced only if it is one of them, so NULL, freed, foreign or twice-freed pointers
 /// are refused without touching their memory.
-static LIVE_COMPONENTS: Mutex<BTreeSet<usize>> = Mutex::new(BTreeSet::new());
-static LIVE_STATES: Mutex<BTreeSet<usize>> = Mutex::new(BTreeSet::new());
+pub(crate) static LIVE_COMPONENTS: Mutex<BTreeSet<usize>> = Mutex::new(BTreeSet::new());
+pub(crate) static LIVE_STATES: Mutex<BTreeSet<usize>> = Mutex::new(BTreeSet::new());
 
-fn registry(set: &Mutex<BTreeSet<usize>>) -> std::sync::MutexGuard<'_, BTreeSet<usize>> {
+pub(crate) fn registry(set: &Mutex<BTreeSet<usize>>) -> std::sync::MutexGuard<'_, BTreeSet<usize>> {
     // A panic never happens while the lock is held; recover from poisoning all the same.
     set.lock().unwrap_or_else(|p| p.into_inner())
 }
 
-fn is_live(set: &Mutex<BTreeSet<usize>>, p: *mut c_void) -> bool {
+pub(crate) fn is_live(set: &Mutex<BTreeSet<usize>>, p: *mut c_void) -> bool {
     !p.is_null() && registry(set).contains(&(p as usize))
 }
 
@@ -163,7 +163,7 @@ fn instance<'a>(c: fmi2Component) -> Option<&'a mut Instance> {
 /// Where a refusal goes when there is no instance, hence no logger: standard error. The
 /// prefix names the library, not a model: the same library is every FMU's (LaminatedFin,
 /// Servo, Hull), and without an instance it does not know which one it was loaded as.
-fn complain(message: &str) {
+pub(crate) fn complain(message: &str) {
     use std::io::Write;
     let _ = writeln!(std::io::stderr(), "lamfin FMU: {message}");
 }
@@ -192,7 +192,7 @@ fn run(c: fmi2Component, func: Func, body: impl FnOnce(&mut Instance) -> FmiResu
 }
 
 /// A panic boundary for the functions without an instance.
-fn boundary<T>(fallback: T, body: impl FnOnce() -> T) -> T {
+pub(crate) fn boundary<T>(fallback: T, body: impl FnOnce() -> T) -> T {
     catch_unwind(AssertUnwindSafe(body)).unwrap_or(fallback)
 }
 
@@ -200,7 +200,7 @@ fn boundary<T>(fallback: T, body: impl FnOnce() -> T) -> T {
 ///
 /// # Safety
 /// A non-null `ptr` must be valid for `n` reads of `T`.
-unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> FmiResult<&'a [T]> {
+pub(crate) unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> FmiResult<&'a [T]> {
     if n == 0 {
         return Ok(&[]);
     }
@@ -215,7 +215,7 @@ unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> FmiResult<&'a [T]
 ///
 /// # Safety
 /// A non-null `ptr` must be valid for `n` writes of `T` and not aliased.
-unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize, what: &str) -> FmiResult<&'a mut [T]> {
+pub(crate) unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize, what: &str) -> FmiResult<&'a mut [T]> {
     if n == 0 {
         return Ok(&mut []);
     }
@@ -230,7 +230,7 @@ unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize, what: &str) -> FmiResult<&'a m
 ///
 /// # Safety
 /// A non-null `ptr` must be valid for one write.
-unsafe fn write<T>(ptr: *mut T, value: T, what: &str) -> FmiResult {
+pub(crate) unsafe fn write<T>(ptr: *mut T, value: T, what: &str) -> FmiResult {
     if ptr.is_null() {
         return Err(FmiError::error(format!("{what} is NULL")));
     }
@@ -243,7 +243,7 @@ unsafe fn write<T>(ptr: *mut T, value: T, what: &str) -> FmiResult {
 ///
 /// # Safety
 /// A non-null `s` must point to a NUL-terminated string.
-unsafe fn string<'a>(s: fmi2String, what: &str) -> FmiResult<&'a str> {
+pub(crate) unsafe fn string<'a>(s: fmi2String, what: &str) -> FmiResult<&'a str> {
     if s.is_null() {
         return Err(FmiError::error(format!("{what} is NULL")));
     }
@@ -254,7 +254,7 @@ unsafe fn string<'a>(s: fmi2String, what: &str) -> FmiResult<&'a str> {
 }
 
 /// The live FMU state behind `s`.
-fn fmu_state<'a>(s: fmi2FMUstate) -> FmiResult<&'a mut StateBox> {
+pub(crate) fn fmu_state<'a>(s: fmi2FMUstate) -> FmiResult<&'a mut StateBox> {
     if !is_live(&LIVE_STATES, s) {
         return Err(FmiError::error(
             "FMUstate is NULL or not a live FMU state of this FMU (freed?)",
@@ -273,7 +273,7 @@ fn fmu_state<'a>(s: fmi2FMUstate) -> FmiResult<&'a mut StateBox> {
 ///
 /// # Safety
 /// `slot` must be valid for reads and writes (checked for NULL).
-unsafe fn store_state(slot: *mut fmi2FMUstate, state: FmuState) -> FmiResult {
+pub(crate) unsafe fn store_state(slot: *mut fmi2FMUstate, state: FmuState) -> FmiResult {
     if slot.is_null() {
         return Err(FmiError::error("FMUstate pointer is NULL"));
     }
@@ -309,7 +309,7 @@ struct CLogger {
     name: CString,
 }
 
-fn c_string(s: &str) -> CString {
+pub(crate) fn c_string(s: &str) -> CString {
     CString::new(s.replace('\0', " ")).unwrap_or_default()
 }
 
@@ -679,27 +679,34 @@ pub extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> f
 /// fmi2FreeFMUstate: sets `*FMUstate` to NULL; NULL is fine.
 #[no_mangle]
 pub extern "C" fn fmi2FreeFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
-    run(c, Func::FreeFMUstate, |_| {
-        if FMUstate.is_null() {
-            return Ok(());
-        }
-        // SAFETY: non-null slot of the importer, valid for reads and writes.
-        let s = unsafe { *FMUstate };
-        if s.is_null() {
-            return Ok(());
-        }
-        fmu_state(s)?;
-        registry(&LIVE_STATES).remove(&(s as usize));
-        // SAFETY: a live Box<StateBox> from this FMU (registered, now unregistered so it is
-        // freed once): the slot is cleared and the tag zeroed.
-        unsafe {
-            let mut b = Box::from_raw(s as *mut StateBox);
-            b.tag = 0;
-            drop(b);
-            *FMUstate = std::ptr::null_mut();
-        }
-        Ok(())
-    })
+    // SAFETY: FMUstate is the importer's slot (checked for NULL inside).
+    run(c, Func::FreeFMUstate, |_| unsafe { free_state(FMUstate) })
+}
+
+/// Frees the state in `*slot` and sets the slot to NULL; a NULL slot or state is fine.
+///
+/// # Safety
+/// A non-null `slot` must be valid for reads and writes.
+pub(crate) unsafe fn free_state(slot: *mut fmi2FMUstate) -> FmiResult {
+    if slot.is_null() {
+        return Ok(());
+    }
+    // SAFETY: non-null slot of the importer, valid for reads and writes.
+    let s = unsafe { *slot };
+    if s.is_null() {
+        return Ok(());
+    }
+    fmu_state(s)?;
+    registry(&LIVE_STATES).remove(&(s as usize));
+    // SAFETY: a live Box<StateBox> from this FMU (registered, now unregistered so it is
+    // freed once): the slot is cleared and the tag zeroed.
+    unsafe {
+        let mut b = Box::from_raw(s as *mut StateBox);
+        b.tag = 0;
+        drop(b);
+        *slot = std::ptr::null_mut();
+    }
+    Ok(())
 }
 
 /// fmi2SerializedFMUstateSize.

@@ -60,7 +60,7 @@ pub const DISPLAY_UNITS: [(&str, &str, f64); 2] = [
     ("rad", "deg", 180.0 / std::f64::consts::PI),
 ];
 
-fn esc(s: &str) -> String {
+pub(crate) fn esc(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
@@ -68,12 +68,12 @@ fn esc(s: &str) -> String {
 }
 
 /// Shortest round-trip decimal of a real.
-fn real(v: f64) -> String {
+pub(crate) fn real(v: f64) -> String {
     let s = format!("{v:?}");
     s.strip_suffix(".0").map(str::to_string).unwrap_or(s)
 }
 
-fn causality(c: Causality) -> &'static str {
+pub(crate) fn causality(c: Causality) -> &'static str {
     match c {
         Causality::Parameter => "parameter",
         Causality::Input => "input",
@@ -82,7 +82,7 @@ fn causality(c: Causality) -> &'static str {
     }
 }
 
-fn variability(v: Variability) -> &'static str {
+pub(crate) fn variability(v: Variability) -> &'static str {
     match v {
         Variability::Fixed => "fixed",
         Variability::Tunable => "tunable",
@@ -90,14 +90,15 @@ fn variability(v: Variability) -> &'static str {
     }
 }
 
-const GUID_PLACEHOLDER: &str = "{GUID}";
+/// The GUID's place in the template.
+pub(crate) const GUID_PLACEHOLDER: &str = "{GUID}";
 
 /// 128-bit FNV-1a of the text, formatted as a GUID whose third group is the model's variant
 /// (the fin's refinement m; four hex digits) instead of hash bits: a GUID then names its m at a
 /// glance, and the library finds the m of a GUID by rendering one interface, not all of them
 /// (the size of the fin's interface grows as m squared: rendering m = 1..=50 takes some 15 s).
 /// The other 112 bits still change with every byte of the interface.
-fn guid_of(text: &str, m: usize) -> String {
+pub(crate) fn guid_of(text: &str, m: usize) -> String {
     let mut h: u128 = 0x6c62272e07bb014262b821756295c58d;
     for b in text.bytes() {
         h ^= b as u128;
@@ -128,40 +129,14 @@ pub fn guid(table: &Table) -> String {
     guid_of(&render_template(table), table.info.variant)
 }
 
-/// modelDescription.xml for the table.
-pub fn render(table: &Table) -> String {
-    let t = render_template(table);
-    t.replacen(GUID_PLACEHOLDER, &guid_of(&t, table.info.variant), 1)
-}
-
-fn render_template(table: &Table) -> String {
-    let mut x = String::new();
-    let w = &mut x;
-    let caps = "canNotUseMemoryManagementFunctions=\"true\" canGetAndSetFMUstate=\"true\" \
-                canSerializeFMUstate=\"true\" providesDirectionalDerivative=\"true\"";
-    let _ = writeln!(w, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
-    let id = table.info.identifier;
-    let _ = writeln!(
-        w,
-        r#"<fmiModelDescription fmiVersion="2.0" modelName="{id}" guid="{GUID_PLACEHOLDER}" description="{}" author="lamfin" version="{}" generationTool="lamfin fmu-build" variableNamingConvention="structured" numberOfEventIndicators="{}">"#,
-        esc(&table.info.description),
-        env!("CARGO_PKG_VERSION"),
-        table.n_event_indicators()
-    );
-    let _ = writeln!(
-        w,
-        r#"  <ModelExchange modelIdentifier="{id}" needsExecutionTool="false" completedIntegratorStepNotNeeded="false" canBeInstantiatedOnlyOncePerProcess="false" {caps}/>"#
-    );
-    let _ = writeln!(
-        w,
-        r#"  <CoSimulation modelIdentifier="{id}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" {caps}/>"#
-    );
-
-    // Units: every unit the table uses, sorted, with its SI base units.
+/// `<UnitDefinitions>` (the same in FMI 2.0 and 3.0): every unit the table uses and the
+/// `extra` ones, sorted, with its SI base units and display units.
+pub(crate) fn unit_definitions(w: &mut String, table: &Table, extra: &[&'static str]) {
     let mut units: Vec<&str> = table
         .vars
         .iter()
         .map(|v| v.unit)
+        .chain(extra.iter().copied())
         .filter(|u| !u.is_empty())
         .collect();
     units.sort_unstable();
@@ -197,6 +172,38 @@ fn render_template(table: &Table) -> String {
         }
     }
     let _ = writeln!(w, "  </UnitDefinitions>");
+}
+
+/// modelDescription.xml for the table.
+pub fn render(table: &Table) -> String {
+    let t = render_template(table);
+    t.replacen(GUID_PLACEHOLDER, &guid_of(&t, table.info.variant), 1)
+}
+
+fn render_template(table: &Table) -> String {
+    let mut x = String::new();
+    let w = &mut x;
+    let caps = "canNotUseMemoryManagementFunctions=\"true\" canGetAndSetFMUstate=\"true\" \
+                canSerializeFMUstate=\"true\" providesDirectionalDerivative=\"true\"";
+    let _ = writeln!(w, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+    let id = table.info.identifier;
+    let _ = writeln!(
+        w,
+        r#"<fmiModelDescription fmiVersion="2.0" modelName="{id}" guid="{GUID_PLACEHOLDER}" description="{}" author="lamfin" version="{}" generationTool="lamfin fmu-build" variableNamingConvention="structured" numberOfEventIndicators="{}">"#,
+        esc(&table.info.description),
+        env!("CARGO_PKG_VERSION"),
+        table.n_event_indicators()
+    );
+    let _ = writeln!(
+        w,
+        r#"  <ModelExchange modelIdentifier="{id}" needsExecutionTool="false" completedIntegratorStepNotNeeded="false" canBeInstantiatedOnlyOncePerProcess="false" {caps}/>"#
+    );
+    let _ = writeln!(
+        w,
+        r#"  <CoSimulation modelIdentifier="{id}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" {caps}/>"#
+    );
+
+    unit_definitions(w, table, &[]);
 
     if !table.enumerations.is_empty() {
         let _ = writeln!(w, "  <TypeDefinitions>");

@@ -17,6 +17,7 @@ pub mod small;
 use super::instance::{FmiError, FmiResult, Resolved};
 use super::variables::{Enumeration, Role, Table, Type, FIXED, TUNABLE};
 use crate::model::params::Range;
+pub use fin::refinement::Location;
 
 /// The identifiers of the FMUs this library serves.
 pub const IDENTIFIERS: [&str; 3] = [fin::MODEL_IDENTIFIER, servo::IDENTIFIER, hull::IDENTIFIER];
@@ -107,15 +108,18 @@ pub struct Built {
 /// `fmuResourceLocation`, None when NULL): a small model whose GUID it is, or the fin (whose
 /// refinement comes from its resources, checked against the GUID). Err: the message to log.
 pub fn resolve(fmu_guid: &str, location: Option<&str>) -> Result<Resolved, String> {
+    resolve_at(fmu_guid, location.map(Location::Uri))
+}
+
+/// [`resolve`] for either version's location: FMI 3.0 passes `resourcePath`, a native path.
+pub fn resolve_at(fmu_guid: &str, location: Option<Location>) -> Result<Resolved, String> {
     for r in [servo::resolved(), hull::resolved()] {
         if r.guid == fmu_guid {
-            let resources = location
-                .and_then(fin::refinement::resource_dir)
-                .filter(|d| d.is_dir());
+            let resources = location.and_then(Location::dir).filter(|d| d.is_dir());
             return Ok(Resolved { resources, ..r });
         }
     }
-    fin::refinement::resolve(fmu_guid, location)
+    fin::refinement::resolve_at(fmu_guid, location)
 }
 
 #[cfg(test)]

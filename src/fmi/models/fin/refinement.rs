@@ -192,21 +192,59 @@ pub fn resolved_bare(m: usize) -> Option<Resolved> {
 /// refusing would add is only a failure for an importer that never reads resources. A GUID of
 /// no refinement is refused as before.
 pub fn resolve(fmu_guid: &str, location: Option<&str>) -> Result<Resolved, String> {
+    resolve_at(fmu_guid, location.map(Location::Uri))
+}
+
+/// Where an importer says the resources are: FMI 2.0's `fmuResourceLocation` (a file URI) or
+/// FMI 3.0's `resourcePath` (a native path).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Location<'a> {
+    /// A file URI.
+    Uri(&'a str),
+    /// A directory path.
+    Path(&'a str),
+}
+
+impl Location<'_> {
+    /// The directory, if the location names one (as a path; it may not exist).
+    pub fn dir(self) -> Option<PathBuf> {
+        match self {
+            Location::Uri(uri) => resource_dir(uri),
+            Location::Path(p) => (!p.is_empty()).then(|| PathBuf::from(p)),
+        }
+    }
+}
+
+/// The names the standard gives the token and the location, in the version of `location`
+/// (FMI 3.0 when it is a path).
+fn words(location: Option<Location>) -> (&'static str, &'static str) {
+    match location {
+        Some(Location::Path(_)) => ("instantiationToken", "resourcePath"),
+        _ => ("fmuGUID", "fmuResourceLocation"),
+    }
+}
+
+/// [`resolve`] for either version's location (None: NULL).
+pub fn resolve_at(fmu_guid: &str, location: Option<Location>) -> Result<Resolved, String> {
+    let (token, loc) = words(location);
     let mut notes = Vec::new();
-    let Some(uri) = location else {
-        let m = from_guid(fmu_guid, "fmuResourceLocation is NULL")?;
+    let Some(place) = location else {
+        let m = from_guid(fmu_guid, token, &format!("{loc} is NULL"))?;
         notes.push((
             Category::StatusWarning,
             Status::Warning,
             format!(
-                "fmuResourceLocation is NULL, so resources/{RESOURCE_FILE} was not read: \
-                 refinement m = {m} identified from fmuGUID"
+                "{loc} is NULL, so resources/{RESOURCE_FILE} was not read: \
+                 refinement m = {m} identified from {token}"
             ),
         ));
         return resolved(m, None, notes);
     };
-    let dir = resource_dir(uri).ok_or_else(|| {
-        format!("fmuResourceLocation {uri:?} is not a file URI (file:///path/to/resources)")
+    let dir = place.dir().ok_or_else(|| match place {
+        Location::Uri(uri) => {
+            format!("fmuResourceLocation {uri:?} is not a file URI (file:///path/to/resources)")
+        }
+        Location::Path(_) => "resourcePath is empty (the path of the unpacked resources/)".into(),
     })?;
     let resources = dir.is_dir().then(|| dir.clone());
     if resources.is_some() {
@@ -220,16 +258,18 @@ pub fn resolve(fmu_guid: &str, location: Option<&str>) -> Result<Resolved, Strin
     let text = match std::fs::read_to_string(&file) {
         Ok(text) => text,
         Err(e) => {
-            let why = if resources.is_some() {
-                format!("{} cannot be read ({e})", file.display())
-            } else {
-                format!("resource location {uri:?} is not a local directory")
+            let why = match (resources.is_some(), place) {
+                (true, _) => format!("{} cannot be read ({e})", file.display()),
+                (false, Location::Uri(uri)) => {
+                    format!("resource location {uri:?} is not a local directory")
+                }
+                (false, Location::Path(p)) => format!("resourcePath {p:?} is not a directory"),
             };
-            let m = from_guid(fmu_guid, &why)?;
+            let m = from_guid(fmu_guid, token, &why)?;
             notes.push((
                 Category::StatusWarning,
                 Status::Warning,
-                format!("{why}: refinement m = {m} identified from fmuGUID"),
+                format!("{why}: refinement m = {m} identified from {token}"),
             ));
             return resolved(m, resources, notes);
         }
@@ -239,7 +279,7 @@ pub fn resolve(fmu_guid: &str, location: Option<&str>) -> Result<Resolved, Strin
     table(m);
     let want = guid_of_refinement(m).unwrap_or_default();
     if fmu_guid != want {
-        return Err(mismatch(fmu_guid, &file, m, &want));
+        return Err(mismatch(fmu_guid, token, &file, m, &want));
     }
     notes.push((
         Category::Events,
@@ -262,24 +302,24 @@ fn resolved(
     })
 }
 
-fn from_guid(fmu_guid: &str, why: &str) -> Result<usize, String> {
+fn from_guid(fmu_guid: &str, token: &str, why: &str) -> Result<usize, String> {
     refinement_of_guid(fmu_guid).ok_or_else(|| {
         format!(
-            "fmuGUID {fmu_guid} is the GUID of no FMU of this binary (LaminatedFin of refinement \
+            "{token} {fmu_guid} is the GUID of no FMU of this binary (LaminatedFin of refinement \
              m = 1..={MAX_REFINE}, Servo, Hull: modelDescription.xml of another build or \
              version?), and the refinement cannot be read from the resources: {why}"
         )
     })
 }
 
-fn mismatch(fmu_guid: &str, file: &Path, m: usize, want: &str) -> String {
+fn mismatch(fmu_guid: &str, token: &str, file: &Path, m: usize, want: &str) -> String {
     let other = match refinement_of_guid(fmu_guid) {
         Some(k) => format!("the modelDescription.xml of refinement m = {k}"),
         None => "no refinement of this binary (another build or version?)".into(),
     };
     format!(
         "the resources and the modelDescription.xml disagree: {} says refinement m = {m}, whose \
-         GUID is {want}, but fmuGUID is {fmu_guid}, {other}",
+         GUID is {want}, but {token} is {fmu_guid}, {other}",
         file.display()
     )
 }
