@@ -132,7 +132,7 @@ fn try_main() -> Result<(), String> {
     }
     entries.extend(shared.iter().cloned());
     write_zip(&out, &entries)?;
-    let out3 = fmi3_path(&out);
+    let out3 = fmi3_path(&out)?;
     let page3 = docs::index_html_fmi3(&table, &platforms_fmi3(&builds, MODEL_IDENTIFIER))?;
     let mut entries3 = model_entries_fmi3(&builds, MODEL_IDENTIFIER, render_fmi3(&table), page3)?;
     entries3.extend(shared);
@@ -158,7 +158,7 @@ fn try_main() -> Result<(), String> {
         let page = docs::small_index_html(t, &platforms(&builds, id));
         let entries = model_entries(&builds, id, render(t), page)?;
         write_zip(&path, &entries)?;
-        let path3 = fmi3_path(&path);
+        let path3 = fmi3_path(&path)?;
         let page3 = docs::small_index_html_fmi3(t, &platforms_fmi3(&builds, id));
         write_zip(
             &path3,
@@ -200,9 +200,11 @@ fn model_entries(
 }
 
 /// Where the FMI 3.0 FMU of the FMI 2.0 FMU at `fmi2` goes: the same name, in `fmi3/` beside it.
-fn fmi3_path(fmi2: &Path) -> PathBuf {
+fn fmi3_path(fmi2: &Path) -> Result<PathBuf, String> {
     let name = fmi2.file_name().unwrap_or_default();
-    fmi2.with_file_name("fmi3").join(name)
+    let dir = fmi2.with_file_name("fmi3");
+    std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    Ok(dir.join(name))
 }
 
 /// [`model_entries`] of the FMI 3.0 FMU: its platform folders and build-info.
