@@ -1,6 +1,11 @@
 """The FMU's documentation/index.html: its picture is in the FMU, its fmpy example runs as
 shown and prints what the page says, its start values are printed in each variable's type
-(an enumeration by its item's name), and it says which platform the binary is for."""
+(an enumeration by its item's name), and it says which platform the binary is for.
+
+The picture and the example are checked on both versions' pages: the FMI 2.0 FMU's
+($LAMFIN_FMU) and the FMI 3.0 FMU's, which fmu-build writes beside it as fmi3/<the same name>
+(its page shows the same example, opening the FMI 3.0 FMU by the same file name, and says it
+prints the same)."""
 
 import html
 import json
@@ -20,25 +25,57 @@ def page(fmu_path):
     return zipfile.ZipFile(fmu_path).read("documentation/index.html").decode("utf-8")
 
 
+def fmi3_path(fmu_path):
+    """The FMI 3.0 FMU of the FMI 2.0 FMU at fmu_path: the same file name, in fmi3/ beside it."""
+    path = Path(fmu_path)
+    return path.parent / "fmi3" / path.name
+
+
+@pytest.fixture(scope="module", params=["2.0", "3.0"], ids=["fmi2", "fmi3"])
+def versioned_fmu(request, fmu_path):
+    """(FMI version, path) of each version's FMU of the model under test."""
+    if request.param == "2.0":
+        return request.param, str(fmu_path)
+    path = fmi3_path(fmu_path)
+    assert path.is_file(), f"{path}: no FMI 3.0 FMU beside {fmu_path} (fmu-build writes both)"
+    return request.param, str(path)
+
+
+@pytest.fixture(scope="module")
+def versioned_page(versioned_fmu):
+    """The documentation page of each version's FMU, which says its version."""
+    version, path = versioned_fmu
+    text = zipfile.ZipFile(path).read("documentation/index.html").decode("utf-8")
+    assert f"(FMI {version}, Model Exchange and Co-Simulation)</h1>" in text
+    return text
+
+
 def block(page, pattern):
     m = re.search(pattern, page, re.S)
     assert m, f"no {pattern!r} in index.html"
     return html.unescape(m.group(1))
 
 
-def test_picture_is_shown_and_packed(page, fmu_path):
-    src = re.findall(r'<img src="([^"]+)"', page)
+def test_picture_is_shown_and_packed(versioned_page, versioned_fmu):
+    _, fmu = versioned_fmu
+    src = re.findall(r'<img src="([^"]+)"', versioned_page)
     assert src == ["model.png"]
-    png = zipfile.ZipFile(fmu_path).read("documentation/" + src[0])
+    png = zipfile.ZipFile(fmu).read("documentation/" + src[0])
     assert png.startswith(b"\x89PNG\r\n\x1a\n")
 
 
-def test_fmpy_example_runs_and_prints_what_the_page_says(page, fmu_path, tmp_path):
+def test_fmpy_example_runs_and_prints_what_the_page_says(versioned_page, versioned_fmu, tmp_path):
+    version, fmu = versioned_fmu
+    page = versioned_page
+    assert read_model_description(fmu).fmiVersion == version
     code = block(page, r'<pre><code class="language-python" id="fmpy-example">(.*?)</code></pre>')
     want = block(page, r'<pre id="fmpy-example-output">(.*?)</pre>')
     name = re.search(r'simulate_fmu\(\s*"([^"]+)"', code).group(1)
+    if version == "3.0":
+        # The page says the example opens the FMI 3.0 FMU (of the same name as the FMI 2.0 one).
+        assert "target/fmu/fmi3/" in page
     # The example opens the FMU by its file name, from the current directory.
-    shutil.copy(fmu_path, tmp_path / name)
+    shutil.copy(fmu, tmp_path / name)
     (tmp_path / "example.py").write_text(code)
     r = subprocess.run([sys.executable, "example.py"], cwd=tmp_path, capture_output=True, text=True,
                        timeout=300)
