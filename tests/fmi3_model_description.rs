@@ -88,24 +88,16 @@ fn arrays_hold_the_fmi2_scalars_with_their_value_references() {
     let unique: BTreeSet<&str> = declared.iter().copied().collect();
     assert_eq!(unique.len(), declared.len(), "duplicate value references");
     assert!(vrs.len() > declared.len());
-    for (name, n) in [
-        ("x_joint", 41),
-        ("y_joint", 41),
-        ("f_contact", 41),
-        ("q", 41),
-        ("der(q)", 41),
+    for (name, element1) in [
+        ("x_joint", "x_joint[1]"),
+        ("y_joint", "y_joint[1]"),
+        ("f_contact", "f_contact[1]"),
+        ("q", "q[1]"),
+        ("der(q)", "der(q[1])"),
     ] {
+        let n = 41;
         let v = view.by_name(name).unwrap();
-        let first = t
-            .by_name(
-                &format!(
-                    "{}[1]{}",
-                    name.trim_end_matches(')'),
-                    if name.ends_with(')') { ")" } else { "" }
-                )
-                .replace("der(q[1])", "der(q[1])"),
-            )
-            .unwrap();
+        let first = t.by_name(element1).unwrap();
         assert_eq!(v.vr, first.vr, "{name}");
         assert_eq!(
             attr_of(&xml, "Float64", "name", name, "valueReference"),
