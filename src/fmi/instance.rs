@@ -1917,4 +1917,125 @@ mod tests {
             e.message
         );
     }
+
+    /// An FMI 3.0 instance of `resolved` whose error messages are collected.
+    fn fmi3(kind: Kind, resolved: Resolved) -> (Instance, Arc<Mutex<Vec<String>>>) {
+        let logs = Arc::new(Mutex::new(Vec::new()));
+        let sink = logs.clone();
+        let logger: Logger = Box::new(move |status, _, message| {
+            if status >= Status::Discard {
+                sink.lock().unwrap().push(message.to_string());
+            }
+        });
+        let i = Instance::with_version(Version::Fmi3, kind, "t", resolved, false, logger).unwrap();
+        (i, logs)
+    }
+
+    #[test]
+    fn fmi3_speaks_its_own_names() {
+        let (mut cs, logs) = fmi3(Kind::CoSimulation, hull::resolved());
+        assert_eq!(cs.version(), Version::Fmi3);
+        assert_eq!(cs.instantiate_name(), "fmi3InstantiateCoSimulation");
+        assert_eq!(i_name(Kind::ModelExchange), "fmi3InstantiateModelExchange");
+        assert_eq!(
+            cs.call(Func3::DoStep, |i| i.do_step(0.0, 1e-3)),
+            Err(Status::Error)
+        );
+        let m = logs.lock().unwrap().pop().unwrap();
+        assert_eq!(m, "fmi3DoStep: not allowed in state Instantiated");
+        assert!(cs.call(Func3::EnterInitializationMode, |_| Ok(())).is_err());
+        let m = logs.lock().unwrap().pop().unwrap();
+        assert!(
+            m.contains("fmi3Reset, fmi3SetFMUState or fmi3FreeInstance")
+                && m.contains("since \"fmi3DoStep"),
+            "{m}"
+        );
+        cs.call(Func3::Reset, |i| i.reset()).unwrap();
+        cs.call(Func3::EnterInitializationMode, |i| {
+            i.setup_experiment(0.0, None)?;
+            i.enter_initialization_mode()
+        })
+        .unwrap();
+        cs.call(Func3::ExitInitializationMode, |i| {
+            i.exit_initialization_mode()
+        })
+        .unwrap();
+        assert_eq!(
+            (cs.mode(), cs.mode_name()),
+            (Mode::StepComplete, "StepMode")
+        );
+        // A fixed parameter in Step Mode, a Float64 getter on an enumeration: FMI 3.0's words.
+        let u0 = vr(&cs, "U_start");
+        let e = cs.set_real(&[u0], &[0.1]).unwrap_err();
+        assert_eq!(
+            e.message,
+            "parameter U_start (Fixed) cannot be set in state StepMode"
+        );
+        let (mut fin, _) = fmi3(
+            Kind::CoSimulation,
+            fin::refinement::resolved_bare(1).unwrap(),
+        );
+        let integrator = vr(&fin, "integrator");
+        let e = fin.get_real(&[integrator], &mut [0.0]).unwrap_err();
+        assert_eq!(
+            e.message,
+            format!("value reference {integrator} (integrator) is not of type Float64")
+        );
+        assert_eq!(Version::Fmi2.mode_name(Mode::StepComplete), "StepComplete");
+        assert_eq!(Version::Fmi3.mode_name(Mode::EventMode), "EventMode");
+        // An FMI 2.0 state of the same FMU is the same model's: FMI 3.0 takes it.
+        let (mut two, _) = hull(Kind::CoSimulation);
+        init(&mut two);
+        let s = two.get_state().unwrap();
+        cs.set_state(&s).unwrap();
+        assert_eq!(cs.time(), two.time());
+    }
+
+    fn i_name(kind: Kind) -> &'static str {
+        fmi3(kind, hull::resolved()).0.instantiate_name()
+    }
+
+    #[test]
+    fn adjoint_derivatives_are_the_transposed_directional_ones() {
+        let (mut me, _) = fmi3(Kind::ModelExchange, hull::resolved());
+        me.call(Func3::EnterInitializationMode, |i| {
+            i.setup_experiment(0.0, None)?;
+            i.enter_initialization_mode()
+        })
+        .unwrap();
+        me.call(Func3::ExitInitializationMode, |i| {
+            i.exit_initialization_mode()
+        })
+        .unwrap();
+        me.call(Func3::EnterContinuousTimeMode, |i| {
+            i.enter_continuous_time_mode()
+        })
+        .unwrap();
+        // A moving hull, so that the drag's derivative is not zero.
+        me.set_continuous_states(&[0.3, 0.1]).unwrap();
+        let unknowns = ["der(swim_speed)", "der(distance)", "hull_drag"].map(|n| vr(&me, n));
+        let knowns = ["swim_speed", "distance", "thrust"].map(|n| vr(&me, n));
+        let mut jac = [[0.0; 3]; 3];
+        for (j, &k) in knowns.iter().enumerate() {
+            let mut col = [0.0; 3];
+            me.directional_derivative(&unknowns, &[k], &[1.0], &mut col)
+                .unwrap();
+            for i in 0..3 {
+                jac[i][j] = col[i];
+            }
+        }
+        assert!(jac[2][0] != 0.0 && jac[0][2] != 0.0, "{jac:?}");
+        let seed = [0.7, -1.3, 2.0];
+        let mut adj = [0.0; 3];
+        me.adjoint_derivative(&unknowns, &knowns, &seed, &mut adj)
+            .unwrap();
+        for j in 0..3 {
+            let want: f64 = (0..3).map(|i| jac[i][j] * seed[i]).sum();
+            assert_eq!(adj[j], want, "column {j}");
+        }
+        let e = me
+            .adjoint_derivative(&unknowns, &knowns, &[f64::NAN, 0.0, 0.0], &mut adj)
+            .unwrap_err();
+        assert_eq!(e.message, "seed NaN is not finite");
+    }
 }
