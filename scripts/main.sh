@@ -12,9 +12,5 @@ cd "$(dirname "$0")/.."
 bash scripts/install-fmu-tools.sh
 cargo run --release -p fmu-build
 cargo run --release --bin lamfin -- run --all-films
-if [ ! -x venv/bin/python ]; then
-    "${PYTHON:-python3}" -m venv venv
-fi
-venv/bin/python -m pip install -q --disable-pip-version-check \
-    -r tests/python/requirements.txt -r python/requirements.txt
+bash scripts/python-venv.sh
 venv/bin/python examples/paper_experiment.py

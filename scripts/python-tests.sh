@@ -16,12 +16,7 @@ export LAMFIN_FMU="$PWD/target/fmu/LaminatedFin.fmu"
 # The swimming system's compiled master (python/tests/test_swim.py); built already after the
 # Rust tests.
 cargo build --release -q -p swim-master
-PY="${PYTHON:-python3}"
-if [ ! -x venv/bin/python ]; then
-    "$PY" -m venv venv
-fi
-venv/bin/python -m pip install -q --disable-pip-version-check \
-    -r tests/python/requirements.txt -r python/requirements.txt
+bash scripts/python-venv.sh
 # A passing test's output stays hidden (the FMU's expected error logs, fmpy's warnings); the
 # figures the tests measure (ME/CS agreement, FMU vs library) end the run, under their heading
 # (tests/python/conftest.py); a failing test shows everything it printed.

@@ -31,12 +31,30 @@ if ! have_python_venv; then
     test_skips=(-- --skip needs_nothing_newer_than_glibc_2_17)
     python=0
 fi
+# The Python side comes from PyPI while cargo compiles: the venv, the portable build's zig
+# (PyPI's ziglang) and the Python tests' packages are fetched in the background from here on,
+# and waited for just before fmu-build, the first to use them (most of their time is the
+# download, not the 2 cores).
+python_env=""
+if [ "$python" = 1 ]; then
+    { bash scripts/install-fmu-tools.sh --python && bash scripts/python-venv.sh; } \
+        >"$logs/python-env.log" 2>&1 &
+    python_env=$!
+fi
 cargo fmt --all -- --check
 passed+=("rustfmt")
 cargo clippy "${members[@]}" --all-targets --release -- -D warnings
 passed+=("clippy")
 # The FMU first: the Rust FMU tests load the .so out of target/fmu/LaminatedFin.fmu.
-bash scripts/install-fmu-tools.sh
+bash scripts/install-fmu-tools.sh --no-python
+if [ -n "$python_env" ]; then
+    if ! wait "$python_env"; then
+        cat "$logs/python-env.log"
+        echo "test-all: the Python environment (./venv from PyPI) could not be made" >&2
+        exit 1
+    fi
+    cat "$logs/python-env.log"
+fi
 cargo run --release -p fmu-build
 # The platforms fmu-build left out (no rustup target or cross tool): their tests are skipped.
 # Without wine the Windows binary is checked but not run.
