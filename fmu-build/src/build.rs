@@ -237,28 +237,47 @@ pub fn build_all(root: &Path, target: &Path) -> Result<Builds, String> {
         (!absent.is_empty()).then(|| format!("no rustup target {}", absent.join(", ")))
     };
     let mingw = command_version(Command::new(MINGW_GCC).arg("--version"));
-    match (lacking(&[WINDOWS_TRIPLE]), mingw) {
-        (None, Some(gcc)) => builds
-            .libs
-            .push(timed("win64", || build_windows(root, target, &gcc))?),
-        (Some(why), _) => builds.missing.push(Missing {
-            platform: "win64",
-            why,
-            remedy: INSTALL_HINT.into(),
-        }),
-        (None, None) => builds.missing.push(Missing {
-            platform: "win64",
-            why: format!("no {MINGW_GCC}, the MinGW-w64 linker"),
-            remedy: format!("apt-get install {MINGW_PACKAGE}"),
-        }),
-    }
     let triples: Vec<&str> = DARWIN_SLICES.iter().map(|(t, _)| *t).collect();
     let python = tools.as_ref().ok().and_then(|z| z.python.clone());
-    match (lacking(&triples), libsystem_tbd(root, python)) {
-        (None, Some(tbd)) => builds
-            .libs
-            .push(timed("darwin64", || build_darwin(root, target, &tbd))?),
-        (absent, tbd) => {
+    let darwin_tools = (lacking(&triples), libsystem_tbd(root, python));
+    // The macOS slices build in a second lane, beside the Windows build: most of a fat-LTO
+    // build is one thread (the crate's one codegen unit and its LTO), so two lanes keep both
+    // cores busy. The lane has its own target directory (cargo locks one per build), at the
+    // cost of building the host's proc-macros twice.
+    let darwin_target = target.join("darwin-lane");
+    let (windows, darwin) = std::thread::scope(|s| {
+        let darwin = s.spawn(|| match &darwin_tools {
+            (None, Some(tbd)) => Some(timed("darwin64", || {
+                build_darwin(root, &darwin_target, tbd)
+            })),
+            _ => None,
+        });
+        let windows = match (lacking(&[WINDOWS_TRIPLE]), mingw) {
+            (None, Some(gcc)) => Ok(timed("win64", || build_windows(root, target, &gcc))),
+            (Some(why), _) => Err(Missing {
+                platform: "win64",
+                why,
+                remedy: INSTALL_HINT.into(),
+            }),
+            (None, None) => Err(Missing {
+                platform: "win64",
+                why: format!("no {MINGW_GCC}, the MinGW-w64 linker"),
+                remedy: format!("apt-get install {MINGW_PACKAGE}"),
+            }),
+        };
+        let darwin = darwin
+            .join()
+            .unwrap_or_else(|_| Some(Err("the macOS build panicked".into())));
+        (windows, darwin)
+    });
+    match windows {
+        Ok(lib) => builds.libs.push(lib?),
+        Err(missing) => builds.missing.push(missing),
+    }
+    match darwin {
+        Some(lib) => builds.libs.push(lib?),
+        None => {
+            let (absent, tbd) = darwin_tools;
             let mut why: Vec<String> = absent.into_iter().collect();
             if tbd.is_none() {
                 why.push("no libSystem.tbd (the ziglang package's lib/libc/darwin)".into());
