@@ -175,12 +175,31 @@ fn the_model_structure_folds_the_fmi2_dependencies_by_array() {
                 v.name
             );
             if output || derivative {
-                // The union over the rows of their FMI 2.0 dependencies, each by its variable.
-                let want: BTreeSet<u32> = rows
+                // The union over the rows of their FMI 2.0 dependencies, each by its variable,
+                // and FMI 3.0's further knowns: every parameter unless the unknown is a state,
+                // and time where it enters.
+                let mut want: BTreeSet<u32> = rows
                     .iter()
                     .flat_map(|&r| t.dependencies(&t.vars[r as usize]).unwrap())
                     .map(|d| view.owner(d).vr)
                     .collect();
+                if !state {
+                    want.extend(
+                        t.vars
+                            .iter()
+                            .filter(|p| {
+                                p.causality == lamfin::fmi2::variables::Causality::Parameter
+                            })
+                            .map(|p| p.vr),
+                    );
+                }
+                let timed = rows
+                    .iter()
+                    .any(|&r| t.vars[r as usize].deps.as_ref().is_some_and(|d| d.time));
+                if timed {
+                    want.insert(TIME_VR);
+                }
+                assert_eq!(timed, t.info.identifier == "Servo", "{}", v.name);
                 let got = outputs
                     .get(&v.vr)
                     .or(derivatives.get(&v.vr))

@@ -37,9 +37,9 @@
   <ModelStructure>
     <Output valueReference="6" dependencies="6"/>
     <Output valueReference="7" dependencies="7"/>
-    <Output valueReference="8" dependencies="6"/>
-    <ContinuousStateDerivative valueReference="9" dependencies="5 6"/>
-    <ContinuousStateDerivative valueReference="10" dependencies="6"/>
+    <Output valueReference="8" dependencies="0 1 2 3 4 6"/>
+    <ContinuousStateDerivative valueReference="9" dependencies="0 1 2 3 4 5 6"/>
+    <ContinuousStateDerivative valueReference="10" dependencies="0 1 2 3 4 6"/>
     <InitialUnknown valueReference="6"/>
     <InitialUnknown valueReference="7"/>
     <InitialUnknown valueReference="8"/>

@@ -149,32 +149,32 @@
   <ModelStructure>
     <Output valueReference="28" dependencies="28"/>
     <Output valueReference="29" dependencies="29"/>
-    <Output valueReference="30" dependencies="26"/>
-    <Output valueReference="31" dependencies="27 28 29 176"/>
-    <Output valueReference="32" dependencies="176"/>
-    <Output valueReference="33" dependencies="27 28 29 176"/>
-    <Output valueReference="34" dependencies="27 28 29 176"/>
-    <Output valueReference="35" dependencies="27 28 29 176"/>
-    <Output valueReference="76" dependencies="176"/>
-    <Output valueReference="117" dependencies="176"/>
-    <Output valueReference="158" dependencies="26 29"/>
-    <Output valueReference="159" dependencies="27 28 29 176"/>
-    <Output valueReference="160" dependencies="27 28 29 176"/>
-    <Output valueReference="161" dependencies="27 28 29 176"/>
-    <Output valueReference="162" dependencies="27 28 29 176"/>
-    <Output valueReference="163" dependencies="27 28 29 176"/>
-    <Output valueReference="164" dependencies="26 27 28 29 176"/>
-    <Output valueReference="165" dependencies="26 27 28 29 176"/>
-    <Output valueReference="166" dependencies="176"/>
-    <Output valueReference="167" dependencies="27 28 29 176"/>
-    <Output valueReference="168" dependencies="27 28 29 176"/>
-    <Output valueReference="169" dependencies="27 28 29 176"/>
-    <Output valueReference="170" dependencies="27 28 29 176"/>
-    <Output valueReference="171" dependencies="27 28 29 176"/>
-    <Output valueReference="172" dependencies="27 28 29 176"/>
-    <Output valueReference="173" dependencies="27 28 29 176"/>
-    <Output valueReference="174" dependencies="27 28 29 176"/>
-    <Output valueReference="175" dependencies="26 27 28 29 176"/>
+    <Output valueReference="30" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 276"/>
+    <Output valueReference="31" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 27 28 29 176 276"/>
+    <Output valueReference="32" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 176 276"/>
+    <Output valueReference="33" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 27 28 29 176 276"/>
+    <Output valueReference="34" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 27 28 29 176 276"/>
+    <Output valueReference="35" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 27 28 29 176 276"/>
+    <Output valueReference="76" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 176 276"/>
+    <Output valueReference="117" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 176 276"/>
+    <Output valueReference="158" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 29 276"/>
+    <Output valueReference="159" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 27 28 29 176 276"/>
+    <Output valueReference="160" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 27 28 29 176 276"/>
+    <Output valueReference="161" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 27 28 29 176 276"/>
+    <Output valueReference="162" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 27 28 29 176 276"/>
+    <Output valueReference="163" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 27 28 29 176 276"/>
+    <Output valueReference="164" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 176 276"/>
+    <Output valueReference="165" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 176 276"/>
+    <Output valueReference="166" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 176 276"/>
+    <Output valueReference="167" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 27 28 29 176 276"/>
+    <Output valueReference="168" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 27 28 29 176 276"/>
+    <Output valueReference="169" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 27 28 29 176 276"/>
+    <Output valueReference="170" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 27 28 29 176 276"/>
+    <Output valueReference="171" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 27 28 29 176 276"/>
+    <Output valueReference="172" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 27 28 29 176 276"/>
+    <Output valueReference="173" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 27 28 29 176 276"/>
+    <Output valueReference="174" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 27 28 29 176 276"/>
+    <Output valueReference="175" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 176 276"/>
     <Output valueReference="260" dependencies="260"/>
     <Output valueReference="261" dependencies="261"/>
     <Output valueReference="262" dependencies="262"/>
@@ -183,28 +183,28 @@
     <Output valueReference="265" dependencies="265"/>
     <Output valueReference="266" dependencies="266"/>
     <Output valueReference="267" dependencies="267"/>
-    <Output valueReference="277" dependencies="27 28 29 176"/>
-    <Output valueReference="278" dependencies="26 27 28 29 176"/>
-    <Output valueReference="279" dependencies="26 27 28 29 176"/>
-    <Output valueReference="280" dependencies="26 27 28 29 176"/>
-    <Output valueReference="281" dependencies=""/>
-    <Output valueReference="282" dependencies="27 28 29"/>
-    <Output valueReference="283" dependencies="27 28 29"/>
-    <Output valueReference="284" dependencies="27 28 29"/>
-    <Output valueReference="285" dependencies="28"/>
+    <Output valueReference="277" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 27 28 29 176 276"/>
+    <Output valueReference="278" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 176 276"/>
+    <Output valueReference="279" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 176 276"/>
+    <Output valueReference="280" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 176 276"/>
+    <Output valueReference="281" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 276"/>
+    <Output valueReference="282" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 27 28 29 276"/>
+    <Output valueReference="283" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 27 28 29 276"/>
+    <Output valueReference="284" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 27 28 29 276"/>
+    <Output valueReference="285" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 28 276"/>
     <Output valueReference="286" dependencies="286"/>
-    <ContinuousStateDerivative valueReference="217" dependencies="29"/>
-    <ContinuousStateDerivative valueReference="218" dependencies="26 27 28 29 176"/>
-    <ContinuousStateDerivative valueReference="219" dependencies="27 28 29 176"/>
-    <ContinuousStateDerivative valueReference="268" dependencies="26 29"/>
-    <ContinuousStateDerivative valueReference="269" dependencies="27 28 29 176"/>
-    <ContinuousStateDerivative valueReference="270" dependencies="27 28 29 176"/>
-    <ContinuousStateDerivative valueReference="271" dependencies="27 28 29 176"/>
-    <ContinuousStateDerivative valueReference="272" dependencies="27 28 29 176"/>
-    <ContinuousStateDerivative valueReference="273" dependencies="27 28 29 176"/>
-    <ContinuousStateDerivative valueReference="274" dependencies="26 27 28 29 176"/>
-    <ContinuousStateDerivative valueReference="275" dependencies="26 27 28 29 176"/>
-    <ContinuousStateDerivative valueReference="287" dependencies="27 28 29"/>
+    <ContinuousStateDerivative valueReference="217" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 29 276"/>
+    <ContinuousStateDerivative valueReference="218" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 176 276"/>
+    <ContinuousStateDerivative valueReference="219" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 27 28 29 176 276"/>
+    <ContinuousStateDerivative valueReference="268" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 29 276"/>
+    <ContinuousStateDerivative valueReference="269" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 27 28 29 176 276"/>
+    <ContinuousStateDerivative valueReference="270" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 27 28 29 176 276"/>
+    <ContinuousStateDerivative valueReference="271" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 27 28 29 176 276"/>
+    <ContinuousStateDerivative valueReference="272" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 27 28 29 176 276"/>
+    <ContinuousStateDerivative valueReference="273" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 27 28 29 176 276"/>
+    <ContinuousStateDerivative valueReference="274" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 176 276"/>
+    <ContinuousStateDerivative valueReference="275" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 176 276"/>
+    <ContinuousStateDerivative valueReference="287" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 27 28 29 276"/>
     <InitialUnknown valueReference="28"/>
     <InitialUnknown valueReference="29"/>
     <InitialUnknown valueReference="30"/>

@@ -45,8 +45,8 @@
     <Float64 name="theta_ref" valueReference="12" description="Reference fin angle" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
   </ModelVariables>
   <ModelStructure>
-    <Output valueReference="11" dependencies="8 9 10"/>
-    <Output valueReference="12" dependencies="10"/>
+    <Output valueReference="11" dependencies="0 1 2 3 4 5 6 7 8 9 10 1073741824"/>
+    <Output valueReference="12" dependencies="0 1 2 3 4 5 6 7 10 1073741824"/>
     <InitialUnknown valueReference="11"/>
     <InitialUnknown valueReference="12"/>
   </ModelStructure>

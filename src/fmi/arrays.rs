@@ -203,21 +203,44 @@ impl View {
     }
 
     /// The FMI 3.0 variables an unknown depends on (value references, ascending): its rows'
-    /// dependencies, each replaced by the variable that holds it. None: not a continuous-time
-    /// unknown.
+    /// dependencies, each replaced by the variable that holds it, and the knowns FMI 3.0 adds
+    /// ([`View::fmi3_knowns`]). None: not a continuous-time unknown.
     pub fn dependencies(&self, table: &Table, v: &Var3) -> Option<Vec<u32>> {
         let Holds::Rows(rows) = &v.holds else {
             return None;
         };
         let mut out = Vec::new();
         for &r in rows {
-            for d in table.dependencies(&table.vars[r as usize])? {
+            let row = &table.vars[r as usize];
+            for d in table.dependencies(row)? {
                 out.push(self.owner(d).vr);
             }
+            out.extend(self.fmi3_knowns(table, row));
         }
         out.sort_unstable();
         out.dedup();
         Some(out)
+    }
+
+    /// The knowns FMI 3.0 counts besides FMI 2.0's states and inputs, that a row depends on:
+    /// the parameters (all of them, conservatively: the table does not say which enter which
+    /// unknown, and a listed known may have a zero partial derivative, an unlisted one may
+    /// not), and `time` where the row says it enters explicitly. Nothing for an output that
+    /// is a state (it depends on itself only).
+    pub fn fmi3_knowns(&self, table: &Table, row: &Variable) -> Vec<u32> {
+        let Some(deps) = &row.deps else {
+            return Vec::new();
+        };
+        let mut out: Vec<u32> = table
+            .vars
+            .iter()
+            .filter(|p| p.causality == Causality::Parameter)
+            .map(|p| p.vr)
+            .collect();
+        if deps.time {
+            out.push(TIME_VR);
+        }
+        out
     }
 
     /// The table rows of FMI 3.0 value references, in order, with the number of values each
@@ -270,6 +293,10 @@ impl View {
                     _ => 0,
                 };
                 out.push((dependent, o.vr, element));
+            }
+            // Parameters and time are scalars.
+            for known in self.fmi3_knowns(table, &table.vars[r as usize]) {
+                out.push((dependent, known, 0));
             }
         }
         Ok(out)
@@ -343,7 +370,16 @@ mod tests {
         let theta = view.by_name("theta").unwrap();
         assert_eq!(view.dependencies(table, theta).unwrap(), vec![theta.vr]);
         let omega_dot = view.by_name("der(omega)").unwrap();
-        assert!(view.dependencies(table, omega_dot).unwrap().contains(&tau));
+        let d = view.dependencies(table, omega_dot).unwrap();
+        assert!(d.contains(&tau));
+        // FMI 3.0's knowns: the parameters too (the fin's inertia), time only where it enters.
+        let inertia = table.by_name("inertia_fin").unwrap().vr;
+        assert!(d.contains(&inertia) && !d.contains(&TIME_VR));
+        let servo = super::super::models::servo::resolved().table;
+        let sv = View::new(servo);
+        let tau_out = sv.by_name("tau_A").unwrap();
+        let ds = sv.dependencies(servo, tau_out).unwrap();
+        assert!(ds.contains(&TIME_VR) && ds.contains(&servo.by_name("K_P").unwrap().vr));
         assert_eq!(view.dependencies(table, &view.vars[0]), None);
         let hull = hull::resolved().table;
         let hv = View::new(hull);
@@ -384,7 +420,7 @@ mod tests {
         let d = view.element_dependencies(table, dq.vr).unwrap();
         // Element 3 of der(q) depends on what der(q[3]) does, with q's elements by index.
         let row = table.by_name("der(q[3])").unwrap();
-        let want: Vec<(usize, u32, usize)> = table
+        let mut want: Vec<(usize, u32, usize)> = table
             .dependencies(row)
             .unwrap()
             .into_iter()
@@ -394,6 +430,11 @@ mod tests {
                 (3, o.vr, e)
             })
             .collect();
+        let params = table
+            .vars
+            .iter()
+            .filter(|v| v.causality == Causality::Parameter);
+        want.extend(params.map(|p| (3, p.vr, 0)));
         let got: Vec<_> = d.iter().copied().filter(|x| x.0 == 3).collect();
         assert_eq!(got, want);
         assert!(got.iter().any(|&(_, v, e)| v == q && e == 41));

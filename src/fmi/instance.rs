@@ -204,7 +204,10 @@ funcs! { Func, "fmi2", "Every fmi2 function that takes an instance.", {
 // clock-activation and intermediate-update modes never occur: the FMUs have no structural
 // parameters, no clocks and no intermediate updates. The functions of those modes pass the
 // state machine (ANY) and are refused by their bodies, which say why.
-const GETTABLE: u32 = INIT | EVENT | CONT | STEP | TERM | ERR;
+// The getters work in Instantiated too (FMI 3.0 reads start values there), for the variables
+// that have one ([`Instance::get_real`] refuses the others).
+const GETTABLE: u32 = INST | INIT | EVENT | CONT | STEP | TERM | ERR;
+const PARTIALS: u32 = INIT | EVENT | CONT | STEP | TERM | ERR;
 funcs! { Func3, "fmi3", "Every fmi3 function that takes an instance.", {
     SetDebugLogging: Common, ANY;
     FreeInstance: Common, ANY;
@@ -246,8 +249,8 @@ funcs! { Func3, "fmi3", "Every fmi3 function that takes an instance.", {
     SerializedFMUStateSize: Common, ANY;
     SerializeFMUState: Common, ANY;
     DeserializeFMUState: Common, ANY;
-    GetDirectionalDerivative: Common, GETTABLE;
-    GetAdjointDerivative: Common, GETTABLE;
+    GetDirectionalDerivative: Common, PARTIALS;
+    GetAdjointDerivative: Common, PARTIALS;
     EnterConfigurationMode: Common, ANY;
     ExitConfigurationMode: Common, ANY;
     GetClock: Common, ANY;
@@ -269,7 +272,7 @@ funcs! { Func3, "fmi3", "Every fmi3 function that takes an instance.", {
     CompletedIntegratorStep: ModelExchange, CONT;
     SetTime: ModelExchange, EVENT | CONT;
     SetContinuousStates: ModelExchange, CONT;
-    GetContinuousStateDerivatives: ModelExchange, EVENT | CONT | TERM | ERR;
+    GetContinuousStateDerivatives: ModelExchange, INIT | EVENT | CONT | TERM | ERR;
     GetEventIndicators: ModelExchange, INIT | EVENT | CONT | TERM | ERR;
     GetContinuousStates: ModelExchange, INIT | EVENT | CONT | TERM | ERR;
     GetNominalsOfContinuousStates: ModelExchange, INST | EVENT | CONT | TERM | ERR;
@@ -755,6 +758,7 @@ impl Instance {
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> FmiResult {
         for (k, &vr) in vrs.iter().enumerate() {
             let v = self.var(vr, Type::Real)?;
+            self.check_readable(&v.name, v.start.is_some())?;
             out[k] = self.model.get_real(v)?;
         }
         Ok(())
@@ -764,7 +768,20 @@ impl Instance {
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> FmiResult {
         for (k, &vr) in vrs.iter().enumerate() {
             let v = self.var(vr, Type::Enumeration(0))?;
+            self.check_readable(&v.name, v.start.is_some())?;
             out[k] = self.model.get_integer(v)?;
+        }
+        Ok(())
+    }
+
+    /// Before initialisation (FMI 3.0's Instantiated; FMI 2.0 reads nothing there) only the
+    /// variables with a start value, the parameters and the inputs, have a value to read.
+    pub fn check_readable(&self, name: &str, has_start: bool) -> FmiResult {
+        if self.mode == Mode::Instantiated && !has_start {
+            return Err(FmiError::error(format!(
+                "{name} has no value before initialization (in Instantiated only the \
+                 parameters and the inputs, which have start values, can be read)"
+            )));
         }
         Ok(())
     }

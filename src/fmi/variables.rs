@@ -75,13 +75,17 @@ pub struct Enumeration {
 }
 
 /// What a continuous-time unknown (an output or a state derivative) depends on: a range of
-/// state entries and some inputs (indices, not value references: the table maps them).
+/// state entries and some inputs (indices, not value references: the table maps them), and
+/// whether time enters explicitly. FMI 2.0's knowns are the states and the inputs; FMI 3.0
+/// counts the parameters and the independent variable too ([`super::arrays::View`] adds them).
 #[derive(Debug, Clone, PartialEq, Eq, Default)]
 pub struct Deps {
     /// State entries.
     pub states: ops::Range<usize>,
     /// Input indices.
     pub inputs: Vec<usize>,
+    /// Whether the unknown depends on time explicitly (a signal the model generates).
+    pub time: bool,
 }
 
 impl Deps {
@@ -90,7 +94,13 @@ impl Deps {
         Deps {
             states,
             inputs: inputs.to_vec(),
+            time: false,
         }
+    }
+
+    /// The same dependencies, and time.
+    pub fn and_time(self) -> Deps {
+        Deps { time: true, ..self }
     }
 }
 

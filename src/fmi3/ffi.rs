@@ -15,7 +15,7 @@
 
 use crate::fmi::arrays::{Holds, View};
 use crate::fmi::instance::{
-    serial, Category, FmiError, FmiResult, Func3, Instance, Kind, Logger, Status, Version,
+    serial, Category, FmiError, FmiResult, Func3, Instance, Kind, Logger, Mode, Status, Version,
 };
 use crate::fmi::models::{resolve_at, Location};
 use crate::fmi2::ffi::{
@@ -470,6 +470,7 @@ pub extern "C" fn fmi3GetFloat64(
             let part = &mut out[at..at + v.len()];
             match &v.holds {
                 Holds::Rows(rows) => inst.get_real(rows, part)?,
+                _ if inst.mode() == Mode::Instantiated => inst.check_readable(&v.name, false)?,
                 Holds::Time => part[0] = inst.time(),
                 Holds::Indicators(_) => inst.get_event_indicators(part)?,
             }

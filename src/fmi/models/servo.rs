@@ -225,7 +225,8 @@ impl Equations for ServoEquations {
         );
         let command = "Torque command for the fin's actuator";
         let tau = t.push_real(OUTPUTS[0], command, Role::Output(0), OUTPUT, "N.m", None);
-        t.depends(tau, Deps::on(0..0, &[0, 1, 2]));
+        // The built-in reference is a function of time.
+        t.depends(tau, Deps::on(0..0, &[0, 1, 2]).and_time());
         let r = t.push(
             OUTPUTS[1],
             "Reference fin angle".into(),
@@ -235,7 +236,7 @@ impl Equations for ServoEquations {
             ("rad", Some("deg")),
             None,
         );
-        t.depends(r, Deps::on(0..0, &[2]));
+        t.depends(r, Deps::on(0..0, &[2]).and_time());
         t
     }
 
