@@ -7,9 +7,12 @@ reactive force, k_A = 1; --set k_A=0 is the drag-only fin), and run from rest un
 swimming is steady (the cycle-mean speed changes by less than 0.1 % from one stroke cycle to the
 next) by the compiled master target/release/lamfin-swim, which the sweep's --swim mode uses too
 (--master python runs lamfin_sweep.swim's Python master instead, its cross-check; docs/swim.md
-says why neither is fmpy.ssp's). --hull FILE.fmu swims your own hull instead of Hull.fmu (any FMI 2.0
-Co-Simulation FMU with a thrust input and a speed output; --hull-thrust, --hull-speed and
---hull-mass map its names, --set hull.NAME=VALUE sets its parameters).
+says why neither is fmpy.ssp's). --fmi 3 packs the FMI 3.0 FMUs of target/fmu/fmi3 instead, into
+target/ssp-fmi3/swim.ssp: the same models and shared library, which swim to the same bits (both
+masters run either version, as each FMU's modelDescription says). --hull FILE.fmu swims your own
+hull instead of Hull.fmu (any FMI 2.0 Co-Simulation FMU with a thrust input and a speed output;
+--hull-thrust, --hull-speed and --hull-mass map its names, --set hull.NAME=VALUE sets its
+parameters).
 
 Prints the steady speed, mean thrust, mean actuator power, propulsive efficiency, cost of
 transport and Strouhal number (the last stroke cycle's, to 4 significant figures; a run not
@@ -54,6 +57,10 @@ def parser():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--ssp", help="the system (default: target/ssp/swim.ssp, packed afresh from examples/swim "
                                  "and target/fmu)")
+    p.add_argument("--fmi", type=int, choices=swim.FMI_VERSIONS,
+                   help="the FMI version of the FMUs packed: 2 (target/fmu into target/ssp/swim.ssp, the default) "
+                        "or 3 (the FMI 3.0 FMUs of target/fmu/fmi3 into target/ssp-fmi3/swim.ssp; the same models, "
+                        "the same figures to the bit)")
     swim.add_hull_options(p, "--set hull.NAME=VALUE")
     p.add_argument("--t-end", type=float, help="longest run [s] (default: the .ssd's stopTime)")
     p.add_argument("--set", type=setting, action="append", default=[], metavar="NAME=VALUE",
@@ -181,7 +188,7 @@ def main(argv=None):
     args = parser().parse_args(argv)
     params = dict(args.set)
     try:
-        path = swim.pack(args.ssp, args.hull, args.hull_thrust, args.hull_speed, args.hull_mass)
+        path = swim.pack(args.ssp, args.hull, args.hull_thrust, args.hull_speed, args.hull_mass, args.fmi)
         system = swim.load(FmuFile.read(path))
         if args.master == "compiled":
             run = swim.run(system, path, params, args.t_end)

@@ -104,6 +104,8 @@ def figures(theta, theta_d, tau, power, thrust, first, last):
 
 def _set_parameters(slave, variables, fmu_params):
     for name, value in fmu_params.items():
+        if variables.element(name) is not None:
+            raise ValueError(f"{name} is an element of an FMI 3.0 array, which this master cannot set alone")
         vr = [variables.vr(name)]
         kind = variables.type(name)
         if kind == "Real":

@@ -1,9 +1,16 @@
 """The FMU as the sweep sees it: its bytes (what is shipped to workers), unpacked once per
 process, its variables checked by name, and instances whose log messages are kept so that a
-failing call can be reported with the FMU's own words."""
+failing call can be reported with the FMU's own words.
+
+An FMI 3.0 FMU is served as its FMI 2.0 twin: its arrays by their elements' FMI 2.0 names
+(x_joint[21], from 1), its types by FMI 2.0's (Float64 is "Real", Int32 "Integer"), and its
+instance (fmpy's FMU3Slave, made without event mode or early return) behind Slave3, which
+answers the FMU2Slave calls the masters make."""
 
 import atexit
+import functools
 import hashlib
+import itertools
 import shutil
 import tempfile
 import zipfile
@@ -12,6 +19,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from fmpy import calloc, free, read_model_description
+from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import (
     FMU2Slave,
     fmi2CallbackAllocateMemoryTYPE,
@@ -19,6 +27,7 @@ from fmpy.fmi2 import (
     fmi2CallbackFunctions,
     fmi2CallbackLoggerTYPE,
 )
+from fmpy.fmi3 import FMU3Slave
 from fmpy.logging import addLoggerProxy
 
 MODEL_IDENTIFIER = "LaminatedFin"
@@ -54,12 +63,50 @@ class FmuFile:
         return hashlib.sha256(self.data).hexdigest()
 
 
+# FMI 3.0's types under the names of their FMI 2.0 counterparts (the others keep their own).
+FMI2_TYPES = {"Float64": "Real", "Int32": "Integer"}
+
+
 class Variables:
-    """The FMU's variables by name: value reference, type, causality and unit."""
+    """The FMU's variables by name: value reference, type, causality and unit. An FMI 3.0 array
+    is there by its elements, named as FMI 2.0 names them (x_joint[1] ... x_joint[41]; a[1,2]
+    with two dimensions, row-major), each with its array's value reference and its place in the
+    array (element)."""
 
     def __init__(self, model_description):
-        self._vars = {v.name: v for v in model_description.modelVariables}
-        self.guid = model_description.guid
+        self.fmi_version = model_description.fmiVersion
+        self.fmi3 = self.fmi_version.startswith("3")
+        self._vars = {}
+        self._elements = {}  # FMI 3.0: element name -> (place among the array's values, their number)
+        self._names = {}  # FMI 3.0: array name -> its elements' names
+        for v in model_description.modelVariables:
+            shape = getattr(v, "shape", None) if self.fmi3 else None
+            if not shape:
+                self._vars[v.name] = v
+                continue
+            size = 1
+            for n in shape:
+                size *= n
+            names = [f"{v.name}[{','.join(map(str, at))}]"
+                     for at in itertools.product(*(range(1, n + 1) for n in shape))]
+            self._names[v.name] = names
+            for k, name in enumerate(names):
+                self._vars[name] = v
+                self._elements[name] = (k, size)
+        self.guid = model_description.guid  # FMI 3.0: the instantiation token
+
+    def names(self, name):
+        """The names a model description's variable `name` has here: its elements' if it is an
+        FMI 3.0 array, else its own."""
+        return self._names.get(name, [name])
+
+    def causalities(self):
+        """{name: causality} of every variable (an FMI 3.0 array's elements each)."""
+        return {n: v.causality for n, v in self._vars.items()}
+
+    def element(self, name):
+        """(place, number of values) of an element of an FMI 3.0 array, None for a scalar."""
+        return self._elements.get(name)
 
     def parameter_names(self):
         return [n for n, v in self._vars.items() if v.causality == "parameter"]
@@ -75,7 +122,9 @@ class Variables:
         return self._vars[name].valueReference
 
     def type(self, name):
-        return self._vars[name].type
+        """The variable's type, FMI 2.0's name for FMI 3.0's Float64 ("Real") and Int32 ("Integer")."""
+        kind = self._vars[name].type
+        return FMI2_TYPES.get(kind, kind) if self.fmi3 else kind
 
     def unit(self, name):
         """The variable's unit as the FMU declares it ("m", "N.m2"), "" if it declares none."""
@@ -130,12 +179,107 @@ def unpack(fmu_file):
     return _UNPACKED[key]
 
 
+class StepError(FMICallException):
+    """An fmi3DoStep that returned OK but asks to terminate the simulation, or says it returned
+    early though early return was not allowed."""
+
+    def __init__(self, message):
+        Exception.__init__(self, message)
+        self.function, self.status = "fmi3DoStep", 0
+
+
+class Slave3:
+    """An FMI 3.0 Co-Simulation instance (fmpy's FMU3Slave: not visible, logging off, no event
+    mode, no early return, no intermediate update) answering the FMU2Slave calls of the masters:
+    setupExperiment keeps the start time for enterInitializationMode (which goes on to Step
+    Mode), getReal and setReal are fmi3GetFloat64 and fmi3SetFloat64 on scalars, setInteger is
+    fmi3SetInt64 on an enumeration and fmi3SetInt32 on an Int32, and a doStep that asks to
+    terminate or returned early raises StepError. reader() reads elements of arrays too."""
+
+    def __init__(self, unpacked, name, model_identifier, log):
+        variables = unpacked.variables
+        self._fmu = FMU3Slave(guid=variables.guid, unzipDirectory=unpacked.directory,
+                              modelIdentifier=model_identifier, instanceName=name)
+        self._fmu.instantiate(logMessage=log)
+        self._start = 0.0
+        self._enumerations = {variables.vr(n) for n in variables.parameter_names()
+                              if variables.type(n) == "Enumeration"}
+
+    def setupExperiment(self, startTime=0.0, **_):
+        self._start = startTime
+
+    def enterInitializationMode(self):
+        self._fmu.enterInitializationMode(startTime=self._start)
+
+    def exitInitializationMode(self):
+        self._fmu.exitInitializationMode()
+
+    def getReal(self, vr):
+        return self._fmu.getFloat64(vr)
+
+    def setReal(self, vr, values):
+        self._fmu.setFloat64(vr, values)
+
+    def setInteger(self, vr, values):
+        for r, value in zip(vr, values):
+            (self._fmu.setInt64 if r in self._enumerations else self._fmu.setInt32)([r], [value])
+
+    def reader(self, refs):
+        """A call returning the values of `refs`: (value reference, element) pairs, element None
+        for a scalar, else (place, number of values) of an element of the array at that value
+        reference, which is read whole, once however many of its elements are asked for."""
+        vrs, picks, arrays, n = [], [], {}, 0
+        for vr, element in refs:
+            if element is None:
+                vrs.append(vr)
+                picks.append(n)
+                n += 1
+                continue
+            place, size = element
+            if vr not in arrays:
+                vrs.append(vr)
+                arrays[vr] = n
+                n += size
+            picks.append(arrays[vr] + place)
+        get = self._fmu.getFloat64
+        return lambda: (lambda values: [values[k] for k in picks])(get(vrs, n))
+
+    def doStep(self, currentCommunicationPoint, communicationStepSize):
+        _, terminate, early, last = self._fmu.doStep(currentCommunicationPoint, communicationStepSize)
+        if terminate:
+            raise StepError(f"fmi3DoStep from t = {currentCommunicationPoint!r} s asked to terminate the simulation")
+        if early:
+            raise StepError(f"fmi3DoStep from t = {currentCommunicationPoint!r} s returned early, at {last!r} s, "
+                            "though early return was not allowed")
+
+    def terminate(self):
+        self._fmu.terminate()
+
+    def freeInstance(self):
+        self._fmu.freeInstance()
+
+
+def reader(slave, variables, names):
+    """A call returning the values of the Real variables `names` of the instance `slave`:
+    FMU2Slave's getReal of their value references, or Slave3's reader where one is an element of
+    an FMI 3.0 array."""
+    vrs = [variables.vr(n) for n in names]
+    elements = [variables.element(n) for n in names]
+    if all(e is None for e in elements):
+        return functools.partial(slave.getReal, vrs)
+    return slave.reader(list(zip(vrs, elements)))
+
+
 class Instance:
     """A Co-Simulation instance whose log messages are collected in `messages` (of the fin FMU
-    unless another model identifier is given)."""
+    unless another model identifier is given): fmpy's FMU2Slave, or for an FMI 3.0 FMU a
+    Slave3, which answers the same calls."""
 
     def __init__(self, unpacked, name, model_identifier=MODEL_IDENTIFIER):
         self.messages = []
+        if unpacked.variables.fmi3:
+            self.slave = Slave3(unpacked, name, model_identifier, self._log3)
+            return
         self._callbacks = fmi2CallbackFunctions()
         self._callbacks.logger = fmi2CallbackLoggerTYPE(self._log)
         self._callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
@@ -150,6 +294,9 @@ class Instance:
         self.slave.instantiate(callbacks=self._callbacks)
 
     def _log(self, _component, _instance_name, status, _category, message):
+        self.messages.append((status, message.decode("utf-8", "replace")))
+
+    def _log3(self, _environment, status, _category, message):
         self.messages.append((status, message.decode("utf-8", "replace")))
 
     def error_text(self):

@@ -10,6 +10,9 @@ figures agree to the last bit (a test checks them to 1e-12).
 
 The SSP (target/ssp/swim.ssp, packed by build_ssp from examples/swim and the FMUs of
 target/fmu) holds the .ssd, the parameter set it binds (resources/swim.ssv) and the three FMUs.
+build_ssp(fmi=3) packs the FMI 3.0 FMUs of target/fmu/fmi3 into target/ssp-fmi3/swim.ssp
+instead: both masters run FMI 2.0 and FMI 3.0 FMUs, each as its modelDescription's fmiVersion
+says (a system may mix them), and the two versions' FMUs swim to the same bits.
 Everything the master uses comes from it: the components, the connections, the parameter values
 (name "component.parameter"), the horizon (DefaultExperiment stopTime) and, in an annotation
 (SSP 1.0 has no element for it), the step, the steadiness tolerance and the hull's mass
@@ -68,7 +71,7 @@ from fmpy.fmi1 import FMICallException
 
 from . import cosim
 from .cosim import GF_CM2, CaseError, _set_parameters, window
-from .fmu import FmuError, FmuFile, Instance, unpack
+from .fmu import FmuError, FmuFile, Instance, reader, unpack
 
 NS = {
     "ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
@@ -129,8 +132,10 @@ DEFAULT_AXES = {"EI_gfcm2": [3.14, 31.4, 314.0], "fin_length": [0.07, 0.08, 0.09
 
 REPO = Path(__file__).resolve().parents[2]
 SOURCE_DIR = REPO / "examples" / "swim"
-FMU_DIR = REPO / "target" / "fmu"
+FMU_DIR = REPO / "target" / "fmu"  # the FMI 2.0 FMUs; the FMI 3.0 ones in its folder fmi3
 SSP_PATH = REPO / "target" / "ssp" / "swim.ssp"
+SSP3_PATH = REPO / "target" / "ssp-fmi3" / "swim.ssp"  # build_ssp(fmi=3)'s
+FMI_VERSIONS = (2, 3)
 # The compiled master (cargo build --release -p swim-master); LAMFIN_SWIM_MASTER names another.
 MASTER = REPO / "target" / "release" / ("lamfin-swim.exe" if os.name == "nt" else "lamfin-swim")
 
@@ -210,12 +215,17 @@ def read_structure(ssp):
 
 
 def build_ssp(source_dir=None, fmu_dir=None, out=None, hull=None, hull_thrust="thrust", hull_speed="swim_speed",
-              hull_mass="M"):
+              hull_mass="M", fmi=2):
     """Pack source_dir's SystemStructure.ssd and resources/ with the FMUs its components name
     (resources/X.fmu taken from fmu_dir/X.fmu) into `out` (defaults: examples/swim, target/fmu,
     target/ssp/swim.ssp, or swim-<hull's stem>.ssp beside it with a hull). Entries are sorted
     and dated 1980-01-01, so the same inputs give the same bytes (and the sweep's cases the same
     keys).
+
+    fmi: the FMI version of the FMUs packed by default, 2 or 3: 3 takes them from
+    target/fmu/fmi3 (the same models, the same shared library, as FMI 3.0 FMUs) and packs
+    target/ssp-fmi3/swim.ssp (swim-<hull's stem>.ssp beside it with a hull). fmu_dir and out,
+    when given, hold.
 
     hull: a designer's FMI 2.0 Co-Simulation FMU for the component "hull" instead of ours. Its
     Real input hull_thrust takes the fin's thrust and its Real output hull_speed is the swimming
@@ -225,9 +235,12 @@ def build_ssp(source_dir=None, fmu_dir=None, out=None, hull=None, hull_thrust="t
     has that parameter (else none: the cost of transport is NaN). The parameter set's hull.*
     values (our hull's) are dropped: the FMU's own start values hold unless a case sets
     hull.NAME. Raises FmuError, naming what is missing and how to map it, before anything runs."""
+    if fmi not in FMI_VERSIONS:
+        raise ValueError(f"fmi = {fmi!r}: the FMUs are FMI 2 (target/fmu) or FMI 3 (target/fmu/fmi3)")
     source_dir = Path(source_dir or SOURCE_DIR)
-    fmu_dir = Path(fmu_dir or FMU_DIR)
-    out = Path(out or (SSP_PATH if hull is None else SSP_PATH.with_name(f"swim-{Path(hull).stem}.ssp")))
+    fmu_dir = Path(fmu_dir or (FMU_DIR if fmi == 2 else FMU_DIR / "fmi3"))
+    ssp_path = SSP_PATH if fmi == 2 else SSP3_PATH
+    out = Path(out or (ssp_path if hull is None else ssp_path.with_name(f"swim-{Path(hull).stem}.ssp")))
     structure = read_structure_file(source_dir / SSD)
     entries = {SSD: (source_dir / SSD).read_bytes()}
     for path in sorted((source_dir / "resources").rglob("*")):
@@ -429,18 +442,23 @@ class System:
 
 
 def _member(name, fmu_file):
+    """The Member of an FMU file (FMI 2.0 or 3.0; an FMI 3.0 array by its elements, each with the
+    array's dependencies)."""
     unpacked = unpack(fmu_file)
     md = read_model_description(unpacked.directory)
     if md.coSimulation is None:
         raise FmuError(f"{fmu_file.name} (component {name!r}) does not support Co-Simulation")
-    causality = {v.name: v.causality for v in md.modelVariables}
+    variables = unpacked.variables
+    causality = variables.causalities()
     inputs = {n for n, c in causality.items() if c == "input"}
     feedthrough = {n: set(inputs) for n, c in causality.items() if c == "output"}
     undeclared = set(feedthrough)
     for u in md.outputs:
         if u.dependencies is not None:
-            feedthrough[u.variable.name] = {v.name for v in u.dependencies if v.causality == "input"}
-            undeclared.discard(u.variable.name)
+            direct = {n for v in u.dependencies if v.causality == "input" for n in variables.names(v.name)}
+            for n in variables.names(u.variable.name):
+                feedthrough[n] = set(direct)
+                undeclared.discard(n)
     return Member(name, unpacked, md.coSimulation.modelIdentifier, causality, feedthrough, frozenset(undeclared))
 
 
@@ -494,6 +512,9 @@ def _check(structure, members):
             raise FmuError(f"connection {c}: {c.start} has no output {c.output!r}")
         if members[c.end].causality.get(c.input) != "input":
             raise FmuError(f"connection {c}: {c.end} has no input {c.input!r}")
+        if members[c.end].unpacked.variables.element(c.input) is not None:
+            raise FmuError(f"connection {c}: {c.end}.{c.input} is an element of an FMI 3.0 array, which this master "
+                           "cannot set alone")
     for (component, parameter) in structure.parameters:
         if component not in members or members[component].causality.get(parameter) != "parameter":
             raise FmuError(f"parameter set: {component}.{parameter} is not a parameter of the system")
@@ -663,9 +684,10 @@ def simulate(system, params=None, t_end=None, step=None, tolerance=None, name="s
         _, last = window(t_end, frequency, step)  # whole cycles, two at least
         # Cycle j ends at sample round(j / (f h)): whole cycles even when 1/(f h) is not whole.
         ends = [round(j / (frequency * step)) for j in range(1, round(last * frequency * step) + 1)]
-        links = [(slaves[c.start].getReal, [vr[c.start](c.output)], slaves[c.end].setReal, [vr[c.end](c.input)])
-                 for c in system.plan]
-        recorders = [(slaves[comp].getReal, [vr[comp](n) for n in names]) for comp, names in system.record.items()]
+        variables = {comp: system.members[comp].unpacked.variables for comp in system.members}
+        links = [(reader(slaves[c.start], variables[c.start], [c.output]), slaves[c.end].setReal,
+                  [vr[c.end](c.input)]) for c in system.plan]
+        recorders = [reader(slaves[comp], variables[comp], names) for comp, names in system.record.items()]
         columns = [f"{comp}.{n}" for comp, names in system.record.items() for n in names]
         ui = columns.index(system.speed)
         data = np.empty((last + 1, len(columns)))
@@ -673,10 +695,10 @@ def simulate(system, params=None, t_end=None, step=None, tolerance=None, name="s
         stop, steady, previous, cycle, start = last, False, math.nan, 0, 0
         for k in range(last + 1):
             t = k * step
-            for get, vr_out, set_, vr_in in links:
-                set_(vr_in, get(vr_out))
+            for get, set_, vr_in in links:
+                set_(vr_in, get())
             if k == 0 or not after:
-                data[k] = [v for get, vrs in recorders for v in get(vrs)]
+                data[k] = [v for get in recorders for v in get()]
             if k == ends[cycle]:
                 cycle += 1
                 mean_u = float(np.mean(data[start:k, ui]))
@@ -691,7 +713,7 @@ def simulate(system, params=None, t_end=None, step=None, tolerance=None, name="s
                 for slave in slaves.values():
                     slave.doStep(currentCommunicationPoint=t, communicationStepSize=step)
                 if after:
-                    data[k + 1] = [v for get, vrs in recorders for v in get(vrs)]
+                    data[k + 1] = [v for get in recorders for v in get()]
         for slave in slaves.values():
             slave.terminate()
     except FMICallException as e:
@@ -853,22 +875,26 @@ def add_hull_options(group, set_option):
                             "of transport)")
 
 
-def pack(ssp=None, hull=None, thrust=None, speed=None, mass=None):
+def pack(ssp=None, hull=None, thrust=None, speed=None, mass=None, fmi=None):
     """The .ssp a run or sweep uses: `ssp` as it is, else target/ssp/swim.ssp packed afresh from
-    examples/swim and target/fmu, with the designer's `hull` FMU and its names (thrust, speed,
-    mass: None for the defaults) if given. Raises ValueError on options that do not go together."""
+    examples/swim and target/fmu (fmi=3: target/ssp-fmi3/swim.ssp from target/fmu/fmi3, the FMI
+    3.0 FMUs; None is 2), with the designer's `hull` FMU and its names (thrust, speed, mass: None
+    for the defaults) if given. Raises ValueError on options that do not go together."""
     mapping = {"--hull-thrust": thrust, "--hull-speed": speed, "--hull-mass": mass}
     if hull is None and any(v is not None for v in mapping.values()):
         raise ValueError(f"{', '.join(k for k, v in mapping.items() if v is not None)} maps the names of a --hull FMU; "
                          "give --hull FILE.fmu")
     if ssp and hull is not None:
         raise ValueError("--ssp runs a packed system as it is; --hull packs one with that hull: give one of them")
+    if ssp and fmi is not None:
+        raise ValueError("--ssp runs a packed system as it is; --fmi picks the FMUs to pack: give one of them")
     if ssp:
         return Path(ssp)
+    fmi = 2 if fmi is None else fmi
     if hull is None:
-        return build_ssp()
+        return build_ssp(fmi=fmi)
     names = {k: v for k, v in (("hull_thrust", thrust), ("hull_speed", speed), ("hull_mass", mass)) if v is not None}
-    return build_ssp(hull=hull, **names)
+    return build_ssp(hull=hull, fmi=fmi, **names)
 
 
 @dataclass(frozen=True)

@@ -4,8 +4,9 @@ closed form; the coupled run from rest becomes steady with figures that agree wi
 (thrust against hull drag, momentum, efficiency, power, Strouhal number); the powers come from
 the fin's works, the same whether the master reads before or after the step; the parameter set's
 fin has the outer water's reactive force (k_A = 1), and a --swim sweep of k_A swims the drag-only
-fin (k_A = 0) several times slower; the example script and a two-case --swim sweep (serial,
-command line, on a LocalCluster and through a scheduler) run; a
+fin (k_A = 0) several times slower; the FMI 3.0 FMUs (target/fmu/fmi3, packed by --fmi 3) swim
+as the FMI 2.0 ones to the bit through both masters; the example script and a two-case --swim
+sweep (serial, command line, on a LocalCluster and through a scheduler) run; a
 designer's hull (a pythonfmu FMU named unlike ours, hull_pythonfmu.py) is packed with its names
 mapped, swims to its own thrust-drag balance in the script and in a --swim --hull sweep, and a
 hull that lacks what the master needs is refused by name."""
@@ -93,6 +94,45 @@ def test_the_compiled_master_equals_the_python_master(system, ssp_path, k_a):
     print(f"M = 0.1 kg, k_A = {k_a:g}: steady after {compiled.t_steady:g} s at U = {u * 1e3:.6f} mm/s, "
           f"St = {compiled.figures['strouhal']:.6f} by both masters "
           f"(relative difference of U {abs(u - python.figures['steady_speed']) / u:.1e})")
+
+
+def test_the_fmi3_fmus_swim_as_the_fmi2_ones_through_both_masters(system, fmu_dir, tmp_path, monkeypatch):
+    """The same models as FMI 3.0 FMUs (the same shared library), packed as examples/swim.py
+    --fmi 3 packs them, over the shortest horizon here (1 s): the Python master on each version
+    once, and the compiled master on FMI 3.0. The runs must agree to the bit, every sample, cycle
+    mean and figure (x_joint[21], an element of an FMI 3.0 array, included): nothing in the
+    physics or in the masters' arithmetic differs between the versions, only the calls' names."""
+    missing = [m for m in ("Servo", "LaminatedFin", "Hull") if not (fmu_dir / "fmi3" / f"{m}.fmu").exists()]
+    if missing:
+        pytest.fail(f"{', '.join(missing)}.fmu missing from {fmu_dir / 'fmi3'}: build them (cargo run --release -p "
+                    "fmu-build)")
+    monkeypatch.setattr(swim, "FMU_DIR", fmu_dir)
+    monkeypatch.setattr(swim, "SSP3_PATH", tmp_path / "ssp-fmi3" / "swim.ssp")
+    args = load_example().parser().parse_args(["--fmi", "3"])
+    ssp3 = swim.pack(args.ssp, args.hull, args.hull_thrust, args.hull_speed, args.hull_mass, args.fmi)
+    assert ssp3 == tmp_path / "ssp-fmi3" / "swim.ssp"
+    with pytest.raises(ValueError, match="--fmi picks the FMUs to pack"):
+        swim.pack(ssp3, fmi=3)
+    system3 = swim.load(FmuFile.read(ssp3))
+    assert all(m.unpacked.variables.fmi_version == "3.0" for m in system3.members.values())
+    assert [str(c) for c in system3.plan] == EXPECTED_PLAN
+    assert (system3.record, system3.read_back, system3.speed) == (system.record, system.read_back, system.speed)
+    python2 = swim.simulate(system, t_end=1.0, name="fmi2")
+    python3 = swim.simulate(system3, t_end=1.0, name="fmi3")
+    compiled3 = swim.run(system3, ssp3, t_end=1.0)
+    u2 = python2.figures["steady_speed"]
+    print(f"1 s from rest: last-cycle speed {u2!r} m/s (FMI 2.0, Python master), {python3.figures['steady_speed']!r} "
+          f"(FMI 3.0, Python master), {compiled3.figures['steady_speed']!r} (FMI 3.0, compiled master)")
+    assert u2 > 0.05 and python3.figures["steady_speed"] == u2 == compiled3.figures["steady_speed"]
+    for run_ in (python3, compiled3):
+        assert sorted(run_.series) == sorted(python2.series) and run_.bounds == python2.bounds
+        for key, v in python2.series.items():
+            assert np.array_equal(run_.series[key], v), key
+        for key, v in python2.cycles.items():
+            assert np.array_equal(run_.cycles[key], v, equal_nan=True), key
+        assert run_.hull == python2.hull
+    assert python3.figures == python2.figures
+    assert "fin.x_joint[21]" in python3.series and np.ptp(python3.series["fin.x_joint[21]"]) > 0
 
 
 def variant(tmp_path, fmu_dir, old, new):

@@ -13,6 +13,7 @@
 #![deny(unsafe_code)]
 
 mod fmi2;
+mod fmi3;
 mod master;
 mod plan;
 mod ssp;

@@ -3,12 +3,17 @@
 //!
 //! 1. [`load`] reads the `.ssp`, unpacks its FMUs into a temporary directory, reads their
 //!    model descriptions, refuses what the Python master refuses ([`crate::ssp::check`]),
-//!    orders the connections ([`crate::plan::plan`]) and loads the FMUs' binaries.
+//!    orders the connections ([`crate::plan::plan`]) and loads the FMUs' binaries, each FMU by
+//!    the loader of its version ([`crate::fmi2`] or [`crate::fmi3`], as its modelDescription's
+//!    `fmiVersion` says: a system may mix them).
 //! 2. [`run`] instantiates the components in element order, sets their parameters (the
 //!    parameter set's, then the command line's) and initialises them; reads back the servo's
 //!    frequency and the hull's parameters; and at every communication point `t_k = k h`
 //!    propagates every connection in plan order, reads the recorded outputs, tests the cycle
-//!    that ends there for steadiness, and steps every FMU from `t_k` to `t_k + h`.
+//!    that ends there for steadiness, and steps every FMU from `t_k` to `t_k + h`. An FMI 3.0
+//!    FMU is called as its FMI 2.0 twin is (fmi3EnterInitializationMode takes the start time
+//!    that fmi2SetupExperiment gives, and leads to Step Mode: no event mode); an element of an
+//!    FMI 3.0 array (`x_joint[21]`) is read as its place among the array's values.
 //! 3. The cycle means and the figures of the last cycle: the mean actuator and thrust powers
 //!    from the fin's works `W_actuator` and `W_thrust`, so they do not depend on when a master
 //!    reads the powers; the Strouhal number from the peak-to-peak excursion of the fin's
@@ -16,10 +21,12 @@
 //!
 //! Python rounds half to even: so does every rounding here.
 
-use crate::fmi2::{Instance, Library};
 use crate::plan::plan;
-use crate::ssp::{self, member, put, Connection, Member, Parameter, Structure, VarType};
-use crate::unpack::{binary_entry, file_uri, unpack_fmu, TempDir};
+use crate::ssp::{
+    self, member, put, Connection, FmiVersion, Member, Parameter, Structure, VarType, Variable,
+};
+use crate::unpack::{binary_entry, file_uri, native_dir, unpack_fmu, TempDir};
+use crate::{fmi2, fmi3};
 use std::fs::File;
 use std::path::Path;
 use std::rc::Rc;
@@ -67,14 +74,195 @@ impl Failure {
     }
 }
 
+/// An FMU's binary, loaded by the loader of the FMU's FMI version.
+pub enum Binary {
+    /// An FMI 2.0 FMU's.
+    Fmi2(Rc<fmi2::Library>),
+    /// An FMI 3.0 FMU's.
+    Fmi3(Rc<fmi3::Library>),
+}
+
+impl Binary {
+    fn load(version: FmiVersion, path: &Path) -> Result<Binary, String> {
+        Ok(match version {
+            FmiVersion::Fmi2 => Binary::Fmi2(Rc::new(fmi2::Library::load(path)?)),
+            FmiVersion::Fmi3 => Binary::Fmi3(Rc::new(fmi3::Library::load(path)?)),
+        })
+    }
+}
+
 /// A component ready to be instantiated.
 pub struct Component {
     /// Its name, model description and FMU file name.
     pub member: Member,
     /// Its FMU's binary, loaded.
-    pub lib: Rc<Library>,
-    /// The `file:` URI of its unpacked `resources/`.
+    pub lib: Binary,
+    /// Its unpacked `resources/`, as its FMI version passes it: a `file:` URI (FMI 2.0), a
+    /// native path with a trailing separator (FMI 3.0).
     pub resources: String,
+}
+
+/// One instance of a component, called through the functions of its FMU's FMI version.
+enum Slave {
+    Fmi2(fmi2::Instance),
+    Fmi3(fmi3::Instance),
+}
+
+impl Slave {
+    /// A Co-Simulation instance of the component `c`, named `instance_name`.
+    fn new(c: &Component, instance_name: &str) -> Result<Slave, String> {
+        let (name, token) = (&c.member.name, &c.member.md.guid);
+        Ok(match &c.lib {
+            Binary::Fmi2(lib) => Slave::Fmi2(fmi2::Instance::new(
+                Rc::clone(lib),
+                name,
+                instance_name,
+                token,
+                &c.resources,
+            )?),
+            Binary::Fmi3(lib) => Slave::Fmi3(fmi3::Instance::new(
+                Rc::clone(lib),
+                name,
+                instance_name,
+                token,
+                &c.resources,
+            )?),
+        })
+    }
+
+    /// Before the parameters are set: fmi2SetupExperiment from `start_time` (FMI 3.0 has no
+    /// such call: its fmi3EnterInitializationMode takes the start time).
+    fn setup_experiment(&mut self, start_time: f64) -> Result<(), String> {
+        match self {
+            Slave::Fmi2(i) => i.setup_experiment(start_time),
+            Slave::Fmi3(_) => Ok(()),
+        }
+    }
+
+    /// fmi2EnterInitializationMode, or fmi3EnterInitializationMode from `start_time`.
+    fn enter_initialization_mode(&mut self, start_time: f64) -> Result<(), String> {
+        match self {
+            Slave::Fmi2(i) => i.enter_initialization_mode(),
+            Slave::Fmi3(i) => i.enter_initialization_mode(start_time),
+        }
+    }
+
+    fn exit_initialization_mode(&mut self) -> Result<(), String> {
+        match self {
+            Slave::Fmi2(i) => i.exit_initialization_mode(),
+            Slave::Fmi3(i) => i.exit_initialization_mode(),
+        }
+    }
+
+    /// The scalar Real (Float64) variables `vrs` set to `values`.
+    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), String> {
+        match self {
+            Slave::Fmi2(i) => i.set_real(vrs, values),
+            Slave::Fmi3(i) => i.set_float64(vrs, values),
+        }
+    }
+
+    /// The scalar variables `vrs` of type `ty` (Integer or Enumeration) set to `values`: with
+    /// fmi2SetInteger; in FMI 3.0 with fmi3SetInt32 (an Int32) or fmi3SetInt64 (an
+    /// enumeration).
+    fn set_integer(&mut self, vrs: &[u32], values: &[i32], ty: VarType) -> Result<(), String> {
+        match self {
+            Slave::Fmi2(i) => i.set_integer(vrs, values),
+            Slave::Fmi3(i) if ty == VarType::Enumeration => {
+                let wide: Vec<i64> = values.iter().map(|&v| i64::from(v)).collect();
+                i.set_int64(vrs, &wide)
+            }
+            Slave::Fmi3(i) => i.set_int32(vrs, values),
+        }
+    }
+
+    /// The values of the variables `vrs` into `out`: one each in FMI 2.0; in FMI 3.0 all those
+    /// an array's vr holds.
+    fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Result<(), String> {
+        match self {
+            Slave::Fmi2(i) => i.get_real(vrs, out),
+            Slave::Fmi3(i) => i.get_float64(vrs, out),
+        }
+    }
+
+    fn do_step(&mut self, t: f64, h: f64) -> Result<(), String> {
+        match self {
+            Slave::Fmi2(i) => i.do_step(t, h),
+            Slave::Fmi3(i) => i.do_step(t, h),
+        }
+    }
+
+    fn terminate(&mut self) -> Result<(), String> {
+        match self {
+            Slave::Fmi2(i) => i.terminate(),
+            Slave::Fmi3(i) => i.terminate(),
+        }
+    }
+}
+
+/// How a list of Real variables of one component is read: the value references to pass and,
+/// if one is an element of an FMI 3.0 array, where each variable's value is among those read
+/// (an array is read whole, once however many of its elements are asked for).
+struct Reads {
+    vrs: Vec<u32>,
+    /// None: one value per value reference, in order (every FMI 2.0 read, and FMI 3.0 scalars).
+    picks: Option<Vec<usize>>,
+    /// The values read, when `picks` says where the variables' are.
+    buffer: Vec<f64>,
+}
+
+impl Reads {
+    fn new(variables: &[&Variable]) -> Reads {
+        let vrs = variables.iter().map(|v| v.vr).collect();
+        if variables.iter().all(|v| v.element.is_none()) {
+            return Reads {
+                vrs,
+                picks: None,
+                buffer: Vec::new(),
+            };
+        }
+        let (mut vrs, mut picks, mut arrays, mut n) = (Vec::new(), Vec::new(), Vec::new(), 0);
+        for v in variables {
+            match v.element {
+                None => {
+                    vrs.push(v.vr);
+                    picks.push(n);
+                    n += 1;
+                }
+                Some(e) => {
+                    let start = match arrays.iter().find(|(vr, _)| *vr == v.vr) {
+                        Some(&(_, start)) => start,
+                        None => {
+                            vrs.push(v.vr);
+                            arrays.push((v.vr, n));
+                            n += e.len;
+                            n - e.len
+                        }
+                    };
+                    picks.push(start + e.index);
+                }
+            }
+        }
+        Reads {
+            vrs,
+            picks: Some(picks),
+            buffer: vec![0.0; n],
+        }
+    }
+
+    /// The variables' values into `out` (one each).
+    fn read(&mut self, slave: &mut Slave, out: &mut [f64]) -> Result<(), String> {
+        match &self.picks {
+            None => slave.get_real(&self.vrs, out),
+            Some(picks) => {
+                slave.get_real(&self.vrs, &mut self.buffer)?;
+                for (o, &p) in out.iter_mut().zip(picks) {
+                    *o = self.buffer[p];
+                }
+                Ok(())
+            }
+        }
+    }
 }
 
 /// An `.ssp`'s system, checked, its FMUs unpacked and loaded.
@@ -140,7 +328,8 @@ pub fn load(path: &Path) -> Result<System, String> {
     let plan = plan(&structure.connections, &members)?;
     let mut components = Vec::new();
     for (member, folder) in unpacked {
-        let entry = binary_entry(&member.md.model_identifier);
+        let version = member.md.fmi_version;
+        let entry = binary_entry(version, &member.md.model_identifier);
         let binary = folder.join(&entry);
         if !binary.is_file() {
             return Err(format!(
@@ -148,14 +337,16 @@ pub fn load(path: &Path) -> Result<System, String> {
                 member.file, member.name
             ));
         }
-        let lib = Library::load(&binary).map_err(|e| {
+        let lib = Binary::load(version, &binary).map_err(|e| {
             format!(
                 "{} (component '{}'): binary {entry}: {e}",
                 member.file, member.name
             )
         })?;
-        let lib = Rc::new(lib);
-        let resources = file_uri(&folder.join("resources"));
+        let resources = match version {
+            FmiVersion::Fmi2 => file_uri(&folder.join("resources")),
+            FmiVersion::Fmi3 => native_dir(&folder.join("resources")),
+        };
         components.push(Component {
             member,
             lib,
@@ -373,20 +564,26 @@ fn parameters(system: &System, set: &[Parameter]) -> Result<Vec<(Parameter, VarT
     }
     let mut typed = Vec::new();
     for p in values {
-        let ty = member(&members, &p.component)
+        let variable = member(&members, &p.component)
             .and_then(|m| m.md.variables.get(&p.parameter))
-            .map(|v| v.ty)
             .ok_or_else(|| {
                 Failure::Refused(format!(
                     "parameter set: {}.{} is not a parameter of the system",
                     p.component, p.parameter
                 ))
             })?;
+        if variable.element.is_some() {
+            return Err(Failure::Refused(format!(
+                "{}.{} is an element of an FMI 3.0 array, which this master cannot set alone",
+                p.component, p.parameter
+            )));
+        }
+        let ty = variable.ty;
         let whole = p.value.fract() == 0.0 && p.value.abs() <= i32::MAX as f64;
         let ok = match ty {
             VarType::Real => true,
             VarType::Integer | VarType::Enumeration => whole,
-            VarType::Boolean | VarType::String => false,
+            VarType::Boolean | VarType::String | VarType::Other(_) => false,
         };
         if !ok {
             return Err(Failure::Refused(format!(
@@ -399,10 +596,11 @@ fn parameters(system: &System, set: &[Parameter]) -> Result<Vec<(Parameter, VarT
     Ok(typed)
 }
 
-/// The value references of the named variables of component `k`.
-fn vrs(system: &System, k: usize, names: &[&str]) -> Vec<u32> {
+/// How the named Real variables of component `k` are read.
+fn reads<S: AsRef<str>>(system: &System, k: usize, names: &[S]) -> Reads {
     let md = &system.components[k].member.md;
-    names.iter().map(|n| md.variables[*n].vr).collect()
+    let variables: Vec<&Variable> = names.iter().map(|n| &md.variables[n.as_ref()]).collect();
+    Reads::new(&variables)
 }
 
 /// The recorded outputs: (component index, output names), servo, fin, hull. The hull's
@@ -530,30 +728,33 @@ pub fn run(system: &System, options: &Options) -> Result<Run, Failure> {
     if has_mass && !read_back.contains(&mass) {
         read_back.push(mass);
     }
-    let links: Vec<(usize, u32, usize, u32)> = system
+    let mut links: Vec<(usize, Reads, usize, u32)> = system
         .plan
         .iter()
         .map(|c| {
             let (a, b) = (system.index(&c.start), system.index(&c.end));
             match (a, b) {
-                (Some(a), Some(b)) => Ok((
-                    a,
-                    system.components[a].member.md.variables[&c.output].vr,
-                    b,
-                    system.components[b].member.md.variables[&c.input].vr,
-                )),
+                (Some(a), Some(b)) => {
+                    let input = &system.components[b].member.md.variables[&c.input];
+                    if input.element.is_some() {
+                        return Err(Failure::Refused(format!(
+                            "connection {c}: {}.{} is an element of an FMI 3.0 array, which this \
+                             master cannot set alone",
+                            c.end, c.input
+                        )));
+                    }
+                    Ok((a, reads(system, a, &[&c.output]), b, input.vr))
+                }
                 _ => Err(Failure::Refused(format!(
                     "connection {c}: no such component"
                 ))),
             }
         })
         .collect::<Result<_, _>>()?;
-    let recorders: Vec<(usize, Vec<u32>)> = records
+    // (component, how many outputs, how they are read)
+    let mut recorders: Vec<(usize, usize, Reads)> = records
         .iter()
-        .map(|(k, names)| {
-            let names: Vec<&str> = names.iter().map(String::as_str).collect();
-            (*k, vrs(system, *k, &names))
-        })
+        .map(|(k, names)| (*k, names.len(), reads(system, *k, names)))
         .collect();
     let columns: Vec<String> = records
         .iter()
@@ -564,7 +765,7 @@ pub fn run(system: &System, options: &Options) -> Result<Run, Failure> {
         .collect();
     let width = columns.len();
     let col = |name: &str| columns.iter().position(|c| c == name);
-    let ui = recorders[0].1.len() + recorders[1].1.len();
+    let ui = recorders[0].1 + recorders[1].1;
     let fin_col = |n: &str| col(&format!("fin.{n}")).unwrap_or(0);
     let (thrust_c, wa_c, wt_c, tail_c) = (
         fin_col("thrust"),
@@ -576,40 +777,33 @@ pub fn run(system: &System, options: &Options) -> Result<Run, Failure> {
 
     // Instantiate, set the parameters, initialise.
     let run_err = Failure::Run;
-    let mut instances: Vec<Instance> = Vec::with_capacity(system.components.len());
+    let mut instances: Vec<Slave> = Vec::with_capacity(system.components.len());
     for c in &system.components {
         let m = &c.member;
-        let mut inst = Instance::new(
-            Rc::clone(&c.lib),
-            &m.name,
-            &format!("swim.{}", m.name),
-            &m.md.guid,
-            &c.resources,
-        )
-        .map_err(run_err)?;
+        let mut inst = Slave::new(c, &format!("swim.{}", m.name)).map_err(run_err)?;
         inst.setup_experiment(0.0).map_err(run_err)?;
         for (p, ty) in values.iter().filter(|(p, _)| p.component == m.name) {
             let vr = [m.md.variables[&p.parameter].vr];
             match ty {
                 VarType::Real => inst.set_real(&vr, &[p.value]),
-                _ => inst.set_integer(&vr, &[p.value as i32]),
+                _ => inst.set_integer(&vr, &[p.value as i32], *ty),
             }
             .map_err(run_err)?;
         }
-        inst.enter_initialization_mode().map_err(run_err)?;
+        inst.enter_initialization_mode(0.0).map_err(run_err)?;
         instances.push(inst);
     }
     for inst in &mut instances {
         inst.exit_initialization_mode().map_err(run_err)?;
     }
     let mut frequency = [0.0];
-    instances[servo]
-        .get_real(&vrs(system, servo, &["frequency"]), &mut frequency)
+    reads(system, servo, &["frequency"])
+        .read(&mut instances[servo], &mut frequency)
         .map_err(run_err)?;
     let frequency = frequency[0];
     let mut hull_values = vec![0.0; read_back.len()];
-    instances[hull]
-        .get_real(&vrs(system, hull, &read_back), &mut hull_values)
+    reads(system, hull, &read_back)
+        .read(&mut instances[hull], &mut hull_values)
         .map_err(run_err)?;
     let hull_read: Vec<(String, f64)> = read_back
         .iter()
@@ -638,16 +832,15 @@ pub fn run(system: &System, options: &Options) -> Result<Run, Failure> {
     let mut value = [0.0];
     let (mut stop, mut steady, mut previous, mut cycle, mut start) = (last, false, f64::NAN, 0, 0);
     for k in 0..=last {
-        for &(a, out, b, inp) in &links {
-            instances[a].get_real(&[out], &mut value).map_err(run_err)?;
-            instances[b].set_real(&[inp], &value).map_err(run_err)?;
+        for (a, out, b, inp) in &mut links {
+            out.read(&mut instances[*a], &mut value).map_err(run_err)?;
+            instances[*b].set_real(&[*inp], &value).map_err(run_err)?;
         }
         let mut at = 0;
-        for (c, vr) in &recorders {
-            instances[*c]
-                .get_real(vr, &mut row[at..at + vr.len()])
+        for (c, n, read) in &mut recorders {
+            read.read(&mut instances[*c], &mut row[at..at + *n])
                 .map_err(run_err)?;
-            at += vr.len();
+            at += *n;
         }
         data.extend_from_slice(&row);
         if ends.get(cycle) == Some(&k) {
@@ -795,6 +988,7 @@ mod tests {
                     vr: i as u32,
                     causality: "output".into(),
                     ty: VarType::Real,
+                    element: None,
                 };
                 (n.to_string(), v)
             })
@@ -803,6 +997,7 @@ mod tests {
             name: name.into(),
             file: format!("{model}.fmu"),
             md: ssp::ModelDescription {
+                fmi_version: Default::default(),
                 guid: String::new(),
                 model_identifier: model.into(),
                 variables,
@@ -860,6 +1055,30 @@ mod tests {
                 ))
             );
         }
+    }
+
+    #[test]
+    fn an_fmi3_array_is_read_once_and_its_elements_picked() {
+        let var = |vr, element| Variable {
+            vr,
+            causality: "output".into(),
+            ty: VarType::Real,
+            element,
+        };
+        let element = |index, len| Some(ssp::Element { index, len });
+        // Scalars only (every FMI 2.0 read): the value references as they are, no picking.
+        let (a, b) = (var(7, None), var(3, None));
+        let r = Reads::new(&[&a, &b]);
+        assert_eq!(
+            (r.vrs.as_slice(), r.picks.is_none()),
+            ([7, 3].as_slice(), true)
+        );
+        // x[3] of a 5-array at vr 10, a scalar, x[1]: the array once, the scalar after it.
+        let (x3, x1) = (var(10, element(2, 5)), var(10, element(0, 5)));
+        let r = Reads::new(&[&x3, &a, &x1]);
+        assert_eq!(r.vrs, [10, 7]);
+        assert_eq!(r.picks.as_deref(), Some([2, 5, 0].as_slice()));
+        assert_eq!(r.buffer.len(), 6);
     }
 
     #[test]

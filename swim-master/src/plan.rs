@@ -62,8 +62,14 @@ mod tests {
 
     /// The model description inside target/fmu/<model>.fmu, built by fmu-build.
     fn built(model: &str) -> ModelDescription {
+        built_in("target/fmu", model)
+    }
+
+    /// The model description inside <folder>/<model>.fmu (target/fmu/fmi3: the FMI 3.0 FMU).
+    fn built_in(folder: &str, model: &str) -> ModelDescription {
         let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-            .join("../target/fmu")
+            .join("..")
+            .join(folder)
             .join(format!("{model}.fmu"));
         let file = std::fs::File::open(&path).unwrap_or_else(|e| {
             panic!(
@@ -129,6 +135,48 @@ mod tests {
         assert!(at("servo.tau_A -> fin.tau_A") < at("fin.thrust -> hull.thrust"));
     }
 
+    #[test]
+    fn the_fmi3_fmus_declare_what_the_fmi2_ones_do() {
+        // To the master, each FMI 3.0 FMU is its FMI 2.0 twin: the same inputs, outputs and
+        // parameters (an array by its elements, x_joint[21] ...) with the same value references
+        // (an element: its array's, and its place), types and direct feedthrough. Only `time`
+        // and the locals (der(q)[i] for der(q[i]), the event indicators) differ.
+        for model in ["Servo", "LaminatedFin", "Hull"] {
+            let (two, three) = (built(model), built_in("target/fmu/fmi3", model));
+            assert_eq!(three.fmi_version, crate::ssp::FmiVersion::Fmi3);
+            assert_eq!(
+                (&three.guid, &three.model_identifier),
+                (&two.guid, &two.model_identifier)
+            );
+            let interface = |md: &ModelDescription| {
+                let mut v: Vec<(String, Variable)> = md
+                    .variables
+                    .iter()
+                    .filter(|(_, v)| {
+                        ["input", "output", "parameter"].contains(&v.causality.as_str())
+                    })
+                    .map(|(n, v)| (n.clone(), v.clone()))
+                    .collect();
+                v.sort_by(|a, b| a.0.cmp(&b.0));
+                v
+            };
+            let (a, b) = (interface(&two), interface(&three));
+            assert_eq!(a.len(), b.len(), "{model}");
+            for ((n2, v2), (n3, v3)) in a.iter().zip(&b) {
+                assert_eq!(n2, n3, "{model}");
+                let place = v3.element.map_or(0, |e| e.index as u32);
+                assert_eq!(
+                    (v2.vr, &v2.causality, v2.ty),
+                    (v3.vr + place, &v3.causality, v3.ty),
+                    "{model}.{n2}"
+                );
+            }
+            assert_eq!(two.feedthrough, three.feedthrough, "{model}");
+        }
+        let x = &built_in("target/fmu/fmi3", "LaminatedFin").variables["x_joint[21]"];
+        assert_eq!(x.element, Some(crate::ssp::Element { index: 20, len: 41 }));
+    }
+
     /// A member whose outputs depend directly on the inputs listed.
     fn fake(name: &str, feedthrough: &[(&str, &[&str])]) -> Member {
         let mut variables = HashMap::new();
@@ -139,6 +187,7 @@ mod tests {
                     vr: i as u32,
                     causality: "output".into(),
                     ty: VarType::Real,
+                    element: None,
                 },
             );
             for input in *inputs {
@@ -148,6 +197,7 @@ mod tests {
                         vr: 100,
                         causality: "input".into(),
                         ty: VarType::Real,
+                        element: None,
                     },
                 );
             }
@@ -156,6 +206,7 @@ mod tests {
             name: name.into(),
             file: String::new(),
             md: ModelDescription {
+                fmi_version: Default::default(),
                 guid: String::new(),
                 model_identifier: name.into(),
                 variables,

@@ -294,16 +294,19 @@ pub fn read_bytes<R: Read + Seek>(
 /// The base type of a variable.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum VarType {
-    /// fmi2Real.
+    /// fmi2Real, or FMI 3.0's Float64 (set and read with fmi3SetFloat64 / fmi3GetFloat64).
     Real,
-    /// fmi2Integer.
+    /// fmi2Integer, or FMI 3.0's Int32 (set with fmi3SetInt32).
     Integer,
-    /// fmi2Boolean.
+    /// fmi2Boolean or fmi3Boolean.
     Boolean,
-    /// fmi2String.
+    /// fmi2String or fmi3String.
     String,
-    /// An enumeration (set and read as fmi2Integer).
+    /// An enumeration (set as fmi2Integer; in FMI 3.0 as fmi3Int64).
     Enumeration,
+    /// An FMI 3.0 type this master neither sets nor reads (Float32, Int8, UInt64, Binary,
+    /// Clock, ...), by its element name.
+    Other(&'static str),
 }
 
 impl fmt::Display for VarType {
@@ -314,32 +317,68 @@ impl fmt::Display for VarType {
             VarType::Boolean => "Boolean",
             VarType::String => "String",
             VarType::Enumeration => "Enumeration",
+            VarType::Other(name) => name,
         })
     }
 }
 
-/// A scalar variable of a model description.
+/// The FMI version of a model description, which says how the master loads and calls its FMU.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum FmiVersion {
+    /// FMI 2.0: fmi2* functions, a `file:` URI for the resources, `binaries/linux64` ...
+    #[default]
+    Fmi2,
+    /// FMI 3.0: fmi3* functions, a native resource path, `binaries/x86_64-linux` ...
+    Fmi3,
+}
+
+impl fmt::Display for FmiVersion {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            FmiVersion::Fmi2 => "FMI 2.0",
+            FmiVersion::Fmi3 => "FMI 3.0",
+        })
+    }
+}
+
+/// Where an element of an FMI 3.0 array sits among the values of its array's value reference.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Element {
+    /// Its place among the array's values, from 0 (row-major).
+    pub index: usize,
+    /// How many values the array holds.
+    pub len: usize,
+}
+
+/// A scalar variable of a model description, or an element of an FMI 3.0 array, named as
+/// FMI 2.0 names it (`x_joint[21]`, from 1; `a[2,3]` for more dimensions).
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Variable {
-    /// Its value reference.
+    /// Its value reference (an array element's: the array's).
     pub vr: u32,
     /// Its causality (`parameter`, `input`, `output`, `local`, ...; `local` when undeclared).
     pub causality: String,
     /// Its base type.
     pub ty: VarType,
+    /// For an element of an FMI 3.0 array: where among the array's values (None: a scalar).
+    pub element: Option<Element>,
 }
 
-/// What the importer needs of a `modelDescription.xml` (FMI 2.0).
-#[derive(Debug, Clone, PartialEq, Eq)]
+/// What the importer needs of a `modelDescription.xml` (FMI 2.0 or 3.0).
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
 pub struct ModelDescription {
-    /// The GUID, passed to fmi2Instantiate.
+    /// Its FMI version (`fmiVersion`).
+    pub fmi_version: FmiVersion,
+    /// The GUID (FMI 2.0) or the instantiation token (FMI 3.0), passed to fmi2Instantiate or
+    /// fmi3InstantiateCoSimulation.
     pub guid: String,
     /// The Co-Simulation model identifier: the name of the binary.
     pub model_identifier: String,
-    /// The variables by name.
+    /// The variables by name (an FMI 3.0 array by its elements' names).
     pub variables: HashMap<String, Variable>,
     /// For each output, the inputs it depends on directly: those its `ModelStructure/Outputs`
-    /// entry lists, all inputs if it lists none (no `dependencies` attribute, or no entry).
+    /// entry (FMI 3.0: its `ModelStructure/Output`) lists, all inputs if it lists none (no
+    /// `dependencies` attribute, or no entry). An element of an FMI 3.0 array has the array's.
     pub feedthrough: HashMap<String, Vec<String>>,
 }
 
@@ -355,30 +394,44 @@ impl ModelDescription {
     }
 }
 
-/// The [`ModelDescription`] of a `modelDescription.xml`; `what` names the FMU in messages
-/// (`Servo.fmu (component 'servo')`).
+/// The [`ModelDescription`] of a `modelDescription.xml` of FMI 2.0 or 3.0; `what` names the
+/// FMU in messages (`Servo.fmu (component 'servo')`).
 pub fn parse_model_description(xml: &str, what: &str) -> Result<ModelDescription, String> {
     let where_ = format!("{what}: modelDescription.xml");
     let doc = parse_xml(xml, &where_)?;
     let root = doc.root_element();
-    let plain = |n: Node, name: &str| n.is_element() && n.tag_name().name() == name;
     if root.tag_name().name() != "fmiModelDescription" {
         return Err(format!("{where_}: no fmiModelDescription"));
     }
     let version = root.attribute("fmiVersion").unwrap_or("");
-    if version != "2.0" {
-        return Err(format!(
-            "{what}: an FMI {version} FMU; this master runs FMI 2.0"
-        ));
+    // FMI 3.0's minor versions keep its interface (3.0.1, 3.0.2 still write "3.0").
+    if version == "2.0" {
+        fmi2(root, what, &where_)
+    } else if version.split('.').next() == Some("3") {
+        fmi3(root, what, &where_)
+    } else {
+        Err(format!(
+            "{what}: an FMI {version} FMU; this master runs FMI 2.0 and FMI 3.0"
+        ))
     }
+}
+
+/// The model identifier of the Co-Simulation interface.
+fn co_simulation(root: Node, what: &str) -> Result<String, String> {
+    Ok(first(root, "CoSimulation")
+        .and_then(|cs| cs.attribute("modelIdentifier"))
+        .ok_or_else(|| format!("{what} does not support Co-Simulation"))?
+        .to_string())
+}
+
+/// An FMI 2.0 model description: `ScalarVariable`s, `ModelStructure/Outputs/Unknown` by index.
+fn fmi2(root: Node, what: &str, where_: &str) -> Result<ModelDescription, String> {
+    let plain = |n: Node, name: &str| n.is_element() && n.tag_name().name() == name;
     let guid = root
         .attribute("guid")
         .ok_or_else(|| format!("{where_}: no guid"))?
         .to_string();
-    let model_identifier = first(root, "CoSimulation")
-        .and_then(|cs| cs.attribute("modelIdentifier"))
-        .ok_or_else(|| format!("{what} does not support Co-Simulation"))?
-        .to_string();
+    let model_identifier = co_simulation(root, what)?;
     let mut names = Vec::new();
     let mut variables = HashMap::new();
     if let Some(list) = first(root, "ModelVariables") {
@@ -404,7 +457,15 @@ pub fn parse_model_description(xml: &str, what: &str) -> Result<ModelDescription
                 .ok_or_else(|| format!("{where_}: variable '{name}' has no type"))?;
             let causality = v.attribute("causality").unwrap_or("local").to_string();
             names.push(name.clone());
-            variables.insert(name, Variable { vr, causality, ty });
+            variables.insert(
+                name,
+                Variable {
+                    vr,
+                    causality,
+                    ty,
+                    element: None,
+                },
+            );
         }
     }
     let inputs: Vec<String> = names
@@ -444,6 +505,174 @@ pub fn parse_model_description(xml: &str, what: &str) -> Result<ModelDescription
         }
     }
     Ok(ModelDescription {
+        fmi_version: FmiVersion::Fmi2,
+        guid,
+        model_identifier,
+        variables,
+        feedthrough,
+    })
+}
+
+/// The master's [`VarType`] of an FMI 3.0 variable element (`Float64`, `Enumeration`, ...).
+fn fmi3_type(tag: &str) -> Option<VarType> {
+    Some(match tag {
+        "Float64" => VarType::Real,
+        "Int32" => VarType::Integer,
+        "Boolean" => VarType::Boolean,
+        "String" => VarType::String,
+        "Enumeration" => VarType::Enumeration,
+        "Float32" => VarType::Other("Float32"),
+        "Int8" => VarType::Other("Int8"),
+        "UInt8" => VarType::Other("UInt8"),
+        "Int16" => VarType::Other("Int16"),
+        "UInt16" => VarType::Other("UInt16"),
+        "UInt32" => VarType::Other("UInt32"),
+        "Int64" => VarType::Other("Int64"),
+        "UInt64" => VarType::Other("UInt64"),
+        "Binary" => VarType::Other("Binary"),
+        "Clock" => VarType::Other("Clock"),
+        _ => return None,
+    })
+}
+
+fn parse_vr(text: &str) -> Option<u32> {
+    text.trim().parse::<u32>().ok()
+}
+
+/// An FMI 3.0 model description: typed variable elements (`Float64`, `Enumeration`, ...), each
+/// with its `Alias`es, an array (`Dimension` children: a `start`, or the `valueReference` of a
+/// structural parameter whose start gives it) as its elements, named `name[i]` from 1 (row-major,
+/// `name[i,j]` with two dimensions); `ModelStructure/Output` by value reference.
+fn fmi3(root: Node, what: &str, where_: &str) -> Result<ModelDescription, String> {
+    let plain = |n: Node, name: &str| n.is_element() && n.tag_name().name() == name;
+    let guid = root
+        .attribute("instantiationToken")
+        .ok_or_else(|| format!("{where_}: no instantiationToken"))?
+        .to_string();
+    let model_identifier = co_simulation(root, what)?;
+    let list: Vec<Node> = first(root, "ModelVariables")
+        .map(|l| l.children().filter(|c| c.is_element()).collect())
+        .unwrap_or_default();
+    // The start values by value reference: the sizes of dimensions given by a structural
+    // parameter.
+    let starts: HashMap<u32, &str> = list
+        .iter()
+        .filter_map(|v| {
+            Some((
+                parse_vr(v.attribute("valueReference")?)?,
+                v.attribute("start")?,
+            ))
+        })
+        .collect();
+    let mut names = Vec::new();
+    let mut variables = HashMap::new();
+    let mut by_vr: HashMap<u32, Vec<usize>> = HashMap::new();
+    for v in &list {
+        let name = v.attribute("name").unwrap_or("").to_string();
+        let tag = v.tag_name().name();
+        let ty = fmi3_type(tag)
+            .ok_or_else(|| format!("{where_}: variable '{name}' is of no FMI 3.0 type ({tag})"))?;
+        let vr = v
+            .attribute("valueReference")
+            .and_then(parse_vr)
+            .ok_or_else(|| format!("{where_}: variable '{name}' has no valid valueReference"))?;
+        let causality = v.attribute("causality").unwrap_or("local").to_string();
+        let mut dims = Vec::new();
+        for d in v.children().filter(|c| plain(*c, "Dimension")) {
+            let size = match (d.attribute("start"), d.attribute("valueReference")) {
+                (Some(start), _) => Some(start),
+                (None, Some(r)) => parse_vr(r).and_then(|r| starts.get(&r).copied()),
+                (None, None) => None,
+            }
+            .and_then(|s| s.trim().parse::<usize>().ok())
+            .ok_or_else(|| {
+                format!("{where_}: variable '{name}' has a Dimension of no known size")
+            })?;
+            dims.push(size);
+        }
+        let len = dims
+            .iter()
+            .try_fold(1usize, |n, &d| n.checked_mul(d))
+            .filter(|_| !dims.is_empty());
+        let aliases = v
+            .children()
+            .filter(|c| plain(*c, "Alias"))
+            .filter_map(|a| a.attribute("name"));
+        for base in std::iter::once(name.as_str()).chain(aliases) {
+            let entries: Vec<(String, Option<Element>)> = match len {
+                None if !dims.is_empty() => {
+                    return Err(format!("{where_}: variable '{name}' is too large an array"))
+                }
+                None => vec![(base.to_string(), None)],
+                Some(len) => (0..len)
+                    .map(|index| {
+                        // The indices of element `index`, row-major, from 1.
+                        let mut rest = index;
+                        let mut at = vec![0; dims.len()];
+                        for (k, d) in dims.iter().enumerate().rev() {
+                            at[k] = rest % d + 1;
+                            rest /= d;
+                        }
+                        let at: Vec<String> = at.iter().map(|i| i.to_string()).collect();
+                        let element = Some(Element { index, len });
+                        (format!("{base}[{}]", at.join(",")), element)
+                    })
+                    .collect(),
+            };
+            for (n, element) in entries {
+                by_vr.entry(vr).or_default().push(names.len());
+                names.push(n.clone());
+                let causality = causality.clone();
+                variables.insert(
+                    n,
+                    Variable {
+                        vr,
+                        causality,
+                        ty,
+                        element,
+                    },
+                );
+            }
+        }
+    }
+    let inputs: Vec<String> = names
+        .iter()
+        .filter(|n| variables[*n].causality == "input")
+        .cloned()
+        .collect();
+    let mut feedthrough: HashMap<String, Vec<String>> = names
+        .iter()
+        .filter(|n| variables[*n].causality == "output")
+        .map(|n| (n.clone(), inputs.clone()))
+        .collect();
+    let named = |vr: &str| {
+        parse_vr(vr)
+            .and_then(|r| by_vr.get(&r))
+            .ok_or_else(|| format!("{where_}: ModelStructure names no variable {vr}"))
+    };
+    let structure = first(root, "ModelStructure");
+    for u in structure
+        .into_iter()
+        .flat_map(|s| s.children())
+        .filter(|c| plain(*c, "Output"))
+    {
+        let outputs = named(u.attribute("valueReference").unwrap_or(""))?;
+        if let Some(deps) = u.attribute("dependencies") {
+            let mut direct = Vec::new();
+            for vr in deps.split_whitespace() {
+                for &k in named(vr)? {
+                    if variables[&names[k]].causality == "input" {
+                        direct.push(names[k].clone());
+                    }
+                }
+            }
+            for &k in outputs {
+                feedthrough.insert(names[k].clone(), direct.clone());
+            }
+        }
+    }
+    Ok(ModelDescription {
+        fmi_version: FmiVersion::Fmi3,
         guid,
         model_identifier,
         variables,
@@ -711,7 +940,8 @@ mod tests {
             Variable {
                 vr: 7,
                 causality: "parameter".into(),
-                ty: VarType::Enumeration
+                ty: VarType::Enumeration,
+                element: None
             }
         );
         assert_eq!(md.causality("s"), Some("local"));
@@ -724,6 +954,94 @@ mod tests {
         assert_eq!(md.feedthrough.len(), 4);
     }
 
+    /// MD in FMI 3.0: an alias, an input array, a two-dimensional output array sized by a
+    /// structural parameter, an Int32 and a Float32.
+    const MD3: &str = r#"<?xml version="1.0"?>
+<fmiModelDescription fmiVersion="3.0" modelName="M" instantiationToken="{t}">
+  <CoSimulation modelIdentifier="Mid" hasEventMode="false"/>
+  <ModelVariables>
+    <Float64 name="time" valueReference="1000" causality="independent" variability="continuous"/>
+    <Float64 name="p" valueReference="0" causality="parameter" start="1"/>
+    <Float64 name="u" valueReference="1" causality="input" start="0"><Alias name="u_alias"/></Float64>
+    <Float64 name="v" valueReference="2" causality="input" start="0 0"><Dimension start="2"/></Float64>
+    <Float64 name="y" valueReference="3" causality="output"/>
+    <Float64 name="z" valueReference="4" causality="output"><Dimension valueReference="9"/><Dimension start="2"/></Float64>
+    <Float64 name="w" valueReference="5" causality="output"/>
+    <Float64 name="q" valueReference="6" causality="output"/>
+    <Enumeration name="n" valueReference="7" declaredType="E" causality="parameter" start="1"/>
+    <Int32 name="i" valueReference="8" causality="parameter" start="2"/>
+    <UInt64 name="N" valueReference="9" causality="structuralParameter" variability="fixed" start="3"/>
+    <Float32 name="s" valueReference="10"/>
+  </ModelVariables>
+  <ModelStructure>
+    <Output valueReference="3" dependencies="1 10"/>
+    <Output valueReference="4" dependencies="2 3"/>
+    <Output valueReference="5" dependencies=""/>
+    <Output valueReference="6"/>
+    <InitialUnknown valueReference="3"/>
+  </ModelStructure>
+</fmiModelDescription>"#;
+
+    #[test]
+    fn reads_an_fmi3_model_description() {
+        let md = parse_model_description(MD3, "M.fmu").unwrap();
+        assert_eq!(md.fmi_version, FmiVersion::Fmi3);
+        assert_eq!(md.guid, "{t}");
+        assert_eq!(md.model_identifier, "Mid");
+        let var = |vr, causality: &str, ty, element| Variable {
+            vr,
+            causality: causality.into(),
+            ty,
+            element,
+        };
+        assert_eq!(md.variables["p"], var(0, "parameter", VarType::Real, None));
+        assert_eq!(
+            md.variables["u_alias"],
+            var(1, "input", VarType::Real, None)
+        );
+        assert_eq!(
+            md.variables["n"],
+            var(7, "parameter", VarType::Enumeration, None)
+        );
+        assert_eq!(
+            md.variables["i"],
+            var(8, "parameter", VarType::Integer, None)
+        );
+        assert_eq!(
+            md.variables["s"],
+            var(10, "local", VarType::Other("Float32"), None)
+        );
+        assert_eq!(md.variables["s"].ty.to_string(), "Float32");
+        // Arrays by their elements, from 1, row-major: z is 3 x 2 (N = 3).
+        let element = |index, len| Some(Element { index, len });
+        assert!(!md.variables.contains_key("v") && !md.variables.contains_key("z"));
+        assert_eq!(
+            md.variables["v[2]"],
+            var(2, "input", VarType::Real, element(1, 2))
+        );
+        assert_eq!(
+            md.variables["z[1,1]"],
+            var(4, "output", VarType::Real, element(0, 6))
+        );
+        assert_eq!(
+            md.variables["z[2,1]"],
+            var(4, "output", VarType::Real, element(2, 6))
+        );
+        assert_eq!(
+            md.variables["z[3,2]"],
+            var(4, "output", VarType::Real, element(5, 6))
+        );
+        assert_eq!(md.variables.len(), 1 + 1 + 2 + 2 + 1 + 6 + 2 + 4);
+        // y: the inputs among its dependencies (u and its alias; the local s is none); each
+        // element of z the array's: both elements of v (y, an output, is no input); w none;
+        // q all inputs.
+        assert_eq!(md.feedthrough["y"], ["u", "u_alias"]);
+        assert_eq!(md.feedthrough["z[2,2]"], ["v[1]", "v[2]"]);
+        assert!(md.feedthrough["w"].is_empty());
+        assert_eq!(md.feedthrough["q"], ["u", "u_alias", "v[1]", "v[2]"]);
+        assert_eq!(md.feedthrough.len(), 3 + 6);
+    }
+
     #[test]
     fn refuses_model_descriptions_it_cannot_run() {
         let me_only = MD.replace(
@@ -734,10 +1052,35 @@ mod tests {
             parse_model_description(&me_only, "M.fmu (component 'm')").unwrap_err(),
             "M.fmu (component 'm') does not support Co-Simulation"
         );
+        let v1 = MD.replace("fmiVersion=\"2.0\"", "fmiVersion=\"1.0\"");
+        assert_eq!(
+            parse_model_description(&v1, "M.fmu").unwrap_err(),
+            "M.fmu: an FMI 1.0 FMU; this master runs FMI 2.0 and FMI 3.0"
+        );
+        // FMI 3.0 by its version, read as FMI 3.0: an FMI 2.0 text under it has no token.
         let v3 = MD.replace("fmiVersion=\"2.0\"", "fmiVersion=\"3.0\"");
-        assert!(parse_model_description(&v3, "M.fmu")
-            .unwrap_err()
-            .contains("FMI 3.0"));
+        assert_eq!(
+            parse_model_description(&v3, "M.fmu").unwrap_err(),
+            "M.fmu: modelDescription.xml: no instantiationToken"
+        );
+        let me_only3 = MD3.replace(
+            "<CoSimulation modelIdentifier=\"Mid\" hasEventMode=\"false\"/>",
+            "<ModelExchange modelIdentifier=\"Mid\"/>",
+        );
+        assert_eq!(
+            parse_model_description(&me_only3, "M.fmu").unwrap_err(),
+            "M.fmu does not support Co-Simulation"
+        );
+        let bad_vr = MD3.replace("dependencies=\"1 10\"", "dependencies=\"1 99\"");
+        assert_eq!(
+            parse_model_description(&bad_vr, "M.fmu").unwrap_err(),
+            "M.fmu: modelDescription.xml: ModelStructure names no variable 99"
+        );
+        let no_size = MD3.replace("<Dimension valueReference=\"9\"/>", "<Dimension/>");
+        assert_eq!(
+            parse_model_description(&no_size, "M.fmu").unwrap_err(),
+            "M.fmu: modelDescription.xml: variable 'z' has a Dimension of no known size"
+        );
         let bad_index = MD.replace("dependencies=\"2 9\"", "dependencies=\"2 99\"");
         assert!(parse_model_description(&bad_index, "M.fmu")
             .unwrap_err()
@@ -749,6 +1092,7 @@ mod tests {
             name: name.into(),
             file: format!("{model}.fmu"),
             md: ModelDescription {
+                fmi_version: Default::default(),
                 guid: String::new(),
                 model_identifier: model.into(),
                 variables: vars
@@ -761,6 +1105,7 @@ mod tests {
                                 vr: i as u32,
                                 causality: c.to_string(),
                                 ty: VarType::Real,
+                                element: None,
                             },
                         )
                     })

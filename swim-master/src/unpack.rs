@@ -1,8 +1,10 @@
 //! The FMUs of an `.ssp` on disk, as an importer needs them: a temporary directory of this
 //! process (removed when dropped, on success and on error alike), each FMU unpacked into a
 //! folder of it (its `modelDescription.xml`, its `resources/`, its binary for this platform),
-//! and the `file:` URI of a folder, which fmi2Instantiate takes as the resource location.
+//! and the `file:` URI of a folder, which fmi2Instantiate takes as the resource location (FMI
+//! 3.0's fmi3InstantiateCoSimulation takes the folder's native path, [`native_dir`]).
 
+use crate::ssp::FmiVersion;
 use std::io::{Cursor, Read};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU32, Ordering};
@@ -17,10 +19,35 @@ pub const PLATFORM: &str = if cfg!(windows) {
     "linux64"
 };
 
-/// The path inside an FMU of the binary of model `id` for this platform.
-pub fn binary_entry(id: &str) -> String {
+/// The FMI 3.0 platform tuple (`<arch>-<sys>`) of the binaries this program can load.
+pub const PLATFORM3: &str = if cfg!(all(target_arch = "x86_64", windows)) {
+    "x86_64-windows"
+} else if cfg!(all(target_arch = "x86_64", target_os = "macos")) {
+    "x86_64-darwin"
+} else if cfg!(all(target_arch = "aarch64", target_os = "macos")) {
+    "aarch64-darwin"
+} else if cfg!(all(target_arch = "aarch64", windows)) {
+    "aarch64-windows"
+} else if cfg!(target_arch = "aarch64") {
+    "aarch64-linux"
+} else {
+    "x86_64-linux"
+};
+
+/// The platform folder under `binaries/` of the binaries this program can load, in an FMU of
+/// FMI `version`.
+pub fn platform(version: FmiVersion) -> &'static str {
+    match version {
+        FmiVersion::Fmi2 => PLATFORM,
+        FmiVersion::Fmi3 => PLATFORM3,
+    }
+}
+
+/// The path inside an FMU of FMI `version` of the binary of model `id` for this platform.
+pub fn binary_entry(version: FmiVersion, id: &str) -> String {
     format!(
-        "binaries/{PLATFORM}/{id}.{}",
+        "binaries/{}/{id}.{}",
+        platform(version),
         std::env::consts::DLL_EXTENSION
     )
 }
@@ -68,18 +95,22 @@ impl Drop for TempDir {
 }
 
 /// Unpacks the FMU `fmu` (its bytes, named `what` in messages) into the new folder `dir`:
-/// every entry but the binaries of other platforms.
+/// every entry but the binaries of other platforms (this platform's are in its FMI 2.0 folder
+/// or its FMI 3.0 one, whichever the FMU's version has).
 pub fn unpack_fmu(fmu: Vec<u8>, dir: &Path, what: &str) -> Result<(), String> {
     let mut zip =
         zip::ZipArchive::new(Cursor::new(fmu)).map_err(|e| format!("{what}: not an FMU ({e})"))?;
-    let ours = format!("binaries/{PLATFORM}/");
+    let ours = [
+        format!("binaries/{PLATFORM}/"),
+        format!("binaries/{PLATFORM3}/"),
+    ];
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     for k in 0..zip.len() {
         let mut entry = zip
             .by_index(k)
             .map_err(|e| format!("{what}: entry {k}: {e}"))?;
         let name = entry.name().to_string();
-        if name.starts_with("binaries/") && !name.starts_with(&ours) {
+        if name.starts_with("binaries/") && !ours.iter().any(|o| name.starts_with(o.as_str())) {
             continue;
         }
         let Some(relative) = entry.enclosed_name() else {
@@ -120,6 +151,16 @@ pub fn file_uri(dir: &Path) -> String {
     out
 }
 
+/// The native path of a directory with a trailing separator, which fmi3InstantiateCoSimulation
+/// takes as the resource path.
+pub fn native_dir(dir: &Path) -> String {
+    let mut path = dir.to_string_lossy().into_owned();
+    if !path.ends_with(std::path::MAIN_SEPARATOR) {
+        path.push(std::path::MAIN_SEPARATOR);
+    }
+    path
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -132,8 +173,22 @@ mod tests {
                 "file:///tmp/a%20b/100%25/r%C3%A9sum%C3%A9"
             );
         }
-        if cfg!(target_os = "linux") {
-            assert_eq!(binary_entry("Hull"), "binaries/linux64/Hull.so");
+        if cfg!(all(target_os = "linux", target_arch = "x86_64")) {
+            assert_eq!(
+                binary_entry(FmiVersion::Fmi2, "Hull"),
+                "binaries/linux64/Hull.so"
+            );
+            assert_eq!(
+                binary_entry(FmiVersion::Fmi3, "Hull"),
+                "binaries/x86_64-linux/Hull.so"
+            );
+        }
+        if cfg!(unix) {
+            assert_eq!(
+                native_dir(Path::new("/tmp/a b/resources")),
+                "/tmp/a b/resources/"
+            );
+            assert_eq!(native_dir(Path::new("/tmp/r/")), "/tmp/r/");
         }
     }
 

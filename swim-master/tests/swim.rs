@@ -2,7 +2,8 @@
 //! `examples/swim` (SystemStructure.ssd, resources/swim.ssv) and the three FMUs that
 //! `cargo run --release -p fmu-build` puts in `target/fmu`: a short run (2 s, not steady)
 //! and its figures, cycle means and series, the same run with the drag-only fin (`k_A = 0`),
-//! and the refusals (exit status and message).
+//! the same run with the FMI 3.0 FMUs of `target/fmu/fmi3` (and with both versions mixed), and
+//! the refusals (exit status and message).
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -39,8 +40,14 @@ fn example(file: &str) -> String {
 }
 
 /// Packs `ssd` (the text of SystemStructure.ssd), the example's parameter set and the built
-/// FMUs into `dir/swim.ssp`.
+/// FMI 2.0 FMUs into `dir/swim.ssp`.
 fn pack(dir: &Path, ssd: &str) -> PathBuf {
+    pack_versions(dir, ssd, [2, 2, 2])
+}
+
+/// [`pack`] with the FMU of each model (servo, fin, hull) of the FMI version given: 2 from
+/// `target/fmu`, 3 from `target/fmu/fmi3`.
+fn pack_versions(dir: &Path, ssd: &str, versions: [u8; 3]) -> PathBuf {
     let mut entries: Vec<(String, Vec<u8>)> = vec![
         ("SystemStructure.ssd".into(), ssd.as_bytes().to_vec()),
         (
@@ -48,8 +55,13 @@ fn pack(dir: &Path, ssd: &str) -> PathBuf {
             example("resources/swim.ssv").into_bytes(),
         ),
     ];
-    for model in MODELS {
-        let fmu = repo().join("target/fmu").join(format!("{model}.fmu"));
+    for (model, version) in MODELS.into_iter().zip(versions) {
+        let folder = if version == 3 {
+            "target/fmu/fmi3"
+        } else {
+            "target/fmu"
+        };
+        let fmu = repo().join(folder).join(format!("{model}.fmu"));
         let bytes = std::fs::read(&fmu).unwrap_or_else(|e| {
             panic!(
                 "{}: {e}: build the FMUs first (cargo run --release -p fmu-build)",
@@ -292,6 +304,51 @@ fn the_drag_only_fin_swims_slower() {
     );
     // Slow, the drag-only robot's tail sweeps more than its own swimming speed per cycle.
     assert!(st0 > 1.0 && st1 < 0.2 * st0, "St {st0} -> {st1}");
+}
+
+#[test]
+fn the_fmi3_fmus_swim_as_the_fmi2_ones_to_the_bit() {
+    // The same 2 s (the shortest horizon here) with the FMI 2.0 FMUs, the FMI 3.0 ones and a
+    // mix. The two versions' FMUs carry the same shared library and model, and the master makes
+    // the same calls in both (set, get, step, with the same values), so every number must be the
+    // same double: the figures, the cycle means and the series, x_joint[21] too (an element of
+    // an FMI 3.0 array); a tolerance would hide a wrong value reference or a parameter not set.
+    let scratch = Scratch::new("fmi3");
+    let ssd = example("SystemStructure.ssd");
+    let run = |name: &str, versions: [u8; 3]| {
+        let dir = scratch.0.join(name);
+        std::fs::create_dir_all(&dir).unwrap();
+        let ssp = pack_versions(&dir, &ssd, versions);
+        let csv = dir.join("series.csv");
+        let out = swim(&ssp, &["--t-end", "2", "--series", csv.to_str().unwrap()]);
+        assert_eq!(out.status.code(), Some(0), "{name}: {}", stderr(&out));
+        let r: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one JSON object");
+        (r, std::fs::read_to_string(&csv).unwrap())
+    };
+    let (fmi2, series2) = run("fmi2", [2, 2, 2]);
+    let (fmi3, series3) = run("fmi3", [3, 3, 3]);
+    let speed = |r: &serde_json::Value| r["figures"]["steady_speed"].as_f64().unwrap();
+    let (u2, u3) = (speed(&fmi2), speed(&fmi3));
+    assert!(u2 > 0.1, "U = {u2} m/s after 2 s");
+    assert_eq!(
+        u3.to_bits(),
+        u2.to_bits(),
+        "last-cycle speed: FMI 3.0 {u3:?}, FMI 2.0 {u2:?} m/s"
+    );
+    assert_eq!(fmi3, fmi2, "the whole result, FMI 3.0 against FMI 2.0");
+    assert!(series2
+        .lines()
+        .next()
+        .unwrap()
+        .ends_with(",fin.x_joint[21],hull.swim_speed,hull.distance,hull.hull_drag"));
+    assert!(series3 == series2, "the series, FMI 3.0 against FMI 2.0");
+    // A system may mix the versions: each FMU is loaded and called as its own says.
+    let (mixed, series_mixed) = run("mixed", [3, 2, 3]);
+    assert_eq!(
+        mixed, fmi2,
+        "the whole result, servo and hull FMI 3.0, fin FMI 2.0"
+    );
+    assert!(series_mixed == series2, "the series, mixed against FMI 2.0");
 }
 
 #[test]
