@@ -219,3 +219,47 @@ fn the_model_structure_folds_the_fmi2_dependencies_by_array() {
         );
     }
 }
+
+#[test]
+fn units_come_through_their_types_as_in_fmi2() {
+    for t in tables() {
+        let xml = render(t);
+        for v in &t.vars {
+            let Some(view_var) = View::new(t).vars.into_iter().find(|x| x.vr == v.vr) else {
+                continue; // an array's later element: its first one is checked
+            };
+            let element = if matches!(v.ty, lamfin::fmi2::variables::Type::Real) {
+                "Float64"
+            } else {
+                "Enumeration"
+            };
+            let declared = attr_of(&xml, element, "name", &view_var.name, "declaredType");
+            if element == "Enumeration" || v.unit.is_empty() {
+                assert!(element == "Enumeration" || declared.is_none(), "{}", v.name);
+                continue;
+            }
+            let ty = declared.unwrap_or_else(|| panic!("{} has no declaredType", v.name));
+            assert_eq!(
+                attr_of(&xml, "Float64Type", "name", ty, "unit"),
+                Some(v.unit),
+                "{}",
+                v.name
+            );
+            assert_eq!(
+                attr_of(&xml, "Float64Type", "name", ty, "displayUnit"),
+                v.display_unit,
+                "{}",
+                v.name
+            );
+            // No unit of its own on the variable.
+            let start = xml
+                .find(&format!("<Float64 name=\"{}\"", view_var.name))
+                .unwrap();
+            let decl = &xml[start..start + xml[start..].find('>').unwrap()];
+            assert!(
+                !decl.contains(" unit=") && !decl.contains(" displayUnit="),
+                "{decl}"
+            );
+        }
+    }
+}

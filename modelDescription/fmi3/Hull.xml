@@ -13,6 +13,17 @@
     <Unit name="m2"><BaseUnit m="2"/></Unit>
     <Unit name="s"><BaseUnit s="1"/></Unit>
   </UnitDefinitions>
+  <TypeDefinitions>
+    <Float64Type name="Dimensionless" quantity="Dimensionless" unit="1"/>
+    <Float64Type name="Force" quantity="Force" unit="N"/>
+    <Float64Type name="Mass" quantity="Mass" unit="kg"/>
+    <Float64Type name="Density" quantity="Density" unit="kg/m3"/>
+    <Float64Type name="Length" quantity="Length" unit="m"/>
+    <Float64Type name="Velocity" quantity="Velocity" unit="m/s"/>
+    <Float64Type name="Acceleration" quantity="Acceleration" unit="m/s2"/>
+    <Float64Type name="Area" quantity="Area" unit="m2"/>
+    <Float64Type name="Time" quantity="Time" unit="s"/>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Initialisation, mode changes, events and steps"/>
     <Category name="logStatusWarning" description="Messages of calls that return fmi3Warning"/>
@@ -21,18 +32,18 @@
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="30" stepSize="0.001"/>
   <ModelVariables>
-    <Float64 name="time" valueReference="1073741824" description="Simulation time" causality="independent" variability="continuous" unit="s"/>
-    <Float64 name="M" valueReference="0" description="Mass of the body plus its added mass in surge" causality="parameter" variability="tunable" initial="exact" unit="kg" min="0" start="0.4"/>
-    <Float64 name="C_hull" valueReference="1" description="Drag coefficient of the hull (on its frontal area)" causality="parameter" variability="tunable" initial="exact" unit="1" min="0" start="0.3"/>
-    <Float64 name="A_hull" valueReference="2" description="Frontal area of the hull" causality="parameter" variability="tunable" initial="exact" unit="m2" min="0" start="0.004"/>
-    <Float64 name="rho_w" valueReference="3" description="Density of the water" causality="parameter" variability="tunable" initial="exact" unit="kg/m3" min="0" start="1000"/>
-    <Float64 name="U_start" valueReference="4" description="Swimming speed at the start" causality="parameter" variability="fixed" initial="exact" unit="m/s" start="0"/>
-    <Float64 name="thrust" valueReference="5" description="Thrust on the body along its direction of swimming" causality="input" variability="continuous" unit="N" start="0"/>
-    <Float64 name="swim_speed" valueReference="6" description="Swimming speed U; a state" causality="output" variability="continuous" initial="calculated" unit="m/s"/>
-    <Float64 name="distance" valueReference="7" description="Distance swum; a state" causality="output" variability="continuous" initial="calculated" unit="m"/>
-    <Float64 name="hull_drag" valueReference="8" description="Drag of the water on the hull, 1/2 rho_w C_hull A_hull U |U|" causality="output" variability="continuous" initial="calculated" unit="N"/>
-    <Float64 name="der(swim_speed)" valueReference="9" description="Time derivative of swim_speed" causality="local" variability="continuous" initial="calculated" unit="m/s2" derivative="6"/>
-    <Float64 name="der(distance)" valueReference="10" description="Time derivative of distance" causality="local" variability="continuous" initial="calculated" unit="m/s" derivative="7"/>
+    <Float64 name="time" valueReference="1073741824" description="Simulation time" causality="independent" variability="continuous" declaredType="Time"/>
+    <Float64 name="M" valueReference="0" description="Mass of the body plus its added mass in surge" causality="parameter" variability="tunable" initial="exact" declaredType="Mass" min="0" start="0.4"/>
+    <Float64 name="C_hull" valueReference="1" description="Drag coefficient of the hull (on its frontal area)" causality="parameter" variability="tunable" initial="exact" declaredType="Dimensionless" min="0" start="0.3"/>
+    <Float64 name="A_hull" valueReference="2" description="Frontal area of the hull" causality="parameter" variability="tunable" initial="exact" declaredType="Area" min="0" start="0.004"/>
+    <Float64 name="rho_w" valueReference="3" description="Density of the water" causality="parameter" variability="tunable" initial="exact" declaredType="Density" min="0" start="1000"/>
+    <Float64 name="U_start" valueReference="4" description="Swimming speed at the start" causality="parameter" variability="fixed" initial="exact" declaredType="Velocity" start="0"/>
+    <Float64 name="thrust" valueReference="5" description="Thrust on the body along its direction of swimming" causality="input" variability="continuous" declaredType="Force" start="0"/>
+    <Float64 name="swim_speed" valueReference="6" description="Swimming speed U; a state" causality="output" variability="continuous" initial="calculated" declaredType="Velocity"/>
+    <Float64 name="distance" valueReference="7" description="Distance swum; a state" causality="output" variability="continuous" initial="calculated" declaredType="Length"/>
+    <Float64 name="hull_drag" valueReference="8" description="Drag of the water on the hull, 1/2 rho_w C_hull A_hull U |U|" causality="output" variability="continuous" initial="calculated" declaredType="Force"/>
+    <Float64 name="der(swim_speed)" valueReference="9" description="Time derivative of swim_speed" causality="local" variability="continuous" initial="calculated" declaredType="Acceleration" derivative="6"/>
+    <Float64 name="der(distance)" valueReference="10" description="Time derivative of distance" causality="local" variability="continuous" initial="calculated" declaredType="Velocity" derivative="7"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="6" dependencies="6"/>

@@ -52,8 +52,23 @@ pub fn render(table: &Table) -> String {
         r#"  <CoSimulation modelIdentifier="{id}" {CAPS} canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false"/>"#
     );
     unit_definitions(w, table, &["s", table.indicators.unit]);
-    if !table.enumerations.is_empty() {
-        let _ = writeln!(w, "  <TypeDefinitions>");
+    let _ = writeln!(w, "  <TypeDefinitions>");
+    for u in units_used(table) {
+        let (name, quantity) = quantity(u);
+        let display = table
+            .vars
+            .iter()
+            .find(|v| v.unit == u)
+            .and_then(|v| v.display_unit)
+            .map(|d| format!(r#" displayUnit="{}""#, esc(d)))
+            .unwrap_or_default();
+        let _ = writeln!(
+            w,
+            r#"    <Float64Type name="{name}" quantity="{quantity}" unit="{}"{display}/>"#,
+            esc(u)
+        );
+    }
+    {
         for e in &table.enumerations {
             let _ = writeln!(w, r#"    <EnumerationType name="{}">"#, esc(e.name));
             for (k, (name, desc)) in e.items.iter().enumerate() {
@@ -66,8 +81,8 @@ pub fn render(table: &Table) -> String {
             }
             let _ = writeln!(w, "    </EnumerationType>");
         }
-        let _ = writeln!(w, "  </TypeDefinitions>");
     }
+    let _ = writeln!(w, "  </TypeDefinitions>");
     let _ = writeln!(w, "  <LogCategories>");
     for (name, desc) in LOG_CATEGORIES {
         let _ = writeln!(
@@ -95,6 +110,70 @@ pub fn render(table: &Table) -> String {
     x
 }
 
+/// Every unit the variables use (time's and the event indicators' too), sorted; panics if two
+/// variables of one unit differ in display unit (a unit's type carries its display unit).
+fn units_used(table: &Table) -> Vec<&'static str> {
+    let mut units: Vec<&'static str> = table
+        .vars
+        .iter()
+        .map(|v| v.unit)
+        .chain(["s", table.indicators.unit])
+        .filter(|u| !u.is_empty())
+        .collect();
+    units.sort_unstable();
+    units.dedup();
+    for u in &units {
+        let mut displays: Vec<_> = table
+            .vars
+            .iter()
+            .filter(|v| v.unit == *u)
+            .map(|v| v.display_unit)
+            .collect();
+        displays.dedup();
+        assert!(
+            displays.len() <= 1,
+            "unit {u} has variables with different display units"
+        );
+    }
+    units
+}
+
+/// The `Float64Type` of a unit: its name and quantity. The variables declare their unit
+/// through it (`declaredType`) rather than with a `unit` attribute of their own: the same
+/// meaning in the standard, and the form the `fmi` crate's FMI 3.0 import reads (it refuses
+/// `unit` on a variable).
+pub fn quantity(unit: &str) -> (&'static str, &'static str) {
+    match unit {
+        "1" => ("Dimensionless", "Dimensionless"),
+        "1/s" => ("InverseTime", "InverseTime"),
+        "Hz" => ("Frequency", "Frequency"),
+        "J" => ("Energy", "Energy"),
+        "N" => ("Force", "Force"),
+        "N.m" => ("Torque", "Torque"),
+        "N.m.s/rad" => ("RotationalDampingConstant", "RotationalDampingConstant"),
+        "N.m/rad" => ("RotationalSpringConstant", "RotationalSpringConstant"),
+        "N.m2" => ("FlexuralRigidity", "FlexuralRigidity"),
+        "N.s/m" => (
+            "TranslationalDampingConstant",
+            "TranslationalDampingConstant",
+        ),
+        "N/m" => ("TranslationalSpringConstant", "TranslationalSpringConstant"),
+        "W" => ("Power", "Power"),
+        "kg" => ("Mass", "Mass"),
+        "kg.m2" => ("MomentOfInertia", "MomentOfInertia"),
+        "kg/m3" => ("Density", "Density"),
+        "m" => ("Length", "Length"),
+        "m/s" => ("Velocity", "Velocity"),
+        "m/s2" => ("Acceleration", "Acceleration"),
+        "m2" => ("Area", "Area"),
+        "rad" => ("Angle", "Angle"),
+        "rad/s" => ("AngularVelocity", "AngularVelocity"),
+        "rad/s2" => ("AngularAcceleration", "AngularAcceleration"),
+        "s" => ("Time", "Time"),
+        _ => panic!("unit {unit} has no FMI 3.0 type"),
+    }
+}
+
 /// One variable's element.
 fn variable(w: &mut String, table: &Table, view: &View, v: &Var3) {
     let mut a = format!(
@@ -105,13 +184,21 @@ fn variable(w: &mut String, table: &Table, view: &View, v: &Var3) {
     );
     let element = match (&v.holds, v.first(table)) {
         (Holds::Time, _) => {
-            a += r#" causality="independent" variability="continuous" unit="s""#;
+            let _ = write!(
+                a,
+                r#" causality="independent" variability="continuous" declaredType="{}""#,
+                quantity("s").0
+            );
             "Float64"
         }
         (Holds::Indicators(_), _) => {
             a += r#" causality="local" variability="continuous" initial="calculated""#;
             if !table.indicators.unit.is_empty() {
-                let _ = write!(a, r#" unit="{}""#, esc(table.indicators.unit));
+                let _ = write!(
+                    a,
+                    r#" declaredType="{}""#,
+                    quantity(table.indicators.unit).0
+                );
             }
             "Float64"
         }
@@ -144,11 +231,10 @@ fn row_attributes(a: &mut String, table: &Table, view: &View, f: &Variable) -> &
     }
     match f.ty {
         Type::Real => {
+            // The unit and display unit through the unit's type (the same for every variable
+            // of the unit: checked by `units_used`).
             if !f.unit.is_empty() {
-                let _ = write!(a, r#" unit="{}""#, esc(f.unit));
-            }
-            if let Some(d) = f.display_unit {
-                let _ = write!(a, r#" displayUnit="{}""#, esc(d));
+                let _ = write!(a, r#" declaredType="{}""#, quantity(f.unit).0);
             }
             // FMI's bounds are closed: an open end is written as its value (the FMU refuses it).
             if let Some(r) = f.range {
