@@ -1,4 +1,4 @@
-//! fmu-build: packages the lamfin library as FMI 2.0 FMUs (xtask style): LaminatedFin, and
+//! fmu-build: packages the lamfin library as FMI 2.0 and FMI 3.0 FMUs (xtask style): LaminatedFin, and
 //! the Servo and Hull to swim with it.
 //!
 //! `cargo run --release -p fmu-build [-- --refine m --out PATH]`
