@@ -8,23 +8,30 @@
 //!   distribution needs e.g. hypot@GLIBC_2.35 and fails here, naming the symbols;
 //! - lean: no debug info (`.debug_*`) and no static symbol table (`.symtab`): the `fmu-lib`
 //!   profile strips them;
-//! - and the stripping kept what importers look up: the 44 functions of fmi2Functions.h are
-//!   exported, and nothing else is.
+//! - and the stripping kept what importers look up: the 44 functions of fmi2Functions.h and
+//!   the 75 of fmi3Functions.h (the one library serves both versions) are exported, and
+//!   nothing else is.
 //!
-//! `binaries/win64/LaminatedFin.dll` (run under wine by tests/fmu_win64.rs): the 44 exports
+//! `binaries/win64/LaminatedFin.dll` (run under wine by tests/fmu_win64.rs): the 119 exports
 //! and nothing else, and only DLLs that every Windows 10 has (no MinGW runtime DLL).
 //!
 //! `binaries/darwin64/LaminatedFin.dylib` (not run: no macOS machine here): one universal file
-//! with an x86_64 and an arm64 slice, each exporting the 44 and nothing else, linking
+//! with an x86_64 and an arm64 slice, each exporting the 119 and nothing else, linking
 //! `/usr/lib/libSystem.B.dylib` only, with the deployment targets macOS 10.12 and 11.0; the
 //! arm64 slice carries a code signature (arm64 macOS loads no unsigned code).
+//!
+//! The FMI 3.0 FMU (`target/fmu/fmi3/LaminatedFin.fmu`) carries the same binaries, byte for
+//! byte: `x86_64-linux` and `x86_64-windows` are the files above, `x86_64-darwin` and
+//! `aarch64-darwin` the universal file's two slices; so every check here holds for them too.
 //!
 //! Every binary is at most 2.5 MB. The tests of a platform are named after it (`win64_`,
 //! `darwin64_`): scripts/test-all.sh skips those of a platform fmu-build could not build.
 #![cfg(all(target_os = "linux", target_arch = "x86_64"))]
 
 mod fmi2_functions;
+mod fmi3_functions;
 use fmi2_functions::FMI2_FUNCTIONS;
+use fmi3_functions::FMI3_FUNCTIONS;
 use object::macho;
 use object::read::elf::ElfFile64;
 use object::read::macho::{LoadCommandVariant, MachOFatFile32, MachOFile64};
@@ -211,7 +218,7 @@ fn has_no_debug_info_and_no_static_symbol_table() {
 }
 
 #[test]
-fn exports_the_44_fmi2_functions_and_nothing_else() {
+fn exports_the_fmi2_and_fmi3_functions_and_nothing_else() {
     let (_, bytes) = so();
     let file = elf(bytes);
     let exported: BTreeSet<&str> = file
@@ -219,19 +226,21 @@ fn exports_the_44_fmi2_functions_and_nothing_else() {
         .filter(|s| s.is_definition() && s.is_global())
         .filter_map(|s| s.name().ok())
         .collect();
-    exports_exactly_the_fmi2_functions(SO, &exported);
+    exports_exactly_the_fmi_functions(SO, &exported);
 }
 
-/// `exported` is the 44 function names of fmi2Functions.h, no more and no fewer.
-fn exports_exactly_the_fmi2_functions(what: &str, exported: &BTreeSet<&str>) {
-    let standard: BTreeSet<&str> = FMI2_FUNCTIONS.into_iter().collect();
-    assert_eq!(standard.len(), 44);
+/// `exported` is the 44 function names of fmi2Functions.h and the 75 of fmi3Functions.h, no
+/// more and no fewer.
+fn exports_exactly_the_fmi_functions(what: &str, exported: &BTreeSet<&str>) {
+    let standard: BTreeSet<&str> = FMI2_FUNCTIONS.into_iter().chain(FMI3_FUNCTIONS).collect();
+    assert_eq!(standard.len(), 44 + 75);
     let missing: Vec<_> = standard.difference(exported).collect();
     let extra: Vec<_> = exported.difference(&standard).take(20).collect();
     assert!(missing.is_empty(), "{what} does not export {missing:?}");
     assert!(
         extra.is_empty(),
-        "{what} exports more than fmi2Functions.h ({} names), among them {extra:?}",
+        "{what} exports more than fmi2Functions.h and fmi3Functions.h ({} names), among them \
+         {extra:?}",
         exported.len()
     );
 }
@@ -279,7 +288,7 @@ fn pe(bytes: &[u8]) -> PeFile64<'_> {
 }
 
 #[test]
-fn win64_dll_exports_the_44_fmi2_functions_and_nothing_else() {
+fn win64_dll_exports_the_fmi2_and_fmi3_functions_and_nothing_else() {
     let file = pe(binary(DLL));
     assert_eq!(file.architecture(), object::Architecture::X86_64);
     let exports = file.exports().expect("the DLL's export table");
@@ -289,7 +298,7 @@ fn win64_dll_exports_the_44_fmi2_functions_and_nothing_else() {
                 .into_owned()
         })
         .collect();
-    exports_exactly_the_fmi2_functions(DLL, &names.iter().map(String::as_str).collect());
+    exports_exactly_the_fmi_functions(DLL, &names.iter().map(String::as_str).collect());
 }
 
 /// The DLLs of every Windows 10 and later (lower case): the kernel, the system C runtime
@@ -372,7 +381,7 @@ fn darwin64_dylib_is_universal_with_x86_64_and_arm64_slices() {
 }
 
 #[test]
-fn darwin64_slices_export_the_44_fmi2_functions_and_nothing_else() {
+fn darwin64_slices_export_the_fmi2_and_fmi3_functions_and_nothing_else() {
     for (arch, bytes) in darwin_slices() {
         let file = macho_slice(bytes);
         let names: Vec<String> = file
@@ -388,7 +397,7 @@ fn darwin64_slices_export_the_44_fmi2_functions_and_nothing_else() {
             .iter()
             .map(|n| n.strip_prefix('_').unwrap_or(n))
             .collect();
-        exports_exactly_the_fmi2_functions(&format!("{DYLIB} ({arch:?})"), &names);
+        exports_exactly_the_fmi_functions(&format!("{DYLIB} ({arch:?})"), &names);
     }
 }
 
@@ -467,4 +476,60 @@ fn darwin64_arm64_slice_is_code_signed() {
         signed,
         "{DYLIB}'s arm64 slice has no LC_CODE_SIGNATURE: arm64 macOS refuses to load it"
     );
+}
+
+/// The binaries of the FMI 3.0 FMU next to the FMI 2.0 one (`fmi3/` beside it).
+fn fmi3_binaries() -> BTreeMap<String, Vec<u8>> {
+    let fmu3 = fmu()
+        .0
+        .with_file_name("fmi3")
+        .join(fmu().0.file_name().unwrap());
+    let file = std::fs::File::open(&fmu3).unwrap_or_else(|e| panic!("{}: {e}", fmu3.display()));
+    let mut zip = zip::ZipArchive::new(file).expect("the FMI 3.0 .fmu is a zip archive");
+    let mut binaries = BTreeMap::new();
+    for k in 0..zip.len() {
+        let mut f = zip.by_index(k).unwrap();
+        if f.name().starts_with("binaries/") && !f.is_dir() {
+            let mut bytes = Vec::new();
+            f.read_to_end(&mut bytes).unwrap();
+            binaries.insert(f.name().to_string(), bytes);
+        }
+    }
+    binaries
+}
+
+#[test]
+fn the_fmi3_fmu_carries_the_same_binaries() {
+    let b3 = fmi3_binaries();
+    let so3 = b3
+        .get("binaries/x86_64-linux/LaminatedFin.so")
+        .expect("x86_64-linux");
+    assert!(so3 == binary(SO), "x86_64-linux is not the linux64 .so");
+    let (_, all) = fmu();
+    let mut want = 1;
+    if all.contains_key(DLL) {
+        let dll3 = b3
+            .get("binaries/x86_64-windows/LaminatedFin.dll")
+            .expect("x86_64-windows");
+        assert!(dll3 == binary(DLL), "x86_64-windows is not the win64 .dll");
+        want += 1;
+    }
+    if all.contains_key(DYLIB) {
+        for (arch, slice) in darwin_slices() {
+            let folder = match arch {
+                object::Architecture::X86_64 => "x86_64-darwin",
+                object::Architecture::Aarch64 => "aarch64-darwin",
+                a => panic!("unexpected slice {a:?}"),
+            };
+            let thin = b3
+                .get(&format!("binaries/{folder}/LaminatedFin.dylib"))
+                .unwrap_or_else(|| panic!("{folder}"));
+            assert!(
+                thin == slice,
+                "{folder} is not the universal file's {arch:?} slice"
+            );
+            want += 1;
+        }
+    }
+    assert_eq!(b3.len(), want, "{:?}", b3.keys().collect::<Vec<_>>());
 }

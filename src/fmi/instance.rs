@@ -275,7 +275,7 @@ funcs! { Func3, "fmi3", "Every fmi3 function that takes an instance.", {
     GetContinuousStateDerivatives: ModelExchange, INIT | EVENT | CONT | TERM | ERR;
     GetEventIndicators: ModelExchange, INIT | EVENT | CONT | TERM | ERR;
     GetContinuousStates: ModelExchange, INIT | EVENT | CONT | TERM | ERR;
-    GetNominalsOfContinuousStates: ModelExchange, INST | EVENT | CONT | TERM | ERR;
+    GetNominalsOfContinuousStates: ModelExchange, INIT | EVENT | CONT | TERM | ERR;
     EnterStepMode: CoSimulation, ANY;
     GetOutputDerivatives: CoSimulation, ANY;
     DoStep: CoSimulation, STEP;
@@ -1094,8 +1094,15 @@ impl Instance {
         for &vr in known_vrs {
             let v = self.var(vr, Type::Real)?;
             if !matches!(v.role, Role::State(_) | Role::Input(_)) {
+                let why = match (self.version, v.causality) {
+                    (Version::Fmi3, Causality::Parameter) => {
+                        " (FMI 3.0 lists the parameters among the knowns of the dependencies, \
+                         but the FMU's derivatives are by the states and the inputs only)"
+                    }
+                    _ => "",
+                };
                 return Err(FmiError::error(format!(
-                    "known {} is neither a state nor an input",
+                    "known {} is neither a state nor an input{why}",
                     v.name
                 )));
             }

@@ -226,8 +226,9 @@ fn instantiate(
     }
     // SAFETY: a non-null instanceName is NUL-terminated.
     let name = match unsafe { string(instanceName, "instanceName") } {
-        Ok(n) if !n.is_empty() => n.to_string(),
-        Ok(_) => return refuse("instanceName is empty".into()),
+        // FMI 3.0: at least one character that is not white space.
+        Ok(n) if !n.trim().is_empty() => n.to_string(),
+        Ok(_) => return refuse("instanceName is empty or white space only".into()),
         Err(e) => return refuse(e.message),
     };
     // SAFETY: a non-null instantiationToken is NUL-terminated.
@@ -244,7 +245,7 @@ fn instantiate(
             Err(e) => return refuse(e.message),
         }
     };
-    let resolved = match resolve_at(token, path.map(Location::Path)) {
+    let resolved = match resolve_at(token, Location::Path(path)) {
         Ok(r) => r,
         Err(msg) => return refuse(msg),
     };
@@ -804,7 +805,10 @@ fn partials(
     seed_of_knowns: bool,
 ) -> FmiResult<(Vec<u32>, Vec<u32>)> {
     let u = view.rows(unknowns, "an output or a state derivative")?;
-    let k = view.rows(knowns, "a state or an input")?;
+    let k = view.rows(
+        knowns,
+        "a state or an input (the FMU's derivatives are by the states and the inputs only)",
+    )?;
     let (want_seed, want_sens) = if seed_of_knowns {
         (k.len(), u.len())
     } else {

@@ -108,14 +108,14 @@ pub struct Built {
 /// `fmuResourceLocation`, None when NULL): a small model whose GUID it is, or the fin (whose
 /// refinement comes from its resources, checked against the GUID). Err: the message to log.
 pub fn resolve(fmu_guid: &str, location: Option<&str>) -> Result<Resolved, String> {
-    resolve_at(fmu_guid, location.map(Location::Uri))
+    resolve_at(fmu_guid, Location::Uri(location))
 }
 
 /// [`resolve`] for either version's location: FMI 3.0 passes `resourcePath`, a native path.
-pub fn resolve_at(fmu_guid: &str, location: Option<Location>) -> Result<Resolved, String> {
+pub fn resolve_at(fmu_guid: &str, location: Location) -> Result<Resolved, String> {
     for r in [servo::resolved(), hull::resolved()] {
         if r.guid == fmu_guid {
-            let resources = location.and_then(Location::dir).filter(|d| d.is_dir());
+            let resources = location.dir().filter(|d| d.is_dir());
             return Ok(Resolved { resources, ..r });
         }
     }

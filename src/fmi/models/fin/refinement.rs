@@ -192,43 +192,47 @@ pub fn resolved_bare(m: usize) -> Option<Resolved> {
 /// refusing would add is only a failure for an importer that never reads resources. A GUID of
 /// no refinement is refused as before.
 pub fn resolve(fmu_guid: &str, location: Option<&str>) -> Result<Resolved, String> {
-    resolve_at(fmu_guid, location.map(Location::Uri))
+    resolve_at(fmu_guid, Location::Uri(location))
 }
 
-/// Where an importer says the resources are: FMI 2.0's `fmuResourceLocation` (a file URI) or
-/// FMI 3.0's `resourcePath` (a native path).
+/// Where an importer says the resources are (None: it passed NULL): FMI 2.0's
+/// `fmuResourceLocation` (a file URI) or FMI 3.0's `resourcePath` (a native path).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Location<'a> {
     /// A file URI.
-    Uri(&'a str),
+    Uri(Option<&'a str>),
     /// A directory path.
-    Path(&'a str),
+    Path(Option<&'a str>),
 }
 
 impl Location<'_> {
     /// The directory, if the location names one (as a path; it may not exist).
     pub fn dir(self) -> Option<PathBuf> {
         match self {
-            Location::Uri(uri) => resource_dir(uri),
-            Location::Path(p) => (!p.is_empty()).then(|| PathBuf::from(p)),
+            Location::Uri(uri) => uri.and_then(resource_dir),
+            Location::Path(p) => p.filter(|p| !p.is_empty()).map(PathBuf::from),
         }
     }
-}
 
-/// The names the standard gives the token and the location, in the version of `location`
-/// (FMI 3.0 when it is a path).
-fn words(location: Option<Location>) -> (&'static str, &'static str) {
-    match location {
-        Some(Location::Path(_)) => ("instantiationToken", "resourcePath"),
-        _ => ("fmuGUID", "fmuResourceLocation"),
+    /// The names the standard of the location's version gives the token and the location.
+    fn words(self) -> (&'static str, &'static str) {
+        match self {
+            Location::Path(_) => ("instantiationToken", "resourcePath"),
+            Location::Uri(_) => ("fmuGUID", "fmuResourceLocation"),
+        }
+    }
+
+    /// Whether the importer passed NULL.
+    fn is_null(self) -> bool {
+        matches!(self, Location::Uri(None) | Location::Path(None))
     }
 }
 
-/// [`resolve`] for either version's location (None: NULL).
-pub fn resolve_at(fmu_guid: &str, location: Option<Location>) -> Result<Resolved, String> {
-    let (token, loc) = words(location);
+/// [`resolve`] for either version's location.
+pub fn resolve_at(fmu_guid: &str, place: Location) -> Result<Resolved, String> {
+    let (token, loc) = place.words();
     let mut notes = Vec::new();
-    let Some(place) = location else {
+    if place.is_null() {
         let m = from_guid(fmu_guid, token, &format!("{loc} is NULL"))?;
         notes.push((
             Category::StatusWarning,
@@ -239,11 +243,12 @@ pub fn resolve_at(fmu_guid: &str, location: Option<Location>) -> Result<Resolved
             ),
         ));
         return resolved(m, None, notes);
-    };
+    }
     let dir = place.dir().ok_or_else(|| match place {
-        Location::Uri(uri) => {
-            format!("fmuResourceLocation {uri:?} is not a file URI (file:///path/to/resources)")
-        }
+        Location::Uri(uri) => format!(
+            "fmuResourceLocation {:?} is not a file URI (file:///path/to/resources)",
+            uri.unwrap_or_default()
+        ),
         Location::Path(_) => "resourcePath is empty (the path of the unpacked resources/)".into(),
     })?;
     let resources = dir.is_dir().then(|| dir.clone());
@@ -260,10 +265,14 @@ pub fn resolve_at(fmu_guid: &str, location: Option<Location>) -> Result<Resolved
         Err(e) => {
             let why = match (resources.is_some(), place) {
                 (true, _) => format!("{} cannot be read ({e})", file.display()),
-                (false, Location::Uri(uri)) => {
-                    format!("resource location {uri:?} is not a local directory")
-                }
-                (false, Location::Path(p)) => format!("resourcePath {p:?} is not a directory"),
+                (false, Location::Uri(uri)) => format!(
+                    "resource location {:?} is not a local directory",
+                    uri.unwrap_or_default()
+                ),
+                (false, Location::Path(p)) => format!(
+                    "resourcePath {:?} is not a directory",
+                    p.unwrap_or_default()
+                ),
             };
             let m = from_guid(fmu_guid, token, &why)?;
             notes.push((
