@@ -321,6 +321,12 @@ mod tests {
         let x = view.by_name("x_joint").unwrap();
         assert!(x.array);
         assert_eq!(x.len(), 41);
+        assert!(!x.is_empty());
+        let none = Var3 {
+            holds: Holds::Indicators(0),
+            ..x.clone()
+        };
+        assert!(none.is_empty() && none.len() == 0);
         assert_eq!(x.vr, table.by_name("x_joint[1]").unwrap().vr);
         let Holds::Rows(rows) = &x.holds else {
             panic!()
@@ -450,6 +456,16 @@ mod tests {
             "x of joint R1 ... L20 (41 entries)"
         );
         assert_eq!(array_description("same", "same", 2), "same");
+        // The shared prefix is cut back to a word: "Angle of R", not split inside "R1".
+        assert_eq!(
+            array_description("Angle of R1", "Angle of R2", 2),
+            "Angle of R1 ... R2 (2 entries)"
+        );
+        // A suffix never reaches into the prefix.
+        assert_eq!(
+            array_description("a a", "a a a", 2),
+            "a a ... a a (2 entries)"
+        );
         assert_eq!(
             array_description("Angle of R1 (a state)", "Angle of L2 (a state)", 3),
             "Angle of R1 ... L2 (3 entries) (a state)"
