@@ -20,6 +20,7 @@
 #![cfg(all(target_os = "linux", target_arch = "x86_64"))]
 
 mod child;
+mod fmi3_common;
 mod fmu_common;
 mod fmu_platform;
 
@@ -232,6 +233,28 @@ fn under_wine_win64_refuses_misuse_with_the_statuses_linux_returns() {
     // The table's refusals are there at all: fmi2Error for the wrong-state calls.
     let wrong = &win["misuse wrong state"].statuses;
     assert!(wrong.contains(&fmu_common::ERROR), "{wrong:?}");
+}
+
+#[test]
+fn under_wine_win64_runs_the_fmi3_functions_as_linux_does() {
+    compare("fmi3");
+    // The FMI 3.0 run's numbers are the FMI 2.0 run's: the same library.
+    let linux = fmu_platform::run("cs_chapter");
+    let theta = linux.iter().find(|r| r.label == "cs theta").unwrap();
+    let (win, _) = windows();
+    let cs3 = &win["fmi3 cs"];
+    // fmi3 cs holds (theta, omega, thrust) every 10 ms for 0.5 s; cs theta every 10 ms for 1 s.
+    for k in 0..50 {
+        assert_eq!(
+            cs3.values[3 * k].to_bits(),
+            theta.values[k].to_bits(),
+            "theta at {k}"
+        );
+    }
+    assert!(win["fmi3 refusals"]
+        .statuses
+        .iter()
+        .all(|&s| s == fmu_common::ERROR));
 }
 
 #[test]

@@ -11,6 +11,8 @@
 //! FMU's Windows DLL and compares the records with the same runs on the Linux library.
 //! `Servo.fmu` and `Hull.fmu` are looked for next to the fin's FMU.
 
+#[path = "../../tests/fmi3_common/mod.rs"]
+mod fmi3_common;
 #[path = "../../tests/fmu_common/mod.rs"]
 mod fmu_common;
 #[path = "../../tests/fmu_platform/mod.rs"]

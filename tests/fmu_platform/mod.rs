@@ -1,7 +1,8 @@
 //! Runs through a built FMU's C API that give the same records on every platform: the fin in
 //! Co-Simulation (the chapter's experiment for 1 s) and in Model Exchange (a fixed-step RK4
-//! master, the tangent at the end), the servo and the hull, and a part of the misuse table
-//! (calls in the wrong state, NULL and bad arguments, FMU state get/set and serialization).
+//! master, the tangent at the end), the servo and the hull, a part of the misuse table
+//! (calls in the wrong state, NULL and bad arguments, FMU state get/set and serialization),
+//! and the fin through its FMI 3.0 functions (the FMI 3.0 FMU's binary of the platform).
 //!
 //! Shared by `tests/fmu_win64.rs`, which runs them on the Linux library in its own process,
 //! and by `fmu-drive`, the same code built for Windows and run under wine on the FMU's
@@ -9,6 +10,7 @@
 //! back: the statuses must be equal, the numbers equal to a relative 1e-12 of each series.
 #![allow(dead_code)]
 
+use crate::fmi3_common::{Args as Args3, Inst3, Kind as Kind3};
 use crate::fmu_common::*;
 use lamfin::servo::Servo;
 use std::ffi::{c_char, CString};
@@ -72,7 +74,7 @@ impl Record {
 }
 
 /// The runs by name, in the order they are made.
-pub const RUNS: [&str; 5] = ["cs_chapter", "me_rk4", "servo", "hull", "misuse"];
+pub const RUNS: [&str; 6] = ["cs_chapter", "me_rk4", "servo", "hull", "misuse", "fmi3"];
 
 /// The records of run `name` on the FMUs the loader finds (`LAMFIN_FMU`).
 pub fn run(name: &str) -> Vec<Record> {
@@ -82,6 +84,7 @@ pub fn run(name: &str) -> Vec<Record> {
         "servo" => servo(),
         "hull" => hull(),
         "misuse" => misuse(),
+        "fmi3" => fmi3(),
         other => panic!("no run {other:?} (the runs: {RUNS:?})"),
     }
 }
@@ -406,4 +409,76 @@ fn misuse() -> Vec<Record> {
     state.statuses.push(i.free_state(&mut saved));
     state.statuses.push(i.step(0.0, 1e-3));
     vec![wrong_state, bad, state]
+}
+
+/// The fin through its FMI 3.0 functions: the chapter's experiment for 0.5 s in
+/// Co-Simulation (the PD servo at each 1 ms point), theta, omega and thrust every 10 ms and
+/// `x_joint` read as one array; then Model Exchange at rest under a torque: the derivatives,
+/// a directional derivative by the array `q` and an adjoint one; then two refusals
+/// (`eventModeUsed`, a clock function).
+fn fmi3() -> Vec<Record> {
+    let mut cs = Record::new("fmi3 cs");
+    let mut xj = Record::new("fmi3 cs x_joint");
+    let i = Inst3::new(Kind3::Cs);
+    i.init();
+    let servo = Servo::default();
+    let [theta, omega, tau, thrust, x] =
+        ["theta", "omega", "tau_A", "thrust", "x_joint"].map(|n| i.vr(n));
+    let h = 1e-3;
+    for k in 0..500 {
+        let t = k as f64 * h;
+        let y = i.get(&[theta, omega]).unwrap_or_else(|_| vec![f64::NAN; 2]);
+        cs.statuses
+            .push(i.set(&[tau], &[servo.torque(t, y[0], y[1])]));
+        cs.statuses.push(i.step(t, h));
+        if k % 10 == 9 {
+            let (s, v) = match i.get(&[theta, omega, thrust]) {
+                Ok(v) => (OK, v),
+                Err(s) => (s, vec![f64::NAN; 3]),
+            };
+            cs.statuses.push(s);
+            cs.values.extend(v);
+            let (s, v) = match i.get(&[x]) {
+                Ok(v) => (OK, v),
+                Err(s) => (s, Vec::new()),
+            };
+            xj.statuses.push(s);
+            xj.values.extend(v);
+        }
+    }
+    let mut me = Record::new("fmi3 me");
+    let m = Inst3::new(Kind3::Me);
+    m.init_ct();
+    me.statuses.push(m.set(&[m.vr("tau_A")], &[0.03]));
+    let mut push = |r: Result<Vec<f64>, St>| match r {
+        Ok(v) => {
+            me.statuses.push(OK);
+            me.values.extend(v);
+        }
+        Err(s) => me.statuses.push(s),
+    };
+    push(m.derivatives());
+    let [q, dq, dw, th] = ["q", "der(q)", "der(omega)", "thrust"].map(|n| m.vr(n));
+    let n = m.md().count(&[q]);
+    let seed: Vec<f64> = (0..n).map(|k| (k as f64 * 0.37).sin()).collect();
+    push(m.directional(&[dq, dw], &[q], &seed));
+    let knowns = [m.vr("theta"), m.vr("omega"), m.vr("tau_A")];
+    push(m.adjoint(&[dw, th], &knowns, &[1.0, -0.5]));
+    let mut refusals = Record::new("fmi3 refusals");
+    let args = Args3 {
+        event_mode_used: true,
+        ..Args3::valid(i.api, Kind3::Cs)
+    };
+    refusals
+        .statuses
+        .push(if Inst3::with(i.api, &args).is_err() {
+            ERROR
+        } else {
+            OK
+        });
+    // SAFETY: a live instance of the library.
+    refusals
+        .statuses
+        .push(unsafe { (i.api.enter_configuration_mode)(i.c) });
+    vec![cs, xj, me, refusals]
 }
