@@ -326,7 +326,8 @@ mod tests {
             holds: Holds::Indicators(0),
             ..x.clone()
         };
-        assert!(none.is_empty() && none.len() == 0);
+        assert!(none.is_empty());
+        assert_eq!(none.len(), 0);
         assert_eq!(x.vr, table.by_name("x_joint[1]").unwrap().vr);
         let Holds::Rows(rows) = &x.holds else {
             panic!()

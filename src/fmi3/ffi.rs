@@ -819,6 +819,43 @@ fn partials(
     Ok((u, k))
 }
 
+/// The body of both partial-derivative functions: `adjoint` false is the directional
+/// derivative (`sensitivity = J seed`, the seed per known), true the adjoint one
+/// (`sensitivity = J^T seed`, the seed per unknown).
+#[allow(clippy::too_many_arguments)]
+fn partial_derivative(
+    c: fmi3Instance,
+    func: Func3,
+    (unknowns, n_unknowns): (*const fmi3ValueReference, usize),
+    (knowns, n_knowns): (*const fmi3ValueReference, usize),
+    (seed, n_seed): (*const fmi3Float64, usize),
+    (sensitivity, n_sensitivity): (*mut fmi3Float64, usize),
+    adjoint: bool,
+) -> fmi3Status {
+    run(c, func, |inst, view| {
+        // SAFETY: the importer passes arrays of the lengths it gives.
+        let (u, k) = unsafe {
+            (
+                slice(unknowns, n_unknowns, "unknowns")?,
+                slice(knowns, n_knowns, "knowns")?,
+            )
+        };
+        let (u, k) = partials(view, u, k, n_seed, n_sensitivity, !adjoint)?;
+        // SAFETY: as above.
+        let (seed, out) = unsafe {
+            (
+                slice(seed, n_seed, "seed")?,
+                slice_mut(sensitivity, n_sensitivity, "sensitivity")?,
+            )
+        };
+        if adjoint {
+            inst.adjoint_derivative(&u, &k, seed, out)
+        } else {
+            inst.directional_derivative(&u, &k, seed, out)
+        }
+    })
+}
+
 /// fmi3GetDirectionalDerivative: sensitivity = J seed, J the exact Jacobian of the unknowns
 /// (outputs, state derivatives; arrays by element) by the knowns (states, inputs).
 #[no_mangle]
@@ -833,24 +870,15 @@ pub extern "C" fn fmi3GetDirectionalDerivative(
     sensitivity: *mut fmi3Float64,
     nSensitivity: usize,
 ) -> fmi3Status {
-    run(c, Func3::GetDirectionalDerivative, |inst, view| {
-        // SAFETY: the importer passes arrays of the lengths it gives.
-        let (u, k) = unsafe {
-            (
-                slice(unknowns, nUnknowns, "unknowns")?,
-                slice(knowns, nKnowns, "knowns")?,
-            )
-        };
-        let (u, k) = partials(view, u, k, nSeed, nSensitivity, true)?;
-        // SAFETY: as above.
-        let (seed, out) = unsafe {
-            (
-                slice(seed, nSeed, "seed")?,
-                slice_mut(sensitivity, nSensitivity, "sensitivity")?,
-            )
-        };
-        inst.directional_derivative(&u, &k, seed, out)
-    })
+    partial_derivative(
+        c,
+        Func3::GetDirectionalDerivative,
+        (unknowns, nUnknowns),
+        (knowns, nKnowns),
+        (seed, nSeed),
+        (sensitivity, nSensitivity),
+        false,
+    )
 }
 
 /// fmi3GetAdjointDerivative: sensitivity = J^T seed (the seed per unknown, the sensitivity
@@ -867,24 +895,15 @@ pub extern "C" fn fmi3GetAdjointDerivative(
     sensitivity: *mut fmi3Float64,
     nSensitivity: usize,
 ) -> fmi3Status {
-    run(c, Func3::GetAdjointDerivative, |inst, view| {
-        // SAFETY: the importer passes arrays of the lengths it gives.
-        let (u, k) = unsafe {
-            (
-                slice(unknowns, nUnknowns, "unknowns")?,
-                slice(knowns, nKnowns, "knowns")?,
-            )
-        };
-        let (u, k) = partials(view, u, k, nSeed, nSensitivity, false)?;
-        // SAFETY: as above.
-        let (seed, out) = unsafe {
-            (
-                slice(seed, nSeed, "seed")?,
-                slice_mut(sensitivity, nSensitivity, "sensitivity")?,
-            )
-        };
-        inst.adjoint_derivative(&u, &k, seed, out)
-    })
+    partial_derivative(
+        c,
+        Func3::GetAdjointDerivative,
+        (unknowns, nUnknowns),
+        (knowns, nKnowns),
+        (seed, nSeed),
+        (sensitivity, nSensitivity),
+        true,
+    )
 }
 
 // ---------------------------------------------------------------------------------------------
