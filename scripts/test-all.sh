@@ -70,7 +70,10 @@ if ! have_wine; then
     [ ${#test_skips[@]} -gt 0 ] || test_skips=(--)
     test_skips+=(--skip under_wine_)
 fi
-cargo test "${members[@]}" --release "${test_skips[@]}" | tee "$logs/cargo-test.log"
+# The FMU tests load the FMUs fmu-build just wrote: with LAMFIN_FMU set, each test binary uses
+# them instead of running fmu-build again (about 10 s a binary, with nothing to rebuild).
+LAMFIN_FMU="$PWD/target/fmu/LaminatedFin.fmu" \
+    cargo test "${members[@]}" --release "${test_skips[@]}" | tee "$logs/cargo-test.log"
 passed+=("$(awk '/^test result: ok/ { n += $4 } END { print n }' "$logs/cargo-test.log") Rust tests")
 bash scripts/memcheck.sh | tee "$logs/memcheck.log"
 if grep -q "^memcheck: clean" "$logs/memcheck.log"; then passed+=("memcheck"); fi

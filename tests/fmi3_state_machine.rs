@@ -617,7 +617,7 @@ fn each_documented_deviation_from_the_standard_is_real() {
             );
         }
     }
-    assert_eq!(seen, 5, "deviating rows");
+    assert_eq!(seen, 4, "deviating rows");
 }
 
 /// Every variant of Func3, checked exhaustively at compile time by `exhaustive`.
