@@ -27,7 +27,8 @@ ZIGBUILD_VERSION=0.25.0
 ZIGLANG_VERSION=0.17.1
 if [ "$part" != --python ] && ! target/tools/bin/cargo-zigbuild --version >/dev/null 2>&1; then
     echo "install-fmu-tools: cargo install cargo-zigbuild $ZIGBUILD_VERSION into target/tools (once, about a minute)"
-    cargo install -q --locked --root target/tools --version "$ZIGBUILD_VERSION" cargo-zigbuild \
+    # --debug: a wrapper that runs zig, it needs no optimisation, and compiles in half the time.
+    cargo install -q --locked --debug --root target/tools --version "$ZIGBUILD_VERSION" cargo-zigbuild \
         || echo "WARNING: install-fmu-tools: cargo-zigbuild not installed: fmu-build will make a host build (not portable)"
 fi
 if [ "$part" = --no-python ]; then

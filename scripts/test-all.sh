@@ -41,20 +41,25 @@ if [ "$python" = 1 ]; then
         >"$logs/python-env.log" 2>&1 &
     python_env=$!
 fi
+# cargo-zigbuild (compiled by cargo install) and the rustup targets, beside clippy: the two
+# builds' single-threaded stretches fill each other's idle core.
+bash scripts/install-fmu-tools.sh --no-python >"$logs/fmu-tools.log" 2>&1 &
+fmu_tools=$!
 cargo fmt --all -- --check
 passed+=("rustfmt")
 cargo clippy "${members[@]}" --all-targets --release -- -D warnings
 passed+=("clippy")
 # The FMU first: the Rust FMU tests load the .so out of target/fmu/LaminatedFin.fmu.
-bash scripts/install-fmu-tools.sh --no-python
-if [ -n "$python_env" ]; then
-    if ! wait "$python_env"; then
-        cat "$logs/python-env.log"
-        echo "test-all: the Python environment (./venv from PyPI) could not be made" >&2
+for job in "$fmu_tools" $python_env; do
+    log="$logs/fmu-tools.log"
+    [ "$job" = "$fmu_tools" ] || log="$logs/python-env.log"
+    if ! wait "$job"; then
+        cat "$log"
+        echo "test-all: $log: the tools could not be installed" >&2
         exit 1
     fi
-    cat "$logs/python-env.log"
-fi
+    cat "$log"
+done
 cargo run --release -p fmu-build
 # The platforms fmu-build left out (no rustup target or cross tool): their tests are skipped.
 # Without wine the Windows binary is checked but not run.
