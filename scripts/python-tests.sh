@@ -20,5 +20,18 @@ bash scripts/python-venv.sh
 # A passing test's output stays hidden (the FMU's expected error logs, fmpy's warnings); the
 # figures the tests measure (ME/CS agreement, FMU vs library) end the run, under their heading
 # (tests/python/conftest.py); a failing test shows everything it printed.
-PATH="$PWD/venv/bin:$PATH" venv/bin/python -m pytest tests/python
-PATH="$PWD/venv/bin:$PATH" venv/bin/python -m pytest -q python/tests
+# The two suites run side by side, one a core (tests/python is one process; the sweep tool's
+# tests start their own small Dask clusters); the sweep tool's output follows the FMU's.
+mkdir -p target/test-all
+sweep_log=target/test-all/python-sweep-tests.log
+PATH="$PWD/venv/bin:$PATH" venv/bin/python -m pytest -q python/tests >"$sweep_log" 2>&1 &
+sweep=$!
+fmu_status=0
+PATH="$PWD/venv/bin:$PATH" venv/bin/python -m pytest tests/python || fmu_status=$?
+sweep_status=0
+wait "$sweep" || sweep_status=$?
+cat "$sweep_log"
+if [ "$fmu_status" != 0 ] || [ "$sweep_status" != 0 ]; then
+    echo "python-tests: failed (tests/python: $fmu_status, python/tests: $sweep_status)" >&2
+    exit 1
+fi

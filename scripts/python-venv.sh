@@ -7,7 +7,5 @@ cd "$(dirname "$0")/.."
 if [ ! -x venv/bin/python ]; then
     "${PYTHON:-python3}" -m venv venv
 fi
-# --no-compile: Python compiles a module when it is first imported; compiling every installed
-# file up front (matplotlib, dask, numpy) costs a minute of CPU.
-venv/bin/python -m pip install -q --disable-pip-version-check --no-compile \
+venv/bin/python -m pip install -q --disable-pip-version-check \
     -r tests/python/requirements.txt -r python/requirements.txt
